@@ -1,0 +1,174 @@
+#include "worker/robot/dynamics.h"
+
+#include <cmath>
+
+#include "worker/robot/kinematics.h"
+
+namespace pumatune::robot {
+namespace {
+
+const Vector3 kZ = Vector3::UnitZ();
+
+// The Newton–Euler recursion over the placements already in data.X. With `with_gravity` the base
+// accelerates upward at −gravity, which adds g(q) (Luh, Walker & Paul's trick). Writes the joint
+// torques n_i · z_i into data.tau, without friction or armature.
+void NewtonEuler(const Model& model, Data& data, const Vector6& qd, const Vector6& qdd,
+                 bool with_gravity, const Wrench& f_ext) {
+  // Forward pass: body velocities and accelerations, and the wrench each body needs.
+  Vector3 w_parent = Vector3::Zero(), wd_parent = Vector3::Zero();
+  Vector3 a_parent =
+      with_gravity ? Vector3(-(model.base.R.transpose() * model.gravity)) : Vector3::Zero();
+  for (int i = 0; i < kDof; ++i) {
+    const Matrix3& R = data.X[i].R;
+    const Vector3& p = data.X[i].p;
+    const Vector3 w_in = R.transpose() * w_parent;
+    Vector3& w = data.w[i];
+    Vector3& wd = data.wd[i];
+    Vector3& a = data.a[i];
+    w = w_in + qd[i] * kZ;
+    wd = R.transpose() * wd_parent + w_in.cross(qd[i] * kZ) + qdd[i] * kZ;
+    a = R.transpose() * (a_parent + wd_parent.cross(p) + w_parent.cross(w_parent.cross(p)));
+    // Newton–Euler about the body origin, with h = m c and I_O the inertia about the origin.
+    const Vector3& h = model.h[i];
+    const Matrix3& I = model.I_O[i];
+    data.f[i] = model.mass[i] * a + wd.cross(h) + w.cross(w.cross(h));
+    data.n[i] = I * wd + w.cross(I * w) + h.cross(a);
+    w_parent = w;
+    wd_parent = wd;
+    a_parent = a;
+  }
+
+  // Backward pass. Beyond the flange, body 6 pushes on the environment with −F_ext.
+  Vector3 f_child = Vector3::Zero(), n_child = Vector3::Zero();
+  if (!f_ext.force.isZero() || !f_ext.moment.isZero()) {
+    Matrix3 oR6 = model.base.R;
+    for (int i = 0; i < kDof; ++i) oR6 = oR6 * data.X[i].R;
+    const Vector3 force_6 = oR6.transpose() * f_ext.force;
+    f_child = -force_6;
+    n_child = -(oR6.transpose() * f_ext.moment + model.tool.p.cross(force_6));
+  }
+  for (int i = kDof - 1; i >= 0; --i) {
+    data.f[i] += f_child;
+    data.n[i] += n_child;
+    data.tau[i] = data.n[i].z();
+    if (i > 0) {
+      // Express body i's wrench in body i-1, about its origin.
+      const Matrix3& R = data.X[i].R;
+      f_child = R * data.f[i];
+      n_child = R * data.n[i] + data.X[i].p.cross(f_child);
+    }
+  }
+}
+
+// The composite rigid body algorithm over the placements already in data.X.
+void CompositeRigidBody(const Model& model, Data& data) {
+  for (int i = 0; i < kDof; ++i) {
+    data.mc[i] = model.mass[i];
+    data.hc[i] = model.h[i];
+    data.Ic[i] = model.I_O[i];
+  }
+  for (int j = kDof - 1; j >= 0; --j) {
+    // Force about body j's origin that a unit qdd_j needs: n = I_c z, f = z × h_c.
+    Vector3 n = data.Ic[j] * kZ;
+    Vector3 f = kZ.cross(data.hc[j]);
+    data.M(j, j) = n.z() + model.Im[j];
+    for (int i = j; i > 0; --i) {
+      const Matrix3& R = data.X[i].R;
+      const Vector3& p = data.X[i].p;
+      f = R * f;
+      n = R * n + p.cross(f);
+      data.M(i - 1, j) = data.M(j, i - 1) = n.z();
+    }
+    if (j > 0) {
+      // Add the composite body j to its parent: with Rh = R h_c,
+      // I_parent += R I_c Rᵀ − [Rh]×[p]× − [p]×[Rh]× − m [p]×[p]×.
+      const Matrix3& R = data.X[j].R;
+      const Vector3& p = data.X[j].p;
+      const Vector3 Rh = R * data.hc[j];
+      const Matrix3 P = Skew(p);
+      const Matrix3 H = Skew(Rh);
+      data.Ic[j - 1] += R * data.Ic[j] * R.transpose() - H * P - P * H - data.mc[j] * P * P;
+      data.hc[j - 1] += Rh + data.mc[j] * p;
+      data.mc[j - 1] += data.mc[j];
+    }
+  }
+}
+
+}  // namespace
+
+Vector6 Friction(const Model& model, const Vector6& qd) {
+  Vector6 tau_f;
+  for (int i = 0; i < kDof; ++i) {
+    const double s = model.w_s > 0 ? std::tanh(qd[i] / model.w_s)
+                                   : static_cast<double>((qd[i] > 0) - (qd[i] < 0));
+    const double tau_c = s >= 0 ? model.tau_c_pos[i] : -model.tau_c_neg[i];
+    tau_f[i] = model.b[i] * qd[i] + tau_c * s;
+  }
+  return tau_f;
+}
+
+const Vector6& Rnea(const Model& model, Data& data, const Vector6& q, const Vector6& qd,
+                    const Vector6& qdd, const Wrench& f_ext) {
+  ComputeJointPlacements(model, data, q);
+  NewtonEuler(model, data, qd, qdd, /*with_gravity=*/true, f_ext);
+  data.tau += model.Im.cwiseProduct(qdd) + Friction(model, qd);
+  return data.tau;
+}
+
+Vector6 Gravity(const Model& model, Data& data, const Vector6& q) {
+  ComputeJointPlacements(model, data, q);
+  NewtonEuler(model, data, Vector6::Zero(), Vector6::Zero(), /*with_gravity=*/true, {});
+  return data.tau;
+}
+
+Vector6 Coriolis(const Model& model, Data& data, const Vector6& q, const Vector6& qd) {
+  ComputeJointPlacements(model, data, q);
+  NewtonEuler(model, data, qd, Vector6::Zero(), /*with_gravity=*/false, {});
+  return data.tau;
+}
+
+const Matrix6& Crba(const Model& model, Data& data, const Vector6& q) {
+  ComputeJointPlacements(model, data, q);
+  CompositeRigidBody(model, data);
+  return data.M;
+}
+
+Matrix6 MassMatrixByRnea(const Model& model, Data& data, const Vector6& q) {
+  ComputeJointPlacements(model, data, q);
+  Matrix6 M;
+  for (int j = 0; j < kDof; ++j) {
+    NewtonEuler(model, data, Vector6::Zero(), Vector6::Unit(j), /*with_gravity=*/false, {});
+    M.col(j) = data.tau;
+    M(j, j) += model.Im[j];
+  }
+  return M;
+}
+
+const Vector6& ForwardDynamics(const Model& model, Data& data, const Vector6& q, const Vector6& qd,
+                               const Vector6& tau, const Wrench& f_ext) {
+  ComputeJointPlacements(model, data, q);
+  // Bias torque C qd + g − Jᵀ F_ext from one Newton–Euler pass with qdd = 0.
+  NewtonEuler(model, data, qd, Vector6::Zero(), /*with_gravity=*/true, f_ext);
+  const Vector6 rhs = tau - data.tau - Friction(model, qd);
+  CompositeRigidBody(model, data);
+  data.llt.compute(data.M);
+  data.qdd = data.llt.solve(rhs);
+  return data.qdd;
+}
+
+double KineticEnergy(const Model& model, Data& data, const Vector6& q, const Vector6& qd) {
+  return 0.5 * qd.dot(Crba(model, data, q) * qd);
+}
+
+double PotentialEnergy(const Model& model, Data& data, const Vector6& q) {
+  ForwardKinematics(model, data, q);
+  double U = 0;
+  for (int i = 0; i < kDof; ++i) {
+    // World first moment m c_world = R h + m p.
+    const Vector3 mc = data.oMi[i].R * model.h[i] + model.mass[i] * data.oMi[i].p;
+    U -= model.gravity.dot(mc);
+  }
+  return U;
+}
+
+}  // namespace pumatune::robot
