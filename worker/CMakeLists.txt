@@ -1,8 +1,30 @@
 # Robot physics and the MRAC closed loop: plain libraries (Eigen, Abseil), no gRPC.
-add_library(pumatune_robot
-  robot/model.cc
-  robot/puma560.cc
-  robot/kinematics.cc
-  robot/dynamics.cc)
-target_include_directories(pumatune_robot PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(pumatune_robot PUBLIC Eigen3::Eigen absl::status absl::statusor absl::strings)
+set(PUMATUNE_ROBOT_SOURCES
+  ${CMAKE_CURRENT_SOURCE_DIR}/robot/model.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/robot/puma560.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/robot/kinematics.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/robot/dynamics.cc
+  CACHE INTERNAL "")
+set(PUMATUNE_CONTROL_SOURCES
+  ${CMAKE_CURRENT_SOURCE_DIR}/control/reference_model.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/control/gains.cc
+  CACHE INTERNAL "")
+set(PUMATUNE_SIM_SOURCES
+  ${CMAKE_CURRENT_SOURCE_DIR}/sim/trajectory.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/sim/scenario.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/sim/closed_loop.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/sim/simulator.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/sim/trace.cc
+  CACHE INTERNAL "")
+set(PUMATUNE_WORKER_DEPS Eigen3::Eigen absl::status absl::statusor absl::strings
+    absl::str_format absl::time absl::span CACHE INTERNAL "")
+
+add_library(pumatune_robot ${PUMATUNE_ROBOT_SOURCES})
+add_library(pumatune_control ${PUMATUNE_CONTROL_SOURCES})
+add_library(pumatune_sim ${PUMATUNE_SIM_SOURCES})
+foreach(lib pumatune_robot pumatune_control pumatune_sim)
+  target_include_directories(${lib} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${lib} PUBLIC ${PUMATUNE_WORKER_DEPS})
+endforeach()
+target_link_libraries(pumatune_control PUBLIC pumatune_robot)
+target_link_libraries(pumatune_sim PUBLIC pumatune_control pumatune_robot)

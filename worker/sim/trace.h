@@ -1,0 +1,42 @@
+// Per-step traces of a simulation, and a CSV writer for them.
+#pragma once
+
+#include <array>
+#include <fstream>
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "worker/sim/closed_loop.h"
+
+namespace pumatune::sim {
+
+struct TraceRow {
+  double t;  // s
+  Vector6 xm, q, qd;
+  Signals signals;
+};
+
+class TraceSink {
+ public:
+  virtual ~TraceSink() = default;
+  virtual void Record(const TraceRow& row) = 0;
+};
+
+// Writes one line per integration step: t, θd1..6, xm1..6, q1..6, qd1..6, tau_cmd1..6, tau1..6,
+// then the diagonals Kp1..6, Kv1..6, Mp1..6, Mv1..6, Ma1..6 of the adapted gains.
+class CsvTraceWriter final : public TraceSink {
+ public:
+  static absl::StatusOr<std::unique_ptr<CsvTraceWriter>> Open(const std::string& path);
+  void Record(const TraceRow& row) override;
+  // Flushes and reports any write error.
+  absl::Status Close();
+
+  static std::string Header();
+
+ private:
+  explicit CsvTraceWriter(const std::string& path);
+  std::string path_;
+  std::ofstream out_;
+};
+
+}  // namespace pumatune::sim

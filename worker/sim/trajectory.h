@@ -1,0 +1,63 @@
+// Desired joint trajectories θd(t) with their first two derivatives (SPEC 3). Units: s, rad.
+#pragma once
+
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "worker/robot/types.h"
+
+namespace pumatune::sim {
+
+using robot::Vector6;
+
+struct Desired {
+  Vector6 theta = Vector6::Zero();     // θd, rad
+  Vector6 theta_d = Vector6::Zero();   // θ̇d, rad/s
+  Vector6 theta_dd = Vector6::Zero();  // θ̈d, rad/s²
+};
+
+class Trajectory {
+ public:
+  virtual ~Trajectory() = default;
+  virtual Desired At(double t) const = 0;
+};
+
+// θd(t) = target for t ≥ 0: a step at t = 0 from wherever the arm starts (Figs. 5–10). The
+// impulses of θ̇d and θ̈d at t = 0 are not applied.
+class StepTrajectory final : public Trajectory {
+ public:
+  explicit StepTrajectory(const Vector6& target) : target_(target) {}
+  Desired At(double) const override { return {target_, Vector6::Zero(), Vector6::Zero()}; }
+
+ private:
+  Vector6 target_;
+};
+
+// θd(t) = q0 + A sin(2π f t) per joint (Figs. 11–15).
+class SinusoidTrajectory final : public Trajectory {
+ public:
+  SinusoidTrajectory(const Vector6& q0, const Vector6& amplitude, const Vector6& frequency_hz)
+      : q0_(q0), A_(amplitude), f_(frequency_hz) {}
+  Desired At(double t) const override;
+
+ private:
+  Vector6 q0_, A_, f_;
+};
+
+// θd(t) through samples (t_k, θ_k) by a natural cubic spline per joint; θd holds the last sample
+// (at rest) after the last time and the first before the first.
+class SplineTrajectory final : public Trajectory {
+ public:
+  // Times strictly increasing, at least two samples, all finite; INVALID_ARGUMENT otherwise.
+  static absl::StatusOr<SplineTrajectory> Create(std::vector<double> t, std::vector<Vector6> theta);
+  Desired At(double t) const override;
+
+ private:
+  SplineTrajectory(std::vector<double> t, std::vector<Vector6> theta, std::vector<Vector6> m)
+      : t_(std::move(t)), theta_(std::move(theta)), m_(std::move(m)) {}
+  std::vector<double> t_;
+  std::vector<Vector6> theta_;
+  std::vector<Vector6> m_;  // second derivatives at the knots
+};
+
+}  // namespace pumatune::sim
