@@ -20,7 +20,7 @@ struct Diagnostics {
   // Last time |θd − q| exceeds 2 % of the largest |θd − q(0)| (1 mrad if that is 0); the
   // duration if it is still outside at the end, s.
   Vector6 settling_time = Vector6::Zero();
-  // max(0, max_t sign(Δ) (q − θd(T))) / |Δ| with Δ = θd(T) − q(0), in %; 0 when Δ = 0.
+  // max(0, max_t sign(Δ) (q − θd(T))) / |Δ| with Δ = θd(T) − q(0), in %; 0 when |Δ| < 1e-9.
   Vector6 overshoot = Vector6::Zero();
   Vector6 max_tau = Vector6::Zero();              // max |commanded tau|, N·m
   Vector6 saturation_fraction = Vector6::Zero();  // fraction of samples with |tau_cmd| > limit
