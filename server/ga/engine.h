@@ -1,0 +1,95 @@
+#ifndef PUMATUNE_SERVER_GA_ENGINE_H_
+#define PUMATUNE_SERVER_GA_ENGINE_H_
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "server/ga/evaluator.h"
+#include "server/ga/events.h"
+#include "server/ga/fitness_cache.h"
+#include "server/ga/options.h"
+#include "server/ga/population/state.h"
+#include "server/ga/problem.h"
+#include "server/ga/stopping.h"
+
+namespace pumatune::ga {
+
+// The best individual over all islands (lowest score; ties by island, then slot).
+struct Outcome {
+  StopReason reason = StopReason::kGenerations;
+  int generation = 0;
+  int island = 0;
+  uint64_t id = 0;
+  std::vector<double> genome;  // Problem units.
+  double fitness = 0.0;
+  std::vector<double> diagnostics;
+  int64_t evaluations = 0;
+};
+
+// Island-model GA with MATLAB ga semantics (SPEC 5). Each generation steps all K islands
+// synchronously: their new candidates go to the evaluator as one batch, then migration. A
+// generation is a pure function of the seed and the previous State, so Resume(state) and
+// continuing gives the same populations as an uninterrupted run. Not thread-safe; the
+// evaluator must outlive the engine.
+class Engine {
+ public:
+  // Returns true to stop before the next generation.
+  using CancelFn = std::function<bool()>;
+
+  static absl::StatusOr<Engine> Create(Problem problem, Options options, BatchEvaluator* evaluator);
+  // `state` as exposed after some generation by state() or the observer of a run with the
+  // same problem and options.
+  static absl::StatusOr<Engine> Resume(Problem problem, Options options, BatchEvaluator* evaluator,
+                                       State state);
+
+  void set_observer(Observer observer) { observer_ = std::move(observer); }
+  void set_cancel(CancelFn cancel) { cancel_ = std::move(cancel); }
+
+  // Evaluates the initial population (generation 0) on the first call, then produces one
+  // generation per call. On error the state is unchanged.
+  absl::Status Step();
+  // Why the run should stop now (SPEC 5 Stopping), std::nullopt to go on or before Step().
+  std::optional<StopReason> ShouldStop() const;
+  // Steps until ShouldStop(). CancelledError if cancelled before generation 0 was evaluated.
+  absl::StatusOr<Outcome> Run();
+
+  bool started() const { return started_; }
+  const State& state() const { return state_; }
+  const Problem& problem() const { return problem_; }
+  const Options& options() const { return options_; }
+  // Best individual so far; requires started().
+  Outcome Best(StopReason reason) const;
+
+ private:
+  struct Candidate {
+    int island;
+    int slot;
+  };
+
+  Engine(Problem problem, Options options, BatchEvaluator* evaluator);
+
+  std::vector<IslandState> InitialIslands() const;
+  std::vector<IslandState> Offspring(int generation) const;
+  // Scores the candidates (slots with no score yet) through the cache and one batch call;
+  // fills per-island evaluation counts and cache hits.
+  absl::Status Score(const std::vector<Candidate>& candidates, std::vector<IslandState>& islands,
+                     GenerationEvent& event);
+
+  Problem problem_;
+  Options options_;
+  BatchEvaluator* evaluator_;
+  FitnessCache cache_;
+  Observer observer_;
+  CancelFn cancel_;
+  State state_;
+  bool started_ = false;
+};
+
+}  // namespace pumatune::ga
+
+#endif  // PUMATUNE_SERVER_GA_ENGINE_H_

@@ -1,0 +1,33 @@
+#ifndef PUMATUNE_SERVER_GA_EVALUATOR_H_
+#define PUMATUNE_SERVER_GA_EVALUATOR_H_
+
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/types/span.h"
+
+namespace pumatune::ga {
+
+// The outcome of one fitness evaluation: the fitness to minimise (finite, SPEC 4) and opaque
+// diagnostics stored with the individual.
+struct Evaluation {
+  double fitness = 0.0;
+  std::vector<double> diagnostics;
+};
+
+// Batch fitness evaluator (pagmo's bfe): where fitness is computed, separate from how the
+// population evolves. Thread-compatible: the engine makes one call at a time.
+class BatchEvaluator {
+ public:
+  virtual ~BatchEvaluator() = default;
+
+  // genomes: n_candidates x n_genes, row-major, in problem units; out.size() == n_candidates.
+  // Writes out[i] for candidate i, whatever order the evaluations complete in. A non-OK
+  // status fails the whole batch.
+  virtual absl::Status Evaluate(absl::Span<const double> genomes, int n_genes,
+                                absl::Span<Evaluation> out) = 0;
+};
+
+}  // namespace pumatune::ga
+
+#endif  // PUMATUNE_SERVER_GA_EVALUATOR_H_

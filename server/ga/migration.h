@@ -1,0 +1,23 @@
+#ifndef PUMATUNE_SERVER_GA_MIGRATION_H_
+#define PUMATUNE_SERVER_GA_MIGRATION_H_
+
+#include <vector>
+
+#include "server/ga/migration_record.h"
+#include "server/ga/options.h"
+#include "server/ga/population/state.h"
+
+namespace pumatune::ga {
+
+// SPEC 5 Islands: when generation >= 1 and generation % interval == 0 (MATLAB migrates after
+// producing a generation, never the initial one), the best m = round(fraction * N) of island
+// k are copied over the worst m of island k + 1 (forward) or of k - 1 and k + 1 (both, the
+// worst m from k - 1 first, the next-worst m from k + 1), all choices on the state before
+// migration. Migrants keep genome, score, id and diagnostics. Nothing happens with one island;
+// with two islands and `both` the single neighbour receives once. Returns the records.
+std::vector<Migration> Migrate(const MigrationOptions& options, int generation, int n_genes,
+                               std::vector<IslandState>& islands);
+
+}  // namespace pumatune::ga
+
+#endif  // PUMATUNE_SERVER_GA_MIGRATION_H_

@@ -1,0 +1,89 @@
+#include "server/ga/operators/mutation.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <vector>
+
+namespace pumatune::ga {
+
+void GaussianMutation(absl::Span<const double> parent, absl::Span<const double> lb,
+                      absl::Span<const double> ub, const MutationOptions& options, int generation,
+                      int generations, Stream& stream, absl::Span<double> child) {
+  assert(parent.size() == child.size() && lb.size() == child.size() && ub.size() == child.size());
+  const double factor =
+      options.scale * (1.0 - options.shrink * static_cast<double>(generation) / generations);
+  for (size_t j = 0; j < child.size(); ++j) {
+    const double x = parent[j] + factor * (ub[j] - lb[j]) * stream.Normal();
+    child[j] = std::clamp(x, lb[j], ub[j]);
+  }
+}
+
+double AdaptiveStepSize(double step_size, int generation, double best_previous,
+                        double best_before_previous) {
+  if (generation <= 2) return 1.0;
+  if (best_previous < best_before_previous) return std::min(1.0, step_size * 4.0);
+  return std::max(std::sqrt(std::numeric_limits<double>::epsilon()), step_size / 4.0);
+}
+
+void AdaptiveFeasibleMutation(absl::Span<const double> parent, absl::Span<const double> lb,
+                              absl::Span<const double> ub, double step_size, Stream& stream,
+                              absl::Span<double> child) {
+  const int n = static_cast<int>(parent.size());
+  assert(child.size() == parent.size() && lb.size() == parent.size() && ub.size() == parent.size());
+  std::vector<double> z(n);
+  for (int j = 0; j < n; ++j) {
+    const double range = ub[j] - lb[j];
+    z[j] = range > 0.0 ? (parent[j] - lb[j]) / range : 0.0;
+  }
+
+  const int p = static_cast<int>(std::lround(1.0 / std::sqrt(step_size)));
+  std::vector<int> perm(n);
+  std::iota(perm.begin(), perm.end(), 0);
+  Shuffle(absl::MakeSpan(perm), stream);
+  // directions[c] is a column of the permuted basis, then the tangent cone.
+  std::vector<std::vector<double>> directions(n, std::vector<double>(n, 0.0));
+  for (int c = 0; c < n; ++c) {
+    for (int r = 0; r < n; ++r) {
+      double entry = 0.0;
+      if (r == c) {
+        entry = stream.Uniform() < 0.5 ? -p : p;
+      } else if (r > c && p > 1) {
+        entry = static_cast<double>(static_cast<int>(stream.Below(2 * p - 1)) - (p - 1));
+      }
+      directions[perm[c]][perm[r]] = entry;
+    }
+  }
+  for (int j = 0; j < n; ++j) {
+    if (z[j] <= 0.0 || z[j] >= 1.0) {
+      std::vector<double> e(n, 0.0);
+      e[j] = 1.0;
+      directions.push_back(std::move(e));
+    }
+  }
+
+  const int n_trials = 2 * static_cast<int>(directions.size());
+  std::vector<int> order(n_trials);
+  std::iota(order.begin(), order.end(), 0);
+  Shuffle(absl::MakeSpan(order), stream);
+  std::vector<double> trial(n);
+  for (int t : order) {
+    const std::vector<double>& d = directions[t / 2];
+    const double sign = t % 2 == 0 ? 1.0 : -1.0;
+    bool feasible = true;
+    for (int j = 0; j < n && feasible; ++j) {
+      trial[j] = z[j] + step_size * sign * d[j];
+      feasible = trial[j] >= 0.0 && trial[j] <= 1.0;
+    }
+    if (feasible) {
+      for (int j = 0; j < n; ++j)
+        child[j] = std::clamp(lb[j] + trial[j] * (ub[j] - lb[j]), lb[j], ub[j]);
+      return;
+    }
+  }
+  std::copy(parent.begin(), parent.end(), child.begin());
+}
+
+}  // namespace pumatune::ga

@@ -1,0 +1,37 @@
+#ifndef PUMATUNE_SERVER_GA_OPERATORS_MUTATION_H_
+#define PUMATUNE_SERVER_GA_OPERATORS_MUTATION_H_
+
+#include "absl/types/span.h"
+#include "server/ga/options.h"
+#include "server/ga/random.h"
+
+namespace pumatune::ga {
+
+// SPEC 5.5, MATLAB mutationgaussian: child_j = parent_j + sigma_j * N(0, 1) clipped to
+// [lb_j, ub_j], sigma_j = scale * (1 - shrink * generation / generations) * (ub_j - lb_j).
+// `generation` is the one being produced (1..G), as MATLAB's state.Generation, so with
+// shrink = 1 the last generation's sigma is 0.
+void GaussianMutation(absl::Span<const double> parent, absl::Span<const double> lb,
+                      absl::Span<const double> ub, const MutationOptions& options, int generation,
+                      int generations, Stream& stream, absl::Span<double> child);
+
+// MATLAB mutationadaptfeasible's step-size rule, per island: 1 up to generation 2, then
+// times 4 (at most 1) if the island's best improved between the two previous generations,
+// else divided by 4 (at least sqrt(eps)).
+double AdaptiveStepSize(double step_size, int generation, double best_previous,
+                        double best_before_previous);
+
+// MATLAB mutationadaptfeasible for bound constraints, simplified, in z = (x - lb) / (ub - lb):
+// draw a MADS (LTMADS, Audet & Dennis 2006) basis B with p = round(1 / sqrt(step_size)):
+// lower-triangular, diagonal +-p, entries below it uniform integers in [-(p - 1), p - 1], rows
+// and columns randomly permuted; add the tangent cone +-e_j of every bound the parent touches;
+// try the directions {B, -B, cone, -cone} in random order and keep the first trial
+// z + step_size * d inside [0, 1]^n. If none is feasible the child is the parent. MATLAB's
+// linear-constraint machinery (QR of active constraints, TolCon) is left out.
+void AdaptiveFeasibleMutation(absl::Span<const double> parent, absl::Span<const double> lb,
+                              absl::Span<const double> ub, double step_size, Stream& stream,
+                              absl::Span<double> child);
+
+}  // namespace pumatune::ga
+
+#endif  // PUMATUNE_SERVER_GA_OPERATORS_MUTATION_H_

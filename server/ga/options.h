@@ -1,0 +1,71 @@
+#ifndef PUMATUNE_SERVER_GA_OPTIONS_H_
+#define PUMATUNE_SERVER_GA_OPTIONS_H_
+
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/time/time.h"
+#include "server/ga/problem.h"
+
+namespace pumatune::ga {
+
+enum class MutationKind {
+  kGaussian,          // MATLAB mutationgaussian, clipped to the bounds (SPEC 5.5).
+  kAdaptiveFeasible,  // MATLAB mutationadaptfeasible on genes normalised to [0, 1].
+};
+
+// SPEC 5.5: sigma = scale * (1 - shrink * gen / G) * (ub - lb), per gene, in search space.
+struct MutationOptions {
+  MutationKind kind = MutationKind::kGaussian;
+  double scale = 1.0;
+  double shrink = 1.0;
+};
+
+enum class MigrationDirection {
+  kForward,  // island k -> k + 1 (ring).
+  kBoth,     // island k -> k - 1 and k + 1.
+};
+
+// SPEC 5 Islands; MATLAB's default interval is 20, ours is 5.
+struct MigrationOptions {
+  MigrationDirection direction = MigrationDirection::kForward;
+  int interval = 5;
+  double fraction = 0.2;
+};
+
+// SPEC 5 Stopping, with MATLAB's defaults for MaxStallGenerations (50) and FunctionTolerance.
+struct StoppingOptions {
+  int generations = 20;
+  int stall_generations = 50;
+  double function_tolerance = 1e-6;
+  double fitness_limit = -std::numeric_limits<double>::infinity();
+  absl::Duration max_time = absl::InfiniteDuration();
+};
+
+// Paper Table 5 defaults per island; the default preset is 4 islands of 70 (SPEC 5).
+struct Options {
+  uint64_t seed = 0;
+  int islands = 4;
+  int population_size = 70;
+  int elite_count = 10;
+  double crossover_fraction = 0.8;
+  MutationOptions mutation;
+  MigrationOptions migration;
+  StoppingOptions stopping;
+  // Initial rows in problem units, row-major, n_genes wide, at most islands * population_size
+  // rows. As MATLAB's InitialPopulationMatrix: row r seeds island r / N, slot r % N; the
+  // remaining slots are created uniformly within the bounds.
+  std::vector<double> initial_population;
+
+  // Every violation names the option and its value.
+  static absl::Status Validate(const Options& options, const Problem& problem);
+};
+
+// Preset `paper`: one island of 70 for 20 generations (SPEC 5).
+Options PaperPreset();
+
+}  // namespace pumatune::ga
+
+#endif  // PUMATUNE_SERVER_GA_OPTIONS_H_

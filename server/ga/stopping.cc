@@ -1,0 +1,51 @@
+#include "server/ga/stopping.h"
+
+#include <cmath>
+
+namespace pumatune::ga {
+
+std::string_view StopReasonName(StopReason reason) {
+  switch (reason) {
+    case StopReason::kCancelled:
+      return "cancelled";
+    case StopReason::kFitnessLimit:
+      return "fitness limit";
+    case StopReason::kGenerations:
+      return "generations";
+    case StopReason::kStallGenerations:
+      return "stall generations";
+    case StopReason::kTimeLimit:
+      return "time limit";
+  }
+  return "unknown";
+}
+
+bool Stalled(absl::Span<const double> best_history, int stall_generations,
+             double function_tolerance) {
+  const int w = stall_generations;
+  const int g = static_cast<int>(best_history.size()) - 1;
+  if (g <= w) return false;
+  double change = 0.0;
+  for (int i = 1; i <= w; ++i) {
+    const double prev = best_history[g - w + i - 1];
+    const double cur = best_history[g - w + i];
+    change += std::pow(0.5, w - i) * std::abs(cur - prev) / (std::abs(prev) + 1.0);
+  }
+  return change / w <= function_tolerance;
+}
+
+std::optional<StopReason> CheckStop(const StoppingOptions& options, const State& state,
+                                    bool cancelled) {
+  if (cancelled) return StopReason::kCancelled;
+  if (!state.best_history.empty() && state.best_history.back() <= options.fitness_limit) {
+    return StopReason::kFitnessLimit;
+  }
+  if (state.generation >= options.generations) return StopReason::kGenerations;
+  if (Stalled(state.best_history, options.stall_generations, options.function_tolerance)) {
+    return StopReason::kStallGenerations;
+  }
+  if (state.elapsed >= options.max_time) return StopReason::kTimeLimit;
+  return std::nullopt;
+}
+
+}  // namespace pumatune::ga
