@@ -92,6 +92,13 @@ absl::StatusOr<Engine> Engine::Resume(Problem problem, Options options, BatchEva
       !s.ok()) {
     return s;
   }
+  const int n = engine->problem_.n_genes();
+  for (const IslandState& island : state.islands) {
+    for (size_t i = 0; i < island.scores.size(); ++i) {
+      engine->cache_.Insert(Row(island, static_cast<int>(i), n),
+                            {island.scores[i], island.diagnostics[i]});
+    }
+  }
   engine->state_ = std::move(state);
   engine->started_ = true;
   return engine;

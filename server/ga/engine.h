@@ -43,7 +43,9 @@ class Engine {
 
   static absl::StatusOr<Engine> Create(Problem problem, Options options, BatchEvaluator* evaluator);
   // `state` as exposed after some generation by state() or the observer of a run with the
-  // same problem and options.
+  // same problem and options. The fitness cache restarts from the state's populations, so a
+  // child that recreates an older, extinct genome is evaluated again: for a deterministic
+  // fitness the populations are unchanged, only State::evaluations may be higher.
   static absl::StatusOr<Engine> Resume(Problem problem, Options options, BatchEvaluator* evaluator,
                                        State state);
 

@@ -1,1 +1,17 @@
+# The GA library's tests: one file per component, one binary.
+pumatune_add_test(ga_test
+  SOURCES
+    ga_random_test.cc
+    ga_problem_test.cc
+    ga_options_test.cc
+    ga_operators_test.cc
+    ga_migration_test.cc
+    ga_fitness_cache_test.cc
+    ga_thread_pool_evaluator_test.cc
+    ga_engine_test.cc
+    ga_convergence_test.cc
+  LIBS pumatune_ga GTest::gmock)
 
+# Islands with migration against one population of the same total size (not a test).
+add_executable(bench_ga_functions bench_ga_functions.cc)
+target_link_libraries(bench_ga_functions PRIVATE pumatune_ga)

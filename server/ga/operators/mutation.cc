@@ -31,12 +31,18 @@ double AdaptiveStepSize(double step_size, int generation, double best_previous,
 void AdaptiveFeasibleMutation(absl::Span<const double> parent, absl::Span<const double> lb,
                               absl::Span<const double> ub, double step_size, Stream& stream,
                               absl::Span<double> child) {
-  const int n = static_cast<int>(parent.size());
   assert(child.size() == parent.size() && lb.size() == parent.size() && ub.size() == parent.size());
+  std::copy(parent.begin(), parent.end(), child.begin());
+  std::vector<int> free;
+  for (size_t j = 0; j < parent.size(); ++j) {
+    if (ub[j] > lb[j]) free.push_back(static_cast<int>(j));
+  }
+  const int n = static_cast<int>(free.size());
+  if (n == 0) return;
   std::vector<double> z(n);
-  for (int j = 0; j < n; ++j) {
-    const double range = ub[j] - lb[j];
-    z[j] = range > 0.0 ? (parent[j] - lb[j]) / range : 0.0;
+  for (int f = 0; f < n; ++f) {
+    const int j = free[f];
+    z[f] = (parent[j] - lb[j]) / (ub[j] - lb[j]);
   }
 
   const int p = static_cast<int>(std::lround(1.0 / std::sqrt(step_size)));
@@ -56,10 +62,10 @@ void AdaptiveFeasibleMutation(absl::Span<const double> parent, absl::Span<const 
       directions[perm[c]][perm[r]] = entry;
     }
   }
-  for (int j = 0; j < n; ++j) {
-    if (z[j] <= 0.0 || z[j] >= 1.0) {
+  for (int f = 0; f < n; ++f) {
+    if (z[f] <= 0.0 || z[f] >= 1.0) {
       std::vector<double> e(n, 0.0);
-      e[j] = 1.0;
+      e[f] = 1.0;
       directions.push_back(std::move(e));
     }
   }
@@ -73,17 +79,18 @@ void AdaptiveFeasibleMutation(absl::Span<const double> parent, absl::Span<const 
     const std::vector<double>& d = directions[t / 2];
     const double sign = t % 2 == 0 ? 1.0 : -1.0;
     bool feasible = true;
-    for (int j = 0; j < n && feasible; ++j) {
-      trial[j] = z[j] + step_size * sign * d[j];
-      feasible = trial[j] >= 0.0 && trial[j] <= 1.0;
+    for (int f = 0; f < n && feasible; ++f) {
+      trial[f] = z[f] + step_size * sign * d[f];
+      feasible = trial[f] >= 0.0 && trial[f] <= 1.0;
     }
     if (feasible) {
-      for (int j = 0; j < n; ++j)
-        child[j] = std::clamp(lb[j] + trial[j] * (ub[j] - lb[j]), lb[j], ub[j]);
+      for (int f = 0; f < n; ++f) {
+        const int j = free[f];
+        child[j] = std::clamp(lb[j] + trial[f] * (ub[j] - lb[j]), lb[j], ub[j]);
+      }
       return;
     }
   }
-  std::copy(parent.begin(), parent.end(), child.begin());
 }
 
 }  // namespace pumatune::ga

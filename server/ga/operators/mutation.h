@@ -21,7 +21,8 @@ void GaussianMutation(absl::Span<const double> parent, absl::Span<const double> 
 double AdaptiveStepSize(double step_size, int generation, double best_previous,
                         double best_before_previous);
 
-// MATLAB mutationadaptfeasible for bound constraints, simplified, in z = (x - lb) / (ub - lb):
+// MATLAB mutationadaptfeasible for bound constraints, simplified, in z = (x - lb) / (ub - lb)
+// over the genes with ub > lb (the others are fixed):
 // draw a MADS (LTMADS, Audet & Dennis 2006) basis B with p = round(1 / sqrt(step_size)):
 // lower-triangular, diagonal +-p, entries below it uniform integers in [-(p - 1), p - 1], rows
 // and columns randomly permuted; add the tangent cone +-e_j of every bound the parent touches;

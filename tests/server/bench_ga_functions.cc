@@ -1,0 +1,117 @@
+// Islands with migration (4 x N) against one population of 4N, at equal evaluation budgets
+// (same children per generation, same generations), over 10 seeds on Rastrigin-10 and
+// Sphere-30. Prints the median best fitness and evaluations; --json prints one JSON object.
+//   bench_ga_functions [--json] [--seeds S] [--generations G]
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "absl/strings/str_format.h"
+#include "server/ga/engine.h"
+#include "server/ga/thread_pool_evaluator.h"
+#include "tests/server/ga_test_support.h"
+
+namespace {
+
+using pumatune::ga::Engine;
+using pumatune::ga::Evaluation;
+using pumatune::ga::Options;
+using pumatune::ga::ThreadPoolEvaluator;
+
+struct Function {
+  const char* name;
+  double (*f)(absl::Span<const double>);
+  int n_genes;
+  double bound;
+};
+
+struct Config {
+  const char* name;
+  int islands;
+  int population_size;
+  int elite_count;
+};
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool json = false;
+  int seeds = 10;
+  int generations = 200;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--json") == 0) {
+      json = true;
+    } else if (std::strcmp(argv[i], "--seeds") == 0 && i + 1 < argc) {
+      seeds = std::atoi(argv[++i]);
+    } else if (std::strcmp(argv[i], "--generations") == 0 && i + 1 < argc) {
+      generations = std::atoi(argv[++i]);
+    } else {
+      std::fprintf(stderr, "usage: %s [--json] [--seeds S] [--generations G]\n", argv[0]);
+      return 2;
+    }
+  }
+  const Function functions[] = {{"rastrigin10", pumatune::ga::testing::Rastrigin, 10, 5.12},
+                                {"sphere30", pumatune::ga::testing::Sphere, 30, 5.12}};
+  const Config configs[] = {{"islands_4x70", 4, 70, 10}, {"single_280", 1, 280, 40}};
+
+  std::string out =
+      absl::StrFormat("{\"seeds\": %d, \"generations\": %d, \"results\": [", seeds, generations);
+  bool first = true;
+  for (const Function& fn : functions) {
+    for (const Config& cfg : configs) {
+      ThreadPoolEvaluator pool =
+          *ThreadPoolEvaluator::Create(1, [f = fn.f](absl::Span<const double> g) {
+            return Evaluation{f(g), {}};
+          });
+      std::vector<double> best, evaluations;
+      for (int s = 1; s <= seeds; ++s) {
+        Options o;
+        o.seed = static_cast<uint64_t>(s);
+        o.islands = cfg.islands;
+        o.population_size = cfg.population_size;
+        o.elite_count = cfg.elite_count;
+        o.stopping.generations = generations;
+        o.stopping.stall_generations = generations;
+        absl::StatusOr<Engine> engine = Engine::Create(
+            pumatune::ga::testing::BoxProblem(fn.n_genes, -fn.bound, fn.bound), o, &pool);
+        if (!engine.ok()) {
+          std::fprintf(stderr, "%s\n", engine.status().ToString().c_str());
+          return 1;
+        }
+        absl::StatusOr<pumatune::ga::Outcome> result = engine->Run();
+        if (!result.ok()) {
+          std::fprintf(stderr, "%s\n", result.status().ToString().c_str());
+          return 1;
+        }
+        best.push_back(result->fitness);
+        evaluations.push_back(static_cast<double>(result->evaluations));
+      }
+      const double median_best = Median(best);
+      const double median_evaluations = Median(evaluations);
+      if (!json) {
+        std::printf("%-12s %-13s median best %-12.6g median evaluations %.0f (budget %d)\n",
+                    fn.name, cfg.name, median_best, median_evaluations,
+                    cfg.islands * cfg.population_size +
+                        generations * cfg.islands * (cfg.population_size - cfg.elite_count));
+      }
+      out += absl::StrFormat(
+          "%s{\"function\": \"%s\", \"config\": \"%s\", \"median_best\": %.17g, "
+          "\"median_evaluations\": %.0f}",
+          first ? "" : ", ", fn.name, cfg.name, median_best, median_evaluations);
+      first = false;
+    }
+  }
+  out += "]}";
+  if (json) std::printf("%s\n", out.c_str());
+  return 0;
+}
