@@ -1,0 +1,9 @@
+#include "client/commands/registry.h"
+
+namespace pumatune::cli {
+
+std::vector<Command> AddCommands(CLI::App& app) {
+  return {AddSimulateCommand(app), AddModelCommand(app), AddGainsCommand(app)};
+}
+
+}  // namespace pumatune::cli

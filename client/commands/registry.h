@@ -1,0 +1,24 @@
+// Every subcommand of pumatune. A command is one file, commands/<name>_command.cc, defining its
+// Add function below; AddCommands lists them in the order `pumatune --help` shows them.
+#pragma once
+
+#include <vector>
+
+#include "CLI/CLI.hpp"
+#include "client/command.h"
+
+namespace pumatune::cli {
+
+// Adds every command to `app` and returns them.
+std::vector<Command> AddCommands(CLI::App& app);
+
+// `pumatune simulate`: runs gains on a scenario locally and prints J and the diagnostics.
+Command AddSimulateCommand(CLI::App& app);
+
+// `pumatune model fk|jacobian|rne|mass|gravity|accel`: queries a robot model.
+Command AddModelCommand(CLI::App& app);
+
+// `pumatune gains hand-tuned`: writes a gains file.
+Command AddGainsCommand(CLI::App& app);
+
+}  // namespace pumatune::cli

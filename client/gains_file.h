@@ -1,0 +1,33 @@
+// The gains file: MRAC gains as JSON with named genes (SPEC 2),
+//   {"parameterization": "diagonal" | "full", "genes": {"Kp1": 123.0, ..., "mu": 0}}
+// with every gene of the parameterization, named as control::DefaultGenes names them. Other
+// top-level keys ("fitness", "job", "model", "comment", ...) are annotations, ignored on reading.
+#pragma once
+
+#include <string>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "nlohmann/json.hpp"
+#include "worker/control/gains.h"
+
+namespace pumatune::cli {
+
+// Gains from a parsed gains document. INVALID_ARGUMENT names the field: "parameterization",
+// "genes", "genes.Kv3: missing", "genes.Kx1: unknown gene", a non-number or non-finite value.
+absl::StatusOr<control::MracGains> GainsFromJson(const nlohmann::json& document);
+
+// The document for `gains`: the annotations' keys first, then "parameterization" and "genes" in
+// genome order.
+nlohmann::ordered_json GainsToJson(const control::MracGains& gains,
+                                   const nlohmann::ordered_json& annotations = {});
+
+// Reads and checks the gains file at `path`. INVALID_ARGUMENT names the file and the problem:
+// unreadable, malformed JSON (with the parser's position), or a field as in GainsFromJson.
+absl::StatusOr<control::MracGains> ReadGainsFile(const std::string& path);
+
+// Writes GainsToJson(gains, annotations) to `path`, indented, with a final newline.
+absl::Status WriteGainsFile(const std::string& path, const control::MracGains& gains,
+                            const nlohmann::ordered_json& annotations = {});
+
+}  // namespace pumatune::cli

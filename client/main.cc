@@ -1,0 +1,10 @@
+// pumatune: the command-line client. Builds the CLI11 App with every command and runs it.
+#include "client/cli.h"
+#include "client/commands/registry.h"
+
+int main(int argc, char** argv) {
+  CLI::App app("", "pumatune");
+  pumatune::cli::ConfigureApp(app);
+  const std::vector<pumatune::cli::Command> commands = pumatune::cli::AddCommands(app);
+  return pumatune::cli::Run(app, commands, argc, argv);
+}
