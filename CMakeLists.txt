@@ -12,7 +12,7 @@ endif()
 option(PUMATUNE_CHECK_NO_MALLOC
        "Forbid Eigen heap allocation in the simulation loop (EIGEN_RUNTIME_NO_MALLOC) in every target" OFF)
 
-add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -fno-math-errno)
 if(PUMATUNE_CHECK_NO_MALLOC)
   add_compile_definitions(EIGEN_RUNTIME_NO_MALLOC)
 endif()

@@ -1,1 +1,13 @@
+pumatune_add_test(robot_test SOURCES robot_test.cc LIBS pumatune_robot)
+pumatune_add_test(control_test SOURCES control_test.cc LIBS pumatune_sim)
+pumatune_add_test(sim_test SOURCES sim_test.cc LIBS pumatune_sim)
 
+# The worker sources again, compiled with Eigen's run-time allocation check and assertions on.
+add_library(pumatune_worker_no_malloc STATIC
+  ${PUMATUNE_ROBOT_SOURCES} ${PUMATUNE_CONTROL_SOURCES} ${PUMATUNE_SIM_SOURCES})
+target_include_directories(pumatune_worker_no_malloc PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(pumatune_worker_no_malloc PUBLIC ${PUMATUNE_WORKER_DEPS})
+set_source_files_properties(no_malloc_test.cc PROPERTIES COMPILE_OPTIONS -Wno-mismatched-new-delete)
+target_compile_definitions(pumatune_worker_no_malloc PUBLIC EIGEN_RUNTIME_NO_MALLOC)
+target_compile_options(pumatune_worker_no_malloc PUBLIC -UNDEBUG)
+pumatune_add_test(no_malloc_test SOURCES no_malloc_test.cc LIBS pumatune_worker_no_malloc)

@@ -27,7 +27,7 @@ struct Data {
   std::array<Matrix3, kDof> Ic;
   Matrix6 M;
 
-  Eigen::LLT<Matrix6> llt;
+  Matrix6 L;  // Cholesky factor of M, lower triangle
   Vector6 qdd;
 };
 

@@ -1,7 +1,9 @@
 #include "worker/robot/dynamics.h"
 
 #include <cmath>
+#include <limits>
 
+#include "worker/robot/cholesky.h"
 #include "worker/robot/kinematics.h"
 
 namespace pumatune::robot {
@@ -81,15 +83,18 @@ void CompositeRigidBody(const Model& model, Data& data) {
     }
     if (j > 0) {
       // Add the composite body j to its parent: with Rh = R h_c,
-      // I_parent += R I_c Rᵀ − [Rh]×[p]× − [p]×[Rh]× − m [p]×[p]×.
+      // I_parent += R I_c Rᵀ − [Rh]×[p]× − [p]×[Rh]× − m [p]×[p]×, expanded with
+      // [a]×[b]× = b aᵀ − (a·b) 1.
       const Matrix3& R = data.X[j].R;
       const Vector3& p = data.X[j].p;
       const Vector3 Rh = R * data.hc[j];
-      const Matrix3 P = Skew(p);
-      const Matrix3 H = Skew(Rh);
-      data.Ic[j - 1] += R * data.Ic[j] * R.transpose() - H * P - P * H - data.mc[j] * P * P;
-      data.hc[j - 1] += Rh + data.mc[j] * p;
-      data.mc[j - 1] += data.mc[j];
+      const double m = data.mc[j];
+      Matrix3 I = R * data.Ic[j] * R.transpose();
+      I.noalias() -= p * Rh.transpose() + Rh * p.transpose() + m * p * p.transpose();
+      I.diagonal().array() += 2 * p.dot(Rh) + m * p.squaredNorm();
+      data.Ic[j - 1] += I;
+      data.hc[j - 1] += Rh + m * p;
+      data.mc[j - 1] += m;
     }
   }
 }
@@ -151,8 +156,11 @@ const Vector6& ForwardDynamics(const Model& model, Data& data, const Vector6& q,
   NewtonEuler(model, data, qd, Vector6::Zero(), /*with_gravity=*/true, f_ext);
   const Vector6 rhs = tau - data.tau - Friction(model, qd);
   CompositeRigidBody(model, data);
-  data.llt.compute(data.M);
-  data.qdd = data.llt.solve(rhs);
+  if (CholeskyFactor(data.M, data.L)) {
+    data.qdd = CholeskySolve(data.L, rhs);
+  } else {
+    data.qdd.setConstant(std::numeric_limits<double>::quiet_NaN());
+  }
   return data.qdd;
 }
 
