@@ -1,6 +1,7 @@
 #include "server/ga/engine.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <string>
 #include <utility>
@@ -311,6 +312,7 @@ absl::StatusOr<Outcome> Engine::Run() {
 }
 
 Outcome Engine::Best(StopReason reason) const {
+  assert(started_);
   const int n = problem_.n_genes();
   Outcome out;
   out.reason = reason;
