@@ -15,6 +15,7 @@ set(PUMATUNE_SIM_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/sim/closed_loop.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/sim/simulator.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/sim/trace.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/sim/tuning.cc
   CACHE INTERNAL "")
 set(PUMATUNE_WORKER_DEPS Eigen3::Eigen absl::status absl::statusor absl::strings
     absl::str_format absl::time absl::span CACHE INTERNAL "")

@@ -11,3 +11,4 @@ set_source_files_properties(no_malloc_test.cc PROPERTIES COMPILE_OPTIONS -Wno-mi
 target_compile_definitions(pumatune_worker_no_malloc PUBLIC EIGEN_RUNTIME_NO_MALLOC)
 target_compile_options(pumatune_worker_no_malloc PUBLIC -UNDEBUG)
 pumatune_add_test(no_malloc_test SOURCES no_malloc_test.cc LIBS pumatune_worker_no_malloc)
+pumatune_add_test(tuning_test SOURCES tuning_test.cc LIBS pumatune_sim)
