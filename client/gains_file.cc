@@ -102,7 +102,7 @@ absl::StatusOr<control::MracGains> ReadGainsFile(const std::string& path) {
   nlohmann::json document;
   try {
     document = nlohmann::json::parse(text.str());
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e999
     return FileError(path, absl::StrCat("malformed JSON: ", e.what()));
   }
   absl::StatusOr<control::MracGains> gains = GainsFromJson(document);

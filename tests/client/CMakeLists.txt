@@ -1,1 +1,14 @@
+# Unit tests of the client's parsers, and CLI tests that run the real pumatune binary.
+pumatune_add_test(client_test
+  SOURCES vector_arg_test.cc gains_file_test.cc trajectory_file_test.cc text_table_test.cc
+  LIBS pumatune_cli)
 
+pumatune_add_test(client_cli_test
+  SOURCES cli_test.cc subprocess.cc
+  LIBS nlohmann_json::nlohmann_json
+  LABELS cli)
+target_include_directories(client_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(client_cli_test PRIVATE
+  PUMATUNE_BINARY="$<TARGET_FILE:pumatune>"
+  PUMATUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(client_cli_test pumatune)
