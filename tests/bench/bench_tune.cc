@@ -1,0 +1,210 @@
+// bench_tune: tunes the 35 diagonal MRAC genes (SPEC 2 default bounds) on the step scenario with
+// the island GA (SPEC 5, Table 5 operators), in process on a thread pool. Prints the best J per
+// generation, the final J, the best genome, the number of evaluations, the wall time and the
+// evaluations per second.
+//   bench_tune [--preset paper|default] [--seed N] [--actuators unlimited|table4]
+//              [--threads N] [--json]
+// paper: 1 island × 70, 20 generations; default: 4 islands × 70, 20 generations; both migrate
+// every 5 generations, fraction 0.2, forward.
+#include <time.h>
+
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "nlohmann/json.hpp"
+#include "server/ga/engine.h"
+#include "server/ga/thread_pool_evaluator.h"
+#include "worker/sim/tuning.h"
+
+namespace {
+
+using namespace pumatune;
+
+struct Flags {
+  std::string preset = "paper";
+  uint64_t seed = 1;
+  sim::ActuatorMode actuators = sim::ActuatorMode::kUnlimited;
+  int threads = std::max(1u, std::thread::hardware_concurrency());
+  bool json = false;
+};
+
+constexpr char kUsage[] =
+    "usage: bench_tune [--preset paper|default] [--seed N] [--actuators unlimited|table4] "
+    "[--threads N] [--json]\n";
+
+// Flags from argv; an error message for a bad one.
+absl::StatusOr<Flags> ParseFlags(int argc, char** argv) {
+  Flags flags;
+  for (int i = 1; i < argc; ++i) {
+    const std::string flag = argv[i];
+    if (flag == "--json") {
+      flags.json = true;
+      continue;
+    }
+    if (i + 1 >= argc) return absl::InvalidArgumentError(absl::StrCat(flag, ": missing value"));
+    const std::string value = argv[++i];
+    const std::string bad = absl::StrCat(flag, ": bad value '", value, "'");
+    if (flag == "--preset") {
+      if (value != "paper" && value != "default") return absl::InvalidArgumentError(bad);
+      flags.preset = value;
+    } else if (flag == "--seed") {
+      if (!absl::SimpleAtoi(value, &flags.seed)) return absl::InvalidArgumentError(bad);
+    } else if (flag == "--actuators") {
+      if (value == "unlimited") {
+        flags.actuators = sim::ActuatorMode::kUnlimited;
+      } else if (value == "table4") {
+        flags.actuators = sim::ActuatorMode::kTable4;
+      } else {
+        return absl::InvalidArgumentError(bad);
+      }
+    } else if (flag == "--threads") {
+      if (!absl::SimpleAtoi(value, &flags.threads) || flags.threads < 1) {
+        return absl::InvalidArgumentError(bad);
+      }
+    } else {
+      return absl::InvalidArgumentError(absl::StrCat(flag, ": unknown flag"));
+    }
+  }
+  return flags;
+}
+
+double WallSeconds() {
+  timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+// Table 5 operators for the preset; migration every 5 generations, fraction 0.2, forward.
+ga::Options PresetOptions(const Flags& flags) {
+  ga::Options options = ga::PaperPreset();
+  options.islands = flags.preset == "paper" ? 1 : 4;
+  options.seed = flags.seed;
+  options.population_size = 70;
+  options.elite_count = 10;
+  options.crossover_fraction = 0.8;
+  options.stopping.generations = 20;
+  options.migration = {ga::MigrationDirection::kForward, 5, 0.2};
+  return options;
+}
+
+std::vector<ga::Gene> GaGenes(control::Parameterization p) {
+  std::vector<ga::Gene> genes;
+  for (const control::Gene& g : control::DefaultGenes(p)) {
+    genes.push_back({g.name, g.lo, g.hi, g.log_scale});
+  }
+  return genes;
+}
+
+int Run(const Flags& flags) {
+  sim::TuningProblem tuning;
+  sim::Scenario step = *sim::BuiltinScenario("step");
+  step.actuators.mode = flags.actuators;
+  tuning.scenarios = {{step, 1.0}};
+  if (absl::Status status = sim::ValidateTuningProblem(tuning); !status.ok()) {
+    std::fprintf(stderr, "bench_tune: %s\n", status.ToString().c_str());
+    return 1;
+  }
+  const robot::Model model = *robot::MakeModel(tuning.model, tuning.features);
+
+  absl::StatusOr<ga::ThreadPoolEvaluator> evaluator =
+      ga::ThreadPoolEvaluator::Create(flags.threads, [&](absl::Span<const double> genome) {
+        absl::StatusOr<sim::TuningEvaluation> e = sim::Evaluate(tuning, model, genome);
+        if (!e.ok()) throw std::runtime_error(e.status().ToString());
+        return ga::Evaluation{e->J, std::move(e->diagnostics)};
+      });
+  absl::StatusOr<ga::Problem> problem = ga::Problem::Create(GaGenes(tuning.parameterization));
+  const ga::Options options = PresetOptions(flags);
+  absl::StatusOr<ga::Engine> engine = absl::InvalidArgumentError("not created");
+  if (!evaluator.ok()) {
+    engine = evaluator.status();
+  } else if (!problem.ok()) {
+    engine = problem.status();
+  } else {
+    engine = ga::Engine::Create(*problem, options, &*evaluator);
+  }
+  if (!engine.ok()) {
+    std::fprintf(stderr, "bench_tune: %s\n", engine.status().ToString().c_str());
+    return 1;
+  }
+
+  // Best J over all islands after each generation (generation 0: the initial population).
+  std::vector<double> best_per_generation;
+  std::vector<int64_t> evaluations_per_generation;
+  engine->set_observer([&](const ga::GenerationEvent& event, const ga::State& state) {
+    best_per_generation.push_back(state.best_history.back());
+    evaluations_per_generation.push_back(event.evaluations);
+    if (!flags.json) {
+      std::printf("generation %2d  best J %.9g  evaluations %lld\n", event.generation,
+                  state.best_history.back(), static_cast<long long>(event.evaluations));
+    }
+  });
+  const double start = WallSeconds();
+  absl::StatusOr<ga::Outcome> outcome = engine->Run();
+  const double wall = WallSeconds() - start;
+  if (!outcome.ok()) {
+    std::fprintf(stderr, "bench_tune: %s\n", outcome.status().ToString().c_str());
+    return 1;
+  }
+  const std::vector<ga::Gene>& genes = problem->genes();
+  const std::vector<std::string> diagnostic_names = sim::DiagnosticNames(tuning);
+  const double rate = outcome->evaluations / wall;
+
+  if (flags.json) {
+    nlohmann::ordered_json j;
+    j["preset"] = flags.preset;
+    j["seed"] = flags.seed;
+    j["actuators"] = sim::ActuatorModeName(flags.actuators);
+    j["threads"] = flags.threads;
+    j["islands"] = options.islands;
+    j["population_size"] = options.population_size;
+    j["generations"] = options.stopping.generations;
+    j["best_J_per_generation"] = best_per_generation;
+    j["evaluations_per_generation"] = evaluations_per_generation;
+    j["final_J"] = outcome->fitness;
+    j["stop_reason"] = std::string(ga::StopReasonName(outcome->reason));
+    nlohmann::ordered_json genome, bounds, diagnostics;
+    for (size_t g = 0; g < genes.size(); ++g) {
+      genome[genes[g].name] = outcome->genome[g];
+      bounds[genes[g].name] = {genes[g].lo, genes[g].hi, genes[g].log_scale ? "log" : "linear"};
+    }
+    for (size_t d = 0; d < outcome->diagnostics.size(); ++d) {
+      diagnostics[diagnostic_names[d]] = outcome->diagnostics[d];
+    }
+    j["best_genome"] = genome;
+    j["bounds"] = bounds;
+    j["best_diagnostics"] = diagnostics;
+    j["evaluations"] = outcome->evaluations;
+    j["wall_time_s"] = wall;
+    j["evaluations_per_s"] = rate;
+    std::printf("%s\n", j.dump().c_str());
+    return 0;
+  }
+  std::printf("final J %.9g (%s, generation %d, island %d)\n", outcome->fitness,
+              std::string(ga::StopReasonName(outcome->reason)).c_str(), outcome->generation,
+              outcome->island);
+  std::printf("best genome (bounds):\n");
+  for (size_t g = 0; g < genes.size(); ++g) {
+    std::printf("  %-6s %14.6g   [%g, %g]%s\n", genes[g].name.c_str(), outcome->genome[g],
+                genes[g].lo, genes[g].hi, genes[g].log_scale ? " log" : "");
+  }
+  std::printf("evaluations %lld, wall time %.2f s, %.1f evaluations/s on %d threads\n",
+              static_cast<long long>(outcome->evaluations), wall, rate, flags.threads);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  absl::StatusOr<Flags> flags = ParseFlags(argc, argv);
+  if (!flags.ok()) {
+    std::fprintf(stderr, "bench_tune: %s\n%s", std::string(flags.status().message()).c_str(),
+                 kUsage);
+    return 2;
+  }
+  return Run(*flags);
+}
