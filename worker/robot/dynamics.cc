@@ -9,7 +9,9 @@
 namespace pumatune::robot {
 namespace {
 
-const Vector3 kZ = Vector3::UnitZ();
+// z × v and (s z), written out: every joint turns about its body frame's z axis.
+inline Vector3 ZCross(const Vector3& v) { return Vector3(-v.y(), v.x(), 0); }
+inline Vector3 AlongZ(double s) { return Vector3(0, 0, s); }
 
 // The Newton–Euler recursion over the placements already in data.X. With `with_gravity` the base
 // accelerates upward at −gravity, which adds g(q) (Luh, Walker & Paul's trick). Writes the joint
@@ -27,8 +29,8 @@ void NewtonEuler(const Model& model, Data& data, const Vector6& qd, const Vector
     Vector3& w = data.w[i];
     Vector3& wd = data.wd[i];
     Vector3& a = data.a[i];
-    w = w_in + qd[i] * kZ;
-    wd = R.transpose() * wd_parent + w_in.cross(qd[i] * kZ) + qdd[i] * kZ;
+    w = w_in + AlongZ(qd[i]);
+    wd = R.transpose() * wd_parent - qd[i] * ZCross(w_in) + AlongZ(qdd[i]);
     a = R.transpose() * (a_parent + wd_parent.cross(p) + w_parent.cross(w_parent.cross(p)));
     // Newton–Euler about the body origin, with h = m c and I_O the inertia about the origin.
     const Vector3& h = model.h[i];
@@ -71,8 +73,8 @@ void CompositeRigidBody(const Model& model, Data& data) {
   }
   for (int j = kDof - 1; j >= 0; --j) {
     // Force about body j's origin that a unit qdd_j needs: n = I_c z, f = z × h_c.
-    Vector3 n = data.Ic[j] * kZ;
-    Vector3 f = kZ.cross(data.hc[j]);
+    Vector3 n = data.Ic[j].col(2);
+    Vector3 f = ZCross(data.hc[j]);
     data.M(j, j) = n.z() + model.Im[j];
     for (int i = j; i > 0; --i) {
       const Matrix3& R = data.X[i].R;
