@@ -72,8 +72,7 @@ absl::StatusOr<sim::Scenario> MakeScenario(const SimulateOptions& o, const CLI::
   scenario.actuators.mode = *mode;
   if ((*mode == sim::ActuatorMode::kPerJoint) != !o.tau_limit.empty()) {
     return absl::InvalidArgumentError(
-        "--tau-limit: required with, and only with, --actuators "
-        "per-joint");
+        "--tau-limit: required with, and only with, --actuators per-joint");
   }
   if (*mode == sim::ActuatorMode::kPerJoint) {
     absl::StatusOr<robot::Vector6> limit = ParseVector6("--tau-limit", o.tau_limit);
