@@ -55,6 +55,24 @@ TEST_F(ClosedLoopTest, DivergingGenomeScoresThePenalty) {
   EXPECT_TRUE(std::isfinite(result.J));
 }
 
+TEST_F(ClosedLoopTest, NonFiniteGainsAreInvalidArgument) {
+  MracGains gains = HandTuned();
+  gains.rate[control::kMv] = std::nan("");
+  const auto result = Simulate(model_, *BuiltinScenario("step"), gains);
+  ASSERT_FALSE(result.ok());
+  EXPECT_NE(result.status().message().find("delta"), absl::string_view::npos);
+}
+
+TEST_F(ClosedLoopTest, SimulatorOwnsItsInputs) {
+  double J_owned = 0;
+  {
+    // Built from temporaries that are gone before it runs.
+    Simulator simulator(model_, *BuiltinScenario("step"), HandTuned());
+    J_owned = simulator.Run().J;
+  }
+  EXPECT_EQ(J_owned, Simulate(model_, *BuiltinScenario("step"), HandTuned())->J);
+}
+
 TEST_F(ClosedLoopTest, SameGenomeGivesBitIdenticalJ) {
   std::vector<double> genome = control::GenomeFromGains(HandTuned());
   for (int k = 30; k < 35; ++k) genome[k] = 50.0 * (k - 29);  // adaptation on

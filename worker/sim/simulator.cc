@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
 #include "worker/sim/no_malloc.h"
 
@@ -16,7 +17,9 @@ Simulator::Simulator(const robot::Model& model, const Scenario& scenario,
                      const control::MracGains& gains, const SimOptions& options)
     : model_(model),
       scenario_(scenario),
-      loop_(model, scenario, gains, options.reference, options.fitness_reference),
+      gains_(gains),
+      options_(options),
+      loop_(model_, scenario_, gains_, options_.reference, options_.fitness_reference),
       steps_(std::lround(std::ceil(scenario.duration / scenario.dt - 1e-9))),
       tau_limit_(scenario.actuators.Limits(model)),
       x_(loop_.Initial()) {
@@ -116,6 +119,12 @@ absl::StatusOr<SimResult> Simulate(const robot::Model& model, const Scenario& sc
                                    const control::MracGains& gains, const SimOptions& options,
                                    TraceSink* trace) {
   if (absl::Status status = ValidateScenario(scenario); !status.ok()) return status;
+  for (int k = 0; k < kGainCount; ++k) {
+    if (!gains.initial[k].allFinite() || !std::isfinite(gains.rate[k])) {
+      return absl::InvalidArgumentError(absl::StrCat("gains: ", control::kGainNames[k], " or ",
+                                                     control::kRateNames[k], " is not finite"));
+    }
+  }
   Simulator simulator(model, scenario, gains, options);
   return simulator.Run(trace);
 }

@@ -40,6 +40,7 @@ inline constexpr double kMaxAbsQ = 4 * 3.14159265358979323846;  // rad
 inline constexpr double kMaxAbsQd = 50.0;                       // rad/s
 
 // A closed-loop simulation advanced one RK4 step at a time. Allocation-free after construction.
+// Holds its own copies of the scenario, gains and options; `model` must outlive it.
 class Simulator {
  public:
   Simulator(const robot::Model& model, const Scenario& scenario, const control::MracGains& gains,
@@ -61,7 +62,9 @@ class Simulator {
   SimResult Result() const;
 
   const robot::Model& model_;
-  const Scenario& scenario_;
+  const Scenario scenario_;
+  const control::MracGains gains_;
+  const SimOptions options_;
   ClosedLoop loop_;
   const long steps_;
   const Vector6 tau_limit_;
@@ -81,7 +84,7 @@ class Simulator {
   double wall_time_ = 0;
 };
 
-// Validates the scenario and gains, then simulates.
+// Validates the scenario and the gains (all finite), then simulates.
 absl::StatusOr<SimResult> Simulate(const robot::Model& model, const Scenario& scenario,
                                    const control::MracGains& gains, const SimOptions& options = {},
                                    TraceSink* trace = nullptr);

@@ -3,6 +3,7 @@
 
 #include <array>
 #include <fstream>
+#include <memory>
 #include <string>
 
 #include "absl/status/statusor.h"
