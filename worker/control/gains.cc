@@ -8,10 +8,14 @@
 namespace pumatune::control {
 namespace {
 
-// Default bounds of the initial gains' diagonal entries (SPEC 2) and of the rates.
+// Default bounds of the initial gains' diagonal entries (SPEC 2) and of the rates. The rates are
+// searched on a log10 scale over [1, 1e9]: r = p12 e + p22 ė is of order 1e-4 near the reference,
+// so rates below ~1e4 adapt nothing, and on the step scenario (bench_tune, 5 seeds) the best γ
+// sits near 2e8; SPEC's linear [0, 1e5] pinned β and γ at 1e5 and gave a 280× higher median J.
 constexpr std::array<double, kGainCount> kLo = {0, 0, -300, -100, 0};
 constexpr std::array<double, kGainCount> kHi = {3000, 600, 300, 100, 20};
-constexpr double kRateLo = 0, kRateHi = 1e5;
+constexpr double kRateLo = 1, kRateHi = 1e9;
+constexpr bool kRateLogScale = true;
 // Off-diagonal entries of the full parameterization coupling joints: ±10 % of the diagonal range.
 constexpr double kOffDiagonalFraction = 0.1;
 
@@ -53,7 +57,9 @@ std::vector<Gene> DefaultGenes(Parameterization p) {
       }
     }
   }
-  for (int k = 0; k < kGainCount; ++k) genes.push_back({kRateNames[k], kRateLo, kRateHi, false});
+  for (int k = 0; k < kGainCount; ++k) {
+    genes.push_back({kRateNames[k], kRateLo, kRateHi, kRateLogScale});
+  }
   return genes;
 }
 
