@@ -205,6 +205,9 @@ struct BadInput {
   std::vector<std::pair<std::string, std::string>> files = {};
 };
 
+// Prints the case by its name in CTest's listing rather than as raw bytes.
+void PrintTo(const BadInput& input, std::ostream* os) { *os << input.name; }
+
 class BadInputTest : public ::testing::TestWithParam<BadInput> {};
 
 TEST(BadInput, GainsFileWithAMissingGene) {
