@@ -1,0 +1,42 @@
+# The pumatune.v1 messages and services: generated C++ (protoc and grpc_cpp_plugin) as its own
+# library, pumatune_proto. Include as "pumatune/v1/job.pb.h".
+set(PUMATUNE_PROTOS
+  pumatune/v1/ga.proto
+  pumatune/v1/job.proto
+  pumatune/v1/worker.proto
+  pumatune/v1/coordinator.proto)
+
+set(generated_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)
+file(MAKE_DIRECTORY ${generated_dir})
+
+set(proto_files)
+foreach(proto ${PUMATUNE_PROTOS})
+  list(APPEND proto_files ${CMAKE_CURRENT_SOURCE_DIR}/${proto})
+endforeach()
+
+# Each .proto regenerates when any changes: the imports are few and small.
+set(generated_sources)
+foreach(proto ${PUMATUNE_PROTOS})
+  string(REGEX REPLACE "\\.proto$" "" stem ${proto})
+  set(outputs
+    ${generated_dir}/${stem}.pb.cc ${generated_dir}/${stem}.pb.h
+    ${generated_dir}/${stem}.grpc.pb.cc ${generated_dir}/${stem}.grpc.pb.h)
+  add_custom_command(
+    OUTPUT ${outputs}
+    COMMAND protobuf::protoc
+    ARGS --proto_path=${CMAKE_CURRENT_SOURCE_DIR}
+         --cpp_out=${generated_dir}
+         --grpc_out=${generated_dir}
+         --plugin=protoc-gen-grpc=$<TARGET_FILE:gRPC::grpc_cpp_plugin>
+         ${CMAKE_CURRENT_SOURCE_DIR}/${proto}
+    DEPENDS ${proto_files} protobuf::protoc gRPC::grpc_cpp_plugin
+    COMMENT "protoc ${proto}"
+    VERBATIM)
+  list(APPEND generated_sources ${generated_dir}/${stem}.pb.cc ${generated_dir}/${stem}.grpc.pb.cc)
+endforeach()
+
+add_library(pumatune_proto ${generated_sources})
+target_include_directories(pumatune_proto PUBLIC ${generated_dir})
+target_link_libraries(pumatune_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
+# Generated code is not ours to warn about.
+target_compile_options(pumatune_proto PRIVATE -w)
