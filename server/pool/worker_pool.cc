@@ -1,0 +1,223 @@
+#include "server/pool/worker_pool.h"
+
+#include <algorithm>
+
+#include "absl/strings/str_cat.h"
+#include "absl/time/clock.h"
+
+namespace pumatune::server {
+namespace {
+
+constexpr absl::Duration kCancelPoll = absl::Milliseconds(100);
+
+}  // namespace
+
+WorkerPool::WorkerPool(WorkerPoolOptions options) : options_(options) {}
+
+std::string WorkerPool::Connect(const std::string& name, int threads, WorkerLink* link) {
+  absl::MutexLock lock(&mu_);
+  const std::string id = absl::StrCat("w", next_worker_++, "-", name);
+  Worker& worker = workers_[id];
+  worker.name = name;
+  worker.capacity = std::max(1, threads) * options_.tasks_per_thread;
+  worker.link = link;
+  DispatchLocked();
+  return id;
+}
+
+void WorkerPool::Disconnect(const std::string& worker_id) {
+  absl::MutexLock lock(&mu_);
+  auto it = workers_.find(worker_id);
+  if (it == workers_.end()) return;
+  const std::set<uint64_t> in_flight = it->second.in_flight;
+  workers_.erase(it);
+  const absl::Time now = absl::Now();
+  for (uint64_t task_id : in_flight) RequeueLocked(task_id, AttemptOutcome::kDisconnected, now);
+  DispatchLocked();
+}
+
+void WorkerPool::OnResults(const std::string& worker_id, const v1::Results& results) {
+  absl::MutexLock lock(&mu_);
+  auto w = workers_.find(worker_id);
+  if (w == workers_.end()) return;
+  Worker& worker = w->second;
+  const absl::Time now = absl::Now();
+  for (const v1::Result& result : results.results()) {
+    const auto key = std::make_pair(result.task_id(), result.attempt());
+    auto sent = worker.outstanding.find(key);
+    if (sent == worker.outstanding.end()) continue;  // never sent here, or answered already
+    const int64_t job_id = sent->second;
+    worker.outstanding.erase(sent);
+    auto t = tasks_.find(result.task_id());
+    if (t == tasks_.end() || t->second.attempt != result.attempt() ||
+        t->second.worker_id != worker_id) {
+      // A superseded attempt, or a batch that ended without it: the result is not used.
+      Attempt late{job_id, result.task_id(),     result.attempt(), worker_id, now,
+                   now,    AttemptOutcome::kLate};
+      attempts_[job_id].push_back(late);
+      continue;
+    }
+    TaskState& task = t->second;
+    Batch& batch = *task.batch;
+    if (!result.error().empty()) {
+      RecordLocked(result.task_id(), task, AttemptOutcome::kError, now);
+      if (batch.error.empty()) batch.error = result.error();
+    } else {
+      RecordLocked(result.task_id(), task, AttemptOutcome::kOk, now);
+      ga::Evaluation& out = batch.out[task.index];
+      out.fitness = result.fitness();
+      out.diagnostics.assign(result.diagnostics().begin(), result.diagnostics().end());
+    }
+    --batch.remaining;
+    worker.in_flight.erase(result.task_id());
+    tasks_.erase(t);
+  }
+  DispatchLocked();
+}
+
+void WorkerPool::CheckDeadlines(absl::Time now) {
+  absl::MutexLock lock(&mu_);
+  std::vector<uint64_t> expired;
+  for (const auto& [task_id, task] : tasks_) {
+    if (!task.worker_id.empty() && task.deadline <= now) expired.push_back(task_id);
+  }
+  for (uint64_t task_id : expired) {
+    workers_[tasks_[task_id].worker_id].in_flight.erase(task_id);
+    RequeueLocked(task_id, AttemptOutcome::kDeadline, now);
+  }
+  if (!expired.empty()) DispatchLocked();
+}
+
+void WorkerPool::RecordLocked(uint64_t task_id, const TaskState& task, AttemptOutcome outcome,
+                              absl::Time finished) {
+  attempts_[task.job_id].push_back(
+      {task.job_id, task_id, task.attempt, task.worker_id, task.started, finished, outcome});
+}
+
+void WorkerPool::RequeueLocked(uint64_t task_id, AttemptOutcome outcome, absl::Time now) {
+  TaskState& task = tasks_[task_id];
+  RecordLocked(task_id, task, outcome, now);
+  task.worker_id.clear();
+  // Retries go first, so that a generation is not held up behind fresh work.
+  queued_[task.job_id].push_front(task_id);
+}
+
+void WorkerPool::DispatchLocked() {
+  const absl::Time now = absl::Now();
+  for (auto& [worker_id, worker] : workers_) {
+    v1::CoordinatorMessage message;
+    v1::Batch* batch = message.mutable_batch();
+    while (static_cast<int>(worker.outstanding.size()) < worker.capacity && !queued_.empty()) {
+      // The next job after the one served last, round-robin.
+      auto job = queued_.upper_bound(last_job_);
+      if (job == queued_.end()) job = queued_.begin();
+      last_job_ = job->first;
+      const uint64_t task_id = job->second.front();
+      job->second.pop_front();
+      if (job->second.empty()) queued_.erase(job);
+
+      TaskState& task = tasks_[task_id];
+      if (worker.problems.insert(task.problem_id).second) {
+        // The spec goes once per stream, before the first task that names it.
+        if (batch->tasks_size() > 0) {
+          worker.link->Send(message);
+          batch->clear_tasks();
+        }
+        v1::CoordinatorMessage spec;
+        *spec.mutable_problem() = problems_[task.problem_id];
+        worker.link->Send(spec);
+      }
+      ++task.attempt;
+      task.worker_id = worker_id;
+      task.started = now;
+      task.deadline = now + options_.task_deadline;
+      worker.in_flight.insert(task_id);
+      worker.outstanding[{task_id, task.attempt}] = task.job_id;
+      job_workers_[task.job_id].insert(worker_id);
+
+      v1::Task* t = batch->add_tasks();
+      t->set_task_id(task_id);
+      t->set_attempt(task.attempt);
+      t->set_problem_id(task.problem_id);
+      t->mutable_genome()->Add(task.genome.begin(), task.genome.end());
+      t->set_deadline_s(absl::ToDoubleSeconds(options_.task_deadline));
+    }
+    if (batch->tasks_size() > 0) worker.link->Send(message);
+  }
+}
+
+absl::Status WorkerPool::Evaluate(int64_t job_id, const v1::ProblemSpec& problem,
+                                  absl::Span<const double> genomes, int n_genes,
+                                  absl::Span<ga::Evaluation> out,
+                                  const std::function<bool()>& cancelled) {
+  Batch batch;
+  batch.out = out;
+  batch.remaining = static_cast<int>(out.size());
+  {
+    absl::MutexLock lock(&mu_);
+    problems_[problem.problem_id()] = problem;
+    for (size_t i = 0; i < out.size(); ++i) {
+      const uint64_t task_id = next_task_id_++;
+      TaskState& task = tasks_[task_id];
+      task.job_id = job_id;
+      task.problem_id = problem.problem_id();
+      task.genome.assign(genomes.begin() + i * n_genes, genomes.begin() + (i + 1) * n_genes);
+      task.batch = &batch;
+      task.index = static_cast<int>(i);
+      queued_[job_id].push_back(task_id);
+      batch.task_ids.push_back(task_id);
+    }
+    DispatchLocked();
+  }
+
+  const auto done = [](Batch* b) { return b->remaining == 0 || !b->error.empty(); };
+  absl::Status status = absl::OkStatus();
+  absl::MutexLock lock(&mu_);
+  while (!mu_.AwaitWithTimeout(absl::Condition(+done, &batch), kCancelPoll)) {
+    if (cancelled()) {
+      status = absl::CancelledError("cancelled");
+      break;
+    }
+  }
+  if (status.ok() && !batch.error.empty()) {
+    status = absl::InvalidArgumentError(absl::StrCat("evaluation failed: ", batch.error));
+  }
+  // Whatever is left of the batch (after an error or a cancellation) is dropped; answers to it
+  // arrive late and are ignored.
+  for (uint64_t task_id : batch.task_ids) {
+    auto t = tasks_.find(task_id);
+    if (t == tasks_.end()) continue;
+    if (!t->second.worker_id.empty()) workers_[t->second.worker_id].in_flight.erase(task_id);
+    auto q = queued_.find(job_id);
+    if (q != queued_.end()) {
+      q->second.erase(std::remove(q->second.begin(), q->second.end(), task_id), q->second.end());
+      if (q->second.empty()) queued_.erase(q);
+    }
+    tasks_.erase(t);
+  }
+  return status;
+}
+
+std::vector<Attempt> WorkerPool::TakeAttempts(int64_t job_id) {
+  absl::MutexLock lock(&mu_);
+  std::vector<Attempt> taken;
+  auto it = attempts_.find(job_id);
+  if (it != attempts_.end()) {
+    taken = std::move(it->second);
+    attempts_.erase(it);
+  }
+  return taken;
+}
+
+int WorkerPool::ConnectedWorkers() const {
+  absl::MutexLock lock(&mu_);
+  return static_cast<int>(workers_.size());
+}
+
+std::set<std::string> WorkerPool::WorkersOfJob(int64_t job_id) const {
+  absl::MutexLock lock(&mu_);
+  auto it = job_workers_.find(job_id);
+  return it == job_workers_.end() ? std::set<std::string>{} : it->second;
+}
+
+}  // namespace pumatune::server

@@ -1,0 +1,116 @@
+// The coordinator's pool of connected workers (SPEC 7 Workers): jobs hand it batches of genomes,
+// it dispatches them as tasks to workers with free capacity, round-robin across jobs, and hands
+// back each genome's result by index. Every dispatch has a deadline; a missed deadline or a broken
+// stream puts the task back in the queue with the next attempt number; results of superseded
+// attempts are ignored. Every attempt is recorded. It works with no workers (batches wait) and
+// with workers joining and leaving at any time.
+//
+// Thread-safe: the service layer calls Connect/Disconnect/OnResults from stream threads, jobs call
+// Evaluate from their own threads, a timer calls CheckDeadlines.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <map>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "absl/base/thread_annotations.h"
+#include "absl/status/status.h"
+#include "absl/synchronization/mutex.h"
+#include "absl/time/time.h"
+#include "absl/types/span.h"
+#include "pumatune/v1/worker.pb.h"
+#include "server/ga/evaluator.h"
+#include "server/pool/attempt.h"
+#include "server/pool/worker_link.h"
+
+namespace pumatune::server {
+
+struct WorkerPoolOptions {
+  absl::Duration task_deadline = absl::Seconds(30);  // from dispatch to result
+  int tasks_per_thread = 2;                          // in flight per worker thread
+};
+
+class WorkerPool {
+ public:
+  explicit WorkerPool(WorkerPoolOptions options = {});
+
+  // A worker's stream opened with Hello{threads}; returns its id. `link` must stay valid until
+  // Disconnect.
+  std::string Connect(const std::string& name, int threads, WorkerLink* link);
+  // Its stream closed: its tasks in flight go back in the queue.
+  void Disconnect(const std::string& worker_id);
+  void OnResults(const std::string& worker_id, const v1::Results& results);
+  // Re-dispatches every task whose deadline has passed by `now`.
+  void CheckDeadlines(absl::Time now);
+
+  // Evaluates `genomes` (n × n_genes, row-major, problem units) of `problem` for `job_id` and
+  // writes out[i] for genome i. Blocks until every genome has its result, a worker reports an
+  // evaluation error (INVALID_ARGUMENT with its message), or `cancelled()` turns true (CANCELLED);
+  // it checks `cancelled` at least every 100 ms.
+  absl::Status Evaluate(int64_t job_id, const v1::ProblemSpec& problem,
+                        absl::Span<const double> genomes, int n_genes,
+                        absl::Span<ga::Evaluation> out, const std::function<bool()>& cancelled);
+
+  // The attempts recorded for `job_id` since the last call, in order.
+  std::vector<Attempt> TakeAttempts(int64_t job_id);
+
+  int ConnectedWorkers() const;
+  // The ids of the workers that have been given tasks of `job_id` (for the job's records).
+  std::set<std::string> WorkersOfJob(int64_t job_id) const;
+
+ private:
+  struct Batch;
+  struct TaskState {
+    int64_t job_id;
+    std::string problem_id;
+    std::vector<double> genome;
+    Batch* batch;
+    int index;
+    uint32_t attempt = 0;
+    std::string worker_id;  // of the current attempt; empty while queued
+    absl::Time started;
+    absl::Time deadline;
+  };
+  struct Batch {
+    absl::Span<ga::Evaluation> out;
+    int remaining = 0;
+    std::string error;
+    std::vector<uint64_t> task_ids;
+  };
+  struct Worker {
+    std::string name;
+    int capacity = 1;
+    WorkerLink* link = nullptr;
+    std::set<uint64_t> in_flight;  // task ids whose current attempt is here
+    // (task id, attempt) → job id of every task sent and not answered, superseded ones included:
+    // a worker that stopped answering keeps its slots full and is given nothing more.
+    std::map<std::pair<uint64_t, uint32_t>, int64_t> outstanding;
+    std::set<std::string> problems;  // ids of the ProblemSpecs sent on this stream
+  };
+
+  void DispatchLocked() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  void RequeueLocked(uint64_t task_id, AttemptOutcome outcome, absl::Time now)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  void RecordLocked(uint64_t task_id, const TaskState& task, AttemptOutcome outcome,
+                    absl::Time finished) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+
+  const WorkerPoolOptions options_;
+  mutable absl::Mutex mu_;
+  uint64_t next_task_id_ ABSL_GUARDED_BY(mu_) = 1;
+  uint64_t next_worker_ ABSL_GUARDED_BY(mu_) = 1;
+  std::map<std::string, Worker> workers_ ABSL_GUARDED_BY(mu_);
+  std::map<uint64_t, TaskState> tasks_ ABSL_GUARDED_BY(mu_);
+  // Queued task ids per job; dispatch takes one from each job in turn, starting after last_job_.
+  std::map<int64_t, std::deque<uint64_t>> queued_ ABSL_GUARDED_BY(mu_);
+  int64_t last_job_ ABSL_GUARDED_BY(mu_) = 0;
+  std::map<std::string, v1::ProblemSpec> problems_ ABSL_GUARDED_BY(mu_);
+  std::map<int64_t, std::vector<Attempt>> attempts_ ABSL_GUARDED_BY(mu_);
+  std::map<int64_t, std::set<std::string>> job_workers_ ABSL_GUARDED_BY(mu_);
+};
+
+}  // namespace pumatune::server

@@ -1,0 +1,230 @@
+// The worker pool's dispatch: waiting without workers, results by index, re-dispatch after a
+// broken stream or a missed deadline, late results ignored, fairness across jobs, errors and
+// cancellation. The workers here answer from the test thread through the pool's own interface.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <thread>
+
+#include "absl/synchronization/mutex.h"
+#include "absl/time/clock.h"
+#include "server/pool/worker_pool.h"
+
+namespace pumatune::server {
+namespace {
+
+// Records what the pool sends to one worker.
+class RecordingLink : public WorkerLink {
+ public:
+  bool Send(const v1::CoordinatorMessage& message) override {
+    absl::MutexLock lock(&mu_);
+    if (message.has_problem()) problems_.push_back(message.problem().problem_id());
+    for (const v1::Task& task : message.batch().tasks()) tasks_.push_back(task);
+    return true;
+  }
+  // Waits until at least n tasks have arrived, then takes them all.
+  std::vector<v1::Task> Take(size_t n) {
+    absl::MutexLock lock(&mu_);
+    std::pair<std::vector<v1::Task>*, size_t> arg(&tasks_, n);
+    const auto enough = [](std::pair<std::vector<v1::Task>*, size_t>* a) {
+      return a->first->size() >= a->second;
+    };
+    mu_.AwaitWithTimeout(absl::Condition(+enough, &arg), absl::Seconds(10));
+    std::vector<v1::Task> taken = std::move(tasks_);
+    tasks_.clear();
+    return taken;
+  }
+  std::vector<std::string> problems() {
+    absl::MutexLock lock(&mu_);
+    return problems_;
+  }
+
+ private:
+  absl::Mutex mu_;
+  std::vector<v1::Task> tasks_;
+  std::vector<std::string> problems_;
+};
+
+// fitness = sum of the genome, diagnostics = {task id}.
+v1::Results Answer(const std::vector<v1::Task>& tasks) {
+  v1::Results results;
+  for (const v1::Task& task : tasks) {
+    v1::Result* r = results.add_results();
+    r->set_task_id(task.task_id());
+    r->set_attempt(task.attempt());
+    double sum = 0;
+    for (double g : task.genome()) sum += g;
+    r->set_fitness(sum);
+  }
+  return results;
+}
+
+v1::ProblemSpec Problem(const std::string& id) {
+  v1::ProblemSpec spec;
+  spec.set_problem_id(id);
+  spec.mutable_benchmark()->set_dimension(2);
+  return spec;
+}
+
+// Runs Evaluate of n genomes (genome i = {i, 0.5}) on a thread.
+class PendingBatch {
+ public:
+  PendingBatch(WorkerPool& pool, int64_t job_id, int n, const std::string& problem = "p1")
+      : genomes_(2 * n), out_(n) {
+    for (int i = 0; i < n; ++i) {
+      genomes_[2 * i] = i;
+      genomes_[2 * i + 1] = 0.5;
+    }
+    thread_ = std::thread([&pool, this, job_id, problem] {
+      status_ = pool.Evaluate(job_id, Problem(problem), genomes_, 2, absl::MakeSpan(out_),
+                              [this] { return cancel_.load(); });
+      done_ = true;
+    });
+  }
+  ~PendingBatch() {
+    if (thread_.joinable()) thread_.join();
+  }
+  absl::Status Wait() {
+    thread_.join();
+    return status_;
+  }
+  void Cancel() { cancel_ = true; }
+  bool done() const { return done_; }
+  const std::vector<ga::Evaluation>& out() const { return out_; }
+
+ private:
+  std::vector<double> genomes_;
+  std::vector<ga::Evaluation> out_;
+  std::atomic<bool> cancel_{false}, done_{false};
+  absl::Status status_;
+  std::thread thread_;
+};
+
+TEST(WorkerPool, BatchWaitsForAWorkerThenGetsResultsByIndex) {
+  WorkerPool pool;
+  PendingBatch batch(pool, 1, 5);
+  absl::SleepFor(absl::Milliseconds(50));
+  EXPECT_FALSE(batch.done());
+  RecordingLink link;
+  const std::string w = pool.Connect("a", 4, &link);
+  std::vector<v1::Task> tasks = link.Take(5);
+  ASSERT_EQ(tasks.size(), 5u);
+  std::reverse(tasks.begin(), tasks.end());
+  pool.OnResults(w, Answer(tasks));
+  ASSERT_TRUE(batch.Wait().ok());
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(batch.out()[i].fitness, i + 0.5);
+  EXPECT_EQ(link.problems(), std::vector<std::string>{"p1"});
+  for (const Attempt& a : pool.TakeAttempts(1)) EXPECT_EQ(a.outcome, AttemptOutcome::kOk);
+}
+
+TEST(WorkerPool, CapacityIsTasksPerThread) {
+  WorkerPool pool({.task_deadline = absl::Seconds(30), .tasks_per_thread = 2});
+  RecordingLink link;
+  const std::string w = pool.Connect("a", 1, &link);
+  PendingBatch batch(pool, 1, 5);
+  std::vector<v1::Task> first = link.Take(2);
+  EXPECT_EQ(first.size(), 2u);
+  pool.OnResults(w, Answer(first));
+  std::vector<v1::Task> second = link.Take(2);
+  EXPECT_EQ(second.size(), 2u);
+  pool.OnResults(w, Answer(second));
+  pool.OnResults(w, Answer(link.Take(1)));
+  EXPECT_TRUE(batch.Wait().ok());
+}
+
+TEST(WorkerPool, BrokenStreamRedispatchesToAnotherWorker) {
+  WorkerPool pool;
+  RecordingLink a, b;
+  const std::string wa = pool.Connect("a", 8, &a);
+  PendingBatch batch(pool, 7, 3);
+  ASSERT_EQ(a.Take(3).size(), 3u);
+  const std::string wb = pool.Connect("b", 8, &b);
+  pool.Disconnect(wa);
+  std::vector<v1::Task> retried = b.Take(3);
+  ASSERT_EQ(retried.size(), 3u);
+  for (const v1::Task& t : retried) EXPECT_EQ(t.attempt(), 2u);
+  pool.OnResults(wb, Answer(retried));
+  ASSERT_TRUE(batch.Wait().ok());
+  EXPECT_EQ(batch.out()[2].fitness, 2.5);
+  int disconnected = 0, ok = 0;
+  for (const Attempt& at : pool.TakeAttempts(7)) {
+    disconnected += at.outcome == AttemptOutcome::kDisconnected;
+    ok += at.outcome == AttemptOutcome::kOk;
+  }
+  EXPECT_EQ(disconnected, 3);
+  EXPECT_EQ(ok, 3);
+}
+
+TEST(WorkerPool, MissedDeadlineRedispatchesAndTheLateAnswerIsIgnored) {
+  WorkerPool pool({.task_deadline = absl::Milliseconds(200), .tasks_per_thread = 1});
+  RecordingLink hung, healthy;
+  const std::string wh = pool.Connect("hung", 2, &hung);
+  PendingBatch batch(pool, 3, 2);
+  std::vector<v1::Task> stuck = hung.Take(2);
+  ASSERT_EQ(stuck.size(), 2u);
+  const std::string wg = pool.Connect("healthy", 2, &healthy);
+  pool.CheckDeadlines(absl::Now() + absl::Seconds(1));
+  std::vector<v1::Task> retried = healthy.Take(2);
+  ASSERT_EQ(retried.size(), 2u);
+  // The hung worker answers late with a different fitness: ignored.
+  v1::Results late = Answer(stuck);
+  for (v1::Result& r : *late.mutable_results()) r.set_fitness(-1);
+  pool.OnResults(wh, late);
+  pool.OnResults(wg, Answer(retried));
+  ASSERT_TRUE(batch.Wait().ok());
+  EXPECT_EQ(batch.out()[0].fitness, 0.5);
+  EXPECT_EQ(batch.out()[1].fitness, 1.5);
+  int deadline = 0, late_count = 0;
+  for (const Attempt& at : pool.TakeAttempts(3)) {
+    deadline += at.outcome == AttemptOutcome::kDeadline;
+    late_count += at.outcome == AttemptOutcome::kLate;
+  }
+  EXPECT_EQ(deadline, 2);
+  EXPECT_EQ(late_count, 2);
+}
+
+TEST(WorkerPool, JobsShareAWorkerRoundRobin) {
+  WorkerPool pool({.task_deadline = absl::Seconds(30), .tasks_per_thread = 1});
+  RecordingLink link;
+  PendingBatch first(pool, 1, 4, "p1");
+  PendingBatch second(pool, 2, 4, "p2");
+  absl::SleepFor(absl::Milliseconds(50));
+  const std::string w = pool.Connect("a", 4, &link);
+  std::vector<v1::Task> tasks = link.Take(4);
+  int of_first = 0;
+  for (const v1::Task& t : tasks) of_first += t.problem_id() == "p1";
+  EXPECT_EQ(of_first, 2);
+  pool.OnResults(w, Answer(tasks));
+  pool.OnResults(w, Answer(link.Take(4)));
+  EXPECT_TRUE(first.Wait().ok());
+  EXPECT_TRUE(second.Wait().ok());
+}
+
+TEST(WorkerPool, EvaluationErrorFailsTheBatch) {
+  WorkerPool pool;
+  RecordingLink link;
+  const std::string w = pool.Connect("a", 4, &link);
+  PendingBatch batch(pool, 1, 2);
+  v1::Results results = Answer(link.Take(2));
+  results.mutable_results(1)->set_error("genome has 3 genes, expected 2");
+  pool.OnResults(w, results);
+  const absl::Status status = batch.Wait();
+  EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(status.message().find("expected 2"), absl::string_view::npos);
+}
+
+TEST(WorkerPool, CancellationEndsTheWait) {
+  WorkerPool pool;
+  PendingBatch batch(pool, 1, 2);
+  batch.Cancel();
+  EXPECT_EQ(batch.Wait().code(), absl::StatusCode::kCancelled);
+  // The pool stays usable for the next batch.
+  RecordingLink link;
+  const std::string w = pool.Connect("a", 4, &link);
+  PendingBatch next(pool, 1, 1);
+  pool.OnResults(w, Answer(link.Take(1)));
+  EXPECT_TRUE(next.Wait().ok());
+}
+
+}  // namespace
+}  // namespace pumatune::server
