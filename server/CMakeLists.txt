@@ -1,1 +1,2 @@
 add_subdirectory(ga)
+add_subdirectory(pool)
