@@ -29,3 +29,12 @@ foreach(lib pumatune_robot pumatune_control pumatune_sim)
 endforeach()
 target_link_libraries(pumatune_control PUBLIC pumatune_robot)
 target_link_libraries(pumatune_sim PUBLIC pumatune_control pumatune_robot)
+
+# The worker service: problems from their ProblemSpec and their evaluation (no gRPC), and the
+# client of the coordinator's WorkerPool.
+add_library(pumatune_worker_service
+  service/benchmark.cc
+  service/mrac_problem.cc
+  service/problem_registry.cc)
+target_include_directories(pumatune_worker_service PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(pumatune_worker_service PUBLIC pumatune_sim pumatune_proto)

@@ -12,3 +12,5 @@ target_compile_definitions(pumatune_worker_no_malloc PUBLIC EIGEN_RUNTIME_NO_MAL
 target_compile_options(pumatune_worker_no_malloc PUBLIC -UNDEBUG)
 pumatune_add_test(no_malloc_test SOURCES no_malloc_test.cc LIBS pumatune_worker_no_malloc)
 pumatune_add_test(tuning_test SOURCES tuning_test.cc LIBS pumatune_sim)
+pumatune_add_test(service_problem_registry_test SOURCES service_problem_registry_test.cc
+                  LIBS pumatune_worker_service)

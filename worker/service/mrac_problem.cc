@@ -1,0 +1,207 @@
+#include "worker/service/mrac_problem.h"
+
+#include <array>
+#include <cmath>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
+#include "absl/strings/string_view.h"
+#include "absl/strings/strip.h"
+#include "worker/robot/puma560.h"
+#include "worker/sim/trajectory.h"
+
+namespace pumatune::worker {
+namespace {
+
+// Defaults of WeightedScenario fields left at 0 (job.proto).
+constexpr double kDefaultDuration = 5.0;  // s
+constexpr double kDefaultDt = 1e-3;       // s
+constexpr char kCustom[] = "custom";
+
+// The proto field for each field sim::ValidateScenario names in its messages.
+constexpr std::array<std::pair<absl::string_view, absl::string_view>, 3> kScenarioFieldNames = {{
+    {"scenario.duration", "duration_s"},
+    {"scenario.dt", "dt_s"},
+    {"scenario.actuators.tau_limit", "tau_limit"},
+}};
+
+absl::Status FieldError(absl::string_view field, absl::string_view reason) {
+  return absl::InvalidArgumentError(absl::StrCat("mrac.", field, ": ", reason));
+}
+
+// sim::ValidateScenario's message with its field renamed to the proto's, below `prefix`.
+absl::Status ValidateScenarioAs(const sim::Scenario& scenario, const std::string& prefix) {
+  absl::Status status = sim::ValidateScenario(scenario);
+  if (status.ok()) return status;
+  absl::string_view message = status.message();
+  for (const auto& [sim_name, proto_name] : kScenarioFieldNames) {
+    if (absl::StartsWith(message, absl::StrCat(sim_name, ":"))) {
+      return FieldError(absl::StrCat(prefix, proto_name),
+                        absl::StripPrefix(message, absl::StrCat(sim_name, ": ")));
+    }
+  }
+  return FieldError(prefix, message);
+}
+
+absl::StatusOr<std::shared_ptr<const sim::Trajectory>> CustomTrajectory(
+    const v1::WeightedScenario& ws, const std::string& prefix) {
+  if (ws.samples_size() < 2) {
+    return FieldError(prefix + "samples",
+                      absl::StrCat("\"custom\" needs at least 2, got ", ws.samples_size()));
+  }
+  std::vector<double> t;
+  std::vector<robot::Vector6> theta;
+  for (int j = 0; j < ws.samples_size(); ++j) {
+    const v1::TrajectorySample& sample = ws.samples(j);
+    const std::string field = absl::StrCat(prefix, "samples[", j, "]");
+    const bool increasing = j == 0 ? sample.t() >= 0 : sample.t() > t.back();
+    if (!std::isfinite(sample.t()) || !increasing) {
+      return FieldError(
+          field + ".t",
+          absl::StrFormat("must be finite, >= 0 and strictly increasing, got %g", sample.t()));
+    }
+    if (sample.theta_size() != robot::kDof) {
+      return FieldError(field + ".theta",
+                        absl::StrCat("needs 6 values (rad), got ", sample.theta_size()));
+    }
+    robot::Vector6 q;
+    for (int i = 0; i < robot::kDof; ++i) q[i] = sample.theta(i);
+    if (!q.allFinite()) return FieldError(field + ".theta", "not finite");
+    t.push_back(sample.t());
+    theta.push_back(q);
+  }
+  absl::StatusOr<sim::SplineTrajectory> spline =
+      sim::SplineTrajectory::Create(std::move(t), std::move(theta));
+  if (!spline.ok()) return FieldError(prefix + "samples", spline.status().message());
+  return std::make_shared<const sim::SplineTrajectory>(*std::move(spline));
+}
+
+absl::StatusOr<sim::ActuatorMode> ActuatorModeFromProto(const v1::WeightedScenario& ws,
+                                                        const std::string& prefix) {
+  switch (ws.actuators()) {
+    case v1::ACTUATOR_MODE_UNSPECIFIED:
+    case v1::ACTUATOR_MODE_UNLIMITED:
+      return sim::ActuatorMode::kUnlimited;
+    case v1::ACTUATOR_MODE_TABLE4:
+      return sim::ActuatorMode::kTable4;
+    case v1::ACTUATOR_MODE_PER_JOINT:
+      return sim::ActuatorMode::kPerJoint;
+    default:
+      return FieldError(prefix + "actuators", absl::StrCat("unknown value ", ws.actuators()));
+  }
+}
+
+absl::StatusOr<sim::WeightedScenario> ScenarioFromProto(const v1::WeightedScenario& ws, int k,
+                                                        const robot::Model& model) {
+  const std::string prefix = absl::StrCat("scenarios[", k, "].");
+  const std::string name = ws.name();
+  sim::WeightedScenario out;
+  const double duration = ws.duration_s() == 0 ? kDefaultDuration : ws.duration_s();
+  if (name == kCustom) {
+    absl::StatusOr<std::shared_ptr<const sim::Trajectory>> trajectory =
+        CustomTrajectory(ws, prefix);
+    if (!trajectory.ok()) return trajectory.status();
+    out.scenario = sim::CustomScenario(*std::move(trajectory), duration);
+  } else {
+    // The built-in scenarios' load weighs m·g with the model's g, as in `pumatune simulate`.
+    absl::StatusOr<sim::Scenario> builtin = sim::BuiltinScenario(name, model.gravity.norm());
+    if (!builtin.ok()) {
+      std::vector<std::string> names = sim::BuiltinScenarioNames();
+      names.push_back(kCustom);
+      return FieldError(prefix + "name",
+                        absl::StrCat("unknown scenario '", name, "'; expected one of ",
+                                     absl::StrJoin(names, ", ")));
+    }
+    if (ws.samples_size() > 0) return FieldError(prefix + "samples", "for \"custom\" only");
+    out.scenario = *std::move(builtin);
+    out.scenario.duration = duration;
+  }
+  out.scenario.dt = ws.dt_s() == 0 ? kDefaultDt : ws.dt_s();
+
+  absl::StatusOr<sim::ActuatorMode> mode = ActuatorModeFromProto(ws, prefix);
+  if (!mode.ok()) return mode.status();
+  out.scenario.actuators.mode = *mode;
+  if (*mode == sim::ActuatorMode::kPerJoint) {
+    if (ws.tau_limit_size() != robot::kDof) {
+      return FieldError(prefix + "tau_limit",
+                        absl::StrCat("needs 6 values (N·m) with ACTUATOR_MODE_PER_JOINT, got ",
+                                     ws.tau_limit_size()));
+    }
+    for (int i = 0; i < robot::kDof; ++i) out.scenario.actuators.tau_limit[i] = ws.tau_limit(i);
+  } else if (ws.tau_limit_size() > 0) {
+    return FieldError(prefix + "tau_limit", "for ACTUATOR_MODE_PER_JOINT only");
+  }
+
+  out.weight = ws.has_weight() ? ws.weight() : 1.0;
+  if (!(std::isfinite(out.weight) && out.weight > 0)) {
+    return FieldError(prefix + "weight",
+                      absl::StrFormat("must be finite and > 0, got %g", out.weight));
+  }
+  if (absl::Status status = ValidateScenarioAs(out.scenario, prefix); !status.ok()) return status;
+  return out;
+}
+
+}  // namespace
+
+absl::StatusOr<MracProblem> MracProblemFromProto(const v1::MracTuning& mrac) {
+  sim::TuningProblem problem;
+  if (!mrac.model().empty()) problem.model = mrac.model();
+  absl::StatusOr<robot::Model> model = robot::MakeModel(problem.model, problem.features);
+  if (!model.ok()) {
+    return FieldError("model", absl::StrCat("unknown '", problem.model, "'; expected one of ",
+                                            absl::StrJoin(robot::ModelNames(), ", ")));
+  }
+
+  switch (mrac.parameterization()) {
+    case v1::PARAMETERIZATION_UNSPECIFIED:
+    case v1::PARAMETERIZATION_DIAGONAL:
+      problem.parameterization = control::Parameterization::kDiagonal;
+      break;
+    case v1::PARAMETERIZATION_FULL:
+      problem.parameterization = control::Parameterization::kFull;
+      break;
+    default:
+      return FieldError("parameterization",
+                        absl::StrCat("unknown value ", mrac.parameterization()));
+  }
+  switch (mrac.fitness_reference()) {
+    case v1::FITNESS_REFERENCE_UNSPECIFIED:
+    case v1::FITNESS_REFERENCE_MODEL:
+      problem.options.fitness_reference = sim::FitnessReference::kReferenceModel;
+      break;
+    case v1::FITNESS_REFERENCE_DESIRED:
+      problem.options.fitness_reference = sim::FitnessReference::kDesired;
+      break;
+    default:
+      return FieldError("fitness_reference",
+                        absl::StrCat("unknown value ", mrac.fitness_reference()));
+  }
+
+  if (mrac.scenarios().empty()) {
+    v1::WeightedScenario step;
+    step.set_name("step");
+    absl::StatusOr<sim::WeightedScenario> scenario = ScenarioFromProto(step, 0, *model);
+    if (!scenario.ok()) return scenario.status();
+    problem.scenarios.push_back(*std::move(scenario));
+  }
+  for (int k = 0; k < mrac.scenarios_size(); ++k) {
+    absl::StatusOr<sim::WeightedScenario> scenario =
+        ScenarioFromProto(mrac.scenarios(k), k, *model);
+    if (!scenario.ok()) return scenario.status();
+    problem.scenarios.push_back(*std::move(scenario));
+  }
+
+  // Every field was checked above; this catches what sim adds later, under the same prefix.
+  if (absl::Status status = sim::ValidateTuningProblem(problem); !status.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat("mrac.", status.message()));
+  }
+  return MracProblem{std::move(problem), *std::move(model)};
+}
+
+}  // namespace pumatune::worker

@@ -1,0 +1,132 @@
+#include "worker/service/problem_registry.h"
+
+#include <chrono>
+#include <cmath>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "worker/service/benchmark.h"
+#include "worker/service/mrac_problem.h"
+
+namespace pumatune::worker {
+namespace {
+
+constexpr uint32_t kDefaultDimension = 10;  // BenchmarkProblem.dimension 0 (job.proto)
+
+class MracTuningProblem final : public Problem {
+ public:
+  explicit MracTuningProblem(MracProblem mrac) : mrac_(std::move(mrac)) {}
+
+  absl::StatusOr<Evaluation> Evaluate(absl::Span<const double> genome) const override {
+    absl::StatusOr<sim::TuningEvaluation> e = sim::Evaluate(mrac_.problem, mrac_.model, genome);
+    if (!e.ok()) return e.status();
+    return Evaluation{e->J, std::move(e->diagnostics)};
+  }
+
+ private:
+  const MracProblem mrac_;
+};
+
+class BenchmarkFunctionProblem final : public Problem {
+ public:
+  using Function = double (*)(absl::Span<const double>);
+  BenchmarkFunctionProblem(Function f, uint32_t dimension) : f_(f), dimension_(dimension) {}
+
+  absl::StatusOr<Evaluation> Evaluate(absl::Span<const double> genome) const override {
+    if (genome.size() != dimension_) {
+      return absl::InvalidArgumentError(
+          absl::StrFormat("genome: the benchmark has %d genes, got %d", dimension_, genome.size()));
+    }
+    for (size_t i = 0; i < genome.size(); ++i) {
+      if (!std::isfinite(genome[i])) {
+        return absl::InvalidArgumentError(absl::StrCat("genome[", i, "]: not finite"));
+      }
+    }
+    return Evaluation{f_(genome), {}};
+  }
+
+ private:
+  const Function f_;
+  const uint32_t dimension_;
+};
+
+absl::StatusOr<std::shared_ptr<const Problem>> BuildBenchmark(const v1::BenchmarkProblem& b) {
+  BenchmarkFunctionProblem::Function f = nullptr;
+  switch (b.function()) {
+    case v1::BENCHMARK_FUNCTION_UNSPECIFIED:
+    case v1::BENCHMARK_FUNCTION_RASTRIGIN:
+      f = Rastrigin;
+      break;
+    case v1::BENCHMARK_FUNCTION_SPHERE:
+      f = Sphere;
+      break;
+    default:
+      return absl::InvalidArgumentError(
+          absl::StrCat("benchmark.function: unknown value ", b.function()));
+  }
+  // Bounds (lo, hi) are the GA's business: the worker evaluates given genomes.
+  const uint32_t dimension = b.dimension() == 0 ? kDefaultDimension : b.dimension();
+  return std::make_shared<const BenchmarkFunctionProblem>(f, dimension);
+}
+
+}  // namespace
+
+absl::StatusOr<std::shared_ptr<const Problem>> BuildProblem(const v1::ProblemSpec& spec) {
+  switch (spec.problem_case()) {
+    case v1::ProblemSpec::kMrac: {
+      absl::StatusOr<MracProblem> mrac = MracProblemFromProto(spec.mrac());
+      if (!mrac.ok()) return mrac.status();
+      return std::make_shared<const MracTuningProblem>(*std::move(mrac));
+    }
+    case v1::ProblemSpec::kBenchmark:
+      return BuildBenchmark(spec.benchmark());
+    case v1::ProblemSpec::PROBLEM_NOT_SET:
+      break;
+  }
+  return absl::InvalidArgumentError("problem: one of mrac or benchmark is required");
+}
+
+absl::Status ProblemRegistry::Add(const v1::ProblemSpec& spec) {
+  absl::StatusOr<std::shared_ptr<const Problem>> problem = BuildProblem(spec);
+  absl::Status status = problem.status();
+  std::lock_guard<std::mutex> lock(mutex_);
+  problems_.insert_or_assign(spec.problem_id(), std::move(problem));
+  return status;
+}
+
+v1::Result ProblemRegistry::Evaluate(const v1::Task& task) const {
+  const auto start = std::chrono::steady_clock::now();
+  v1::Result result;
+  result.set_task_id(task.task_id());
+  result.set_attempt(task.attempt());
+  std::shared_ptr<const Problem> problem;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = problems_.find(task.problem_id());
+    if (it == problems_.end()) {
+      result.set_error(
+          absl::StrCat("problem_id: '", task.problem_id(), "' has no ProblemSpec on this stream"));
+      return result;
+    }
+    if (!it->second.ok()) {
+      result.set_error(
+          absl::StrCat("problem '", task.problem_id(), "': ", it->second.status().message()));
+      return result;
+    }
+    problem = *it->second;
+  }
+  absl::StatusOr<Evaluation> evaluation = problem->Evaluate(task.genome());
+  if (evaluation.ok()) {
+    result.set_fitness(evaluation->fitness);
+    result.mutable_diagnostics()->Assign(evaluation->diagnostics.begin(),
+                                         evaluation->diagnostics.end());
+  } else {
+    result.set_error(std::string(evaluation.status().message()));
+  }
+  result.set_wall_time_s(
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  return result;
+}
+
+}  // namespace pumatune::worker
