@@ -14,15 +14,12 @@ constexpr absl::Duration kCancelPoll = absl::Milliseconds(100);
 
 WorkerPool::WorkerPool(WorkerPoolOptions options) : options_(options) {}
 
-std::string WorkerPool::Connect(const std::string& name, int threads, WorkerLink* link) {
+void WorkerPool::Connect(const std::string& worker_id, int threads, WorkerLink* link) {
   absl::MutexLock lock(&mu_);
-  const std::string id = absl::StrCat("w", next_worker_++, "-", name);
-  Worker& worker = workers_[id];
-  worker.name = name;
+  Worker& worker = workers_[worker_id];
   worker.capacity = std::max(1, threads) * options_.tasks_per_thread;
   worker.link = link;
   DispatchLocked();
-  return id;
 }
 
 void WorkerPool::Disconnect(const std::string& worker_id) {

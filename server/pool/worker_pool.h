@@ -39,9 +39,9 @@ class WorkerPool {
  public:
   explicit WorkerPool(WorkerPoolOptions options = {});
 
-  // A worker's stream opened with Hello{threads}; returns its id. `link` must stay valid until
-  // Disconnect.
-  std::string Connect(const std::string& name, int threads, WorkerLink* link);
+  // A worker's stream opened with Hello{threads}, under an id unique among the connected workers.
+  // `link` must stay valid until Disconnect.
+  void Connect(const std::string& worker_id, int threads, WorkerLink* link);
   // Its stream closed: its tasks in flight go back in the queue.
   void Disconnect(const std::string& worker_id);
   void OnResults(const std::string& worker_id, const v1::Results& results);
@@ -83,7 +83,6 @@ class WorkerPool {
     std::vector<uint64_t> task_ids;
   };
   struct Worker {
-    std::string name;
     int capacity = 1;
     WorkerLink* link = nullptr;
     std::set<uint64_t> in_flight;  // task ids whose current attempt is here
@@ -102,7 +101,6 @@ class WorkerPool {
   const WorkerPoolOptions options_;
   mutable absl::Mutex mu_;
   uint64_t next_task_id_ ABSL_GUARDED_BY(mu_) = 1;
-  uint64_t next_worker_ ABSL_GUARDED_BY(mu_) = 1;
   std::map<std::string, Worker> workers_ ABSL_GUARDED_BY(mu_);
   std::map<uint64_t, TaskState> tasks_ ABSL_GUARDED_BY(mu_);
   // Queued task ids per job; dispatch takes one from each job in turn, starting after last_job_.

@@ -106,7 +106,8 @@ TEST(WorkerPool, BatchWaitsForAWorkerThenGetsResultsByIndex) {
   absl::SleepFor(absl::Milliseconds(50));
   EXPECT_FALSE(batch.done());
   RecordingLink link;
-  const std::string w = pool.Connect("a", 4, &link);
+  const std::string w = "a";
+  pool.Connect(w, 4, &link);
   std::vector<v1::Task> tasks = link.Take(5);
   ASSERT_EQ(tasks.size(), 5u);
   std::reverse(tasks.begin(), tasks.end());
@@ -120,7 +121,8 @@ TEST(WorkerPool, BatchWaitsForAWorkerThenGetsResultsByIndex) {
 TEST(WorkerPool, CapacityIsTasksPerThread) {
   WorkerPool pool({.task_deadline = absl::Seconds(30), .tasks_per_thread = 2});
   RecordingLink link;
-  const std::string w = pool.Connect("a", 1, &link);
+  const std::string w = "a";
+  pool.Connect(w, 1, &link);
   PendingBatch batch(pool, 1, 5);
   std::vector<v1::Task> first = link.Take(2);
   EXPECT_EQ(first.size(), 2u);
@@ -135,10 +137,12 @@ TEST(WorkerPool, CapacityIsTasksPerThread) {
 TEST(WorkerPool, BrokenStreamRedispatchesToAnotherWorker) {
   WorkerPool pool;
   RecordingLink a, b;
-  const std::string wa = pool.Connect("a", 8, &a);
+  const std::string wa = "a";
+  pool.Connect(wa, 8, &a);
   PendingBatch batch(pool, 7, 3);
   ASSERT_EQ(a.Take(3).size(), 3u);
-  const std::string wb = pool.Connect("b", 8, &b);
+  const std::string wb = "b";
+  pool.Connect(wb, 8, &b);
   pool.Disconnect(wa);
   std::vector<v1::Task> retried = b.Take(3);
   ASSERT_EQ(retried.size(), 3u);
@@ -158,11 +162,13 @@ TEST(WorkerPool, BrokenStreamRedispatchesToAnotherWorker) {
 TEST(WorkerPool, MissedDeadlineRedispatchesAndTheLateAnswerIsIgnored) {
   WorkerPool pool({.task_deadline = absl::Milliseconds(200), .tasks_per_thread = 1});
   RecordingLink hung, healthy;
-  const std::string wh = pool.Connect("hung", 2, &hung);
+  const std::string wh = "hung";
+  pool.Connect(wh, 2, &hung);
   PendingBatch batch(pool, 3, 2);
   std::vector<v1::Task> stuck = hung.Take(2);
   ASSERT_EQ(stuck.size(), 2u);
-  const std::string wg = pool.Connect("healthy", 2, &healthy);
+  const std::string wg = "healthy";
+  pool.Connect(wg, 2, &healthy);
   pool.CheckDeadlines(absl::Now() + absl::Seconds(1));
   std::vector<v1::Task> retried = healthy.Take(2);
   ASSERT_EQ(retried.size(), 2u);
@@ -189,7 +195,8 @@ TEST(WorkerPool, JobsShareAWorkerRoundRobin) {
   PendingBatch first(pool, 1, 4, "p1");
   PendingBatch second(pool, 2, 4, "p2");
   absl::SleepFor(absl::Milliseconds(50));
-  const std::string w = pool.Connect("a", 4, &link);
+  const std::string w = "a";
+  pool.Connect(w, 4, &link);
   std::vector<v1::Task> tasks = link.Take(4);
   int of_first = 0;
   for (const v1::Task& t : tasks) of_first += t.problem_id() == "p1";
@@ -203,7 +210,8 @@ TEST(WorkerPool, JobsShareAWorkerRoundRobin) {
 TEST(WorkerPool, EvaluationErrorFailsTheBatch) {
   WorkerPool pool;
   RecordingLink link;
-  const std::string w = pool.Connect("a", 4, &link);
+  const std::string w = "a";
+  pool.Connect(w, 4, &link);
   PendingBatch batch(pool, 1, 2);
   v1::Results results = Answer(link.Take(2));
   results.mutable_results(1)->set_error("genome has 3 genes, expected 2");
@@ -220,7 +228,8 @@ TEST(WorkerPool, CancellationEndsTheWait) {
   EXPECT_EQ(batch.Wait().code(), absl::StatusCode::kCancelled);
   // The pool stays usable for the next batch.
   RecordingLink link;
-  const std::string w = pool.Connect("a", 4, &link);
+  const std::string w = "a";
+  pool.Connect(w, 4, &link);
   PendingBatch next(pool, 1, 1);
   pool.OnResults(w, Answer(link.Take(1)));
   EXPECT_TRUE(next.Wait().ok());
