@@ -1,2 +1,3 @@
 add_subdirectory(ga)
+add_subdirectory(store)
 add_subdirectory(pool)

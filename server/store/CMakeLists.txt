@@ -1,0 +1,15 @@
+# The coordinator's SQLite history (SPEC 7 Storage): RAII wrappers over the SQLite C API in
+# sqlite/, and the JobStore that owns the schema (SCHEMA.md).
+add_library(pumatune_store
+  sqlite/status.cc
+  sqlite/database.cc
+  sqlite/statement.cc
+  sqlite/transaction.cc
+  doubles_blob.cc
+  schema.cc
+  job_store.cc)
+target_include_directories(pumatune_store PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(pumatune_store
+  PUBLIC pumatune_proto absl::status absl::statusor absl::strings absl::span
+         absl::synchronization
+  PRIVATE SQLite::SQLite3 absl::time absl::cord)

@@ -1,0 +1,130 @@
+#ifndef PUMATUNE_SERVER_STORE_JOB_STORE_H_
+#define PUMATUNE_SERVER_STORE_JOB_STORE_H_
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "absl/base/thread_annotations.h"
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
+#include "absl/synchronization/mutex.h"
+#include "absl/types/span.h"
+#include "pumatune/v1/ga.pb.h"
+#include "pumatune/v1/job.pb.h"
+#include "server/store/sqlite/database.h"
+#include "server/store/sqlite/statement.h"
+
+namespace pumatune::store {
+
+struct JobFilter {
+  v1::JobState state = v1::JOB_STATE_UNSPECIFIED;  // UNSPECIFIED: any state.
+  std::string name;                                // Empty: any name; otherwise the exact name.
+};
+
+struct PageRequest {
+  int page_size = 0;       // 0: 50; at most 1000.
+  std::string page_token;  // From JobPage::next_page_token; empty: the first page.
+};
+
+struct JobPage {
+  std::vector<v1::Job> jobs;    // Newest first.
+  std::string next_page_token;  // Empty on the last page.
+};
+
+// A committed generation as stored: its record (stats and migrations) and every individual, by
+// island then slot. What a job resumes from.
+struct StoredGeneration {
+  v1::GenerationRecord record;
+  std::vector<v1::Individual> individuals;
+};
+
+// The connection's settings, as SQLite reports them.
+struct StoreSettings {
+  std::string journal_mode;  // "wal".
+  bool foreign_keys = false;
+  int64_t busy_timeout_ms = 0;
+  int64_t user_version = 0;  // kSchemaVersion.
+};
+
+// The coordinator's SQLite history (SPEC 7 Storage; SCHEMA.md): jobs, their events, and each
+// generation's stats, individuals and migrations. WAL mode, foreign keys on, busy_timeout 5 s,
+// synchronous NORMAL (a committed generation survives the process being killed; a power cut may
+// lose the last few).
+//
+// Thread safety: every method may be called from any thread; a mutex inside serialises them on
+// the one connection, which owns its prepared statements. A JobStore must be the file's only
+// writer (SPEC 7: one writer); readers such as the sqlite3 shell may open the file meanwhile.
+//
+// Errors: NOT_FOUND for an unknown job or generation, INVALID_ARGUMENT for malformed input,
+// FAILED_PRECONDITION for a forbidden state transition, ALREADY_EXISTS for a generation
+// committed twice; SQLite failures carry their code (sqlite::SqliteCode). A failed write changes
+// nothing.
+class JobStore {
+ public:
+  // Opens or creates `path` and applies the migrations it lacks (schema.h).
+  static absl::StatusOr<std::unique_ptr<JobStore>> Open(const std::string& path);
+
+  JobStore(const JobStore&) = delete;
+  JobStore& operator=(const JobStore&) = delete;
+  ~JobStore();
+
+  // Stores a QUEUED job and its first event, in one transaction; returns its id (1, 2, ...).
+  absl::StatusOr<int64_t> CreateJob(const v1::JobSpec& spec);
+
+  absl::StatusOr<v1::Job> GetJob(int64_t job_id);
+
+  // QUEUED -> RUNNING | FAILED | CANCELLED, RUNNING -> SUCCEEDED | FAILED | CANCELLED, with a
+  // STATE event carrying `reason`; FAILED_PRECONDITION for any other transition.
+  absl::Status SetState(int64_t job_id, v1::JobState state, absl::string_view reason);
+
+  // In one transaction: the record's island stats (islands[i].island == i) and migrations, the
+  // individuals (generation == record.generation, island < islands), and `events` (their kind,
+  // message and state; the store numbers and stamps them). The generation must be the job's next:
+  // 0, then the last committed + 1. ALREADY_EXISTS, changing nothing, for one committed before.
+  absl::Status CommitGeneration(const v1::GenerationRecord& record,
+                                absl::Span<const v1::Individual> individuals,
+                                absl::Span<const v1::JobEvent> events);
+
+  // Nullopt before generation 0 is committed.
+  absl::StatusOr<std::optional<int>> LastCommittedGeneration(int64_t job_id);
+
+  absl::StatusOr<StoredGeneration> LoadGeneration(int64_t job_id, int generation);
+
+  absl::StatusOr<JobPage> ListJobs(const JobFilter& filter, const PageRequest& page);
+
+  // Every committed generation's record, in order.
+  absl::StatusOr<std::vector<v1::GenerationRecord>> GetGenerations(int64_t job_id);
+
+  // The QUEUED and RUNNING jobs, oldest first: what a restarted coordinator resumes.
+  absl::StatusOr<std::vector<v1::Job>> UnfinishedJobs();
+
+  absl::StatusOr<StoreSettings> Settings();
+
+ private:
+  struct Statements;
+
+  JobStore(sqlite::Database db, std::unique_ptr<Statements> statements);
+
+  absl::StatusOr<v1::Job> ReadJob(sqlite::Statement& row) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  absl::StatusOr<std::vector<v1::Job>> ReadJobs(sqlite::Statement& rows, int limit)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  absl::StatusOr<v1::JobState> StateOf(int64_t job_id) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  absl::Status AppendEvent(int64_t job_id, int64_t time_ms, const v1::JobEvent& event)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  absl::StatusOr<std::vector<v1::GenerationRecord>> ReadGenerations(int64_t job_id,
+                                                                    std::optional<int> generation)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+
+  absl::Mutex mu_;
+  sqlite::Database db_ ABSL_GUARDED_BY(mu_);
+  // Declared after db_, so finalized before it closes.
+  std::unique_ptr<Statements> statements_ ABSL_GUARDED_BY(mu_);
+};
+
+}  // namespace pumatune::store
+
+#endif  // PUMATUNE_SERVER_STORE_JOB_STORE_H_

@@ -1,0 +1,124 @@
+#include "server/store/schema.h"
+
+#include <array>
+
+#include "absl/status/statusor.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/string_view.h"
+#include "server/store/sqlite/transaction.h"
+
+namespace pumatune::store {
+namespace {
+
+// Migration i (1-based) takes a file from user_version i - 1 to i. Append; never edit one that
+// has shipped. Times are Unix milliseconds; uint64 values (seeds, individual ids) are stored as
+// the int64 of the same bits. SCHEMA.md documents every column.
+constexpr std::array<absl::string_view, kSchemaVersion> kMigrations = {
+    R"sql(
+CREATE TABLE jobs (
+  id INTEGER PRIMARY KEY,
+  name TEXT NOT NULL,
+  spec BLOB NOT NULL,
+  state TEXT NOT NULL
+    CHECK (state IN ('QUEUED', 'RUNNING', 'SUCCEEDED', 'FAILED', 'CANCELLED')),
+  created_at INTEGER NOT NULL,
+  updated_at INTEGER NOT NULL,
+  reason TEXT NOT NULL DEFAULT '',
+  seed INTEGER NOT NULL
+);
+CREATE INDEX jobs_by_state ON jobs (state, id);
+CREATE INDEX jobs_by_name ON jobs (name, id);
+
+CREATE TABLE job_events (
+  job_id INTEGER NOT NULL REFERENCES jobs (id),
+  seq INTEGER NOT NULL,
+  time INTEGER NOT NULL,
+  kind TEXT NOT NULL CHECK (kind IN ('STATE', 'GENERATION', 'MESSAGE')),
+  message TEXT NOT NULL,
+  state TEXT
+    CHECK (state IN ('QUEUED', 'RUNNING', 'SUCCEEDED', 'FAILED', 'CANCELLED')),
+  PRIMARY KEY (job_id, seq)
+) WITHOUT ROWID;
+
+CREATE TABLE generations (
+  job_id INTEGER NOT NULL REFERENCES jobs (id),
+  generation INTEGER NOT NULL,
+  island INTEGER NOT NULL,
+  best REAL NOT NULL,
+  mean REAL NOT NULL,
+  worst REAL NOT NULL,
+  std REAL NOT NULL,
+  evaluations INTEGER NOT NULL,
+  wall_time_s REAL NOT NULL,
+  PRIMARY KEY (job_id, generation, island)
+) WITHOUT ROWID;
+
+CREATE TABLE individuals (
+  job_id INTEGER NOT NULL,
+  generation INTEGER NOT NULL,
+  island INTEGER NOT NULL,
+  slot INTEGER NOT NULL,
+  id INTEGER NOT NULL,
+  genome BLOB NOT NULL,
+  fitness REAL NOT NULL,
+  diagnostics BLOB NOT NULL,
+  PRIMARY KEY (job_id, generation, island, slot),
+  FOREIGN KEY (job_id, generation, island) REFERENCES generations (job_id, generation, island)
+) WITHOUT ROWID;
+CREATE INDEX individuals_by_fitness ON individuals (job_id, fitness);
+
+CREATE TABLE migrations (
+  job_id INTEGER NOT NULL REFERENCES jobs (id),
+  generation INTEGER NOT NULL,
+  from_island INTEGER NOT NULL,
+  to_island INTEGER NOT NULL,
+  individual_id INTEGER NOT NULL,
+  replaced_id INTEGER NOT NULL
+);
+CREATE INDEX migrations_by_generation ON migrations (job_id, generation);
+
+CREATE TABLE workers (
+  id TEXT PRIMARY KEY,
+  address TEXT NOT NULL,
+  threads INTEGER NOT NULL,
+  connected_at INTEGER NOT NULL,
+  last_seen INTEGER NOT NULL
+);
+
+CREATE TABLE evaluation_attempts (
+  job_id INTEGER NOT NULL REFERENCES jobs (id),
+  task_id INTEGER NOT NULL,
+  attempt INTEGER NOT NULL,
+  worker_id TEXT NOT NULL REFERENCES workers (id),
+  started_at INTEGER NOT NULL,
+  finished_at INTEGER,
+  outcome TEXT NOT NULL
+    CHECK (outcome IN ('PENDING', 'OK', 'ERROR', 'DEADLINE', 'DISCONNECTED', 'LATE')),
+  PRIMARY KEY (job_id, task_id, attempt)
+);
+)sql",
+};
+
+}  // namespace
+
+absl::Status Migrate(sqlite::Database& db) {
+  absl::StatusOr<int64_t> version = db.QueryInt64("PRAGMA user_version");
+  if (!version.ok()) return version.status();
+  if (*version > kSchemaVersion) {
+    return absl::FailedPreconditionError(absl::StrCat("the database has schema version ", *version,
+                                                      ", newer than this pumatune's ",
+                                                      kSchemaVersion));
+  }
+  for (int64_t next = *version + 1; next <= kSchemaVersion; ++next) {
+    absl::StatusOr<sqlite::Transaction> transaction = sqlite::Transaction::Begin(db);
+    if (!transaction.ok()) return transaction.status();
+    if (absl::Status status = db.Exec(kMigrations[next - 1]); !status.ok()) return status;
+    if (absl::Status status = db.Exec(absl::StrCat("PRAGMA user_version = ", next)); !status.ok()) {
+      return status;
+    }
+    if (absl::Status status = transaction->Commit(); !status.ok()) return status;
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace pumatune::store
