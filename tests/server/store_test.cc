@@ -1,0 +1,335 @@
+// JobStore against a real SQLite file in a temporary directory.
+#include <unistd.h>
+
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gtest/gtest.h"
+#include "server/store/job_store.h"
+#include "server/store/schema.h"
+#include "server/store/sqlite/database.h"
+
+namespace pumatune::store {
+namespace {
+
+class StoreTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("pumatune_store_test_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+    path_ = (dir_ / "pumatune.db").string();
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+
+  std::unique_ptr<JobStore> OpenStore() {
+    absl::StatusOr<std::unique_ptr<JobStore>> store = JobStore::Open(path_);
+    EXPECT_TRUE(store.ok()) << store.status();
+    return store.ok() ? *std::move(store) : nullptr;
+  }
+
+  std::filesystem::path dir_;
+  std::string path_;
+};
+
+v1::JobSpec Spec(const std::string& name, uint64_t seed) {
+  v1::JobSpec spec;
+  spec.set_name(name);
+  spec.set_seed(seed);
+  spec.mutable_benchmark()->set_function(v1::BENCHMARK_FUNCTION_RASTRIGIN);
+  spec.mutable_benchmark()->set_dimension(3);
+  spec.mutable_ga()->set_islands(2);
+  return spec;
+}
+
+// Two islands of two individuals of 3 genes, with values that only a bit-exact store keeps.
+struct Generation {
+  v1::GenerationRecord record;
+  std::vector<v1::Individual> individuals;
+};
+
+Generation MakeGeneration(int64_t job_id, uint32_t g) {
+  Generation out;
+  out.record.set_job_id(job_id);
+  out.record.set_generation(g);
+  for (uint32_t island = 0; island < 2; ++island) {
+    v1::IslandStats& stats = *out.record.add_islands();
+    stats.set_island(island);
+    stats.set_best(0.1 + g);
+    stats.set_mean(1.0 / 3.0 + g);
+    stats.set_worst(std::nextafter(2.0, 3.0) + g);
+    stats.set_std(std::sqrt(2.0));
+    stats.set_evaluations(island == 0 ? 2 : 1);
+    stats.set_wall_time_s(0.25);
+    for (uint32_t slot = 0; slot < 2; ++slot) {
+      v1::Individual& individual = out.individuals.emplace_back();
+      individual.set_id((uint64_t{island} << 48) | (uint64_t{g} << 24) | slot);
+      individual.set_island(island);
+      individual.set_slot(slot);
+      individual.set_generation(g);
+      for (double gene : {-0.0, std::numeric_limits<double>::denorm_min(), 1.0 / 7.0}) {
+        individual.add_genome(gene + island + slot);
+      }
+      individual.set_fitness(std::ldexp(1.0, -40) * (1 + slot) + island + g);
+      individual.add_diagnostics(std::numeric_limits<double>::infinity());
+      individual.add_diagnostics(M_PI);
+    }
+  }
+  if (g > 0) {
+    v1::MigrationRecord& migration = *out.record.add_migrations();
+    migration.set_generation(g);
+    migration.set_from_island(0);
+    migration.set_to_island(1);
+    migration.set_individual_id(out.individuals[0].id());
+    migration.set_replaced_id(out.individuals[3].id());
+  }
+  out.record.set_evaluations(3);
+  return out;
+}
+
+v1::JobEvent Event(const std::string& message) {
+  v1::JobEvent event;
+  event.set_kind(v1::JOB_EVENT_KIND_GENERATION);
+  event.set_message(message);
+  return event;
+}
+
+void ExpectBitEqual(const google::protobuf::RepeatedField<double>& a,
+                    const google::protobuf::RepeatedField<double>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (int i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(std::bit_cast<uint64_t>(a[i]), std::bit_cast<uint64_t>(b[i])) << "at " << i;
+  }
+}
+
+int64_t Count(const std::string& path, const std::string& table) {
+  absl::StatusOr<sqlite::Database> db = sqlite::Database::Open(path);
+  EXPECT_TRUE(db.ok()) << db.status();
+  absl::StatusOr<int64_t> n = db->QueryInt64("SELECT COUNT(*) FROM " + table);
+  EXPECT_TRUE(n.ok()) << n.status();
+  return n.value_or(-1);
+}
+
+TEST_F(StoreTest, MigratesAnEmptyFileAndSetsItsConnection) {
+  std::unique_ptr<JobStore> store = OpenStore();
+  ASSERT_NE(store, nullptr);
+  absl::StatusOr<StoreSettings> settings = store->Settings();
+  ASSERT_TRUE(settings.ok()) << settings.status();
+  EXPECT_EQ(settings->user_version, kSchemaVersion);
+  EXPECT_EQ(settings->journal_mode, "wal");
+  EXPECT_TRUE(settings->foreign_keys);
+  EXPECT_GT(settings->busy_timeout_ms, 0);
+}
+
+TEST_F(StoreTest, RefusesAFileFromANewerSchema) {
+  {
+    absl::StatusOr<sqlite::Database> db = sqlite::Database::Open(path_);
+    ASSERT_TRUE(db.ok());
+    ASSERT_TRUE(db->Exec("PRAGMA user_version = " + std::to_string(kSchemaVersion + 1)).ok());
+  }
+  absl::StatusOr<std::unique_ptr<JobStore>> store = JobStore::Open(path_);
+  EXPECT_EQ(store.status().code(), absl::StatusCode::kFailedPrecondition);
+}
+
+TEST_F(StoreTest, CreatesGetsAndPagesJobsNewestFirst) {
+  std::unique_ptr<JobStore> store = OpenStore();
+  ASSERT_NE(store, nullptr);
+  std::vector<int64_t> ids;
+  for (int i = 0; i < 5; ++i) {
+    absl::StatusOr<int64_t> id = store->CreateJob(Spec(i % 2 == 0 ? "even" : "odd", 7 + i));
+    ASSERT_TRUE(id.ok()) << id.status();
+    ids.push_back(*id);
+  }
+  absl::StatusOr<v1::Job> job = store->GetJob(ids[1]);
+  ASSERT_TRUE(job.ok()) << job.status();
+  EXPECT_EQ(job->state(), v1::JOB_STATE_QUEUED);
+  EXPECT_EQ(job->spec().SerializeAsString(), Spec("odd", 8).SerializeAsString());
+  EXPECT_FALSE(job->has_generation());
+  EXPECT_GT(job->created_at().seconds(), 0);
+  EXPECT_EQ(store->GetJob(999).status().code(), absl::StatusCode::kNotFound);
+
+  std::vector<int64_t> seen;
+  PageRequest page{.page_size = 2, .page_token = ""};
+  for (int pages = 0;; ++pages) {
+    ASSERT_LT(pages, 3);
+    absl::StatusOr<JobPage> result = store->ListJobs({}, page);
+    ASSERT_TRUE(result.ok()) << result.status();
+    for (const v1::Job& j : result->jobs) seen.push_back(j.id());
+    if (result->next_page_token.empty()) break;
+    page.page_token = result->next_page_token;
+  }
+  EXPECT_EQ(seen, (std::vector<int64_t>{ids[4], ids[3], ids[2], ids[1], ids[0]}));
+
+  absl::StatusOr<JobPage> even = store->ListJobs({.state = {}, .name = "even"}, {});
+  ASSERT_TRUE(even.ok());
+  ASSERT_EQ(even->jobs.size(), 3u);
+  EXPECT_TRUE(even->next_page_token.empty());
+
+  ASSERT_TRUE(store->SetState(ids[0], v1::JOB_STATE_RUNNING, "").ok());
+  absl::StatusOr<JobPage> running =
+      store->ListJobs({.state = v1::JOB_STATE_RUNNING, .name = ""}, {});
+  ASSERT_TRUE(running.ok());
+  ASSERT_EQ(running->jobs.size(), 1u);
+  EXPECT_EQ(running->jobs[0].id(), ids[0]);
+
+  EXPECT_EQ(store->ListJobs({}, {.page_size = 1001, .page_token = ""}).status().code(),
+            absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(store->ListJobs({}, {.page_size = 1, .page_token = "x"}).status().code(),
+            absl::StatusCode::kInvalidArgument);
+}
+
+TEST_F(StoreTest, StateTransitionsAreCheckedAndLogged) {
+  std::unique_ptr<JobStore> store = OpenStore();
+  ASSERT_NE(store, nullptr);
+  absl::StatusOr<int64_t> id = store->CreateJob(Spec("job", 1));
+  ASSERT_TRUE(id.ok());
+  EXPECT_EQ(store->SetState(*id, v1::JOB_STATE_SUCCEEDED, "").code(),
+            absl::StatusCode::kFailedPrecondition);
+  ASSERT_TRUE(store->SetState(*id, v1::JOB_STATE_RUNNING, "").ok());
+  ASSERT_TRUE(store->SetState(*id, v1::JOB_STATE_FAILED, "worker said no").ok());
+  EXPECT_EQ(store->SetState(*id, v1::JOB_STATE_RUNNING, "").code(),
+            absl::StatusCode::kFailedPrecondition);
+  EXPECT_EQ(store->SetState(999, v1::JOB_STATE_RUNNING, "").code(), absl::StatusCode::kNotFound);
+  absl::StatusOr<v1::Job> job = store->GetJob(*id);
+  ASSERT_TRUE(job.ok());
+  EXPECT_EQ(job->state(), v1::JOB_STATE_FAILED);
+  EXPECT_EQ(job->reason(), "worker said no");
+  store.reset();
+  EXPECT_EQ(Count(path_, "job_events"), 3);  // QUEUED, RUNNING, FAILED.
+}
+
+TEST_F(StoreTest, CommitsAndLoadsGenerationsBitExactly) {
+  std::unique_ptr<JobStore> store = OpenStore();
+  ASSERT_NE(store, nullptr);
+  absl::StatusOr<int64_t> id = store->CreateJob(Spec("job", 1));
+  ASSERT_TRUE(id.ok());
+  ASSERT_TRUE(store->SetState(*id, v1::JOB_STATE_RUNNING, "").ok());
+  absl::StatusOr<std::optional<int>> last = store->LastCommittedGeneration(*id);
+  ASSERT_TRUE(last.ok());
+  EXPECT_FALSE(last->has_value());
+
+  std::vector<Generation> generations;
+  for (uint32_t g = 0; g < 3; ++g) {
+    generations.push_back(MakeGeneration(*id, g));
+    const v1::JobEvent events[] = {Event("generation " + std::to_string(g))};
+    absl::Status status =
+        store->CommitGeneration(generations[g].record, generations[g].individuals, events);
+    ASSERT_TRUE(status.ok()) << status;
+  }
+  last = store->LastCommittedGeneration(*id);
+  ASSERT_TRUE(last.ok());
+  EXPECT_EQ(*last, 2);
+
+  absl::StatusOr<StoredGeneration> loaded = store->LoadGeneration(*id, 1);
+  ASSERT_TRUE(loaded.ok()) << loaded.status();
+  EXPECT_EQ(loaded->record.SerializeAsString(), generations[1].record.SerializeAsString());
+  ASSERT_EQ(loaded->individuals.size(), generations[1].individuals.size());
+  for (size_t i = 0; i < loaded->individuals.size(); ++i) {
+    const v1::Individual& a = loaded->individuals[i];
+    const v1::Individual& b = generations[1].individuals[i];
+    EXPECT_EQ(a.id(), b.id());
+    EXPECT_EQ(a.island(), b.island());
+    EXPECT_EQ(a.slot(), b.slot());
+    EXPECT_EQ(std::bit_cast<uint64_t>(a.fitness()), std::bit_cast<uint64_t>(b.fitness()));
+    ExpectBitEqual(a.genome(), b.genome());
+    ExpectBitEqual(a.diagnostics(), b.diagnostics());
+  }
+  EXPECT_EQ(store->LoadGeneration(*id, 3).status().code(), absl::StatusCode::kNotFound);
+
+  absl::StatusOr<std::vector<v1::GenerationRecord>> history = store->GetGenerations(*id);
+  ASSERT_TRUE(history.ok());
+  ASSERT_EQ(history->size(), 3u);
+  for (uint32_t g = 0; g < 3; ++g) {
+    EXPECT_EQ((*history)[g].SerializeAsString(), generations[g].record.SerializeAsString());
+  }
+
+  absl::StatusOr<v1::Job> job = store->GetJob(*id);
+  ASSERT_TRUE(job.ok());
+  EXPECT_EQ(job->generation(), 2u);
+  EXPECT_EQ(job->best_fitness(), generations[0].individuals[0].fitness());
+  ExpectBitEqual(job->best_genome(), generations[0].individuals[0].genome());
+}
+
+TEST_F(StoreTest, AFailedCommitChangesNothing) {
+  std::unique_ptr<JobStore> store = OpenStore();
+  ASSERT_NE(store, nullptr);
+  absl::StatusOr<int64_t> id = store->CreateJob(Spec("job", 1));
+  ASSERT_TRUE(id.ok());
+  Generation g0 = MakeGeneration(*id, 0);
+  const v1::JobEvent events[] = {Event("generation 0")};
+  ASSERT_TRUE(store->CommitGeneration(g0.record, g0.individuals, events).ok());
+
+  // The same generation again.
+  EXPECT_EQ(store->CommitGeneration(g0.record, g0.individuals, events).code(),
+            absl::StatusCode::kAlreadyExists);
+  // A gap.
+  Generation g2 = MakeGeneration(*id, 2);
+  EXPECT_EQ(store->CommitGeneration(g2.record, g2.individuals, events).code(),
+            absl::StatusCode::kFailedPrecondition);
+  // Generation 1 failing half-way: its last individual takes a slot already written.
+  Generation g1 = MakeGeneration(*id, 1);
+  g1.individuals.back().set_slot(0);
+  absl::Status status = store->CommitGeneration(g1.record, g1.individuals, events);
+  EXPECT_EQ(status.code(), absl::StatusCode::kAlreadyExists) << status;
+  // An unknown job, and malformed input.
+  Generation orphan = MakeGeneration(999, 0);
+  EXPECT_EQ(store->CommitGeneration(orphan.record, orphan.individuals, events).code(),
+            absl::StatusCode::kNotFound);
+  g1 = MakeGeneration(*id, 1);
+  g1.individuals[0].set_island(2);
+  EXPECT_EQ(store->CommitGeneration(g1.record, g1.individuals, events).code(),
+            absl::StatusCode::kInvalidArgument);
+
+  absl::StatusOr<std::optional<int>> last = store->LastCommittedGeneration(*id);
+  ASSERT_TRUE(last.ok());
+  EXPECT_EQ(*last, 0);
+  store.reset();
+  EXPECT_EQ(Count(path_, "generations"), 2);
+  EXPECT_EQ(Count(path_, "individuals"), 4);
+  EXPECT_EQ(Count(path_, "migrations"), 0);
+  EXPECT_EQ(Count(path_, "job_events"), 2);  // QUEUED and generation 0.
+}
+
+TEST_F(StoreTest, ReopeningKeepsEverything) {
+  int64_t running = 0, queued = 0;
+  Generation g0;
+  {
+    std::unique_ptr<JobStore> store = OpenStore();
+    ASSERT_NE(store, nullptr);
+    running = store->CreateJob(Spec("running", 1)).value();
+    queued = store->CreateJob(Spec("queued", 2)).value();
+    const int64_t done = store->CreateJob(Spec("done", 3)).value();
+    ASSERT_TRUE(store->SetState(running, v1::JOB_STATE_RUNNING, "").ok());
+    ASSERT_TRUE(store->SetState(done, v1::JOB_STATE_CANCELLED, "by test").ok());
+    g0 = MakeGeneration(running, 0);
+    ASSERT_TRUE(store->CommitGeneration(g0.record, g0.individuals, {}).ok());
+  }
+  std::unique_ptr<JobStore> store = OpenStore();
+  ASSERT_NE(store, nullptr);
+  absl::StatusOr<std::vector<v1::Job>> unfinished = store->UnfinishedJobs();
+  ASSERT_TRUE(unfinished.ok());
+  ASSERT_EQ(unfinished->size(), 2u);
+  EXPECT_EQ((*unfinished)[0].id(), running);
+  EXPECT_EQ((*unfinished)[0].state(), v1::JOB_STATE_RUNNING);
+  EXPECT_EQ((*unfinished)[0].generation(), 0u);
+  EXPECT_EQ((*unfinished)[1].id(), queued);
+  EXPECT_EQ((*unfinished)[1].spec().SerializeAsString(), Spec("queued", 2).SerializeAsString());
+  absl::StatusOr<StoredGeneration> loaded = store->LoadGeneration(running, 0);
+  ASSERT_TRUE(loaded.ok());
+  EXPECT_EQ(loaded->record.SerializeAsString(), g0.record.SerializeAsString());
+  EXPECT_EQ(loaded->individuals.size(), 4u);
+  absl::StatusOr<StoreSettings> settings = store->Settings();
+  ASSERT_TRUE(settings.ok());
+  EXPECT_EQ(settings->user_version, kSchemaVersion);
+}
+
+}  // namespace
+}  // namespace pumatune::store
