@@ -38,3 +38,16 @@ add_library(pumatune_worker_service
   service/problem_registry.cc)
 target_include_directories(pumatune_worker_service PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pumatune_worker_service PUBLIC pumatune_sim pumatune_proto)
+target_sources(pumatune_worker_service PRIVATE
+  service/backoff.cc
+  service/task_pool.cc
+  service/worker_options.cc
+  service/stop_signals.cc
+  service/health_server.cc
+  service/session.cc
+  service/worker_client.cc
+  service/run_worker.cc)
+target_link_libraries(pumatune_worker_service PUBLIC gRPC::grpc++ CLI11::CLI11)
+target_compile_definitions(pumatune_worker_service PRIVATE PUMATUNE_VERSION="${PROJECT_VERSION}")
+add_executable(pumatune-worker service/main.cc)
+target_link_libraries(pumatune-worker PRIVATE pumatune_worker_service)

@@ -1,0 +1,14 @@
+// pumatune-worker: evaluates candidates for a pumatune coordinator (SPEC 7 Workers).
+#include "worker/service/run_worker.h"
+#include "worker/service/stop_signals.h"
+#include "worker/service/worker_options.h"
+
+int main(int argc, char** argv) {
+  // Before any thread exists, so that only the signal thread takes SIGTERM and SIGINT.
+  pumatune::worker::BlockStopSignals();
+  pumatune::worker::WorkerOptions options;
+  if (std::optional<int> exit_code = pumatune::worker::ParseWorkerOptions(argc, argv, options)) {
+    return *exit_code;
+  }
+  return pumatune::worker::RunWorker(options);
+}

@@ -1,0 +1,42 @@
+#include "worker/service/run_worker.h"
+
+#include <signal.h>
+#include <string.h>
+
+#include <memory>
+
+#include "absl/strings/str_cat.h"
+#include "worker/service/health_server.h"
+#include "worker/service/log.h"
+#include "worker/service/stop_signals.h"
+#include "worker/service/worker_client.h"
+
+namespace pumatune::worker {
+
+int RunWorker(const WorkerOptions& options) {
+  std::unique_ptr<HealthServer> health;
+  if (!options.health_listen.empty()) {
+    absl::StatusOr<std::unique_ptr<HealthServer>> started =
+        HealthServer::Start(options.health_listen);
+    if (!started.ok()) {
+      Log(started.status().message());
+      return 1;
+    }
+    health = *std::move(started);
+    Log(absl::StrCat("health checking on port ", health->port()));
+  }
+  WorkerClient client(options, [&](bool connected) {
+    if (health) health->SetServing(connected);
+  });
+  StopSignalThread signals([&](int signo) {
+    Log(absl::StrCat(sigdescr_np(signo), ": finishing the work in flight (again to drop it)"));
+    client.Stop();
+  });
+  Log(absl::StrCat("'", options.name, "' dialing ", options.coordinator, " with ", options.threads,
+                   " threads"));
+  client.Run();
+  Log("stopped");
+  return 0;
+}
+
+}  // namespace pumatune::worker

@@ -1,0 +1,44 @@
+// The worker's life: dial the coordinator, hold a Session until the stream ends, then dial again
+// after an exponential backoff (0.1 s doubling to 5 s, jittered by the worker's name), until
+// asked to stop. Works when started before the coordinator and across coordinator restarts.
+#pragma once
+
+#include <condition_variable>
+#include <functional>
+#include <memory>
+#include <mutex>
+
+#include "pumatune/v1/worker.grpc.pb.h"
+#include "worker/service/session.h"
+#include "worker/service/task_pool.h"
+#include "worker/service/worker_options.h"
+
+namespace pumatune::worker {
+
+class WorkerClient {
+ public:
+  // `on_connected(true)` when a coordinator has welcomed the worker, `(false)` when that stream
+  // ends; e.g. for the health status.
+  WorkerClient(const WorkerOptions& options, std::function<void(bool)> on_connected);
+  ~WorkerClient();
+
+  // Blocks until Stop: connects, evaluates, reconnects.
+  void Run();
+
+  // Thread-safe. Takes no new tasks, finishes and answers those received, closes the stream, and
+  // makes Run return. A second call cancels the stream at once, dropping the work in flight.
+  void Stop();
+
+ private:
+  const WorkerOptions& options_;
+  const std::function<void(bool)> on_connected_;
+  std::unique_ptr<v1::WorkerPool::Stub> stub_;
+  TaskPool pool_;
+
+  std::mutex mutex_;
+  std::condition_variable stopped_;
+  int stop_requests_ = 0;
+  Session* session_ = nullptr;  // the current one, while Run holds it
+};
+
+}  // namespace pumatune::worker

@@ -1,0 +1,153 @@
+#include "worker/service/worker_options.h"
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#include "CLI/CLI.hpp"
+#include "absl/status/status.h"
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/string_view.h"
+
+namespace pumatune::worker {
+namespace {
+
+// A flag's raw value and where it came from.
+struct Raw {
+  std::string value;
+  std::string source;  // "" for the command line, else the environment variable
+};
+
+// The flag's value if given, else the variable's if set, else nullopt.
+std::optional<Raw> Lookup(const CLI::App& app, const std::string& flag, const std::string& value,
+                          const char* variable) {
+  if (app.count(flag) > 0) return Raw{value, ""};
+  if (const char* env = std::getenv(variable)) return Raw{env, variable};
+  return std::nullopt;
+}
+
+absl::Status BadValue(const std::string& flag, const Raw& raw, absl::string_view reason) {
+  return absl::InvalidArgumentError(
+      absl::StrCat(flag, ": ", reason, ", got '", raw.value, "'",
+                   raw.source.empty() ? "" : absl::StrCat(" (from ", raw.source, ")")));
+}
+
+// HOST:PORT with a non-empty host and a port in [min_port, 65535]; IPv6 hosts in brackets.
+bool IsHostPort(const std::string& value, int min_port) {
+  const size_t colon = value.rfind(':');
+  if (colon == std::string::npos || colon == 0) return false;
+  int port = 0;
+  return absl::SimpleAtoi(absl::string_view(value).substr(colon + 1), &port) && port >= min_port &&
+         port <= 65535;
+}
+
+// gRPC's metadata values and our names: printable ASCII without spaces.
+bool IsPrintableToken(const std::string& value) {
+  for (char c : value) {
+    if (c < 0x21 || c > 0x7e) return false;
+  }
+  return true;
+}
+
+std::string DefaultName() {
+  char host[256] = {};
+  if (gethostname(host, sizeof(host) - 1) != 0) host[0] = '\0';
+  return absl::StrCat(host[0] ? host : "worker", ":", getpid());
+}
+
+absl::Status Resolve(const CLI::App& app, const WorkerOptions& flags, const std::string& threads,
+                     const std::string& tls_ca, WorkerOptions& options) {
+  if (auto raw = Lookup(app, "--coordinator", flags.coordinator, "PUMATUNE_COORDINATOR")) {
+    // A gRPC target URI ("dns:///host:port", "unix:/path") is passed through as it is.
+    const bool uri = raw->value.find('/') != std::string::npos;
+    if (!uri && !IsHostPort(raw->value, 1)) {
+      return BadValue("--coordinator", *raw, "expected HOST:PORT with a port in [1, 65535]");
+    }
+    options.coordinator = raw->value;
+  }
+  const unsigned cores = std::thread::hardware_concurrency();
+  options.threads = cores == 0 ? 1 : static_cast<int>(std::min<unsigned>(cores, kMaxThreads));
+  if (auto raw = Lookup(app, "--threads", threads, "PUMATUNE_THREADS")) {
+    int n = 0;
+    if (!absl::SimpleAtoi(raw->value, &n) || n < 1 || n > kMaxThreads) {
+      return BadValue("--threads", *raw,
+                      absl::StrCat("expected an integer in [1, ", kMaxThreads, "]"));
+    }
+    options.threads = n;
+  }
+  if (auto raw = Lookup(app, "--token", flags.token, "PUMATUNE_TOKEN")) {
+    if (!IsPrintableToken(raw->value)) {
+      return BadValue("--token", {"…", raw->source}, "expected printable ASCII without spaces");
+    }
+    options.token = raw->value;
+  }
+  if (auto raw = Lookup(app, "--health-listen", flags.health_listen, "PUMATUNE_HEALTH_LISTEN")) {
+    if (!raw->value.empty() && !IsHostPort(raw->value, 0)) {
+      return BadValue("--health-listen", *raw,
+                      "expected HOST:PORT with a port in [0, 65535], or empty for none");
+    }
+    options.health_listen = raw->value;
+  }
+  options.name = DefaultName();
+  if (auto raw = Lookup(app, "--name", flags.name, "PUMATUNE_WORKER_NAME")) {
+    if (raw->value.empty() || !IsPrintableToken(raw->value)) {
+      return BadValue("--name", *raw, "expected non-empty printable ASCII without spaces");
+    }
+    options.name = raw->value;
+  }
+  if (auto raw = Lookup(app, "--tls-ca", tls_ca, "PUMATUNE_TLS_CA"); raw && !raw->value.empty()) {
+    std::ifstream in(raw->value);
+    std::stringstream pem;
+    pem << in.rdbuf();
+    if (!in || pem.str().empty()) {
+      return BadValue("--tls-ca", *raw, "expected a readable PEM file of root certificates");
+    }
+    options.tls_ca_pem = pem.str();
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+std::optional<int> ParseWorkerOptions(int argc, char** argv, WorkerOptions& options) {
+  CLI::App app(
+      "Evaluates candidates for a pumatune coordinator: dials its WorkerPool, announces "
+      "its threads, evaluates the batches it receives and returns their results.",
+      "pumatune-worker");
+  app.set_version_flag("--version", PUMATUNE_VERSION);
+  WorkerOptions flags;
+  std::string threads, tls_ca;
+  app.add_option("--coordinator", flags.coordinator,
+                 "HOST:PORT of the coordinator's worker service [env PUMATUNE_COORDINATOR, "
+                 "default 127.0.0.1:50052]");
+  app.add_option("--threads", threads,
+                 "Evaluations at once [env PUMATUNE_THREADS, default one per core]");
+  app.add_option("--token", flags.token,
+                 "Shared token, sent as 'authorization: Bearer TOKEN' [env PUMATUNE_TOKEN]");
+  app.add_option("--health-listen", flags.health_listen,
+                 "HOST:PORT for gRPC health checking, SERVING while connected; empty: off "
+                 "[env PUMATUNE_HEALTH_LISTEN]");
+  app.add_option("--name", flags.name,
+                 "This worker's name in logs and in the coordinator's [env PUMATUNE_WORKER_NAME, "
+                 "default hostname:pid]");
+  app.add_option("--tls-ca", tls_ca,
+                 "PEM root certificates: dial with TLS [env PUMATUNE_TLS_CA; default insecure]");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  if (absl::Status status = Resolve(app, flags, threads, tls_ca, options); !status.ok()) {
+    std::cerr << "pumatune-worker: " << status.message() << "\n";
+    return 2;
+  }
+  return std::nullopt;
+}
+
+}  // namespace pumatune::worker
