@@ -123,6 +123,8 @@ enum Query : int {
   kSelectGenerations,
   kSelectMigrations,
   kSelectIndividuals,
+  kUpsertWorker,
+  kInsertAttempt,
   kQueryCount,
 };
 
@@ -160,7 +162,8 @@ struct JobStore::Statements {
         "SELECT ?1, COALESCE(MAX(seq), 0) + 1, ?2, ?3, ?4, ?5 FROM job_events WHERE job_id = ?1",
         // kInsertGeneration
         "INSERT INTO generations (job_id, generation, island, best, mean, worst, std, "
-        "evaluations, wall_time_s) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)",
+        "evaluations, wall_time_s, best_before_migration, step_size) "
+        "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)",
         // kInsertIndividual
         "INSERT INTO individuals (job_id, generation, island, slot, id, genome, fitness, "
         "diagnostics) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)",
@@ -170,8 +173,9 @@ struct JobStore::Statements {
         // kTouchJob
         "UPDATE jobs SET updated_at = ?2 WHERE id = ?1",
         // kSelectGenerations
-        "SELECT generation, island, best, mean, worst, std, evaluations, wall_time_s "
-        "FROM generations WHERE job_id = ?1 AND (?2 IS NULL OR generation = ?2) "
+        "SELECT generation, island, best, mean, worst, std, evaluations, wall_time_s, "
+        "best_before_migration, step_size FROM generations WHERE job_id = ?1 AND (?2 IS NULL OR "
+        "generation = ?2) "
         "ORDER BY generation, island",
         // kSelectMigrations
         "SELECT generation, from_island, to_island, individual_id, replaced_id FROM migrations "
@@ -179,6 +183,12 @@ struct JobStore::Statements {
         // kSelectIndividuals
         "SELECT island, slot, id, genome, fitness, diagnostics FROM individuals "
         "WHERE job_id = ?1 AND generation = ?2 ORDER BY island, slot",
+        // kUpsertWorker
+        "INSERT INTO workers (id, address, threads, connected_at, last_seen) "
+        "VALUES (?1, ?2, ?3, ?4, ?4) ON CONFLICT (id) DO UPDATE SET last_seen = ?4",
+        // kInsertAttempt: a late answer replaces the row of the attempt it answers.
+        "INSERT OR REPLACE INTO evaluation_attempts (job_id, task_id, attempt, worker_id, "
+        "started_at, finished_at, outcome) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)",
     };
     auto statements = std::make_unique<Statements>();
     for (const std::string& text : sql) {
@@ -287,7 +297,8 @@ absl::Status JobStore::SetState(int64_t job_id, v1::JobState state, absl::string
 
 absl::Status JobStore::CommitGeneration(const v1::GenerationRecord& record,
                                         absl::Span<const v1::Individual> individuals,
-                                        absl::Span<const v1::JobEvent> events) {
+                                        absl::Span<const v1::JobEvent> events,
+                                        absl::Span<const AttemptRow> attempts) {
   if (absl::Status status = ValidateCommit(record, individuals); !status.ok()) return status;
   const int64_t job_id = record.job_id();
   const int64_t generation = record.generation();
@@ -324,6 +335,8 @@ absl::Status JobStore::CommitGeneration(const v1::GenerationRecord& record,
                                   .Bind(7, island.std())
                                   .Bind(8, static_cast<int64_t>(island.evaluations()))
                                   .Bind(9, island.wall_time_s())
+                                  .Bind(10, island.best_before_migration())
+                                  .Bind(11, island.step_size())
                                   .Run();
         !status.ok()) {
       return status;
@@ -359,6 +372,21 @@ absl::Status JobStore::CommitGeneration(const v1::GenerationRecord& record,
       return status;
     }
   }
+  for (const AttemptRow& a : attempts) {
+    Statement& insert = (*statements_)[kInsertAttempt];
+    Statement::Scope scope(insert);
+    if (absl::Status status = insert.Bind(1, a.job_id)
+                                  .Bind(2, static_cast<int64_t>(a.task_id))
+                                  .Bind(3, static_cast<int64_t>(a.attempt))
+                                  .BindText(4, a.worker_id)
+                                  .Bind(5, absl::ToUnixMillis(a.started_at))
+                                  .Bind(6, absl::ToUnixMillis(a.finished_at))
+                                  .BindText(7, a.outcome)
+                                  .Run();
+        !status.ok()) {
+      return status;
+    }
+  }
   const int64_t now = NowMs();
   for (const v1::JobEvent& event : events) {
     if (absl::Status status = AppendEvent(job_id, now, event); !status.ok()) return status;
@@ -371,6 +399,18 @@ absl::Status JobStore::CommitGeneration(const v1::GenerationRecord& record,
     }
   }
   return transaction->Commit();
+}
+
+absl::Status JobStore::RecordWorker(const std::string& worker_id, const std::string& address,
+                                    int threads, absl::Time time) {
+  absl::MutexLock lock(&mu_);
+  Statement& upsert = (*statements_)[kUpsertWorker];
+  Statement::Scope scope(upsert);
+  return upsert.BindText(1, worker_id)
+      .BindText(2, address)
+      .Bind(3, static_cast<int64_t>(threads))
+      .Bind(4, absl::ToUnixMillis(time))
+      .Run();
 }
 
 absl::StatusOr<std::optional<int>> JobStore::LastCommittedGeneration(int64_t job_id) {
@@ -563,6 +603,8 @@ absl::StatusOr<std::vector<v1::GenerationRecord>> JobStore::ReadGenerations(
       island.set_std(select.ColumnDouble(5));
       island.set_evaluations(static_cast<uint32_t>(select.ColumnInt64(6)));
       island.set_wall_time_s(select.ColumnDouble(7));
+      island.set_best_before_migration(select.ColumnDouble(8));
+      island.set_step_size(select.ColumnDouble(9));
       record.set_evaluations(record.evaluations() + island.evaluations());
     }
   }

@@ -12,6 +12,7 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "absl/synchronization/mutex.h"
+#include "absl/time/time.h"
 #include "absl/types/span.h"
 #include "pumatune/v1/ga.pb.h"
 #include "pumatune/v1/job.pb.h"
@@ -40,6 +41,18 @@ struct JobPage {
 struct StoredGeneration {
   v1::GenerationRecord record;
   std::vector<v1::Individual> individuals;
+};
+
+// One dispatch of one task, for the evaluation_attempts table. outcome is one of OK, ERROR,
+// DEADLINE, DISCONNECTED, LATE; a LATE row replaces the row of the attempt it answers.
+struct AttemptRow {
+  int64_t job_id = 0;
+  uint64_t task_id = 0;
+  uint32_t attempt = 0;
+  std::string worker_id;  // of a worker recorded with RecordWorker
+  absl::Time started_at;
+  absl::Time finished_at;
+  std::string outcome;
 };
 
 // The connection's settings, as SQLite reports them.
@@ -85,9 +98,15 @@ class JobStore {
   // individuals (generation == record.generation, island < islands), and `events` (their kind,
   // message and state; the store numbers and stamps them). The generation must be the job's next:
   // 0, then the last committed + 1. ALREADY_EXISTS, changing nothing, for one committed before.
+  // The evaluation attempts that led to it go into the same transaction.
   absl::Status CommitGeneration(const v1::GenerationRecord& record,
                                 absl::Span<const v1::Individual> individuals,
-                                absl::Span<const v1::JobEvent> events);
+                                absl::Span<const v1::JobEvent> events,
+                                absl::Span<const AttemptRow> attempts = {});
+
+  // A worker that connected at `time`, or was seen again then (last_seen).
+  absl::Status RecordWorker(const std::string& worker_id, const std::string& address, int threads,
+                            absl::Time time);
 
   // Nullopt before generation 0 is committed.
   absl::StatusOr<std::optional<int>> LastCommittedGeneration(int64_t job_id);

@@ -50,6 +50,8 @@ CREATE TABLE generations (
   std REAL NOT NULL,
   evaluations INTEGER NOT NULL,
   wall_time_s REAL NOT NULL,
+  best_before_migration REAL NOT NULL,
+  step_size REAL NOT NULL,
   PRIMARY KEY (job_id, generation, island)
 ) WITHOUT ROWID;
 

@@ -69,6 +69,8 @@ Generation MakeGeneration(int64_t job_id, uint32_t g) {
     stats.set_std(std::sqrt(2.0));
     stats.set_evaluations(island == 0 ? 2 : 1);
     stats.set_wall_time_s(0.25);
+    stats.set_best_before_migration(std::nextafter(0.1 + g, 1.0));
+    stats.set_step_size(0.25 * (island + 1));
     for (uint32_t slot = 0; slot < 2; ++slot) {
       v1::Individual& individual = out.individuals.emplace_back();
       individual.set_id((uint64_t{island} << 48) | (uint64_t{g} << 24) | slot);
@@ -329,6 +331,42 @@ TEST_F(StoreTest, ReopeningKeepsEverything) {
   absl::StatusOr<StoreSettings> settings = store->Settings();
   ASSERT_TRUE(settings.ok());
   EXPECT_EQ(settings->user_version, kSchemaVersion);
+}
+
+TEST_F(StoreTest, ResumeStateRoundTrips) {
+  std::unique_ptr<JobStore> store = OpenStore();
+  const int64_t id = *store->CreateJob(Spec("resume", 1));
+  const Generation g0 = MakeGeneration(id, 0);
+  ASSERT_TRUE(store->CommitGeneration(g0.record, g0.individuals, {}).ok());
+  const StoredGeneration loaded = *store->LoadGeneration(id, 0);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_EQ(std::bit_cast<uint64_t>(loaded.record.islands(k).best_before_migration()),
+              std::bit_cast<uint64_t>(g0.record.islands(k).best_before_migration()));
+    EXPECT_EQ(loaded.record.islands(k).step_size(), g0.record.islands(k).step_size());
+  }
+}
+
+TEST_F(StoreTest, AttemptsGoInWithTheirGenerationAndLateAnswersReplaceTheirRow) {
+  std::unique_ptr<JobStore> store = OpenStore();
+  const int64_t id = *store->CreateJob(Spec("attempts", 1));
+  const absl::Time t = absl::FromUnixSeconds(1700000000);
+  ASSERT_TRUE(store->RecordWorker("w1@ipv4:127.0.0.1:1", "ipv4:127.0.0.1:1", 2, t).ok());
+  ASSERT_TRUE(store->RecordWorker("w1@ipv4:127.0.0.1:1", "ipv4:127.0.0.1:1", 2, t).ok());
+  const Generation g0 = MakeGeneration(id, 0);
+  const std::vector<AttemptRow> attempts = {
+      {id, 1, 1, "w1@ipv4:127.0.0.1:1", t, t, "OK"},
+      {id, 2, 1, "w1@ipv4:127.0.0.1:1", t, t, "DEADLINE"},
+      {id, 2, 2, "w1@ipv4:127.0.0.1:1", t, t, "OK"},
+      {id, 2, 1, "w1@ipv4:127.0.0.1:1", t, t + absl::Seconds(1), "LATE"},
+  };
+  ASSERT_TRUE(store->CommitGeneration(g0.record, g0.individuals, {}, attempts).ok());
+  EXPECT_EQ(Count(path_, "workers"), 1);
+  EXPECT_EQ(Count(path_, "evaluation_attempts"), 3);
+  // An attempt by an unknown worker fails the whole commit.
+  const Generation g1 = MakeGeneration(id, 1);
+  const std::vector<AttemptRow> orphan = {{id, 3, 1, "nobody", t, t, "OK"}};
+  EXPECT_FALSE(store->CommitGeneration(g1.record, g1.individuals, {}, orphan).ok());
+  EXPECT_EQ(*store->LastCommittedGeneration(id), std::optional<int>(0));
 }
 
 }  // namespace
