@@ -18,3 +18,5 @@ pumatune_add_test(service_flags_test SOURCES service_flags_test.cc LABELS cli)
 target_compile_definitions(service_flags_test PRIVATE
   PUMATUNE_WORKER_BINARY="$<TARGET_FILE:pumatune-worker>")
 add_dependencies(service_flags_test pumatune-worker)
+pumatune_add_test(service_worker_client_test SOURCES service_worker_client_test.cc
+                  LIBS pumatune_worker_service)

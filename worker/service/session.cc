@@ -133,8 +133,7 @@ SessionEnd Session::Run(const std::function<void(const v1::Welcome&)>& on_welcom
     s.closed = true;
   }
   s.changed.notify_all();
-  // Unblocks a writer stuck on a stream that broke; a no-op on a call that has ended.
-  s.context.TryCancel();
+  // The call has ended, so a write in progress fails at once.
   writer.join();
   if (ignored > 0) Log(absl::StrCat("left ", ignored, " tasks received while draining"));
   end.status = s.stream->Finish();
