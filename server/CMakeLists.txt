@@ -1,3 +1,5 @@
 add_subdirectory(ga)
 add_subdirectory(store)
 add_subdirectory(pool)
+add_subdirectory(jobs)
+add_subdirectory(service)

@@ -1,0 +1,111 @@
+#include "server/jobs/engine_state.h"
+
+#include <algorithm>
+
+#include "absl/strings/str_format.h"
+
+namespace pumatune::server {
+
+GenerationRows ToRows(int64_t job_id, const ga::GenerationEvent& event, const ga::State& state,
+                      int n_genes) {
+  GenerationRows rows;
+  v1::GenerationRecord& record = rows.record;
+  record.set_job_id(job_id);
+  record.set_generation(event.generation);
+  record.set_evaluations(event.evaluations);
+  for (size_t k = 0; k < state.islands.size(); ++k) {
+    const ga::IslandState& island = state.islands[k];
+    const ga::IslandStats& stats = event.islands[k];
+    v1::IslandStats* s = record.add_islands();
+    s->set_island(k);
+    s->set_best(stats.best);
+    s->set_mean(stats.mean);
+    s->set_worst(stats.worst);
+    s->set_std(stats.std);
+    s->set_evaluations(stats.evaluations);
+    s->set_wall_time_s(absl::ToDoubleSeconds(event.time));
+    s->set_best_before_migration(island.best_history.back());
+    s->set_step_size(island.step_size);
+    for (size_t slot = 0; slot < island.scores.size(); ++slot) {
+      v1::Individual& ind = rows.individuals.emplace_back();
+      ind.set_id(island.ids[slot]);
+      ind.set_island(k);
+      ind.set_slot(slot);
+      ind.set_generation(event.generation);
+      ind.mutable_genome()->Add(island.genomes.begin() + slot * n_genes,
+                                island.genomes.begin() + (slot + 1) * n_genes);
+      ind.set_fitness(island.scores[slot]);
+      ind.mutable_diagnostics()->Add(island.diagnostics[slot].begin(),
+                                     island.diagnostics[slot].end());
+    }
+  }
+  for (const ga::Migration& m : state.migrations) {
+    v1::MigrationRecord* r = record.add_migrations();
+    r->set_generation(m.generation);
+    r->set_from_island(m.from_island);
+    r->set_to_island(m.to_island);
+    r->set_individual_id(m.individual_id);
+    r->set_replaced_id(m.replaced_id);
+  }
+  return rows;
+}
+
+absl::StatusOr<ga::State> FromRows(const ga::Options& options, int n_genes,
+                                   absl::Span<const v1::GenerationRecord> records,
+                                   absl::Span<const v1::Individual> individuals) {
+  if (records.empty()) return absl::InvalidArgumentError("resume: no committed generation");
+  const int K = options.islands, N = options.population_size;
+  ga::State state;
+  state.seed = options.seed;
+  state.generation = static_cast<int>(records.back().generation());
+  state.islands.resize(K);
+  for (ga::IslandState& island : state.islands) {
+    island.genomes.resize(static_cast<size_t>(N) * n_genes);
+    island.scores.resize(N);
+    island.ids.resize(N);
+    island.diagnostics.resize(N);
+  }
+  for (size_t g = 0; g < records.size(); ++g) {
+    const v1::GenerationRecord& r = records[g];
+    if (r.generation() != g || r.islands_size() != K) {
+      return absl::DataLossError(
+          absl::StrFormat("resume: generation %d is stored as %d with %d islands", g,
+                          r.generation(), r.islands_size()));
+    }
+    double best = r.islands(0).best_before_migration();
+    for (int k = 0; k < K; ++k) {
+      state.islands[k].best_history.push_back(r.islands(k).best_before_migration());
+      best = std::min(best, r.islands(k).best_before_migration());
+    }
+    state.best_history.push_back(best);
+    state.evaluations += static_cast<int64_t>(r.evaluations());
+    state.elapsed += absl::Seconds(r.islands(0).wall_time_s());
+  }
+  for (int k = 0; k < K; ++k) state.islands[k].step_size = records.back().islands(k).step_size();
+  if (individuals.size() != static_cast<size_t>(K) * N) {
+    return absl::DataLossError(absl::StrFormat("resume: generation %d has %d individuals, not %d",
+                                               state.generation, individuals.size(), K * N));
+  }
+  for (const v1::Individual& ind : individuals) {
+    if (ind.island() >= static_cast<uint32_t>(K) || ind.slot() >= static_cast<uint32_t>(N) ||
+        ind.genome_size() != n_genes) {
+      return absl::DataLossError(
+          absl::StrFormat("resume: individual %d does not fit island %d slot %d", ind.id(),
+                          ind.island(), ind.slot()));
+    }
+    ga::IslandState& island = state.islands[ind.island()];
+    std::copy(ind.genome().begin(), ind.genome().end(),
+              island.genomes.begin() + static_cast<size_t>(ind.slot()) * n_genes);
+    island.scores[ind.slot()] = ind.fitness();
+    island.ids[ind.slot()] = ind.id();
+    island.diagnostics[ind.slot()].assign(ind.diagnostics().begin(), ind.diagnostics().end());
+  }
+  for (const v1::MigrationRecord& m : records.back().migrations()) {
+    state.migrations.push_back({static_cast<int>(m.generation()), static_cast<int>(m.from_island()),
+                                static_cast<int>(m.to_island()), m.individual_id(),
+                                m.replaced_id()});
+  }
+  return state;
+}
+
+}  // namespace pumatune::server

@@ -1,0 +1,264 @@
+#include "server/jobs/job_manager.h"
+
+#include <google/protobuf/util/time_util.h>
+
+#include <algorithm>
+
+#include "absl/strings/str_cat.h"
+#include "absl/time/clock.h"
+#include "server/ga/engine.h"
+#include "server/jobs/engine_state.h"
+#include "server/jobs/job_spec.h"
+#include "server/jobs/remote_evaluator.h"
+
+namespace pumatune::server {
+namespace {
+
+const char* StopReasonText(ga::StopReason reason) {
+  switch (reason) {
+    case ga::StopReason::kCancelled:
+      return "cancelled";
+    case ga::StopReason::kFitnessLimit:
+      return "fitness limit reached";
+    case ga::StopReason::kGenerations:
+      return "generation limit reached";
+    case ga::StopReason::kStallGenerations:
+      return "stalled";
+    case ga::StopReason::kTimeLimit:
+      return "time limit reached";
+  }
+  return "stopped";
+}
+
+const char* OutcomeRowName(AttemptOutcome outcome) {
+  switch (outcome) {
+    case AttemptOutcome::kOk:
+      return "OK";
+    case AttemptOutcome::kDeadline:
+      return "DEADLINE";
+    case AttemptOutcome::kDisconnected:
+      return "DISCONNECTED";
+    case AttemptOutcome::kLate:
+      return "LATE";
+    case AttemptOutcome::kError:
+      return "ERROR";
+  }
+  return "OK";
+}
+
+bool Final(v1::JobState state) {
+  return state == v1::JOB_STATE_SUCCEEDED || state == v1::JOB_STATE_FAILED ||
+         state == v1::JOB_STATE_CANCELLED;
+}
+
+}  // namespace
+
+JobManager::JobManager(store::JobStore* store, WorkerPool* pool, JobManagerOptions options)
+    : store_(store), pool_(pool), options_(options) {}
+
+JobManager::~JobManager() { Shutdown(); }
+
+absl::Status JobManager::Start() {
+  absl::StatusOr<std::vector<v1::Job>> unfinished = store_->UnfinishedJobs();
+  if (!unfinished.ok()) return unfinished.status();
+  {
+    absl::MutexLock lock(&mu_);
+    // Running jobs first: they were started before any queued one.
+    for (const v1::Job& job : *unfinished) {
+      if (job.state() == v1::JOB_STATE_RUNNING) queue_.push_back(job.id());
+    }
+    for (const v1::Job& job : *unfinished) {
+      if (job.state() == v1::JOB_STATE_QUEUED) queue_.push_back(job.id());
+    }
+  }
+  for (int i = 0; i < options_.max_running_jobs; ++i)
+    runners_.emplace_back([this] { RunnerLoop(); });
+  return absl::OkStatus();
+}
+
+void JobManager::Shutdown() {
+  {
+    absl::MutexLock lock(&mu_);
+    shutting_down_ = true;
+  }
+  for (std::thread& t : runners_) t.join();
+  runners_.clear();
+}
+
+absl::StatusOr<v1::Job> JobManager::Submit(const v1::JobSpec& spec) {
+  if (absl::StatusOr<CompiledJob> compiled = CompileJob(spec); !compiled.ok()) {
+    return compiled.status();
+  }
+  {
+    absl::MutexLock lock(&mu_);
+    if (static_cast<int>(queue_.size()) >= options_.max_queued_jobs) {
+      return absl::ResourceExhaustedError(
+          absl::StrCat("the queue holds ", queue_.size(), " jobs already"));
+    }
+  }
+  absl::StatusOr<int64_t> id = store_->CreateJob(spec);
+  if (!id.ok()) return id.status();
+  {
+    absl::MutexLock lock(&mu_);
+    queue_.push_back(*id);
+  }
+  return store_->GetJob(*id);
+}
+
+absl::StatusOr<v1::Job> JobManager::Cancel(int64_t job_id, const std::string& reason,
+                                           absl::Duration wait) {
+  absl::StatusOr<v1::Job> job = store_->GetJob(job_id);
+  if (!job.ok() || Final(job->state())) return job;
+  const std::string why = reason.empty() ? "cancelled by client" : reason;
+  bool queued = false;
+  {
+    absl::MutexLock lock(&mu_);
+    cancelled_.insert(job_id);
+    auto it = std::find(queue_.begin(), queue_.end(), job_id);
+    if (it != queue_.end() && job->state() == v1::JOB_STATE_QUEUED) {
+      queue_.erase(it);
+      queued = true;
+    }
+  }
+  if (queued) {
+    Transition(job_id, v1::JOB_STATE_CANCELLED, why);
+  } else {
+    // The runner sees the flag within one generation.
+    const absl::Time until = absl::Now() + wait;
+    while (absl::Now() < until) {
+      job = store_->GetJob(job_id);
+      if (!job.ok() || Final(job->state())) break;
+      absl::SleepFor(absl::Milliseconds(20));
+    }
+  }
+  return store_->GetJob(job_id);
+}
+
+bool JobManager::Cancelled(int64_t job_id) {
+  absl::MutexLock lock(&mu_);
+  return cancelled_.count(job_id) > 0;
+}
+
+bool JobManager::ShuttingDown() {
+  absl::MutexLock lock(&mu_);
+  return shutting_down_;
+}
+
+void JobManager::Transition(int64_t job_id, v1::JobState state, const std::string& reason) {
+  if (absl::Status s = store_->SetState(job_id, state, reason); !s.ok()) return;
+  v1::JobEvent event;
+  event.set_job_id(job_id);
+  event.set_kind(v1::JOB_EVENT_KIND_STATE);
+  event.set_state(state);
+  event.set_message(reason);
+  *event.mutable_time() =
+      google::protobuf::util::TimeUtil::MillisecondsToTimestamp(absl::ToUnixMillis(absl::Now()));
+  hub_.Publish(event);
+}
+
+void JobManager::RunnerLoop() {
+  while (true) {
+    int64_t job_id = 0;
+    {
+      absl::MutexLock lock(&mu_);
+      const auto ready = [](JobManager* m) ABSL_EXCLUSIVE_LOCKS_REQUIRED(m->mu_) {
+        return m->shutting_down_ || !m->queue_.empty();
+      };
+      mu_.AwaitWithTimeout(absl::Condition(+ready, this), absl::Milliseconds(200));
+      if (shutting_down_) return;
+      if (queue_.empty()) continue;
+      job_id = queue_.front();
+      queue_.pop_front();
+      running_.insert(job_id);
+    }
+    RunJob(job_id);
+    absl::MutexLock lock(&mu_);
+    running_.erase(job_id);
+  }
+}
+
+void JobManager::RunJob(int64_t job_id) {
+  absl::StatusOr<v1::Job> job = store_->GetJob(job_id);
+  if (!job.ok()) return;
+  absl::StatusOr<CompiledJob> compiled = CompileJob(job->spec());
+  if (!compiled.ok()) {
+    Transition(job_id, v1::JOB_STATE_FAILED, std::string(compiled.status().message()));
+    return;
+  }
+  if (job->state() == v1::JOB_STATE_QUEUED) Transition(job_id, v1::JOB_STATE_RUNNING, "started");
+
+  const auto stop = [this, job_id] { return Cancelled(job_id) || ShuttingDown(); };
+  v1::ProblemSpec problem = compiled->worker_problem;
+  problem.set_problem_id(absl::StrCat("job-", job_id));
+  RemoteEvaluator evaluator(pool_, job_id, problem, stop);
+  const int n_genes = compiled->problem.n_genes();
+
+  absl::StatusOr<ga::Engine> engine = absl::UnknownError("not created");
+  absl::StatusOr<std::optional<int>> last = store_->LastCommittedGeneration(job_id);
+  if (!last.ok()) {
+    Transition(job_id, v1::JOB_STATE_FAILED, std::string(last.status().message()));
+    return;
+  }
+  if (last->has_value()) {
+    // Resume from the last committed generation (SPEC 7 Coordinator).
+    absl::StatusOr<std::vector<v1::GenerationRecord>> records = store_->GetGenerations(job_id);
+    absl::StatusOr<store::StoredGeneration> stored = store_->LoadGeneration(job_id, **last);
+    absl::StatusOr<ga::State> state =
+        !records.ok()  ? absl::StatusOr<ga::State>(records.status())
+        : !stored.ok() ? absl::StatusOr<ga::State>(stored.status())
+                       : FromRows(compiled->options, n_genes, *records, stored->individuals);
+    if (!state.ok()) {
+      Transition(job_id, v1::JOB_STATE_FAILED, std::string(state.status().message()));
+      return;
+    }
+    engine =
+        ga::Engine::Resume(compiled->problem, compiled->options, &evaluator, *std::move(state));
+  } else {
+    engine = ga::Engine::Create(compiled->problem, compiled->options, &evaluator);
+  }
+  if (!engine.ok()) {
+    Transition(job_id, v1::JOB_STATE_FAILED, std::string(engine.status().message()));
+    return;
+  }
+
+  absl::Status commit_error = absl::OkStatus();
+  engine->set_cancel([&] { return stop() || !commit_error.ok(); });
+  engine->set_observer([&](const ga::GenerationEvent& event, const ga::State& state) {
+    GenerationRows rows = ToRows(job_id, event, state, n_genes);
+    std::vector<store::AttemptRow> attempts;
+    for (const Attempt& a : pool_->TakeAttempts(job_id)) {
+      attempts.push_back({a.job_id, a.task_id, a.attempt, a.worker_id, a.started, a.finished,
+                          OutcomeRowName(a.outcome)});
+    }
+    v1::JobEvent generation_event;
+    generation_event.set_job_id(job_id);
+    generation_event.set_kind(v1::JOB_EVENT_KIND_GENERATION);
+    generation_event.set_message(absl::StrCat("generation ", event.generation, " committed"));
+    *generation_event.mutable_generation() = rows.record;
+    *generation_event.mutable_time() =
+        google::protobuf::util::TimeUtil::MillisecondsToTimestamp(absl::ToUnixMillis(absl::Now()));
+    absl::Status s =
+        store_->CommitGeneration(rows.record, rows.individuals, {&generation_event, 1}, attempts);
+    if (!s.ok()) {
+      commit_error = s;
+      return;
+    }
+    hub_.Publish(generation_event);
+  });
+
+  absl::StatusOr<ga::Outcome> outcome = engine->Run();
+  if (!commit_error.ok()) {
+    Transition(job_id, v1::JOB_STATE_FAILED,
+               absl::StrCat("recording failed: ", commit_error.message()));
+  } else if (Cancelled(job_id)) {
+    Transition(job_id, v1::JOB_STATE_CANCELLED, "cancelled by client");
+  } else if (ShuttingDown()) {
+    // Left RUNNING: the next coordinator resumes it from the last committed generation.
+  } else if (!outcome.ok()) {
+    Transition(job_id, v1::JOB_STATE_FAILED, std::string(outcome.status().message()));
+  } else {
+    Transition(job_id, v1::JOB_STATE_SUCCEEDED, StopReasonText(outcome->reason));
+  }
+}
+
+}  // namespace pumatune::server

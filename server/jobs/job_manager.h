@@ -1,0 +1,77 @@
+// Runs the coordinator's jobs (SPEC 7): validates and queues submissions, runs up to
+// max_running_jobs at once on the shared worker pool, commits every generation with its events
+// and evaluation attempts in one transaction, publishes events to watchers, and on start resumes
+// every unfinished job from its last committed generation.
+//
+// Thread-safe. Shutdown() stops dispatching: running jobs drop the generation in progress and stay
+// RUNNING in the store, to be resumed by the next coordinator.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "absl/synchronization/mutex.h"
+#include "pumatune/v1/job.pb.h"
+#include "server/jobs/event_hub.h"
+#include "server/pool/worker_pool.h"
+#include "server/store/job_store.h"
+
+namespace pumatune::server {
+
+struct JobManagerOptions {
+  int max_running_jobs = 4;
+  int max_queued_jobs = 1000;
+};
+
+class JobManager {
+ public:
+  JobManager(store::JobStore* store, WorkerPool* pool, JobManagerOptions options = {});
+  ~JobManager();
+
+  // Queues the store's unfinished jobs (RUNNING ones resume) and starts the runners.
+  absl::Status Start();
+  // Stops dispatching and joins the runners.
+  void Shutdown();
+
+  // INVALID_ARGUMENT naming the field for a bad spec (nothing is stored then);
+  // RESOURCE_EXHAUSTED when the queue is full.
+  absl::StatusOr<v1::Job> Submit(const v1::JobSpec& spec);
+  // Marks a queued job CANCELLED at once; a running one stops within one generation, and this
+  // waits up to `wait` for it to reach CANCELLED. A finished job is returned unchanged.
+  absl::StatusOr<v1::Job> Cancel(int64_t job_id, const std::string& reason,
+                                 absl::Duration wait = absl::Seconds(10));
+  // Events of `job_id` from now on.
+  std::shared_ptr<EventHub::Subscription> Subscribe(int64_t job_id) {
+    return hub_.Subscribe(job_id);
+  }
+
+  store::JobStore* store() const { return store_; }
+
+ private:
+  void RunnerLoop();
+  void RunJob(int64_t job_id);
+  // Stores and publishes a state transition.
+  void Transition(int64_t job_id, v1::JobState state, const std::string& reason);
+  bool Cancelled(int64_t job_id);
+  bool ShuttingDown();
+
+  store::JobStore* const store_;
+  WorkerPool* const pool_;
+  const JobManagerOptions options_;
+  EventHub hub_;
+
+  absl::Mutex mu_;
+  std::deque<int64_t> queue_ ABSL_GUARDED_BY(mu_);
+  std::set<int64_t> cancelled_ ABSL_GUARDED_BY(mu_);
+  std::set<int64_t> running_ ABSL_GUARDED_BY(mu_);
+  bool shutting_down_ ABSL_GUARDED_BY(mu_) = false;
+  std::vector<std::thread> runners_;
+};
+
+}  // namespace pumatune::server

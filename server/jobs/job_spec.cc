@@ -1,0 +1,241 @@
+#include "server/jobs/job_spec.h"
+
+#include <cmath>
+#include <map>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "worker/control/gains.h"
+#include "worker/service/mrac_problem.h"
+#include "worker/service/problem_registry.h"
+
+namespace pumatune::server {
+namespace {
+
+absl::Status Invalid(absl::string_view field, absl::string_view reason) {
+  return absl::InvalidArgumentError(absl::StrCat("spec.", field, ": ", reason));
+}
+
+absl::Status CheckRange(absl::string_view field, double value, double lo, double hi) {
+  if (!std::isfinite(value) || value < lo || value > hi) {
+    return Invalid(field, absl::StrFormat("must be in [%g, %g], got %g", lo, hi, value));
+  }
+  return absl::OkStatus();
+}
+
+// The default genes of the parameterization with the spec's overrides.
+absl::StatusOr<std::vector<ga::Gene>> MracGenes(const v1::MracTuning& mrac) {
+  const control::Parameterization p = mrac.parameterization() == v1::PARAMETERIZATION_FULL
+                                          ? control::Parameterization::kFull
+                                          : control::Parameterization::kDiagonal;
+  std::vector<ga::Gene> genes;
+  std::map<std::string, size_t> index;
+  for (const control::Gene& g : control::DefaultGenes(p)) {
+    index[g.name] = genes.size();
+    genes.push_back({g.name, g.lo, g.hi, g.log_scale});
+  }
+  for (int i = 0; i < mrac.bounds_size(); ++i) {
+    const v1::GeneBound& b = mrac.bounds(i);
+    const std::string field = absl::StrCat("mrac.bounds[", i, "]");
+    auto it = index.find(b.name());
+    if (it == index.end()) {
+      return Invalid(absl::StrCat(field, ".name"),
+                     absl::StrCat("unknown gene '", b.name(), "' for this parameterization"));
+    }
+    if (!std::isfinite(b.lo()) || !std::isfinite(b.hi()) || b.lo() > b.hi()) {
+      return Invalid(field, absl::StrFormat("needs finite lo <= hi, got [%g, %g]", b.lo(), b.hi()));
+    }
+    if (b.log_scale() && !(b.lo() > 0)) {
+      return Invalid(absl::StrCat(field, ".lo"),
+                     absl::StrFormat("must be > 0 for a log-scale gene, got %g", b.lo()));
+    }
+    genes[it->second] = {b.name(), b.lo(), b.hi(), b.log_scale()};
+  }
+  return genes;
+}
+
+absl::StatusOr<std::vector<ga::Gene>> BenchmarkGenes(const v1::BenchmarkProblem& benchmark) {
+  const int n = benchmark.dimension() == 0 ? 10 : static_cast<int>(benchmark.dimension());
+  if (n > kMaxBenchmarkDimension) {
+    return Invalid("benchmark.dimension",
+                   absl::StrFormat("must be at most %d, got %d", kMaxBenchmarkDimension, n));
+  }
+  double lo = benchmark.lo(), hi = benchmark.hi();
+  if (lo == 0 && hi == 0) {
+    lo = -5.12;
+    hi = 5.12;
+  }
+  if (!std::isfinite(lo) || !std::isfinite(hi) || lo > hi) {
+    return Invalid("benchmark", absl::StrFormat("needs finite lo <= hi, got [%g, %g]", lo, hi));
+  }
+  std::vector<ga::Gene> genes;
+  for (int i = 0; i < n; ++i) genes.push_back({absl::StrCat("x", i + 1), lo, hi, false});
+  return genes;
+}
+
+absl::StatusOr<ga::Options> GaOptions(const v1::JobSpec& spec) {
+  const v1::GaOptions& ga = spec.ga();
+  ga::Options o;
+  o.seed = spec.seed();
+  o.islands = ga.islands() == 0 ? 4 : static_cast<int>(ga.islands());
+  if (o.islands > kMaxIslands) {
+    return Invalid("ga.islands",
+                   absl::StrFormat("must be at most %d, got %d", kMaxIslands, o.islands));
+  }
+  o.population_size = ga.population_size() == 0 ? 70 : static_cast<int>(ga.population_size());
+  if (o.population_size < 2 || o.population_size > kMaxPopulation) {
+    return Invalid("ga.population_size", absl::StrFormat("must be in [2, %d], got %d",
+                                                         kMaxPopulation, o.population_size));
+  }
+  if (o.islands * o.population_size > kMaxCandidatesPerGeneration) {
+    return Invalid("ga",
+                   absl::StrFormat("islands × population_size must be at most %d, got %d",
+                                   kMaxCandidatesPerGeneration, o.islands * o.population_size));
+  }
+  if (ga.has_elite_count()) {
+    if (static_cast<int>(ga.elite_count()) >= o.population_size) {
+      return Invalid("ga.elite_count", absl::StrFormat("must be below population_size %d, got %d",
+                                                       o.population_size, ga.elite_count()));
+    }
+    o.elite_count = static_cast<int>(ga.elite_count());
+  } else if (o.elite_count >= o.population_size) {
+    o.elite_count = o.population_size - 1;
+  }
+  if (ga.has_crossover_fraction()) {
+    if (absl::Status s = CheckRange("ga.crossover_fraction", ga.crossover_fraction(), 0, 1);
+        !s.ok()) {
+      return s;
+    }
+    o.crossover_fraction = ga.crossover_fraction();
+  }
+  switch (ga.mutation().kind()) {
+    case v1::MUTATION_KIND_UNSPECIFIED:
+    case v1::MUTATION_KIND_GAUSSIAN:
+      o.mutation.kind = ga::MutationKind::kGaussian;
+      break;
+    case v1::MUTATION_KIND_ADAPTIVE_FEASIBLE:
+      o.mutation.kind = ga::MutationKind::kAdaptiveFeasible;
+      break;
+    default:
+      return Invalid("ga.mutation.kind", absl::StrCat("unknown value ", ga.mutation().kind()));
+  }
+  if (ga.mutation().has_scale()) {
+    if (absl::Status s = CheckRange("ga.mutation.scale", ga.mutation().scale(), 0, 1e3); !s.ok()) {
+      return s;
+    }
+    o.mutation.scale = ga.mutation().scale();
+  }
+  if (ga.mutation().has_shrink()) {
+    if (absl::Status s = CheckRange("ga.mutation.shrink", ga.mutation().shrink(), 0, 1); !s.ok()) {
+      return s;
+    }
+    o.mutation.shrink = ga.mutation().shrink();
+  }
+  switch (ga.migration().direction()) {
+    case v1::MIGRATION_DIRECTION_UNSPECIFIED:
+    case v1::MIGRATION_DIRECTION_FORWARD:
+      o.migration.direction = ga::MigrationDirection::kForward;
+      break;
+    case v1::MIGRATION_DIRECTION_BOTH:
+      o.migration.direction = ga::MigrationDirection::kBoth;
+      break;
+    default:
+      return Invalid("ga.migration.direction",
+                     absl::StrCat("unknown value ", ga.migration().direction()));
+  }
+  if (ga.migration().interval() > static_cast<uint32_t>(kMaxGenerations)) {
+    return Invalid(
+        "ga.migration.interval",
+        absl::StrFormat("must be at most %d, got %d", kMaxGenerations, ga.migration().interval()));
+  }
+  if (ga.migration().interval() != 0) o.migration.interval = ga.migration().interval();
+  if (ga.migration().has_fraction()) {
+    if (absl::Status s = CheckRange("ga.migration.fraction", ga.migration().fraction(), 0, 1);
+        !s.ok()) {
+      return s;
+    }
+    o.migration.fraction = ga.migration().fraction();
+  }
+
+  const v1::Stopping& stop = spec.stopping();
+  if (stop.generations() > static_cast<uint32_t>(kMaxGenerations)) {
+    return Invalid("stopping.generations", absl::StrFormat("must be at most %d, got %d",
+                                                           kMaxGenerations, stop.generations()));
+  }
+  if (stop.generations() != 0) o.stopping.generations = static_cast<int>(stop.generations());
+  if (stop.has_stall_generations()) {
+    if (stop.stall_generations() < 1 ||
+        stop.stall_generations() > static_cast<uint32_t>(kMaxGenerations)) {
+      return Invalid(
+          "stopping.stall_generations",
+          absl::StrFormat("must be in [1, %d], got %d", kMaxGenerations, stop.stall_generations()));
+    }
+    o.stopping.stall_generations = static_cast<int>(stop.stall_generations());
+  }
+  if (stop.has_function_tolerance()) {
+    if (absl::Status s = CheckRange("stopping.function_tolerance", stop.function_tolerance(), 0, 1);
+        !s.ok()) {
+      return s;
+    }
+    o.stopping.function_tolerance = stop.function_tolerance();
+  }
+  if (stop.has_fitness_limit()) {
+    if (!std::isfinite(stop.fitness_limit())) {
+      return Invalid("stopping.fitness_limit",
+                     absl::StrFormat("must be finite, got %g", stop.fitness_limit()));
+    }
+    o.stopping.fitness_limit = stop.fitness_limit();
+  }
+  if (absl::Status s = CheckRange("stopping.max_time_s", stop.max_time_s(), 0, kMaxWallTime);
+      !s.ok()) {
+    return s;
+  }
+  if (stop.max_time_s() > 0) o.stopping.max_time = absl::Seconds(stop.max_time_s());
+  return o;
+}
+
+}  // namespace
+
+absl::StatusOr<CompiledJob> CompileJob(const v1::JobSpec& spec) {
+  if (spec.name().size() > kMaxNameLength) {
+    return Invalid("name", absl::StrFormat("must be at most %d characters, got %d", kMaxNameLength,
+                                           spec.name().size()));
+  }
+  absl::StatusOr<std::vector<ga::Gene>> genes;
+  v1::ProblemSpec worker_problem;
+  switch (spec.problem_case()) {
+    case v1::JobSpec::kMrac: {
+      if (absl::StatusOr<worker::MracProblem> mrac = worker::MracProblemFromProto(spec.mrac());
+          !mrac.ok()) {
+        return absl::InvalidArgumentError(absl::StrCat("spec.", mrac.status().message()));
+      }
+      genes = MracGenes(spec.mrac());
+      *worker_problem.mutable_mrac() = spec.mrac();
+      worker_problem.mutable_mrac()->clear_bounds();
+      break;
+    }
+    case v1::JobSpec::kBenchmark: {
+      genes = BenchmarkGenes(spec.benchmark());
+      *worker_problem.mutable_benchmark() = spec.benchmark();
+      if (absl::StatusOr<std::shared_ptr<const worker::Problem>> built =
+              worker::BuildProblem(worker_problem);
+          !built.ok()) {
+        return absl::InvalidArgumentError(absl::StrCat("spec.", built.status().message()));
+      }
+      break;
+    }
+    case v1::JobSpec::PROBLEM_NOT_SET:
+      return Invalid("problem", "set one of mrac or benchmark");
+  }
+  if (!genes.ok()) return genes.status();
+  absl::StatusOr<ga::Problem> problem = ga::Problem::Create(*std::move(genes));
+  if (!problem.ok()) return Invalid("problem", problem.status().message());
+  absl::StatusOr<ga::Options> options = GaOptions(spec);
+  if (!options.ok()) return options.status();
+  if (absl::Status s = ga::Options::Validate(*options, *problem); !s.ok()) {
+    return Invalid("ga", s.message());
+  }
+  return CompiledJob{*std::move(problem), *std::move(options), std::move(worker_problem)};
+}
+
+}  // namespace pumatune::server

@@ -1,0 +1,36 @@
+// A submitted pumatune.v1.JobSpec checked and compiled into what the GA engine and the workers
+// need (SPEC 7 Job, Limits). Every defaulted field takes the default its proto comment states.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "pumatune/v1/job.pb.h"
+#include "pumatune/v1/worker.pb.h"
+#include "server/ga/options.h"
+#include "server/ga/problem.h"
+
+namespace pumatune::server {
+
+// Bounds on what one job may ask for (SPEC 7 Limits).
+inline constexpr size_t kMaxNameLength = 200;
+inline constexpr int kMaxIslands = 64;
+inline constexpr int kMaxPopulation = 10000;
+inline constexpr int kMaxCandidatesPerGeneration = 100000;  // islands × population
+inline constexpr int kMaxGenerations = 100000;
+inline constexpr int kMaxBenchmarkDimension = 1000;
+inline constexpr double kMaxWallTime = 7 * 24 * 3600.0;  // s
+
+struct CompiledJob {
+  ga::Problem problem;
+  ga::Options options;
+  // What workers evaluate; problem_id is left for the caller to set.
+  v1::ProblemSpec worker_problem;
+};
+
+// INVALID_ARGUMENT naming the field below the spec ("spec.ga.population_size: ...") for anything
+// out of range or unknown.
+absl::StatusOr<CompiledJob> CompileJob(const v1::JobSpec& spec);
+
+}  // namespace pumatune::server

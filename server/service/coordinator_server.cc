@@ -1,0 +1,137 @@
+#include "server/service/coordinator_server.h"
+
+#include <grpcpp/ext/proto_server_reflection_plugin.h>
+#include <grpcpp/grpcpp.h>
+#include <grpcpp/health_check_service_interface.h>
+#include <signal.h>
+
+#include <atomic>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "absl/strings/str_cat.h"
+#include "absl/time/clock.h"
+#include "server/jobs/job_manager.h"
+#include "server/pool/worker_pool.h"
+#include "server/service/coordinator_service.h"
+#include "server/service/worker_pool_service.h"
+#include "server/store/job_store.h"
+
+namespace pumatune::server {
+namespace {
+
+constexpr int kMaxMessageBytes = 16 << 20;
+constexpr absl::Duration kDeadlineCheck = absl::Milliseconds(200);
+constexpr absl::Duration kHeartbeat = absl::Seconds(5);
+constexpr absl::Duration kServerDrain = absl::Seconds(3);
+
+absl::StatusOr<std::string> ReadFile(const std::string& path, const char* flag) {
+  std::ifstream in(path);
+  if (!in) return absl::InvalidArgumentError(absl::StrCat(flag, ": cannot read '", path, "'"));
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return buffer.str();
+}
+
+absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> Credentials(const CoordinatorOptions& o) {
+  if (o.tls_cert.empty()) return grpc::InsecureServerCredentials();
+  absl::StatusOr<std::string> cert = ReadFile(o.tls_cert, "--tls-cert");
+  if (!cert.ok()) return cert.status();
+  absl::StatusOr<std::string> key = ReadFile(o.tls_key, "--tls-key");
+  if (!key.ok()) return key.status();
+  grpc::SslServerCredentialsOptions ssl;
+  ssl.pem_key_cert_pairs.push_back({*key, *cert});
+  return grpc::SslServerCredentials(ssl);
+}
+
+// Builds and starts a server for `service` on `address`; `port` receives the bound port.
+std::unique_ptr<grpc::Server> StartServer(const std::string& address,
+                                          std::shared_ptr<grpc::ServerCredentials> credentials,
+                                          grpc::Service* service, int* port) {
+  grpc::ServerBuilder builder;
+  builder.AddListeningPort(address, credentials, port);
+  builder.RegisterService(service);
+  builder.SetMaxReceiveMessageSize(kMaxMessageBytes);
+  builder.SetMaxSendMessageSize(kMaxMessageBytes);
+  return builder.BuildAndStart();
+}
+
+std::string HostOf(const std::string& address) { return address.substr(0, address.rfind(':')); }
+
+void SetServing(grpc::Server* server, bool serving) {
+  if (grpc::HealthCheckServiceInterface* health = server->GetHealthCheckService()) {
+    health->SetServingStatus(serving);
+  }
+}
+
+}  // namespace
+
+absl::Status RunCoordinator(const CoordinatorOptions& options) {
+  absl::StatusOr<std::unique_ptr<store::JobStore>> store = store::JobStore::Open(options.db);
+  if (!store.ok()) {
+    return absl::Status(store.status().code(),
+                        absl::StrCat("--db '", options.db, "': ", store.status().message()));
+  }
+  absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> credentials = Credentials(options);
+  if (!credentials.ok()) return credentials.status();
+
+  WorkerPool pool({.task_deadline = options.task_deadline, .tasks_per_thread = 2});
+  JobManager jobs(store->get(), &pool, {.max_running_jobs = options.max_running_jobs});
+  CoordinatorService coordinator_service(&jobs, TokenCheck(options.token));
+  WorkerPoolService worker_service(&pool, store->get(), TokenCheck(options.token), kHeartbeat);
+
+  grpc::EnableDefaultHealthCheckService(true);
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  int client_port = 0, worker_port = 0;
+  std::unique_ptr<grpc::Server> clients =
+      StartServer(options.listen, *credentials, &coordinator_service, &client_port);
+  if (!clients || client_port == 0) {
+    return absl::UnavailableError(absl::StrCat("--listen: cannot listen on ", options.listen));
+  }
+  std::unique_ptr<grpc::Server> workers =
+      StartServer(options.worker_listen, *credentials, &worker_service, &worker_port);
+  if (!workers || worker_port == 0) {
+    clients->Shutdown();
+    return absl::UnavailableError(
+        absl::StrCat("--worker-listen: cannot listen on ", options.worker_listen));
+  }
+  if (absl::Status s = jobs.Start(); !s.ok()) {
+    clients->Shutdown();
+    workers->Shutdown();
+    return s;
+  }
+
+  std::atomic<bool> stopping{false};
+  std::thread deadlines([&] {
+    while (!stopping.load()) {
+      absl::SleepFor(kDeadlineCheck);
+      pool.CheckDeadlines(absl::Now());
+    }
+  });
+  SetServing(clients.get(), true);
+  SetServing(workers.get(), true);
+  std::printf("listening clients=%s:%d workers=%s:%d db=%s\n", HostOf(options.listen).c_str(),
+              client_port, HostOf(options.worker_listen).c_str(), worker_port, options.db.c_str());
+  std::fflush(stdout);
+
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGINT);
+  int signal = 0;
+  sigwait(&signals, &signal);
+  std::fprintf(stderr, "pumatune-coordinator: signal %d, shutting down\n", signal);
+
+  SetServing(clients.get(), false);
+  SetServing(workers.get(), false);
+  jobs.Shutdown();
+  clients->Shutdown(std::chrono::system_clock::now() + absl::ToChronoSeconds(kServerDrain));
+  workers->Shutdown(std::chrono::system_clock::now() + absl::ToChronoSeconds(kServerDrain));
+  stopping = true;
+  deadlines.join();
+  return absl::OkStatus();
+}
+
+}  // namespace pumatune::server

@@ -1,0 +1,236 @@
+#include "server/service/coordinator_service.h"
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_split.h"
+#include "server/jobs/job_spec.h"
+#include "server/service/status.h"
+#include "worker/control/gains.h"
+#include "worker/service/mrac_problem.h"
+#include "worker/sim/simulator.h"
+#include "worker/sim/trace.h"
+
+namespace pumatune::server {
+namespace {
+
+constexpr uint32_t kMaxPageSize = 1000;
+constexpr size_t kMaxTraceRows = 100000;
+
+bool Final(v1::JobState state) {
+  return state == v1::JOB_STATE_SUCCEEDED || state == v1::JOB_STATE_FAILED ||
+         state == v1::JOB_STATE_CANCELLED;
+}
+
+grpc::Status Invalid(const std::string& message) {
+  return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, message);
+}
+
+// Keeps every stride-th row of a re-simulation.
+class RowCollector final : public sim::TraceSink {
+ public:
+  RowCollector(uint32_t stride, v1::TraceGenomeResponse* response)
+      : stride_(stride), response_(response) {}
+  void Record(const sim::TraceRow& row) override {
+    if (count_++ % stride_ != 0 || response_->rows_size() >= static_cast<int>(kMaxTraceRows)) {
+      return;
+    }
+    v1::TraceRow* out = response_->add_rows();
+    out->add_values(row.t);
+    const auto add = [out](const sim::Vector6& v) {
+      for (int i = 0; i < 6; ++i) out->add_values(v[i]);
+    };
+    add(row.signals.desired.theta);
+    add(row.xm);
+    add(row.q);
+    add(row.qd);
+    add(row.signals.tau_cmd);
+    add(row.signals.tau);
+    for (const sim::Vector6& g : row.signals.gain_diag) add(g);
+  }
+
+ private:
+  uint32_t stride_;
+  uint64_t count_ = 0;
+  v1::TraceGenomeResponse* response_;
+};
+
+}  // namespace
+
+grpc::Status CoordinatorService::SubmitJob(grpc::ServerContext* context,
+                                           const v1::SubmitJobRequest* request, v1::Job* response) {
+  if (grpc::Status s = token_.Check(*context); !s.ok()) return s;
+  absl::StatusOr<v1::Job> job = jobs_->Submit(request->spec());
+  if (!job.ok()) return ToGrpc(job.status());
+  *response = *std::move(job);
+  return grpc::Status::OK;
+}
+
+grpc::Status CoordinatorService::GetJob(grpc::ServerContext* context,
+                                        const v1::GetJobRequest* request, v1::Job* response) {
+  if (grpc::Status s = token_.Check(*context); !s.ok()) return s;
+  absl::StatusOr<v1::Job> job = jobs_->store()->GetJob(request->job_id());
+  if (!job.ok()) return ToGrpc(job.status());
+  *response = *std::move(job);
+  return grpc::Status::OK;
+}
+
+grpc::Status CoordinatorService::ListJobs(grpc::ServerContext* context,
+                                          const v1::ListJobsRequest* request,
+                                          v1::ListJobsResponse* response) {
+  if (grpc::Status s = token_.Check(*context); !s.ok()) return s;
+  if (request->page_size() > kMaxPageSize) {
+    return Invalid(
+        absl::StrCat("page_size: must be at most ", kMaxPageSize, ", got ", request->page_size()));
+  }
+  if (!v1::JobState_IsValid(request->state())) {
+    return Invalid(absl::StrCat("state: unknown value ", request->state()));
+  }
+  store::JobFilter filter{request->state(), request->name()};
+  store::PageRequest page{static_cast<int>(request->page_size()), request->page_token()};
+  absl::StatusOr<store::JobPage> result = jobs_->store()->ListJobs(filter, page);
+  if (!result.ok()) return ToGrpc(result.status());
+  for (v1::Job& job : result->jobs) *response->add_jobs() = std::move(job);
+  response->set_next_page_token(result->next_page_token);
+  return grpc::Status::OK;
+}
+
+grpc::Status CoordinatorService::WatchJob(grpc::ServerContext* context,
+                                          const v1::WatchJobRequest* request,
+                                          grpc::ServerWriter<v1::WatchJobResponse>* writer) {
+  if (grpc::Status s = token_.Check(*context); !s.ok()) return s;
+  // Subscribed before the snapshot, so that no event falls between the two.
+  std::shared_ptr<EventHub::Subscription> events = jobs_->Subscribe(request->job_id());
+  absl::StatusOr<v1::Job> job = jobs_->store()->GetJob(request->job_id());
+  if (!job.ok()) return ToGrpc(job.status());
+  v1::WatchJobResponse snapshot;
+  *snapshot.mutable_snapshot() = *job;
+  if (!writer->Write(snapshot) || Final(job->state())) return grpc::Status::OK;
+  while (!context->IsCancelled()) {
+    std::optional<v1::JobEvent> event = events->Next(absl::Milliseconds(500));
+    if (!event) {
+      // A final state stored without an event reaching us ends the stream all the same.
+      absl::StatusOr<v1::Job> now = jobs_->store()->GetJob(request->job_id());
+      if (now.ok() && Final(now->state())) break;
+      continue;
+    }
+    v1::WatchJobResponse message;
+    *message.mutable_event() = *event;
+    if (!writer->Write(message)) break;
+    if (event->kind() == v1::JOB_EVENT_KIND_STATE && Final(event->state())) break;
+  }
+  return grpc::Status::OK;
+}
+
+grpc::Status CoordinatorService::CancelJob(grpc::ServerContext* context,
+                                           const v1::CancelJobRequest* request, v1::Job* response) {
+  if (grpc::Status s = token_.Check(*context); !s.ok()) return s;
+  absl::StatusOr<v1::Job> job = jobs_->Cancel(request->job_id(), request->reason());
+  if (!job.ok()) return ToGrpc(job.status());
+  *response = *std::move(job);
+  return grpc::Status::OK;
+}
+
+grpc::Status CoordinatorService::GetGenerations(grpc::ServerContext* context,
+                                                const v1::GetGenerationsRequest* request,
+                                                v1::GetGenerationsResponse* response) {
+  if (grpc::Status s = token_.Check(*context); !s.ok()) return s;
+  absl::StatusOr<std::vector<v1::GenerationRecord>> records =
+      jobs_->store()->GetGenerations(request->job_id());
+  if (!records.ok()) return ToGrpc(records.status());
+  for (v1::GenerationRecord& r : *records) *response->add_generations() = std::move(r);
+  return grpc::Status::OK;
+}
+
+grpc::Status CoordinatorService::GetIndividuals(grpc::ServerContext* context,
+                                                const v1::GetIndividualsRequest* request,
+                                                v1::GetIndividualsResponse* response) {
+  if (grpc::Status s = token_.Check(*context); !s.ok()) return s;
+  store::JobStore* store = jobs_->store();
+  int generation = 0;
+  if (request->has_generation()) {
+    generation = static_cast<int>(request->generation());
+  } else {
+    absl::StatusOr<std::optional<int>> last = store->LastCommittedGeneration(request->job_id());
+    if (!last.ok()) return ToGrpc(last.status());
+    if (!last->has_value()) return grpc::Status::OK;
+    generation = **last;
+  }
+  absl::StatusOr<store::StoredGeneration> stored =
+      store->LoadGeneration(request->job_id(), generation);
+  if (!stored.ok()) return ToGrpc(stored.status());
+  for (v1::Individual& ind : stored->individuals) {
+    if (request->has_island() && ind.island() != request->island()) continue;
+    *response->add_individuals() = std::move(ind);
+  }
+  return grpc::Status::OK;
+}
+
+grpc::Status CoordinatorService::GetBest(grpc::ServerContext* context,
+                                         const v1::GetBestRequest* request,
+                                         v1::GetBestResponse* response) {
+  if (grpc::Status s = token_.Check(*context); !s.ok()) return s;
+  absl::StatusOr<v1::Job> job = jobs_->store()->GetJob(request->job_id());
+  if (!job.ok()) return ToGrpc(job.status());
+  if (job->best_genome().empty()) {
+    return grpc::Status(
+        grpc::StatusCode::FAILED_PRECONDITION,
+        absl::StrCat("job ", request->job_id(), " has no committed generation yet"));
+  }
+  absl::StatusOr<CompiledJob> compiled = CompileJob(job->spec());
+  if (!compiled.ok()) return ToGrpc(compiled.status());
+  v1::Individual* best = response->mutable_best();
+  *best->mutable_genome() = job->best_genome();
+  best->set_fitness(job->best_fitness());
+  const ga::Problem& problem = compiled->problem;
+  for (int g = 0; g < problem.n_genes(); ++g) {
+    response->add_gains(problem.Decode(g, job->best_genome(g)));
+    response->add_gene_names(problem.genes()[g].name);
+  }
+  if (job->spec().has_mrac()) {
+    response->set_parameterization(job->spec().mrac().parameterization() ==
+                                           v1::PARAMETERIZATION_FULL
+                                       ? v1::PARAMETERIZATION_FULL
+                                       : v1::PARAMETERIZATION_DIAGONAL);
+  }
+  return grpc::Status::OK;
+}
+
+grpc::Status CoordinatorService::TraceGenome(grpc::ServerContext* context,
+                                             const v1::TraceGenomeRequest* request,
+                                             v1::TraceGenomeResponse* response) {
+  if (grpc::Status s = token_.Check(*context); !s.ok()) return s;
+  absl::StatusOr<v1::Job> job = jobs_->store()->GetJob(request->job_id());
+  if (!job.ok()) return ToGrpc(job.status());
+  if (!job->spec().has_mrac()) return Invalid("job_id: TraceGenome needs an MRAC tuning job");
+  absl::StatusOr<worker::MracProblem> mrac = worker::MracProblemFromProto(job->spec().mrac());
+  if (!mrac.ok()) return ToGrpc(mrac.status());
+  std::vector<double> genome(request->genome().begin(), request->genome().end());
+  if (genome.empty()) {
+    v1::GetBestResponse best;
+    v1::GetBestRequest best_request;
+    best_request.set_job_id(request->job_id());
+    if (grpc::Status s = GetBest(context, &best_request, &best); !s.ok()) return s;
+    genome.assign(best.gains().begin(), best.gains().end());
+  }
+  absl::StatusOr<control::MracGains> gains =
+      control::GainsFromGenome(mrac->problem.parameterization, genome);
+  if (!gains.ok()) return Invalid(std::string(gains.status().message()));
+  const std::vector<sim::WeightedScenario>& scenarios = mrac->problem.scenarios;
+  size_t k = 0;
+  if (!request->scenario().empty()) {
+    while (k < scenarios.size() && scenarios[k].scenario.name != request->scenario()) ++k;
+    if (k == scenarios.size()) {
+      return Invalid(absl::StrCat("scenario: the job has no scenario '", request->scenario(), "'"));
+    }
+  }
+  for (absl::string_view column : absl::StrSplit(sim::CsvTraceWriter::Header(), ',')) {
+    response->add_columns(std::string(column));
+  }
+  RowCollector rows(request->stride() == 0 ? 10 : request->stride(), response);
+  absl::StatusOr<sim::SimResult> result =
+      sim::Simulate(mrac->model, scenarios[k].scenario, *gains, mrac->problem.options, &rows);
+  if (!result.ok()) return ToGrpc(result.status());
+  response->set_fitness(result->J);
+  return grpc::Status::OK;
+}
+
+}  // namespace pumatune::server

@@ -1,0 +1,41 @@
+// The client-facing gRPC service (proto/pumatune/v1/coordinator.proto): a thin adapter over the
+// JobManager and the JobStore. Every call checks the token first.
+#pragma once
+
+#include "pumatune/v1/coordinator.grpc.pb.h"
+#include "server/jobs/job_manager.h"
+#include "server/service/auth.h"
+
+namespace pumatune::server {
+
+class CoordinatorService final : public v1::Coordinator::Service {
+ public:
+  CoordinatorService(JobManager* jobs, TokenCheck token) : jobs_(jobs), token_(std::move(token)) {}
+
+  grpc::Status SubmitJob(grpc::ServerContext* context, const v1::SubmitJobRequest* request,
+                         v1::Job* response) override;
+  grpc::Status GetJob(grpc::ServerContext* context, const v1::GetJobRequest* request,
+                      v1::Job* response) override;
+  grpc::Status ListJobs(grpc::ServerContext* context, const v1::ListJobsRequest* request,
+                        v1::ListJobsResponse* response) override;
+  grpc::Status WatchJob(grpc::ServerContext* context, const v1::WatchJobRequest* request,
+                        grpc::ServerWriter<v1::WatchJobResponse>* writer) override;
+  grpc::Status CancelJob(grpc::ServerContext* context, const v1::CancelJobRequest* request,
+                         v1::Job* response) override;
+  grpc::Status GetGenerations(grpc::ServerContext* context,
+                              const v1::GetGenerationsRequest* request,
+                              v1::GetGenerationsResponse* response) override;
+  grpc::Status GetIndividuals(grpc::ServerContext* context,
+                              const v1::GetIndividualsRequest* request,
+                              v1::GetIndividualsResponse* response) override;
+  grpc::Status GetBest(grpc::ServerContext* context, const v1::GetBestRequest* request,
+                       v1::GetBestResponse* response) override;
+  grpc::Status TraceGenome(grpc::ServerContext* context, const v1::TraceGenomeRequest* request,
+                           v1::TraceGenomeResponse* response) override;
+
+ private:
+  JobManager* jobs_;
+  TokenCheck token_;
+};
+
+}  // namespace pumatune::server

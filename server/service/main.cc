@@ -1,0 +1,29 @@
+// pumatune-coordinator: parses its flags and runs the coordinator.
+#include <signal.h>
+
+#include <cstdio>
+
+#include "server/service/coordinator_options.h"
+#include "server/service/coordinator_server.h"
+
+int main(int argc, char** argv) {
+  // Blocked here, before any thread starts, so that RunCoordinator alone receives them.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  absl::StatusOr<pumatune::server::CoordinatorOptions> options =
+      pumatune::server::ParseCoordinatorOptions(argc, argv);
+  if (!options.ok()) {
+    std::fprintf(stderr, "pumatune-coordinator: %s\n",
+                 std::string(options.status().message()).c_str());
+    return 2;
+  }
+  if (absl::Status s = pumatune::server::RunCoordinator(*options); !s.ok()) {
+    std::fprintf(stderr, "pumatune-coordinator: %s\n", std::string(s.message()).c_str());
+    return s.code() == absl::StatusCode::kInvalidArgument ? 2 : 1;
+  }
+  return 0;
+}
