@@ -17,7 +17,8 @@ WorkerPool::WorkerPool(WorkerPoolOptions options) : options_(options) {}
 void WorkerPool::Connect(const std::string& worker_id, int threads, WorkerLink* link) {
   absl::MutexLock lock(&mu_);
   Worker& worker = workers_[worker_id];
-  worker.capacity = std::max(1, threads) * options_.tasks_per_thread;
+  worker.threads = std::max(1, threads);
+  worker.capacity = worker.threads * options_.tasks_per_thread;
   worker.link = link;
   DispatchLocked();
 }
@@ -45,6 +46,7 @@ void WorkerPool::OnResults(const std::string& worker_id, const v1::Results& resu
     if (sent == worker.outstanding.end()) continue;  // never sent here, or answered already
     const int64_t job_id = sent->second;
     worker.outstanding.erase(sent);
+    UpdateWindow(worker, result.wall_time_s());
     auto t = tasks_.find(result.task_id());
     if (t == tasks_.end() || t->second.attempt != result.attempt() ||
         t->second.worker_id != worker_id) {
@@ -70,6 +72,19 @@ void WorkerPool::OnResults(const std::string& worker_id, const v1::Results& resu
     tasks_.erase(t);
   }
   DispatchLocked();
+}
+
+void WorkerPool::UpdateWindow(Worker& worker, double evaluation_s) const {
+  if (!(evaluation_s > 0)) return;  // no measurement
+  worker.mean_evaluation_s =
+      worker.mean_evaluation_s == 0
+          ? evaluation_s
+          : worker.mean_evaluation_s + (evaluation_s - worker.mean_evaluation_s) / 8;
+  const double wanted =
+      absl::ToDoubleSeconds(options_.queue_time) / std::max(worker.mean_evaluation_s, 1e-9);
+  const int window = static_cast<int>(
+      std::clamp(wanted, double(options_.tasks_per_thread), double(options_.max_tasks_per_thread)));
+  worker.capacity = worker.threads * window;
 }
 
 void WorkerPool::CheckDeadlines(absl::Time now) {

@@ -30,9 +30,15 @@
 
 namespace pumatune::server {
 
+// How many tasks a worker holds: threads × a window per thread that grows as evaluations get
+// cheaper, so that a worker is never idle for a round trip: window = clamp(queue_time /
+// mean evaluation time, tasks_per_thread, max_tasks_per_thread), the mean over the worker's
+// recent results (exponentially weighted, weight 1/8).
 struct WorkerPoolOptions {
   absl::Duration task_deadline = absl::Seconds(30);  // from dispatch to result
-  int tasks_per_thread = 2;                          // in flight per worker thread
+  int tasks_per_thread = 2;                          // the window at first, and its minimum
+  int max_tasks_per_thread = 64;
+  absl::Duration queue_time = absl::Milliseconds(5);
 };
 
 class WorkerPool {
@@ -83,7 +89,9 @@ class WorkerPool {
     std::vector<uint64_t> task_ids;
   };
   struct Worker {
+    int threads = 1;
     int capacity = 1;
+    double mean_evaluation_s = 0;  // 0 until the first result
     WorkerLink* link = nullptr;
     std::set<uint64_t> in_flight;  // task ids whose current attempt is here
     // (task id, attempt) → job id of every task sent and not answered, superseded ones included:
@@ -93,6 +101,7 @@ class WorkerPool {
   };
 
   void DispatchLocked() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  void UpdateWindow(Worker& worker, double evaluation_s) const;
   void RequeueLocked(uint64_t task_id, AttemptOutcome outcome, absl::Time now)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   void RecordLocked(uint64_t task_id, const TaskState& task, AttemptOutcome outcome,

@@ -134,6 +134,25 @@ TEST(WorkerPool, CapacityIsTasksPerThread) {
   EXPECT_TRUE(batch.Wait().ok());
 }
 
+TEST(WorkerPool, CheapEvaluationsWidenTheWindow) {
+  WorkerPool pool({.task_deadline = absl::Seconds(30),
+                   .tasks_per_thread = 2,
+                   .max_tasks_per_thread = 8,
+                   .queue_time = absl::Milliseconds(5)});
+  RecordingLink link;
+  const std::string w = "a";
+  pool.Connect(w, 1, &link);
+  PendingBatch batch(pool, 1, 20);
+  std::vector<v1::Task> first = link.Take(2);
+  ASSERT_EQ(first.size(), 2u);
+  v1::Results results = Answer(first);
+  for (v1::Result& r : *results.mutable_results()) r.set_wall_time_s(1e-6);
+  pool.OnResults(w, results);
+  // 5 ms / 1 µs asks for far more than the cap of 8 per thread.
+  EXPECT_EQ(link.Take(8).size(), 8u);
+  batch.Cancel();
+}
+
 TEST(WorkerPool, BrokenStreamRedispatchesToAnotherWorker) {
   WorkerPool pool;
   RecordingLink a, b;
