@@ -93,13 +93,6 @@ absl::StatusOr<Engine> Engine::Resume(Problem problem, Options options, BatchEva
       !s.ok()) {
     return s;
   }
-  const int n = engine->problem_.n_genes();
-  for (const IslandState& island : state.islands) {
-    for (size_t i = 0; i < island.scores.size(); ++i) {
-      engine->cache_.Insert(Row(island, static_cast<int>(i), n),
-                            {island.scores[i], island.diagnostics[i]});
-    }
-  }
   engine->state_ = std::move(state);
   engine->started_ = true;
   return engine;
@@ -257,6 +250,16 @@ absl::Status Engine::Step() {
         absl::StrFormat("generation %d exceeds the id limit %d", generation, kMaxGenerations));
   }
   std::vector<IslandState> islands = started_ ? Offspring(generation) : InitialIslands();
+  cache_.Clear();
+  if (started_) {
+    const int n = problem_.n_genes();
+    for (const IslandState& island : state_.islands) {
+      for (size_t i = 0; i < island.scores.size(); ++i) {
+        cache_.Insert(Row(island, static_cast<int>(i), n),
+                      {island.scores[i], island.diagnostics[i]});
+      }
+    }
+  }
   const int first_new = started_ ? options_.elite_count : 0;
 
   GenerationEvent event;

@@ -43,9 +43,8 @@ class Engine {
 
   static absl::StatusOr<Engine> Create(Problem problem, Options options, BatchEvaluator* evaluator);
   // `state` as exposed after some generation by state() or the observer of a run with the
-  // same problem and options. The fitness cache restarts from the state's populations, so a
-  // child that recreates an older, extinct genome is evaluated again: for a deterministic
-  // fitness the populations are unchanged, only State::evaluations may be higher.
+  // same problem and options. The fitness cache only ever holds the previous generation's
+  // populations, so the resumed run evaluates exactly what the uninterrupted one would.
   static absl::StatusOr<Engine> Resume(Problem problem, Options options, BatchEvaluator* evaluator,
                                        State state);
 

@@ -130,6 +130,7 @@ TEST(GaEngine, ResumeGivesTheSameEndResult) {
       absl::StatusOr<Outcome> out = resumed->Run();
       ASSERT_TRUE(out.ok());
       EXPECT_TRUE(SameState(resumed->state(), full.back())) << stored;
+      EXPECT_EQ(resumed->state().evaluations, full.back().evaluations) << stored;
       EXPECT_EQ(out->generation, 25);
     }
   }
@@ -148,20 +149,32 @@ TEST(GaEngine, ResumeRejectsAMismatchedState) {
               HasSubstr("island 1 must hold 20 genomes"));
 }
 
-TEST(GaEngine, CacheNeverEvaluatesAGenomeTwice) {
+// The cache holds the previous generation's populations: no batch holds a genome twice, nor one
+// that was alive in the generation before.
+TEST(GaEngine, CacheNeverEvaluatesALivingGenomeAgain) {
   Options o = SmallOptions();
   o.mutation.kind = MutationKind::kAdaptiveFeasible;  // Copies parents when no trial fits.
   ScrambledEvaluator counting(Rastrigin);
   absl::StatusOr<Engine> engine = Engine::Create(BoxProblem(4, -5.12, 5.12), o, &counting);
   ASSERT_TRUE(engine.ok());
   std::vector<GenerationEvent> events;
-  engine->set_observer([&](const GenerationEvent& e, const State&) { events.push_back(e); });
+  std::vector<std::set<std::string>> alive;
+  engine->set_observer([&](const GenerationEvent& e, const State& s) {
+    events.push_back(e);
+    std::set<std::string>& keys = alive.emplace_back();
+    for (const IslandState& island : s.islands) {
+      for (size_t r = 0; r < island.scores.size(); ++r) {
+        keys.insert(FitnessCache::Key(absl::MakeConstSpan(island.genomes).subspan(4 * r, 4)));
+      }
+    }
+  });
   ASSERT_TRUE(engine->Run().ok());
 
   // One batch per generation; generation 0 is the full K * N, later ones at most K * (N - E).
   ASSERT_EQ(counting.batch_sizes.size(), 26u);
   EXPECT_EQ(counting.batch_sizes[0], 60);
   int64_t total = 0, hits = 0;
+  size_t row = 0;
   for (size_t g = 0; g < events.size(); ++g) {
     EXPECT_EQ(events[g].evaluations, counting.batch_sizes[g]);
     if (g > 0) {
@@ -169,14 +182,18 @@ TEST(GaEngine, CacheNeverEvaluatesAGenomeTwice) {
     }
     total += events[g].evaluations;
     hits += events[g].cache_hits;
+    std::set<std::string> batch;
+    for (int b = 0; b < counting.batch_sizes[g]; ++b, ++row) {
+      const std::string key =
+          FitnessCache::Key(absl::MakeConstSpan(counting.seen).subspan(4 * row, 4));
+      EXPECT_TRUE(batch.insert(key).second) << "genome twice in generation " << g;
+      if (g > 0) {
+        EXPECT_EQ(alive[g - 1].count(key), 0u) << "living genome evaluated again";
+      }
+    }
   }
   EXPECT_GT(hits, 0);
   EXPECT_EQ(total, engine->state().evaluations);
-  std::set<std::string> seen;
-  for (size_t r = 0; r < counting.seen.size() / 4; ++r) {
-    const auto row = absl::MakeConstSpan(counting.seen).subspan(4 * r, 4);
-    EXPECT_TRUE(seen.insert(FitnessCache::Key(row)).second) << "genome evaluated twice";
-  }
 }
 
 TEST(GaEngine, EventsCarryPerIslandStatistics) {
