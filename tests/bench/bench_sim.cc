@@ -96,7 +96,7 @@ int main(int argc, char** argv) {
     std::printf("step scenario, 5 s at dt 1 ms, RK4, friction on, %d runs, J = %.9g\n", runs, J);
     std::printf("wall time per simulation      %10.3f ms\n", 1e3 * wall_per_sim);
     std::printf("simulated s per CPU s         %10.1f x real time\n", realtime_factor);
-    std::printf("forward dynamics, CRBA + LLT  %10.1f ns/call\n", ns_crba);
+    std::printf("forward dynamics, CRBA + Chol. %10.1f ns/call\n", ns_crba);
     std::printf("forward dynamics, RNEA cols   %10.1f ns/call\n", ns_rnea_columns);
   }
   return 0;
