@@ -1,0 +1,26 @@
+# Integration tests (issue 4): the real pumatune-coordinator, pumatune-worker and pumatune
+# binaries as processes on 127.0.0.1, through gRPC, the CLI and the SQLite file.
+add_library(pumatune_integration_harness STATIC
+  process.cc
+  free_port.cc
+  cluster.cc
+  coordinator_client.cc
+  database.cc
+  job_specs.cc
+  job_result.cc)
+target_include_directories(pumatune_integration_harness PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(pumatune_integration_harness PUBLIC pumatune_proto gRPC::grpc++
+  SQLite::SQLite3 absl::status absl::statusor absl::strings absl::time GTest::gtest)
+target_compile_definitions(pumatune_integration_harness PRIVATE
+  PUMATUNE_COORDINATOR_BINARY="$<TARGET_FILE:pumatune-coordinator>"
+  PUMATUNE_WORKER_BINARY="$<TARGET_FILE:pumatune-worker>"
+  PUMATUNE_CLI_BINARY="$<TARGET_FILE:pumatune>")
+add_dependencies(pumatune_integration_harness pumatune-coordinator pumatune-worker pumatune)
+
+add_executable(integration_test
+  determinism_test.cc)
+target_link_libraries(integration_test PRIVATE pumatune_integration_harness GTest::gtest_main)
+# One at a time: each test runs several processes on the machine's cores, and some wait on
+# deadlines.
+gtest_discover_tests(integration_test PROPERTIES LABELS integration TIMEOUT 120
+  RESOURCE_LOCK pumatune_integration DISCOVERY_TIMEOUT 60)

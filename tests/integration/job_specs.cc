@@ -1,0 +1,50 @@
+#include "tests/integration/job_specs.h"
+
+namespace pumatune::integration {
+namespace {
+
+void SetGa(v1::JobSpec& spec, uint64_t seed, uint32_t generations, uint32_t islands,
+           uint32_t population) {
+  v1::GaOptions& ga = *spec.mutable_ga();
+  ga.set_islands(islands);
+  ga.set_population_size(population);
+  ga.set_elite_count(2);
+  ga.set_crossover_fraction(0.8);
+  ga.mutable_mutation()->set_kind(v1::MUTATION_KIND_GAUSSIAN);
+  ga.mutable_migration()->set_direction(v1::MIGRATION_DIRECTION_FORWARD);
+  ga.mutable_migration()->set_interval(2);
+  ga.mutable_migration()->set_fraction(0.2);
+  spec.set_seed(seed);
+  spec.mutable_stopping()->set_generations(generations);
+  // Only the generation limit ends these jobs, however the fitness evolves.
+  spec.mutable_stopping()->set_stall_generations(generations + 1);
+}
+
+}  // namespace
+
+v1::JobSpec MracJob(uint64_t seed, uint32_t generations, uint32_t islands, uint32_t population) {
+  v1::JobSpec spec;
+  spec.set_name("mrac");
+  v1::MracTuning& mrac = *spec.mutable_mrac();
+  mrac.set_model("puma560-akb");
+  mrac.set_parameterization(v1::PARAMETERIZATION_DIAGONAL);
+  mrac.set_fitness_reference(v1::FITNESS_REFERENCE_MODEL);
+  v1::WeightedScenario& step = *mrac.add_scenarios();
+  step.set_name("step");
+  step.set_weight(1);
+  step.set_actuators(v1::ACTUATOR_MODE_UNLIMITED);
+  SetGa(spec, seed, generations, islands, population);
+  return spec;
+}
+
+v1::JobSpec BenchmarkJob(uint64_t seed, uint32_t generations, uint32_t islands,
+                         uint32_t population) {
+  v1::JobSpec spec;
+  spec.set_name("rastrigin");
+  spec.mutable_benchmark()->set_function(v1::BENCHMARK_FUNCTION_RASTRIGIN);
+  spec.mutable_benchmark()->set_dimension(10);
+  SetGa(spec, seed, generations, islands, population);
+  return spec;
+}
+
+}  // namespace pumatune::integration

@@ -1,0 +1,19 @@
+// Small job specs for the integration tests: MRAC tuning as Table 5 (the paper preset) with fewer
+// individuals and generations, and the near-zero-cost Rastrigin benchmark.
+#pragma once
+
+#include <cstdint>
+
+#include "pumatune/v1/job.pb.h"
+
+namespace pumatune::integration {
+
+// The paper's step scenario (5 s, unlimited actuators), Gaussian mutation, elites 2, CF 0.8,
+// forward migration every 2 generations.
+v1::JobSpec MracJob(uint64_t seed, uint32_t generations, uint32_t islands, uint32_t population);
+
+// Rastrigin in 10 dimensions, with the same GA options as MracJob.
+v1::JobSpec BenchmarkJob(uint64_t seed, uint32_t generations, uint32_t islands,
+                         uint32_t population);
+
+}  // namespace pumatune::integration
