@@ -1,4 +1,27 @@
 # The pumatune command-line client: a library of commands and shared pieces, and a thin main.
+
+# grpc.health.v1, which the installed gRPC does not ship, generated as pumatune_health_proto.
+# Include as "grpc/health/v1/health.grpc.pb.h".
+set(health_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)
+set(health_stem ${health_dir}/grpc/health/v1/health)
+file(MAKE_DIRECTORY ${health_dir})
+add_custom_command(
+  OUTPUT ${health_stem}.pb.cc ${health_stem}.pb.h ${health_stem}.grpc.pb.cc ${health_stem}.grpc.pb.h
+  COMMAND protobuf::protoc
+  ARGS --proto_path=${CMAKE_CURRENT_SOURCE_DIR}/proto
+       --cpp_out=${health_dir}
+       --grpc_out=${health_dir}
+       --plugin=protoc-gen-grpc=$<TARGET_FILE:gRPC::grpc_cpp_plugin>
+       ${CMAKE_CURRENT_SOURCE_DIR}/proto/grpc/health/v1/health.proto
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/proto/grpc/health/v1/health.proto protobuf::protoc
+          gRPC::grpc_cpp_plugin
+  COMMENT "protoc grpc/health/v1/health.proto"
+  VERBATIM)
+add_library(pumatune_health_proto ${health_stem}.pb.cc ${health_stem}.grpc.pb.cc)
+target_include_directories(pumatune_health_proto PUBLIC ${health_dir})
+target_link_libraries(pumatune_health_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
+target_compile_options(pumatune_health_proto PRIVATE -w)  # generated code
+
 add_library(pumatune_cli
   cli.cc
   vector_arg.cc
@@ -9,12 +32,15 @@ add_library(pumatune_cli
   quantity.cc
   model_queries.cc
   diagnostics_output.cc
+  connection.cc
   commands/registry.cc
   commands/model_command.cc
   commands/simulate_command.cc
-  commands/gains_command.cc)
+  commands/gains_command.cc
+  commands/health_command.cc)
 target_include_directories(pumatune_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pumatune_cli PUBLIC pumatune_sim pumatune_control pumatune_robot
+                      pumatune_health_proto gRPC::grpc++
                       CLI11::CLI11 nlohmann_json::nlohmann_json absl::status absl::statusor
                       absl::strings absl::str_format)
 target_compile_definitions(pumatune_cli PRIVATE PUMATUNE_VERSION="${PROJECT_VERSION}")

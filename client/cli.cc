@@ -18,7 +18,6 @@ int ExitCode(const absl::Status& status) {
     case absl::StatusCode::kOk:
       return kExitSuccess;
     case absl::StatusCode::kInvalidArgument:
-    case absl::StatusCode::kNotFound:
     case absl::StatusCode::kOutOfRange:
       return kExitUsage;
     default:

@@ -10,8 +10,9 @@ namespace pumatune::cli {
 
 struct Command {
   CLI::App* app = nullptr;  // owned by the parent App
-  // Runs the command with the parsed options. INVALID_ARGUMENT, NOT_FOUND and OUT_OF_RANGE are
-  // bad input (exit code 2), any other error a failure (exit code 1); the message names the field.
+  // Runs the command with the parsed options. INVALID_ARGUMENT and OUT_OF_RANGE are bad input
+  // (exit code 2), any other error a failure (exit code 1), NOT_FOUND (e.g. no such job on the
+  // coordinator) included; the message names the field.
   std::function<absl::Status()> run;
 };
 

@@ -3,7 +3,8 @@
 namespace pumatune::cli {
 
 std::vector<Command> AddCommands(CLI::App& app) {
-  return {AddSimulateCommand(app), AddModelCommand(app), AddGainsCommand(app)};
+  return {AddHealthCommand(app), AddSimulateCommand(app), AddModelCommand(app),
+          AddGainsCommand(app)};
 }
 
 }  // namespace pumatune::cli

@@ -21,4 +21,8 @@ Command AddModelCommand(CLI::App& app);
 // `pumatune gains hand-tuned`: writes a gains file.
 Command AddGainsCommand(CLI::App& app);
 
+// The job commands, talking to the coordinator (client/connection.h).
+// `pumatune health`: the coordinator's gRPC health status.
+Command AddHealthCommand(CLI::App& app);
+
 }  // namespace pumatune::cli

@@ -3,6 +3,10 @@ pumatune_add_test(client_test
   SOURCES vector_arg_test.cc gains_file_test.cc trajectory_file_test.cc text_table_test.cc
   LIBS pumatune_cli)
 
+pumatune_add_test(client_jobs_test
+  SOURCES connection_test.cc
+  LIBS pumatune_cli)
+
 pumatune_add_test(client_cli_test
   SOURCES cli_test.cc subprocess.cc
   LIBS nlohmann_json::nlohmann_json

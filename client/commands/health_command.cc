@@ -1,0 +1,56 @@
+// `pumatune health [--service S]`: grpc.health.v1 Health/Check on the coordinator; prints its
+// status (SERVING, NOT_SERVING, ...), or with --json {"status": "SERVING"}. Exit code 0 only when
+// SERVING.
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "absl/strings/str_cat.h"
+#include "client/commands/registry.h"
+#include "client/connection.h"
+#include "grpc/health/v1/health.grpc.pb.h"
+#include "nlohmann/json.hpp"
+
+namespace pumatune::cli {
+namespace {
+
+using grpc::health::v1::HealthCheckResponse;
+
+struct HealthOptions {
+  std::string service;
+  bool json = false;
+  ConnectionOptions connection;
+};
+
+absl::Status RunHealth(const HealthOptions& o) {
+  const absl::StatusOr<Connection> connection = Connection::Open(o.connection);
+  if (!connection.ok()) return connection.status();
+  grpc::health::v1::HealthCheckRequest request;
+  request.set_service(o.service);
+  HealthCheckResponse response;
+  const grpc::Status status = grpc::health::v1::Health::NewStub(connection->channel())
+                                  ->Check(connection->UnaryContext().get(), request, &response);
+  if (!status.ok()) return connection->Error(status);
+  const std::string name = HealthCheckResponse::ServingStatus_Name(response.status());
+  if (o.json) {
+    std::cout << nlohmann::ordered_json{{"status", name}}.dump() << "\n";
+  } else {
+    std::cout << name << "\n";
+  }
+  if (response.status() == HealthCheckResponse::SERVING) return absl::OkStatus();
+  return absl::UnavailableError(
+      absl::StrCat("the coordinator at ", connection->address(), " is ", name));
+}
+
+}  // namespace
+
+Command AddHealthCommand(CLI::App& app) {
+  CLI::App* health = app.add_subcommand("health", "Check that the coordinator is serving");
+  auto o = std::make_shared<HealthOptions>();
+  health->add_option("--service", o->service, "Service to check (default: the whole server)");
+  health->add_flag("--json", o->json, "Print {\"status\": ...} as JSON");
+  AddConnectionFlags(*health, o->connection);
+  return {health, [o]() { return RunHealth(*o); }};
+}
+
+}  // namespace pumatune::cli
