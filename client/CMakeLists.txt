@@ -33,14 +33,22 @@ add_library(pumatune_cli
   model_queries.cc
   diagnostics_output.cc
   connection.cc
+  job_id.cc
+  job_state.cc
+  job_summary.cc
+  presets.cc
+  proto_json.cc
   commands/registry.cc
   commands/model_command.cc
   commands/simulate_command.cc
   commands/gains_command.cc
+  commands/jobs_command.cc
+  commands/show_command.cc
+  commands/cancel_command.cc
   commands/health_command.cc)
 target_include_directories(pumatune_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pumatune_cli PUBLIC pumatune_sim pumatune_control pumatune_robot
-                      pumatune_health_proto gRPC::grpc++
+                      pumatune_proto pumatune_health_proto gRPC::grpc++
                       CLI11::CLI11 nlohmann_json::nlohmann_json absl::status absl::statusor
                       absl::strings absl::str_format)
 target_compile_definitions(pumatune_cli PRIVATE PUMATUNE_VERSION="${PROJECT_VERSION}")

@@ -3,7 +3,8 @@
 namespace pumatune::cli {
 
 std::vector<Command> AddCommands(CLI::App& app) {
-  return {AddHealthCommand(app), AddSimulateCommand(app), AddModelCommand(app),
+  return {AddJobsCommand(app),   AddShowCommand(app),     AddCancelCommand(app),
+          AddHealthCommand(app), AddSimulateCommand(app), AddModelCommand(app),
           AddGainsCommand(app)};
 }
 

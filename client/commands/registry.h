@@ -22,6 +22,12 @@ Command AddModelCommand(CLI::App& app);
 Command AddGainsCommand(CLI::App& app);
 
 // The job commands, talking to the coordinator (client/connection.h).
+// `pumatune jobs`: lists jobs.
+Command AddJobsCommand(CLI::App& app);
+// `pumatune show JOB`: one job.
+Command AddShowCommand(CLI::App& app);
+// `pumatune cancel JOB`.
+Command AddCancelCommand(CLI::App& app);
 // `pumatune health`: the coordinator's gRPC health status.
 Command AddHealthCommand(CLI::App& app);
 

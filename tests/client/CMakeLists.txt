@@ -4,7 +4,7 @@ pumatune_add_test(client_test
   LIBS pumatune_cli)
 
 pumatune_add_test(client_jobs_test
-  SOURCES connection_test.cc
+  SOURCES presets_test.cc connection_test.cc job_state_test.cc
   LIBS pumatune_cli)
 
 pumatune_add_test(client_cli_test

@@ -1,0 +1,58 @@
+// `pumatune cancel JOB [--reason S]`: cancels a job (a finished one is left as it is) and prints
+// its state, or with --json the Job.
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "client/commands/registry.h"
+#include "client/connection.h"
+#include "client/job_id.h"
+#include "client/job_state.h"
+#include "client/proto_json.h"
+#include "pumatune/v1/coordinator.grpc.pb.h"
+
+namespace pumatune::cli {
+namespace {
+
+struct CancelOptions {
+  std::string job;
+  std::string reason;
+  bool json = false;
+  ConnectionOptions connection;
+};
+
+absl::Status RunCancel(const CancelOptions& o) {
+  const absl::StatusOr<int64_t> id = ParseJobId(o.job);
+  if (!id.ok()) return id.status();
+  const absl::StatusOr<Connection> connection = Connection::Open(o.connection);
+  if (!connection.ok()) return connection.status();
+  v1::CancelJobRequest request;
+  request.set_job_id(*id);
+  request.set_reason(o.reason);
+  v1::Job job;
+  const grpc::Status status = v1::Coordinator::NewStub(connection->channel())
+                                  ->CancelJob(connection->UnaryContext().get(), request, &job);
+  if (!status.ok()) return connection->Error(status, o.job);
+  if (o.json) {
+    std::cout << ProtoToJson(job).dump(2) << "\n";
+  } else {
+    std::cout << "job " << job.id() << " " << StateName(job.state()) << "\n";
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+Command AddCancelCommand(CLI::App& app) {
+  CLI::App* cancel = app.add_subcommand("cancel", "Cancel a job");
+  auto o = std::make_shared<CancelOptions>();
+  cancel->add_option("JOB", o->job, "Job id")->required();
+  cancel->add_option("--reason", o->reason,
+                     "Stored with the transition (default: cancelled by "
+                     "client)");
+  cancel->add_flag("--json", o->json, "Print the Job as JSON");
+  AddConnectionFlags(*cancel, o->connection);
+  return {cancel, [o]() { return RunCancel(*o); }};
+}
+
+}  // namespace pumatune::cli

@@ -1,0 +1,91 @@
+// `pumatune jobs [--state S] [--name S] [--limit N]`: lists jobs, newest first, as a table or with
+// --json as {"jobs": [Job, ...]}.
+#include <algorithm>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "absl/strings/str_cat.h"
+#include "client/commands/registry.h"
+#include "client/connection.h"
+#include "client/job_state.h"
+#include "client/job_summary.h"
+#include "client/proto_json.h"
+#include "client/text_table.h"
+#include "pumatune/v1/coordinator.grpc.pb.h"
+
+namespace pumatune::cli {
+namespace {
+
+constexpr uint32_t kMaxPageSize = 1000;
+
+struct JobsOptions {
+  std::string state;
+  std::string name;
+  uint32_t limit = 20;
+  bool json = false;
+  ConnectionOptions connection;
+};
+
+absl::StatusOr<std::vector<v1::Job>> ListJobs(const Connection& connection,
+                                              v1::ListJobsRequest request, uint32_t limit) {
+  const auto stub = v1::Coordinator::NewStub(connection.channel());
+  std::vector<v1::Job> jobs;
+  do {
+    const uint32_t wanted = limit == 0 ? kMaxPageSize : limit - static_cast<uint32_t>(jobs.size());
+    request.set_page_size(std::min(wanted, kMaxPageSize));
+    v1::ListJobsResponse response;
+    const grpc::Status status = stub->ListJobs(connection.UnaryContext().get(), request, &response);
+    if (!status.ok()) return connection.Error(status);
+    for (v1::Job& job : *response.mutable_jobs()) {
+      if (limit != 0 && jobs.size() == limit) break;
+      jobs.push_back(std::move(job));
+    }
+    request.set_page_token(response.next_page_token());
+  } while (!request.page_token().empty() && (limit == 0 || jobs.size() < limit));
+  return jobs;
+}
+
+absl::Status RunJobs(const JobsOptions& o) {
+  v1::ListJobsRequest request;
+  if (!o.state.empty()) {
+    const absl::StatusOr<v1::JobState> state = ParseState(o.state);
+    if (!state.ok()) return state.status();
+    request.set_state(*state);
+  }
+  request.set_name(o.name);
+  const absl::StatusOr<Connection> connection = Connection::Open(o.connection);
+  if (!connection.ok()) return connection.status();
+  const absl::StatusOr<std::vector<v1::Job>> jobs = ListJobs(*connection, request, o.limit);
+  if (!jobs.ok()) return jobs.status();
+
+  if (o.json) {
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    for (const v1::Job& job : *jobs) list.push_back(ProtoToJson(job));
+    std::cout << nlohmann::ordered_json{{"jobs", list}}.dump(2) << "\n";
+    return absl::OkStatus();
+  }
+  TextTable table({"id", "name", "state", "generation", "best", "created (UTC)"});
+  for (const v1::Job& job : *jobs) {
+    table.AddRow({absl::StrCat(job.id()), job.spec().name(), StateName(job.state()),
+                  GenerationProgress(job), BestFitness(job), FormatTimestamp(job.created_at())});
+  }
+  std::cout << table.Format();
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+Command AddJobsCommand(CLI::App& app) {
+  CLI::App* jobs = app.add_subcommand("jobs", "List jobs, newest first");
+  auto o = std::make_shared<JobsOptions>();
+  jobs->add_option("--state", o->state,
+                   "Only jobs in this state: queued, running, succeeded, failed, cancelled");
+  jobs->add_option("--name", o->name, "Only jobs of exactly this name");
+  jobs->add_option("--limit", o->limit, "At most this many jobs; 0: all")->capture_default_str();
+  jobs->add_flag("--json", o->json, "Print {\"jobs\": [Job, ...]} as JSON");
+  AddConnectionFlags(*jobs, o->connection);
+  return {jobs, [o]() { return RunJobs(*o); }};
+}
+
+}  // namespace pumatune::cli

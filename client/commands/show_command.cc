@@ -1,0 +1,71 @@
+// `pumatune show JOB`: a job's spec in brief, its state and times, its generation and best
+// fitness; --json prints the Job.
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "absl/strings/str_format.h"
+#include "client/commands/registry.h"
+#include "client/connection.h"
+#include "client/job_id.h"
+#include "client/job_state.h"
+#include "client/job_summary.h"
+#include "client/proto_json.h"
+#include "pumatune/v1/coordinator.grpc.pb.h"
+
+namespace pumatune::cli {
+namespace {
+
+struct ShowOptions {
+  std::string job;
+  bool json = false;
+  ConnectionOptions connection;
+};
+
+void PrintJob(const v1::Job& job) {
+  auto field = [](const std::string& name, const std::string& value) {
+    std::cout << absl::StrFormat("  %-11s %s\n", name, value);
+  };
+  std::cout << "job " << job.id() << " \"" << job.spec().name() << "\"\n";
+  field("state", StateName(job.state()) + (job.reason().empty() ? "" : ": " + job.reason()));
+  field("created", FormatTimestamp(job.created_at()) + " UTC, QUEUED");
+  field("updated", FormatTimestamp(job.updated_at()) + " UTC, " + StateName(job.state()));
+  field("problem", ProblemSummary(job.spec()));
+  field("ga", GaSummary(job.spec().ga()));
+  field("stopping", StoppingSummary(job.spec().stopping()));
+  field("seed", std::to_string(job.spec().seed()));
+  field("generation", GenerationProgress(job));
+  field("best", BestFitness(job));
+}
+
+absl::Status RunShow(const ShowOptions& o) {
+  const absl::StatusOr<int64_t> id = ParseJobId(o.job);
+  if (!id.ok()) return id.status();
+  const absl::StatusOr<Connection> connection = Connection::Open(o.connection);
+  if (!connection.ok()) return connection.status();
+  v1::GetJobRequest request;
+  request.set_job_id(*id);
+  v1::Job job;
+  const grpc::Status status = v1::Coordinator::NewStub(connection->channel())
+                                  ->GetJob(connection->UnaryContext().get(), request, &job);
+  if (!status.ok()) return connection->Error(status, o.job);
+  if (o.json) {
+    std::cout << ProtoToJson(job).dump(2) << "\n";
+  } else {
+    PrintJob(job);
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+Command AddShowCommand(CLI::App& app) {
+  CLI::App* show = app.add_subcommand("show", "Show a job: spec, state, generation, best fitness");
+  auto o = std::make_shared<ShowOptions>();
+  show->add_option("JOB", o->job, "Job id")->required();
+  show->add_flag("--json", o->json, "Print the Job as JSON");
+  AddConnectionFlags(*show, o->connection);
+  return {show, [o]() { return RunShow(*o); }};
+}
+
+}  // namespace pumatune::cli

@@ -1,0 +1,17 @@
+#include "client/job_id.h"
+
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+
+namespace pumatune::cli {
+
+absl::StatusOr<int64_t> ParseJobId(const std::string& text) {
+  int64_t id = 0;
+  if (!absl::SimpleAtoi(text, &id) || id <= 0) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("JOB: expected a job id (a positive integer), got '", text, "'"));
+  }
+  return id;
+}
+
+}  // namespace pumatune::cli

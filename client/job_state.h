@@ -1,0 +1,24 @@
+// Job states and their names for the CLI: "RUNNING" for JOB_STATE_RUNNING, and so on.
+#pragma once
+
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "pumatune/v1/job.pb.h"
+
+namespace pumatune::cli {
+
+// The state's name without the JOB_STATE_ prefix.
+std::string StateName(v1::JobState state);
+
+// "queued", "RUNNING", "job_state_succeeded", ...: any case, with or without the prefix;
+// INVALID_ARGUMENT "--state: ..." otherwise.
+absl::StatusOr<v1::JobState> ParseState(const std::string& text);
+
+// SUCCEEDED, FAILED or CANCELLED.
+bool IsFinal(v1::JobState state);
+
+// Generations the job runs to (Stopping.generations, 0 meaning 20).
+uint32_t TotalGenerations(const v1::JobSpec& spec);
+
+}  // namespace pumatune::cli

@@ -1,0 +1,105 @@
+#include "client/job_summary.h"
+
+#include <google/protobuf/util/time_util.h>
+
+#include <vector>
+
+#include "absl/strings/ascii.h"
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
+#include "absl/strings/str_replace.h"
+#include "client/job_state.h"
+#include "client/text_table.h"
+
+namespace pumatune::cli {
+namespace {
+
+// An enum value's name in lower case without its prefix, with UNSPECIFIED shown as the default
+// it stands for: Label("MIGRATION_DIRECTION_UNSPECIFIED", "MIGRATION_DIRECTION_", "forward").
+std::string Label(std::string name, absl::string_view prefix, absl::string_view unspecified) {
+  if (absl::StartsWith(name, prefix)) name.erase(0, prefix.size());
+  if (name == "UNSPECIFIED") return std::string(unspecified);
+  return absl::AsciiStrToLower(name);
+}
+
+std::string ScenarioSummary(const v1::WeightedScenario& s) {
+  return absl::StrCat(s.name(), " (weight ", FormatNumber(s.has_weight() ? s.weight() : 1), ", ",
+                      Label(v1::ActuatorMode_Name(s.actuators()), "ACTUATOR_MODE_", "unlimited"),
+                      ")");
+}
+
+}  // namespace
+
+std::string FormatTimestamp(const google::protobuf::Timestamp& t) {
+  if (t.seconds() == 0 && t.nanos() == 0) return "-";
+  google::protobuf::Timestamp whole;
+  whole.set_seconds(t.seconds());
+  std::string text = google::protobuf::util::TimeUtil::ToString(whole);  // 2026-12-12T16:50:04Z
+  absl::StrReplaceAll({{"T", " "}, {"Z", ""}}, &text);
+  return text;
+}
+
+std::string GenerationProgress(const v1::Job& job) {
+  return absl::StrCat(job.has_generation() ? absl::StrCat(job.generation()) : "-", "/",
+                      TotalGenerations(job.spec()));
+}
+
+std::string BestFitness(const v1::Job& job) {
+  return job.has_generation() ? FormatNumber(job.best_fitness()) : "-";
+}
+
+std::string ProblemSummary(const v1::JobSpec& spec) {
+  if (spec.has_benchmark()) {
+    const v1::BenchmarkProblem& b = spec.benchmark();
+    const bool default_bounds = b.lo() == 0 && b.hi() == 0;
+    return absl::StrFormat(
+        "benchmark: %s, %d genes in [%s, %s]",
+        Label(v1::BenchmarkFunction_Name(b.function()), "BENCHMARK_FUNCTION_", "rastrigin"),
+        b.dimension() == 0 ? 10 : b.dimension(), default_bounds ? "-5.12" : FormatNumber(b.lo()),
+        default_bounds ? "5.12" : FormatNumber(b.hi()));
+  }
+  if (!spec.has_mrac()) return "none";
+  const v1::MracTuning& m = spec.mrac();
+  std::vector<std::string> scenarios;
+  for (const v1::WeightedScenario& s : m.scenarios()) scenarios.push_back(ScenarioSummary(s));
+  if (scenarios.empty()) scenarios.push_back("step (weight 1, unlimited)");
+  std::string summary = absl::StrCat(
+      "MRAC tuning: ", m.model().empty() ? "puma560-akb" : m.model(), ", ",
+      Label(v1::Parameterization_Name(m.parameterization()), "PARAMETERIZATION_", "diagonal"),
+      ", scenarios ", absl::StrJoin(scenarios, ", "));
+  if (m.bounds_size() > 0) absl::StrAppend(&summary, ", ", m.bounds_size(), " bounds overridden");
+  return summary;
+}
+
+std::string GaSummary(const v1::GaOptions& ga) {
+  const v1::MigrationOptions& migration = ga.migration();
+  const uint32_t islands = ga.islands() == 0 ? 4 : ga.islands();
+  return absl::StrFormat(
+      "%d %s × %d, %d elites, crossover %s, %s mutation, migration %s %s every %d", islands,
+      islands == 1 ? "island" : "islands", ga.population_size() == 0 ? 70 : ga.population_size(),
+      ga.has_elite_count() ? ga.elite_count() : 10,
+      FormatNumber(ga.has_crossover_fraction() ? ga.crossover_fraction() : 0.8),
+      Label(v1::MutationKind_Name(ga.mutation().kind()), "MUTATION_KIND_", "gaussian"),
+      Label(v1::MigrationDirection_Name(migration.direction()), "MIGRATION_DIRECTION_", "forward"),
+      FormatNumber(migration.has_fraction() ? migration.fraction() : 0.2),
+      migration.interval() == 0 ? 5 : migration.interval());
+}
+
+std::string StoppingSummary(const v1::Stopping& stopping) {
+  std::string summary = absl::StrFormat(
+      "%d generations, stall %d, tolerance %s",
+      stopping.generations() == 0 ? 20 : stopping.generations(),
+      stopping.has_stall_generations() ? stopping.stall_generations() : 50,
+      FormatNumber(stopping.has_function_tolerance() ? stopping.function_tolerance() : 1e-6));
+  if (stopping.has_fitness_limit()) {
+    absl::StrAppend(&summary, ", fitness limit ", FormatNumber(stopping.fitness_limit()));
+  }
+  if (stopping.max_time_s() > 0) {
+    absl::StrAppend(&summary, ", at most ", FormatNumber(stopping.max_time_s()), " s");
+  }
+  return summary;
+}
+
+}  // namespace pumatune::cli
