@@ -36,12 +36,17 @@ add_library(pumatune_cli
   job_id.cc
   job_state.cc
   job_summary.cc
+  job_file.cc
   presets.cc
   proto_json.cc
+  watch_view.cc
+  job_watch.cc
   commands/registry.cc
   commands/model_command.cc
   commands/simulate_command.cc
   commands/gains_command.cc
+  commands/submit_command.cc
+  commands/watch_command.cc
   commands/jobs_command.cc
   commands/show_command.cc
   commands/cancel_command.cc

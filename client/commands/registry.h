@@ -22,6 +22,10 @@ Command AddModelCommand(CLI::App& app);
 Command AddGainsCommand(CLI::App& app);
 
 // The job commands, talking to the coordinator (client/connection.h).
+// `pumatune submit`: submits a job file or a preset; --watch.
+Command AddSubmitCommand(CLI::App& app);
+// `pumatune watch JOB`: follows a job to its end.
+Command AddWatchCommand(CLI::App& app);
 // `pumatune jobs`: lists jobs.
 Command AddJobsCommand(CLI::App& app);
 // `pumatune show JOB`: one job.

@@ -1,0 +1,93 @@
+// `pumatune submit [FILE.json | --preset paper|default] [--seed N] [--generations N] [--name S]
+// [--watch]`: submits a job and prints its id, or with --json the Job as stored; --watch then
+// watches it to its end (exit code 0 only if it SUCCEEDED).
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "absl/strings/str_join.h"
+#include "client/commands/registry.h"
+#include "client/connection.h"
+#include "client/job_file.h"
+#include "client/job_watch.h"
+#include "client/presets.h"
+#include "client/proto_json.h"
+#include "pumatune/v1/coordinator.grpc.pb.h"
+
+namespace pumatune::cli {
+namespace {
+
+struct SubmitOptions {
+  std::string file;
+  std::string preset;
+  uint64_t seed = 0;
+  uint32_t generations = 0;
+  std::string name;
+  bool watch = false;
+  bool json = false;
+  ConnectionOptions connection;
+  const CLI::Option* seed_flag = nullptr;
+  const CLI::Option* generations_flag = nullptr;
+  const CLI::Option* name_flag = nullptr;
+};
+
+absl::StatusOr<v1::JobSpec> Spec(const SubmitOptions& o) {
+  if (o.file.empty() && o.preset.empty()) {
+    return absl::InvalidArgumentError("expected a job file (FILE.json) or --preset " +
+                                      absl::StrJoin(PresetNames(), "|"));
+  }
+  absl::StatusOr<v1::JobSpec> spec = o.file.empty() ? Preset(o.preset) : ReadJobFile(o.file);
+  if (!spec.ok()) return spec;
+  if (o.seed_flag->count() > 0) spec->set_seed(o.seed);
+  if (o.generations_flag->count() > 0) spec->mutable_stopping()->set_generations(o.generations);
+  if (o.name_flag->count() > 0) spec->set_name(o.name);
+  return spec;
+}
+
+absl::Status RunSubmit(const SubmitOptions& o) {
+  absl::StatusOr<v1::JobSpec> spec = Spec(o);
+  if (!spec.ok()) return spec.status();
+  const absl::StatusOr<Connection> connection = Connection::Open(o.connection);
+  if (!connection.ok()) return connection.status();
+
+  v1::SubmitJobRequest request;
+  *request.mutable_spec() = *std::move(spec);
+  v1::Job job;
+  const grpc::Status status = v1::Coordinator::NewStub(connection->channel())
+                                  ->SubmitJob(connection->UnaryContext().get(), request, &job);
+  if (!status.ok()) return connection->Error(status);
+
+  if (!o.json) {
+    std::cout << job.id() << std::endl;
+  } else if (o.watch) {
+    std::cout << ProtoToJson(job).dump() << std::endl;  // the first of the JSON lines
+  } else {
+    std::cout << ProtoToJson(job).dump(2) << "\n";
+  }
+  if (!o.watch) return absl::OkStatus();
+  return WatchJobToEnd(*connection, job.id(), ChooseWatchOutput(o.json), std::cout);
+}
+
+}  // namespace
+
+Command AddSubmitCommand(CLI::App& app) {
+  CLI::App* submit = app.add_subcommand(
+      "submit", "Submit a tuning job from a JSON job file or a preset, and print its id");
+  auto o = std::make_shared<SubmitOptions>();
+  CLI::Option* file = submit->add_option(
+      "FILE", o->file, "Job spec in the protobuf JSON mapping (pumatune.v1.JobSpec)");
+  CLI::Option* preset = submit->add_option(
+      "--preset", o->preset, "Table 5 preset: paper (1 island × 70) or default (4 islands × 70)");
+  file->excludes(preset);
+  o->seed_flag = submit->add_option("--seed", o->seed, "Seed, overriding the file's or preset's");
+  o->generations_flag = submit->add_option("--generations", o->generations,
+                                           "Generations G, overriding the file's or preset's");
+  o->name_flag = submit->add_option("--name", o->name, "Job name, overriding the file's");
+  submit->add_flag("--watch", o->watch, "Then watch the job to its end");
+  submit->add_flag("--json", o->json,
+                   "Print the Job as JSON (with --watch: JSON lines, the Job then the stream)");
+  AddConnectionFlags(*submit, o->connection);
+  return {submit, [o]() { return RunSubmit(*o); }};
+}
+
+}  // namespace pumatune::cli

@@ -1,0 +1,93 @@
+#include "client/job_watch.h"
+
+#include <unistd.h>
+
+#include <string>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "client/job_state.h"
+#include "client/proto_json.h"
+#include "client/watch_view.h"
+#include "pumatune/v1/coordinator.grpc.pb.h"
+
+namespace pumatune::cli {
+namespace {
+
+// Prints the view, redrawing it in place on a terminal.
+class Printer {
+ public:
+  Printer(WatchOutput output, std::ostream& out) : output_(output), out_(out) {}
+
+  void Line(const std::string& line) {
+    Erase();
+    out_ << line << "\n";
+  }
+
+  void View(const WatchView& view) {
+    Erase();
+    const std::vector<std::string> lines = view.Lines();
+    for (const std::string& line : lines) out_ << line << "\n";
+    out_.flush();
+    if (output_ == WatchOutput::kLive) drawn_ = lines.size();
+  }
+
+ private:
+  // Moves up over the view drawn last and clears to the end of the screen.
+  void Erase() {
+    if (drawn_ > 0) out_ << "\r\x1b[" << drawn_ << "A\x1b[J";
+    drawn_ = 0;
+  }
+
+  WatchOutput output_;
+  std::ostream& out_;
+  size_t drawn_ = 0;
+};
+
+}  // namespace
+
+WatchOutput ChooseWatchOutput(bool json) {
+  if (json) return WatchOutput::kJson;
+  return isatty(STDOUT_FILENO) ? WatchOutput::kLive : WatchOutput::kLines;
+}
+
+absl::Status WatchJobToEnd(const Connection& connection, int64_t job_id, WatchOutput output,
+                           std::ostream& out) {
+  const auto stub = v1::Coordinator::NewStub(connection.channel());
+  const std::unique_ptr<grpc::ClientContext> context = connection.StreamContext();
+  v1::WatchJobRequest request;
+  request.set_job_id(job_id);
+  const auto reader = stub->WatchJob(context.get(), request);
+
+  Printer printer(output, out);
+  std::optional<WatchView> view;
+  v1::WatchJobResponse response;
+  while (reader->Read(&response)) {
+    if (output == WatchOutput::kJson) out << ProtoToJson(response).dump() << std::endl;
+    if (response.has_snapshot()) {
+      view.emplace(response.snapshot());
+      if (output != WatchOutput::kJson) printer.View(*view);
+      continue;
+    }
+    if (!view) {
+      return absl::InternalError(
+          absl::StrCat("the watch of job ", job_id, " sent an event before its snapshot"));
+    }
+    const std::optional<std::string> line = view->Add(response.event());
+    if (output == WatchOutput::kJson) continue;
+    if (line) printer.Line(*line);
+    // Plain lines repeat the view only after a generation, which is when it changes.
+    if (output == WatchOutput::kLive || !line) printer.View(*view);
+  }
+  const grpc::Status status = reader->Finish();
+  if (!status.ok()) return connection.Error(status, absl::StrCat(job_id));
+  if (!view || !IsFinal(view->state())) {
+    return absl::UnavailableError(
+        absl::StrCat("the watch of job ", job_id, " ended before the job did"));
+  }
+  if (view->state() == v1::JOB_STATE_SUCCEEDED) return absl::OkStatus();
+  return absl::AbortedError(absl::StrCat("job ", job_id, " ended ", StateName(view->state()),
+                                         view->reason().empty() ? "" : ": " + view->reason()));
+}
+
+}  // namespace pumatune::cli

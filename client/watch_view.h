@@ -1,0 +1,49 @@
+// What `pumatune watch` shows of a job while it runs: a progress bar (generation g of G), the
+// ETA from the times of the generations seen so far, and a table of each island's best, mean,
+// worst and std after the last generation.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pumatune/v1/job.pb.h"
+
+namespace pumatune::cli {
+
+class WatchView {
+ public:
+  // From the stream's snapshot.
+  explicit WatchView(const v1::Job& snapshot);
+
+  // Takes in an event. Returns a line to print above the view for a state transition or a
+  // message, nullopt for a generation.
+  std::optional<std::string> Add(const v1::JobEvent& event);
+
+  // The progress line, e.g.
+  //   "job 7 RUNNING  [#########---------------------]  6/20  ETA 0:42"
+  // then the island table, one string per line, without newlines.
+  std::vector<std::string> Lines() const;
+
+  v1::JobState state() const { return state_; }
+  const std::string& reason() const { return reason_; }
+
+  // Seconds until the last generation at the pace of those seen, once two have been seen.
+  std::optional<double> EtaSeconds() const;
+
+ private:
+  int64_t job_id_;
+  uint32_t total_;
+  v1::JobState state_;
+  std::string reason_;
+  std::optional<uint32_t> generation_;
+  v1::GenerationRecord last_;
+  // Generation and event time (s) of the first and the last generation event seen.
+  std::optional<std::pair<uint32_t, double>> first_seen_, last_seen_;
+};
+
+// "1:05:09", "4:02", "0:07".
+std::string FormatDuration(double seconds);
+
+}  // namespace pumatune::cli

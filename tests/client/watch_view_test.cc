@@ -1,0 +1,82 @@
+#include "client/watch_view.h"
+
+#include <gtest/gtest.h>
+
+namespace pumatune::cli {
+namespace {
+
+v1::Job Running(uint32_t generations) {
+  v1::Job job;
+  job.set_id(7);
+  job.set_state(v1::JOB_STATE_RUNNING);
+  job.mutable_spec()->mutable_stopping()->set_generations(generations);
+  return job;
+}
+
+v1::JobEvent Generation(uint32_t g, double time_s, int islands) {
+  v1::JobEvent event;
+  event.set_kind(v1::JOB_EVENT_KIND_GENERATION);
+  event.mutable_time()->set_seconds(static_cast<int64_t>(time_s));
+  event.mutable_time()->set_nanos(
+      static_cast<int32_t>((time_s - static_cast<int64_t>(time_s)) * 1e9));
+  v1::GenerationRecord& record = *event.mutable_generation();
+  record.set_generation(g);
+  for (int i = 0; i < islands; ++i) {
+    v1::IslandStats& stats = *record.add_islands();
+    stats.set_island(i);
+    stats.set_best(1.0 / (g + 1) + i);
+    stats.set_mean(2);
+    stats.set_worst(3);
+    stats.set_std(0.5);
+  }
+  return event;
+}
+
+TEST(WatchView, ProgressBarAndNoEtaBeforeTwoGenerations) {
+  WatchView view(Running(20));
+  EXPECT_EQ(view.Lines(), std::vector<std::string>{
+                              "job 7 RUNNING  [------------------------------]  -/20  ETA -"});
+  EXPECT_FALSE(view.Add(Generation(0, 1000, 2)));
+  EXPECT_FALSE(view.EtaSeconds());
+  const std::vector<std::string> lines = view.Lines();
+  ASSERT_EQ(lines.size(), 4u);  // progress, header, 2 islands
+  EXPECT_EQ(lines[0], "job 7 RUNNING  [------------------------------]  0/20  ETA -");
+  EXPECT_EQ(lines[1], "island  best  mean  worst  std");
+  EXPECT_EQ(lines[2], "0          1     2      3  0.5");
+  EXPECT_EQ(lines[3], "1          2     2      3  0.5");
+}
+
+TEST(WatchView, EtaFromTheGenerationTimes) {
+  WatchView view(Running(20));
+  view.Add(Generation(4, 1000, 1));
+  view.Add(Generation(5, 1002.5, 1));
+  view.Add(Generation(10, 1015, 1));  // 2.5 s per generation, 10 to go
+  ASSERT_TRUE(view.EtaSeconds());
+  EXPECT_DOUBLE_EQ(*view.EtaSeconds(), 25);
+  EXPECT_EQ(view.Lines()[0], "job 7 RUNNING  [###############---------------]  10/20  ETA 0:25");
+}
+
+TEST(WatchView, StateAndMessageEventsAreLines) {
+  WatchView view(Running(0));  // 0: 20 generations
+  v1::JobEvent message;
+  message.set_kind(v1::JOB_EVENT_KIND_MESSAGE);
+  message.set_message("resumed from generation 3");
+  EXPECT_EQ(view.Add(message), "job 7: resumed from generation 3");
+  v1::JobEvent done;
+  done.set_kind(v1::JOB_EVENT_KIND_STATE);
+  done.set_state(v1::JOB_STATE_FAILED);
+  done.set_message("worker error");
+  EXPECT_EQ(view.Add(done), "job 7 FAILED: worker error");
+  EXPECT_EQ(view.state(), v1::JOB_STATE_FAILED);
+  EXPECT_EQ(view.reason(), "worker error");
+  EXPECT_NE(view.Lines()[0].find("-/20"), std::string::npos);
+}
+
+TEST(FormatDuration, MinutesAndHours) {
+  EXPECT_EQ(FormatDuration(7.4), "0:07");
+  EXPECT_EQ(FormatDuration(242), "4:02");
+  EXPECT_EQ(FormatDuration(3909), "1:05:09");
+}
+
+}  // namespace
+}  // namespace pumatune::cli
