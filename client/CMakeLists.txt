@@ -41,6 +41,8 @@ add_library(pumatune_cli
   proto_json.cc
   watch_view.cc
   job_watch.cc
+  history_rows.cc
+  best_gains.cc
   commands/registry.cc
   commands/model_command.cc
   commands/simulate_command.cc
@@ -49,6 +51,8 @@ add_library(pumatune_cli
   commands/watch_command.cc
   commands/jobs_command.cc
   commands/show_command.cc
+  commands/history_command.cc
+  commands/best_command.cc
   commands/cancel_command.cc
   commands/health_command.cc)
 target_include_directories(pumatune_cli PUBLIC ${PROJECT_SOURCE_DIR})

@@ -30,6 +30,10 @@ Command AddWatchCommand(CLI::App& app);
 Command AddJobsCommand(CLI::App& app);
 // `pumatune show JOB`: one job.
 Command AddShowCommand(CLI::App& app);
+// `pumatune history JOB`: its generations.
+Command AddHistoryCommand(CLI::App& app);
+// `pumatune best JOB`: its best gains as a gains file.
+Command AddBestCommand(CLI::App& app);
 // `pumatune cancel JOB`.
 Command AddCancelCommand(CLI::App& app);
 // `pumatune health`: the coordinator's gRPC health status.

@@ -4,7 +4,7 @@ pumatune_add_test(client_test
   LIBS pumatune_cli)
 
 pumatune_add_test(client_jobs_test
-  SOURCES presets_test.cc job_file_test.cc connection_test.cc watch_view_test.cc job_state_test.cc
+  SOURCES presets_test.cc job_file_test.cc connection_test.cc best_gains_test.cc watch_view_test.cc history_rows_test.cc job_state_test.cc
   LIBS pumatune_cli)
 
 pumatune_add_test(client_cli_test

@@ -1,0 +1,58 @@
+#include "client/history_rows.h"
+
+#include <gtest/gtest.h>
+
+namespace pumatune::cli {
+namespace {
+
+v1::GetGenerationsResponse TwoGenerationsOfTwoIslands() {
+  v1::GetGenerationsResponse history;
+  for (uint32_t g = 0; g < 2; ++g) {
+    v1::GenerationRecord& record = *history.add_generations();
+    record.set_generation(g);
+    for (uint32_t i = 0; i < 2; ++i) {
+      v1::IslandStats& s = *record.add_islands();
+      s.set_island(i);
+      s.set_best(0.1 + g + i);
+      s.set_mean(1.0 / 3);
+      s.set_worst(5);
+      s.set_std(0.25);
+      s.set_evaluations(70 - 10 * g);
+      s.set_wall_time_s(1.5);
+    }
+  }
+  return history;
+}
+
+TEST(History, CsvHasAHeaderAndOneExactRowPerGenerationAndIsland) {
+  EXPECT_EQ(HistoryCsv(TwoGenerationsOfTwoIslands()),
+            "generation,island,best,mean,worst,std,evaluations,wall_time_s\n"
+            "0,0,0.10000000000000001,0.33333333333333331,5,0.25,70,1.5\n"
+            "0,1,1.1000000000000001,0.33333333333333331,5,0.25,70,1.5\n"
+            "1,0,1.1000000000000001,0.33333333333333331,5,0.25,60,1.5\n"
+            "1,1,2.1000000000000001,0.33333333333333331,5,0.25,60,1.5\n");
+}
+
+TEST(History, JsonRows) {
+  const nlohmann::ordered_json json = HistoryJson(7, TwoGenerationsOfTwoIslands());
+  EXPECT_EQ(json["job"], 7);
+  ASSERT_EQ(json["rows"].size(), 4u);
+  EXPECT_EQ(json["rows"][3].dump(),
+            R"({"generation":1,"island":1,"best":2.1,"mean":0.3333333333333333,"worst":5.0,)"
+            R"("std":0.25,"evaluations":60,"wall_time_s":1.5})");
+}
+
+TEST(History, TableHasTheSameColumns) {
+  const std::string table = HistoryTable(TwoGenerationsOfTwoIslands());
+  EXPECT_EQ(table.substr(0, table.find('\n')),
+            "generation  island  best      mean  worst   std  evaluations  wall_time_s");
+  EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 5);
+}
+
+TEST(History, EmptyHistoryIsTheHeaderAlone) {
+  EXPECT_EQ(HistoryCsv({}), "generation,island,best,mean,worst,std,evaluations,wall_time_s\n");
+  EXPECT_TRUE(HistoryJson(1, {})["rows"].empty());
+}
+
+}  // namespace
+}  // namespace pumatune::cli
