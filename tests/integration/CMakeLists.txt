@@ -18,8 +18,17 @@ target_compile_definitions(pumatune_integration_harness PRIVATE
 add_dependencies(pumatune_integration_harness pumatune-coordinator pumatune-worker pumatune)
 
 add_executable(integration_test
-  determinism_test.cc)
-target_link_libraries(integration_test PRIVATE pumatune_integration_harness GTest::gtest_main)
+  determinism_test.cc
+  worker_failure_test.cc
+  coordinator_restart_test.cc
+  bad_input_test.cc
+  auth_test.cc
+  penalty_test.cc
+  cancel_test.cc
+  concurrency_test.cc
+  paper_preset_test.cc)
+target_link_libraries(integration_test PRIVATE pumatune_integration_harness
+  nlohmann_json::nlohmann_json GTest::gtest_main)
 # One at a time: each test runs several processes on the machine's cores, and some wait on
 # deadlines.
 gtest_discover_tests(integration_test PROPERTIES LABELS integration TIMEOUT 120

@@ -2,19 +2,27 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+
+#include "absl/strings/str_cat.h"
+
 namespace pumatune::integration {
 namespace {
 
-// What may differ between two runs of the same spec. Text format prints doubles with round-trip
-// precision, so equal text is equal bits (NaNs aside, which the GA never stores).
-v1::GenerationRecord Normalized(v1::GenerationRecord record, bool keep_evaluations) {
+// What may differ between two runs of the same spec.
+v1::GenerationRecord Normalized(v1::GenerationRecord record) {
   record.clear_job_id();
-  if (!keep_evaluations) record.clear_evaluations();
-  for (v1::IslandStats& island : *record.mutable_islands()) {
-    island.clear_wall_time_s();
-    if (!keep_evaluations) island.clear_evaluations();
-  }
+  for (v1::IslandStats& island : *record.mutable_islands()) island.clear_wall_time_s();
   return record;
+}
+
+// Text format prints doubles with round-trip precision, so equal text is equal bits (NaNs aside,
+// which the GA never stores).
+bool SameText(const google::protobuf::Message& expected, const google::protobuf::Message& actual,
+              const std::string& what) {
+  const std::string e = expected.DebugString(), a = actual.DebugString();
+  EXPECT_EQ(e, a) << what;
+  return e == a;
 }
 
 // The job's state, last generation and best, without its id, times and reason.
@@ -46,23 +54,25 @@ absl::StatusOr<JobResult> FetchResult(CoordinatorClient& client, int64_t job_id)
   return result;
 }
 
-void ExpectSameResult(const JobResult& expected, const JobResult& actual,
-                      bool compare_evaluations) {
-  EXPECT_EQ(Outcome(expected.job).DebugString(), Outcome(actual.job).DebugString());
+void ExpectSameResult(const JobResult& expected, const JobResult& actual) {
+  SameText(Outcome(expected.job), Outcome(actual.job), "the jobs");
   ASSERT_EQ(expected.generations.generations_size(), actual.generations.generations_size());
+  // The first difference only: the rest follows from it.
   for (int g = 0; g < expected.generations.generations_size(); ++g) {
-    EXPECT_EQ(Normalized(expected.generations.generations(g), compare_evaluations).DebugString(),
-              Normalized(actual.generations.generations(g), compare_evaluations).DebugString())
-        << "generation " << g;
+    if (!SameText(Normalized(expected.generations.generations(g)),
+                  Normalized(actual.generations.generations(g)), absl::StrCat("generation ", g))) {
+      break;
+    }
   }
   ASSERT_EQ(expected.last_individuals.individuals_size(),
             actual.last_individuals.individuals_size());
   for (int i = 0; i < expected.last_individuals.individuals_size(); ++i) {
-    EXPECT_EQ(expected.last_individuals.individuals(i).DebugString(),
-              actual.last_individuals.individuals(i).DebugString())
-        << "individual " << i << " of the last generation";
+    if (!SameText(expected.last_individuals.individuals(i), actual.last_individuals.individuals(i),
+                  absl::StrCat("individual ", i, " of the last generation"))) {
+      break;
+    }
   }
-  EXPECT_EQ(expected.best.DebugString(), actual.best.DebugString());
+  SameText(expected.best, actual.best, "the best");
 }
 
 }  // namespace pumatune::integration

@@ -18,12 +18,10 @@ struct JobResult {
 
 absl::StatusOr<JobResult> FetchResult(CoordinatorClient& client, int64_t job_id);
 
-// Adds a GoogleTest failure for each difference between two runs of the same spec: every
+// Adds a GoogleTest failure for the first difference between two runs of the same spec in: every
 // generation's island stats, evaluations and migrations, the last generation's individuals
 // (genome, fitness, diagnostics), the best and the final state, compared bit for bit. Wall times
-// and job ids may differ. `compare_evaluations` false leaves out the evaluation counts, which a
-// coordinator restart changes (its fitness cache starts empty).
-void ExpectSameResult(const JobResult& expected, const JobResult& actual,
-                      bool compare_evaluations = true);
+// and job ids may differ.
+void ExpectSameResult(const JobResult& expected, const JobResult& actual);
 
 }  // namespace pumatune::integration

@@ -1,0 +1,170 @@
+// Bad input (issue 4): malformed or out-of-range job specs get INVALID_ARGUMENT naming the field,
+// leave no trace in the database, and the coordinator keeps serving.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "absl/strings/match.h"
+#include "tests/integration/cluster.h"
+#include "tests/integration/database.h"
+#include "tests/integration/job_specs.h"
+#include "tests/integration/status_macros.h"
+
+namespace pumatune::integration {
+namespace {
+
+struct BadSpec {
+  std::string field;  // As the message must name it, below "spec.".
+  std::function<void(v1::JobSpec&)> spoil;
+};
+
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+v1::WeightedScenario& Scenario(v1::JobSpec& s) { return *s.mutable_mrac()->mutable_scenarios(0); }
+
+// Each spoils MracJob in one field, or turns it into a spoiled benchmark job.
+std::vector<BadSpec> BadSpecs() {
+  return {
+      {"spec.name", [](v1::JobSpec& s) { s.set_name(std::string(201, 'n')); }},
+      {"spec.problem", [](v1::JobSpec& s) { s.clear_mrac(); }},
+      {"spec.ga.islands", [](v1::JobSpec& s) { s.mutable_ga()->set_islands(65); }},
+      {"spec.ga.population_size", [](v1::JobSpec& s) { s.mutable_ga()->set_population_size(1); }},
+      {"spec.ga.population_size",
+       [](v1::JobSpec& s) { s.mutable_ga()->set_population_size(10001); }},
+      {"spec.ga",
+       [](v1::JobSpec& s) {
+         s.mutable_ga()->set_islands(64);
+         s.mutable_ga()->set_population_size(2000);
+       }},
+      {"spec.ga.elite_count", [](v1::JobSpec& s) { s.mutable_ga()->set_elite_count(20); }},
+      {"spec.ga.crossover_fraction",
+       [](v1::JobSpec& s) { s.mutable_ga()->set_crossover_fraction(1.5); }},
+      {"spec.ga.crossover_fraction",
+       [](v1::JobSpec& s) { s.mutable_ga()->set_crossover_fraction(kNan); }},
+      {"spec.ga.mutation.kind",
+       [](v1::JobSpec& s) {
+         s.mutable_ga()->mutable_mutation()->set_kind(static_cast<v1::MutationKind>(9));
+       }},
+      {"spec.ga.mutation.scale",
+       [](v1::JobSpec& s) { s.mutable_ga()->mutable_mutation()->set_scale(-1); }},
+      {"spec.ga.mutation.shrink",
+       [](v1::JobSpec& s) { s.mutable_ga()->mutable_mutation()->set_shrink(2); }},
+      {"spec.ga.migration.direction",
+       [](v1::JobSpec& s) {
+         s.mutable_ga()->mutable_migration()->set_direction(static_cast<v1::MigrationDirection>(7));
+       }},
+      {"spec.ga.migration.interval",
+       [](v1::JobSpec& s) { s.mutable_ga()->mutable_migration()->set_interval(200000); }},
+      {"spec.ga.migration.fraction",
+       [](v1::JobSpec& s) { s.mutable_ga()->mutable_migration()->set_fraction(-0.1); }},
+      {"spec.stopping.generations",
+       [](v1::JobSpec& s) { s.mutable_stopping()->set_generations(100001); }},
+      {"spec.stopping.stall_generations",
+       [](v1::JobSpec& s) { s.mutable_stopping()->set_stall_generations(0); }},
+      {"spec.stopping.function_tolerance",
+       [](v1::JobSpec& s) { s.mutable_stopping()->set_function_tolerance(-1); }},
+      {"spec.stopping.fitness_limit",
+       [](v1::JobSpec& s) { s.mutable_stopping()->set_fitness_limit(kInfinity); }},
+      {"spec.stopping.max_time_s",
+       [](v1::JobSpec& s) { s.mutable_stopping()->set_max_time_s(-1); }},
+      {"spec.mrac.model", [](v1::JobSpec& s) { s.mutable_mrac()->set_model("puma999"); }},
+      {"spec.mrac.parameterization",
+       [](v1::JobSpec& s) {
+         s.mutable_mrac()->set_parameterization(static_cast<v1::Parameterization>(5));
+       }},
+      {"spec.mrac.fitness_reference",
+       [](v1::JobSpec& s) {
+         s.mutable_mrac()->set_fitness_reference(static_cast<v1::FitnessReference>(5));
+       }},
+      {"spec.mrac.scenarios[0].name", [](v1::JobSpec& s) { Scenario(s).set_name("moonwalk"); }},
+      {"spec.mrac.scenarios[0].weight", [](v1::JobSpec& s) { Scenario(s).set_weight(0); }},
+      {"spec.mrac.scenarios[0].weight", [](v1::JobSpec& s) { Scenario(s).set_weight(kNan); }},
+      {"spec.mrac.scenarios[0].dt_s", [](v1::JobSpec& s) { Scenario(s).set_dt_s(1e-9); }},
+      {"spec.mrac.scenarios[0].dt_s", [](v1::JobSpec& s) { Scenario(s).set_dt_s(-1e-3); }},
+      {"spec.mrac.scenarios[0].duration_s", [](v1::JobSpec& s) { Scenario(s).set_duration_s(-5); }},
+      {"spec.mrac.scenarios[0].duration_s",
+       [](v1::JobSpec& s) { Scenario(s).set_duration_s(1e9); }},
+      {"spec.mrac.scenarios[0].actuators",
+       [](v1::JobSpec& s) { Scenario(s).set_actuators(static_cast<v1::ActuatorMode>(8)); }},
+      {"spec.mrac.scenarios[0].tau_limit",
+       [](v1::JobSpec& s) { Scenario(s).set_actuators(v1::ACTUATOR_MODE_PER_JOINT); }},
+      {"spec.mrac.scenarios[0].samples",
+       [](v1::JobSpec& s) {
+         Scenario(s).set_name("custom");
+         Scenario(s).add_samples()->set_t(0);
+       }},
+      {"spec.mrac.bounds[0].name",
+       [](v1::JobSpec& s) {
+         v1::GeneBound& b = *s.mutable_mrac()->add_bounds();
+         b.set_name("Kq1");
+         b.set_lo(1);
+         b.set_hi(2);
+       }},
+      {"spec.mrac.bounds[0]",
+       [](v1::JobSpec& s) {
+         v1::GeneBound& b = *s.mutable_mrac()->add_bounds();
+         b.set_name("Kp1");
+         b.set_lo(2);
+         b.set_hi(1);
+       }},
+      {"spec.mrac.bounds[0].lo",
+       [](v1::JobSpec& s) {
+         v1::GeneBound& b = *s.mutable_mrac()->add_bounds();
+         b.set_name("alpha");
+         b.set_lo(0);
+         b.set_hi(1);
+         b.set_log_scale(true);
+       }},
+      {"spec.benchmark.dimension",
+       [](v1::JobSpec& s) { s.mutable_benchmark()->set_dimension(1001); }},
+      {"spec.benchmark.function",
+       [](v1::JobSpec& s) {
+         s.mutable_benchmark()->set_function(static_cast<v1::BenchmarkFunction>(6));
+       }},
+      {"spec.benchmark",
+       [](v1::JobSpec& s) {
+         s.mutable_benchmark()->set_lo(1);
+         s.mutable_benchmark()->set_hi(-1);
+       }},
+  };
+}
+
+using BadInputTest = ClusterTest;
+
+TEST_F(BadInputTest, EachBadSpecIsRejectedNamingItsFieldAndLeavesNoTrace) {
+  ASSERT_OK(StartCoordinator());
+  CoordinatorClient client = Client();
+  const std::vector<BadSpec> bad = BadSpecs();
+  ASSERT_GE(bad.size(), 20u);
+  for (const BadSpec& b : bad) {
+    v1::JobSpec spec = MracJob(/*seed=*/1, /*generations=*/2, /*islands=*/1, /*population=*/10);
+    b.spoil(spec);
+    const absl::StatusOr<v1::Job> job = client.Submit(spec);
+    ASSERT_FALSE(job.ok()) << b.field << ": accepted " << spec.ShortDebugString();
+    EXPECT_EQ(job.status().code(), absl::StatusCode::kInvalidArgument) << job.status();
+    EXPECT_TRUE(absl::StartsWith(job.status().message(), b.field + ":"))
+        << "expected the message to name " << b.field << ": " << job.status();
+  }
+
+  // Still serving: a good job runs to its end.
+  ASSERT_OK(StartWorker().status());
+  ASSERT_OK_AND_ASSIGN(const v1::Job good, client.Submit(BenchmarkJob(1, 2, 1, 10)));
+  ASSERT_OK_AND_ASSIGN(const v1::Job end, client.WaitForEnd(good.id(), kJobTimeout));
+  EXPECT_EQ(end.state(), v1::JOB_STATE_SUCCEEDED) << end.reason();
+
+  ASSERT_OK_AND_ASSIGN(const std::vector<v1::Job> jobs, client.ListAllJobs());
+  EXPECT_EQ(jobs.size(), 1u);
+  ASSERT_OK_AND_ASSIGN(const Database db, Database::OpenReadOnly(db_path()));
+  EXPECT_EQ(*db.QueryInt("SELECT COUNT(*) FROM jobs"), 1);
+  EXPECT_EQ(
+      *db.QueryInt("SELECT COUNT(*) FROM job_events WHERE job_id <> " + std::to_string(good.id())),
+      0);
+}
+
+}  // namespace
+}  // namespace pumatune::integration
