@@ -1,0 +1,51 @@
+# pumatune: one image for the coordinator, the worker and the CLI.
+#   docker build -f deploy/Dockerfile -t pumatune:local .        (from the repository root)
+# FROM names Debian's own image; where no registry is reachable, deploy/build-base-image.sh makes
+# a local image under the same tag by debootstrap.
+ARG BASE_IMAGE=debian:bookworm-slim
+
+# ---- build: Debian's toolchain and -dev packages (deploy/deps.sh), a Release build ----
+FROM ${BASE_IMAGE} AS build
+# The dependency script alone first, so that the apt layer stays cached while the sources change.
+COPY deploy/deps.sh /src/deploy/deps.sh
+RUN bash /src/deploy/deps.sh && rm -rf /var/lib/apt/lists/*
+COPY . /src
+RUN cmake -S /src -B /build -DCMAKE_BUILD_TYPE=Release >/dev/null \
+ && cmake --build /build -j"$(nproc)" --target pumatune-coordinator pumatune-worker pumatune \
+ && mkdir -p /out \
+ && cp /build/server/service/pumatune-coordinator /build/worker/pumatune-worker \
+       /build/client/pumatune /out/ \
+ && strip /out/*
+
+# ---- runtime: the three binaries and the shared libraries they link ----
+FROM ${BASE_IMAGE}
+# gRPC++ 1.51 pulls libgrpc29, c-ares, re2 and OpenSSL; sqlite3 is the shell for looking into the
+# coordinator's history file.
+RUN apt-get update -qq \
+ && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
+      libgrpc++1.51 libprotobuf32 libabsl20220623 libsqlite3-0 sqlite3 >/dev/null \
+ && rm -rf /var/lib/apt/lists/* \
+ && groupadd --system --gid 10001 pumatune \
+ && useradd --system --uid 10001 --gid pumatune --home-dir /var/lib/pumatune \
+      --shell /usr/sbin/nologin pumatune \
+ && mkdir -p /var/lib/pumatune && chown pumatune:pumatune /var/lib/pumatune
+COPY --from=build /out/ /usr/local/bin/
+COPY deploy/docker-entrypoint.sh /usr/local/bin/pumatune-entrypoint
+# Fails the build if a shared library is missing.
+RUN chmod 0755 /usr/local/bin/pumatune-entrypoint \
+ && ! ldd /usr/local/bin/pumatune-coordinator /usr/local/bin/pumatune-worker \
+          /usr/local/bin/pumatune | grep 'not found' \
+ && pumatune --version && pumatune-worker --version
+
+# The coordinator's history (SQLite, WAL) lives in the volume; the CLI in the container talks to
+# the coordinator in the same container by default.
+ENV PUMATUNE_DB=/var/lib/pumatune/pumatune.db \
+    PUMATUNE_LISTEN=0.0.0.0:50051 \
+    PUMATUNE_WORKER_LISTEN=0.0.0.0:50052
+VOLUME /var/lib/pumatune
+WORKDIR /var/lib/pumatune
+USER pumatune:pumatune
+# 50051: clients (Coordinator service); 50052: workers (WorkerPool service).
+EXPOSE 50051 50052
+ENTRYPOINT ["pumatune-entrypoint"]
+CMD ["coordinator"]
