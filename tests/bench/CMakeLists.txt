@@ -6,3 +6,11 @@ target_link_libraries(bench_tune PRIVATE pumatune_sim pumatune_ga nlohmann_json:
 
 add_executable(bench_store bench_store.cc)
 target_link_libraries(bench_store PRIVATE pumatune_store)
+
+add_executable(bench_service bench_service.cc)
+target_link_libraries(bench_service PRIVATE pumatune_integration_harness nlohmann_json::nlohmann_json)
+target_compile_definitions(bench_service PRIVATE
+  PUMATUNE_COORDINATOR_BINARY="$<TARGET_FILE:pumatune-coordinator>"
+  PUMATUNE_WORKER_BINARY="$<TARGET_FILE:pumatune-worker>"
+  PUMATUNE_BENCH_TUNE_BINARY="$<TARGET_FILE:bench_tune>")
+add_dependencies(bench_service pumatune-coordinator pumatune-worker bench_tune)
