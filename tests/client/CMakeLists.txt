@@ -4,12 +4,13 @@ pumatune_add_test(client_test
   LIBS pumatune_cli)
 
 pumatune_add_test(client_jobs_test
-  SOURCES presets_test.cc job_file_test.cc connection_test.cc best_gains_test.cc watch_view_test.cc history_rows_test.cc job_state_test.cc
+  SOURCES presets_test.cc job_file_test.cc connection_test.cc best_gains_test.cc
+          watch_view_test.cc history_rows_test.cc job_state_test.cc
   LIBS pumatune_cli)
 
 pumatune_add_test(client_cli_test
-  SOURCES cli_test.cc subprocess.cc
-  LIBS nlohmann_json::nlohmann_json
+  SOURCES cli_test.cc jobs_cli_test.cc fake_coordinator.cc subprocess.cc
+  LIBS nlohmann_json::nlohmann_json pumatune_proto gRPC::grpc++
   LABELS cli)
 target_include_directories(client_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(client_cli_test PRIVATE
