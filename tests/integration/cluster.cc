@@ -15,7 +15,8 @@ namespace pumatune::integration {
 namespace {
 
 constexpr absl::Duration kStartTimeout = absl::Seconds(30);
-constexpr absl::Duration kStopTimeout = absl::Seconds(15);
+// SPEC 7: on SIGTERM the coordinator shuts down within 10 s.
+constexpr absl::Duration kStopTimeout = absl::Seconds(10);
 constexpr absl::Duration kCliTimeout = absl::Seconds(60);
 
 // The value of `key=` in "listening clients=127.0.0.1:PORT workers=127.0.0.1:PORT db=PATH".
@@ -89,7 +90,7 @@ void ClusterTest::KillCoordinator() { coordinator_->Kill(); }
 absl::Status ClusterTest::StopCoordinator() {
   coordinator_->Signal(SIGTERM);
   const std::optional<int> status = coordinator_->WaitExit(kStopTimeout);
-  if (!status) return absl::DeadlineExceededError("the coordinator ignored SIGTERM for 15 s");
+  if (!status) return absl::DeadlineExceededError("the coordinator was still running 10 s after SIGTERM");
   if (*status != 0) {
     return absl::InternalError(
         absl::StrCat("the coordinator ended with ", DescribeWaitStatus(*status)));

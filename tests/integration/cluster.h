@@ -47,7 +47,7 @@ class ClusterTest : public ::testing::Test {
 
   // Starts a coordinator and waits for its "listening" line.
   absl::Status StartCoordinator(const CoordinatorConfig& config = {});
-  // SIGKILL, or SIGTERM and a clean exit within 15 s.
+  // SIGKILL, or SIGTERM and a clean exit within 10 s.
   void KillCoordinator();
   absl::Status StopCoordinator();
   Process& coordinator() { return *coordinator_; }

@@ -1,6 +1,9 @@
-// Determinism (issue 4): a coordinator killed with SIGKILL mid-job and restarted on the same
-// database and ports resumes the job from its last committed generation, to the same result.
+// Determinism (issue 4): a coordinator killed with SIGKILL mid-job, or stopped with SIGTERM
+// (within 10 s), and restarted on the same database and ports resumes the job from its last
+// committed generation, to the same result.
 #include <gtest/gtest.h>
+
+#include <functional>
 
 #include "absl/strings/str_cat.h"
 #include "tests/integration/cluster.h"
@@ -13,43 +16,58 @@
 namespace pumatune::integration {
 namespace {
 
-using CoordinatorRestartTest = ClusterTest;
+class CoordinatorRestartTest : public ClusterTest {
+ protected:
+  // Runs `spec` on a coordinator that `stop` ends once generation 4 is committed, then on a new
+  // one on the same ports and database, and compares the result with an undisturbed run.
+  void ExpectResumeAfter(const std::function<absl::Status()>& stop) {
+    const v1::JobSpec spec = MracJob(/*seed=*/21, kGenerations, /*islands=*/2, /*population=*/20);
+    ASSERT_OK_AND_ASSIGN(const JobResult undisturbed, RunUndisturbed(spec, 2, "undisturbed.db"));
+
+    CoordinatorConfig config;
+    ASSERT_OK_AND_ASSIGN(config.client_port, FreePort());
+    ASSERT_OK_AND_ASSIGN(config.worker_port, FreePort());
+    ASSERT_OK(StartCoordinator(config));
+    // The workers outlive the coordinator and dial it again.
+    ASSERT_OK(StartWorker().status());
+    ASSERT_OK(StartWorker().status());
+    CoordinatorClient client = Client();
+    ASSERT_OK_AND_ASSIGN(const v1::Job job, client.Submit(spec));
+    ASSERT_OK_AND_ASSIGN(const JobProgress progress,
+                         client.WaitForGeneration(job.id(), 4, kJobTimeout));
+    ASSERT_OK(stop());
+    ASSERT_LT(*progress.generation, kGenerations) << "the job ended before the stop";
+
+    ASSERT_OK(StartCoordinator(config));
+    ASSERT_OK(client.WaitForEnd(job.id(), kJobTimeout).status());
+    ASSERT_OK_AND_ASSIGN(const JobResult resumed, FetchResult(client, job.id()));
+    ExpectSameResult(undisturbed, resumed);
+
+    // Every generation once, with every island.
+    ASSERT_OK_AND_ASSIGN(const Database db, Database::OpenReadOnly(db_path()));
+    ASSERT_OK_AND_ASSIGN(
+        const std::vector<Row> rows,
+        db.Query(absl::StrCat("SELECT generation, COUNT(*) FROM generations WHERE job_id = ",
+                              job.id(), " GROUP BY generation ORDER BY generation")));
+    ASSERT_EQ(rows.size(), kGenerations + 1);
+    for (size_t g = 0; g < rows.size(); ++g) {
+      EXPECT_EQ(std::get<int64_t>(rows[g][0]), static_cast<int64_t>(g));
+      EXPECT_EQ(std::get<int64_t>(rows[g][1]), 2) << "islands of generation " << g;
+    }
+  }
+
+  static constexpr uint32_t kGenerations = 12;
+};
 
 TEST_F(CoordinatorRestartTest, AKilledCoordinatorResumesTheJobToTheSameResult) {
-  constexpr uint32_t kGenerations = 12;
-  const v1::JobSpec spec = MracJob(/*seed=*/21, kGenerations, /*islands=*/2, /*population=*/20);
-  ASSERT_OK_AND_ASSIGN(const JobResult undisturbed, RunUndisturbed(spec, 2, "undisturbed.db"));
+  ExpectResumeAfter([this] {
+    KillCoordinator();
+    return absl::OkStatus();
+  });
+}
 
-  CoordinatorConfig config;
-  ASSERT_OK_AND_ASSIGN(config.client_port, FreePort());
-  ASSERT_OK_AND_ASSIGN(config.worker_port, FreePort());
-  ASSERT_OK(StartCoordinator(config));
-  // The workers outlive the coordinator and dial it again.
-  ASSERT_OK(StartWorker().status());
-  ASSERT_OK(StartWorker().status());
-  CoordinatorClient client = Client();
-  ASSERT_OK_AND_ASSIGN(const v1::Job job, client.Submit(spec));
-  ASSERT_OK_AND_ASSIGN(const JobProgress progress,
-                       client.WaitForGeneration(job.id(), 4, kJobTimeout));
-  KillCoordinator();
-  ASSERT_LT(*progress.generation, kGenerations) << "the job ended before the kill";
-
-  ASSERT_OK(StartCoordinator(config));
-  ASSERT_OK(client.WaitForEnd(job.id(), kJobTimeout).status());
-  ASSERT_OK_AND_ASSIGN(const JobResult resumed, FetchResult(client, job.id()));
-  ExpectSameResult(undisturbed, resumed);
-
-  ASSERT_OK_AND_ASSIGN(const Database db, Database::OpenReadOnly(db_path()));
-  ASSERT_OK_AND_ASSIGN(
-      const std::vector<Row> rows,
-      db.Query(absl::StrCat("SELECT generation, COUNT(*) FROM generations "
-                            "WHERE job_id = ",
-                            job.id(), " GROUP BY generation ORDER BY generation")));
-  ASSERT_EQ(rows.size(), kGenerations + 1);
-  for (size_t g = 0; g < rows.size(); ++g) {
-    EXPECT_EQ(std::get<int64_t>(rows[g][0]), static_cast<int64_t>(g));
-    EXPECT_EQ(std::get<int64_t>(rows[g][1]), 2) << "islands of generation " << g;
-  }
+TEST_F(CoordinatorRestartTest, ACoordinatorStoppedBySigtermResumesTheJobToTheSameResult) {
+  ExpectResumeAfter([this] { return StopCoordinator(); });
 }
 
 }  // namespace
