@@ -57,6 +57,14 @@ TEST(StatusFromGrpc, MessagesSayWhatWentWrong) {
             absl::string_view::npos);
 }
 
+TEST(StatusFromGrpc, FailedPreconditionIsTheServersMessage) {
+  EXPECT_EQ(StatusFromGrpc(grpc::Status(grpc::StatusCode::FAILED_PRECONDITION,
+                                        "job 2 has no committed generation yet"),
+                           kAddress, false, "2")
+                .message(),
+            "job 2 has no committed generation yet");
+}
+
 TEST(Connection, UnreadableCaFileIsBadInputNamingTheFlag) {
   ConnectionOptions options;
   options.tls_ca = "/nonexistent/ca.pem";
