@@ -90,6 +90,8 @@ absl::Status StatusFromGrpc(const grpc::Status& status, const std::string& addre
       if (!job.empty())
         return absl::Status(code, absl::StrCat("no job '", job, "'", Detail(status)));
       return absl::Status(code, status.error_message());
+    case grpc::StatusCode::FAILED_PRECONDITION:  // e.g. no committed generation yet
+      return absl::Status(code, status.error_message());
     default:
       return absl::Status(
           code, absl::StrCat("the coordinator failed the call: ", status.error_message()));
