@@ -1,7 +1,5 @@
 #include "server/jobs/job_manager.h"
 
-#include <google/protobuf/util/time_util.h>
-
 #include <algorithm>
 
 #include "absl/strings/str_cat.h"
@@ -145,14 +143,8 @@ bool JobManager::ShuttingDown() {
 }
 
 void JobManager::Transition(int64_t job_id, v1::JobState state, const std::string& reason) {
-  if (absl::Status s = store_->SetState(job_id, state, reason); !s.ok()) return;
   v1::JobEvent event;
-  event.set_job_id(job_id);
-  event.set_kind(v1::JOB_EVENT_KIND_STATE);
-  event.set_state(state);
-  event.set_message(reason);
-  *event.mutable_time() =
-      google::protobuf::util::TimeUtil::MillisecondsToTimestamp(absl::ToUnixMillis(absl::Now()));
+  if (absl::Status s = store_->SetState(job_id, state, reason, &event); !s.ok()) return;
   hub_.Publish(event);
 }
 
@@ -235,8 +227,6 @@ void JobManager::RunJob(int64_t job_id) {
     generation_event.set_kind(v1::JOB_EVENT_KIND_GENERATION);
     generation_event.set_message(absl::StrCat("generation ", event.generation, " committed"));
     *generation_event.mutable_generation() = rows.record;
-    *generation_event.mutable_time() =
-        google::protobuf::util::TimeUtil::MillisecondsToTimestamp(absl::ToUnixMillis(absl::Now()));
     absl::Status s =
         store_->CommitGeneration(rows.record, rows.individuals, {&generation_event, 1}, attempts);
     if (!s.ok()) {

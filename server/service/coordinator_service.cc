@@ -170,19 +170,20 @@ grpc::Status CoordinatorService::GetBest(grpc::ServerContext* context,
   if (grpc::Status s = token_.Check(*context); !s.ok()) return s;
   absl::StatusOr<v1::Job> job = jobs_->store()->GetJob(request->job_id());
   if (!job.ok()) return ToGrpc(job.status());
-  if (job->best_genome().empty()) {
+  absl::StatusOr<std::optional<v1::Individual>> best =
+      jobs_->store()->BestIndividual(request->job_id());
+  if (!best.ok()) return ToGrpc(best.status());
+  if (!best->has_value()) {
     return grpc::Status(
         grpc::StatusCode::FAILED_PRECONDITION,
         absl::StrCat("job ", request->job_id(), " has no committed generation yet"));
   }
   absl::StatusOr<CompiledJob> compiled = CompileJob(job->spec());
   if (!compiled.ok()) return ToGrpc(compiled.status());
-  v1::Individual* best = response->mutable_best();
-  *best->mutable_genome() = job->best_genome();
-  best->set_fitness(job->best_fitness());
+  *response->mutable_best() = **best;
   const ga::Problem& problem = compiled->problem;
   for (int g = 0; g < problem.n_genes(); ++g) {
-    response->add_gains(problem.Decode(g, job->best_genome(g)));
+    response->add_gains(problem.Decode(g, response->best().genome(g)));
     response->add_gene_names(problem.genes()[g].name);
   }
   if (job->spec().has_mrac()) {

@@ -1,5 +1,7 @@
 #include "server/store/job_store.h"
 
+#include <google/protobuf/util/time_util.h>
+
 #include <limits>
 #include <utility>
 
@@ -155,11 +157,12 @@ struct JobStore::Statements {
         // kUnfinishedJobs
         absl::StrCat(kJobColumns, "WHERE state IN ('QUEUED', 'RUNNING') ORDER BY id"),
         // kBestIndividual
-        "SELECT genome, fitness FROM individuals WHERE job_id = ?1 "
-        "ORDER BY fitness, generation, island, slot LIMIT 1",
+        "SELECT genome, fitness, generation, island, slot, id, diagnostics FROM individuals "
+        "WHERE job_id = ?1 ORDER BY fitness, generation, island, slot LIMIT 1",
         // kInsertEvent
         "INSERT INTO job_events (job_id, seq, time, kind, message, state) "
-        "SELECT ?1, COALESCE(MAX(seq), 0) + 1, ?2, ?3, ?4, ?5 FROM job_events WHERE job_id = ?1",
+        "SELECT ?1, COALESCE(MAX(seq), 0) + 1, ?2, ?3, ?4, ?5 FROM job_events WHERE job_id = ?1 "
+        "RETURNING seq",
         // kInsertGeneration
         "INSERT INTO generations (job_id, generation, island, best, mean, worst, std, "
         "evaluations, wall_time_s, best_before_migration, step_size) "
@@ -263,7 +266,8 @@ absl::StatusOr<v1::Job> JobStore::GetJob(int64_t job_id) {
   return ReadJob(select);
 }
 
-absl::Status JobStore::SetState(int64_t job_id, v1::JobState state, absl::string_view reason) {
+absl::Status JobStore::SetState(int64_t job_id, v1::JobState state, absl::string_view reason,
+                                v1::JobEvent* stored) {
   if (state == v1::JOB_STATE_UNSPECIFIED || !v1::JobState_IsValid(state)) {
     return absl::InvalidArgumentError(absl::StrCat("state must be set, got ", state));
   }
@@ -292,12 +296,14 @@ absl::Status JobStore::SetState(int64_t job_id, v1::JobState state, absl::string
   event.set_state(state);
   event.set_message(std::string(reason));
   if (absl::Status status = AppendEvent(job_id, now, event); !status.ok()) return status;
-  return transaction->Commit();
+  if (absl::Status status = transaction->Commit(); !status.ok()) return status;
+  if (stored != nullptr) *stored = std::move(event);
+  return absl::OkStatus();
 }
 
 absl::Status JobStore::CommitGeneration(const v1::GenerationRecord& record,
                                         absl::Span<const v1::Individual> individuals,
-                                        absl::Span<const v1::JobEvent> events,
+                                        absl::Span<v1::JobEvent> events,
                                         absl::Span<const AttemptRow> attempts) {
   if (absl::Status status = ValidateCommit(record, individuals); !status.ok()) return status;
   const int64_t job_id = record.job_id();
@@ -388,7 +394,7 @@ absl::Status JobStore::CommitGeneration(const v1::GenerationRecord& record,
     }
   }
   const int64_t now = NowMs();
-  for (const v1::JobEvent& event : events) {
+  for (v1::JobEvent& event : events) {
     if (absl::Status status = AppendEvent(job_id, now, event); !status.ok()) return status;
   }
   {
@@ -411,6 +417,29 @@ absl::Status JobStore::RecordWorker(const std::string& worker_id, const std::str
       .Bind(3, static_cast<int64_t>(threads))
       .Bind(4, absl::ToUnixMillis(time))
       .Run();
+}
+
+absl::StatusOr<std::optional<v1::Individual>> JobStore::BestIndividual(int64_t job_id) {
+  absl::MutexLock lock(&mu_);
+  if (absl::StatusOr<v1::JobState> state = StateOf(job_id); !state.ok()) return state.status();
+  Statement& best = (*statements_)[kBestIndividual];
+  Statement::Scope scope(best);
+  absl::StatusOr<bool> found = best.Bind(1, job_id).Step();
+  if (!found.ok()) return found.status();
+  if (!*found) return std::optional<v1::Individual>();
+  absl::StatusOr<std::vector<double>> genome = DecodeDoubles(best.ColumnBlob(0));
+  if (!genome.ok()) return genome.status();
+  absl::StatusOr<std::vector<double>> diagnostics = DecodeDoubles(best.ColumnBlob(6));
+  if (!diagnostics.ok()) return diagnostics.status();
+  v1::Individual individual;
+  individual.mutable_genome()->Assign(genome->begin(), genome->end());
+  individual.set_fitness(best.ColumnDouble(1));
+  individual.set_generation(static_cast<uint32_t>(best.ColumnInt64(2)));
+  individual.set_island(static_cast<uint32_t>(best.ColumnInt64(3)));
+  individual.set_slot(static_cast<uint32_t>(best.ColumnInt64(4)));
+  individual.set_id(static_cast<uint64_t>(best.ColumnInt64(5)));
+  individual.mutable_diagnostics()->Assign(diagnostics->begin(), diagnostics->end());
+  return std::optional<v1::Individual>(std::move(individual));
 }
 
 absl::StatusOr<std::optional<int>> JobStore::LastCommittedGeneration(int64_t job_id) {
@@ -566,14 +595,19 @@ absl::StatusOr<v1::JobState> JobStore::StateOf(int64_t job_id) {
   return ParseState(select.ColumnText(0));
 }
 
-absl::Status JobStore::AppendEvent(int64_t job_id, int64_t time_ms, const v1::JobEvent& event) {
+absl::Status JobStore::AppendEvent(int64_t job_id, int64_t time_ms, v1::JobEvent& event) {
   absl::StatusOr<std::string> kind = KindText(event.kind());
   if (!kind.ok()) return kind.status();
   Statement& insert = (*statements_)[kInsertEvent];
   Statement::Scope scope(insert);
   insert.Bind(1, job_id).Bind(2, time_ms).BindText(3, *kind).BindText(4, event.message());
   if (event.kind() == v1::JOB_EVENT_KIND_STATE) insert.BindText(5, StateText(event.state()));
-  return insert.Run();
+  absl::StatusOr<bool> row = insert.Step();
+  if (!row.ok()) return row.status();
+  event.set_job_id(job_id);
+  event.set_seq(static_cast<uint64_t>(insert.ColumnInt64(0)));
+  *event.mutable_time() = google::protobuf::util::TimeUtil::MillisecondsToTimestamp(time_ms);
+  return absl::OkStatus();
 }
 
 absl::StatusOr<std::vector<v1::GenerationRecord>> JobStore::ReadGenerations(

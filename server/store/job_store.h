@@ -92,21 +92,28 @@ class JobStore {
 
   // QUEUED -> RUNNING | FAILED | CANCELLED, RUNNING -> SUCCEEDED | FAILED | CANCELLED, with a
   // STATE event carrying `reason`; FAILED_PRECONDITION for any other transition.
-  absl::Status SetState(int64_t job_id, v1::JobState state, absl::string_view reason);
+  // `stored`, when given, receives the event as stored (numbered and stamped).
+  absl::Status SetState(int64_t job_id, v1::JobState state, absl::string_view reason,
+                        v1::JobEvent* stored = nullptr);
 
   // In one transaction: the record's island stats (islands[i].island == i) and migrations, the
   // individuals (generation == record.generation, island < islands), and `events` (their kind,
   // message and state; the store numbers and stamps them). The generation must be the job's next:
   // 0, then the last committed + 1. ALREADY_EXISTS, changing nothing, for one committed before.
-  // The evaluation attempts that led to it go into the same transaction.
+  // The evaluation attempts that led to it go into the same transaction. `events` come back
+  // numbered (seq) and stamped (time) as stored.
   absl::Status CommitGeneration(const v1::GenerationRecord& record,
                                 absl::Span<const v1::Individual> individuals,
-                                absl::Span<const v1::JobEvent> events,
+                                absl::Span<v1::JobEvent> events,
                                 absl::Span<const AttemptRow> attempts = {});
 
   // A worker that connected at `time`, or was seen again then (last_seen).
   absl::Status RecordWorker(const std::string& worker_id, const std::string& address, int threads,
                             absl::Time time);
+
+  // The lowest-fitness individual of every committed generation (ties: earliest generation, then
+  // island, then slot); nullopt before generation 0 is committed.
+  absl::StatusOr<std::optional<v1::Individual>> BestIndividual(int64_t job_id);
 
   // Nullopt before generation 0 is committed.
   absl::StatusOr<std::optional<int>> LastCommittedGeneration(int64_t job_id);
@@ -132,7 +139,7 @@ class JobStore {
   absl::StatusOr<std::vector<v1::Job>> ReadJobs(sqlite::Statement& rows, int limit)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   absl::StatusOr<v1::JobState> StateOf(int64_t job_id) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
-  absl::Status AppendEvent(int64_t job_id, int64_t time_ms, const v1::JobEvent& event)
+  absl::Status AppendEvent(int64_t job_id, int64_t time_ms, v1::JobEvent& event)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   absl::StatusOr<std::vector<v1::GenerationRecord>> ReadGenerations(int64_t job_id,
                                                                     std::optional<int> generation)

@@ -196,7 +196,11 @@ TEST_F(StoreTest, StateTransitionsAreCheckedAndLogged) {
   EXPECT_EQ(store->SetState(*id, v1::JOB_STATE_SUCCEEDED, "").code(),
             absl::StatusCode::kFailedPrecondition);
   ASSERT_TRUE(store->SetState(*id, v1::JOB_STATE_RUNNING, "").ok());
-  ASSERT_TRUE(store->SetState(*id, v1::JOB_STATE_FAILED, "worker said no").ok());
+  v1::JobEvent stored;
+  ASSERT_TRUE(store->SetState(*id, v1::JOB_STATE_FAILED, "worker said no", &stored).ok());
+  EXPECT_EQ(stored.seq(), 3u);  // submitted, running, failed
+  EXPECT_EQ(stored.job_id(), *id);
+  EXPECT_EQ(stored.state(), v1::JOB_STATE_FAILED);
   EXPECT_EQ(store->SetState(*id, v1::JOB_STATE_RUNNING, "").code(),
             absl::StatusCode::kFailedPrecondition);
   EXPECT_EQ(store->SetState(999, v1::JOB_STATE_RUNNING, "").code(), absl::StatusCode::kNotFound);
@@ -221,7 +225,7 @@ TEST_F(StoreTest, CommitsAndLoadsGenerationsBitExactly) {
   std::vector<Generation> generations;
   for (uint32_t g = 0; g < 3; ++g) {
     generations.push_back(MakeGeneration(*id, g));
-    const v1::JobEvent events[] = {Event("generation " + std::to_string(g))};
+    v1::JobEvent events[] = {Event("generation " + std::to_string(g))};
     absl::Status status =
         store->CommitGeneration(generations[g].record, generations[g].individuals, events);
     ASSERT_TRUE(status.ok()) << status;
@@ -266,7 +270,7 @@ TEST_F(StoreTest, AFailedCommitChangesNothing) {
   absl::StatusOr<int64_t> id = store->CreateJob(Spec("job", 1));
   ASSERT_TRUE(id.ok());
   Generation g0 = MakeGeneration(*id, 0);
-  const v1::JobEvent events[] = {Event("generation 0")};
+  v1::JobEvent events[] = {Event("generation 0")};
   ASSERT_TRUE(store->CommitGeneration(g0.record, g0.individuals, events).ok());
 
   // The same generation again.
@@ -331,6 +335,24 @@ TEST_F(StoreTest, ReopeningKeepsEverything) {
   absl::StatusOr<StoreSettings> settings = store->Settings();
   ASSERT_TRUE(settings.ok());
   EXPECT_EQ(settings->user_version, kSchemaVersion);
+}
+
+TEST_F(StoreTest, BestIndividualIsTheLowestFitnessOfAnyGeneration) {
+  std::unique_ptr<JobStore> store = OpenStore();
+  const int64_t id = *store->CreateJob(Spec("best", 1));
+  EXPECT_FALSE(store->BestIndividual(id)->has_value());
+  for (uint32_t g = 0; g < 2; ++g) {
+    Generation gen = MakeGeneration(id, g);
+    if (g == 1) gen.individuals[3].set_fitness(-1);  // island 1, slot 1
+    ASSERT_TRUE(store->CommitGeneration(gen.record, gen.individuals, {}).ok());
+  }
+  const v1::Individual best = **store->BestIndividual(id);
+  EXPECT_EQ(best.fitness(), -1);
+  EXPECT_EQ(best.generation(), 1u);
+  EXPECT_EQ(best.island(), 1u);
+  EXPECT_EQ(best.slot(), 1u);
+  EXPECT_EQ(best.diagnostics_size(), 2);
+  EXPECT_EQ(store->BestIndividual(999).status().code(), absl::StatusCode::kNotFound);
 }
 
 TEST_F(StoreTest, ResumeStateRoundTrips) {
