@@ -90,7 +90,8 @@ void ClusterTest::KillCoordinator() { coordinator_->Kill(); }
 absl::Status ClusterTest::StopCoordinator() {
   coordinator_->Signal(SIGTERM);
   const std::optional<int> status = coordinator_->WaitExit(kStopTimeout);
-  if (!status) return absl::DeadlineExceededError("the coordinator was still running 10 s after SIGTERM");
+  if (!status)
+    return absl::DeadlineExceededError("the coordinator was still running 10 s after SIGTERM");
   if (*status != 0) {
     return absl::InternalError(
         absl::StrCat("the coordinator ended with ", DescribeWaitStatus(*status)));

@@ -17,7 +17,7 @@ constexpr int kClients = 8;
 constexpr int kJobsPerClient = 3;
 
 v1::JobSpec Spec(int client, int job) {
-  return BenchmarkJob(/*seed=*/100 + kJobsPerClient * client + job, /*generations=*/8,
+  return BenchmarkJob(/*seed=*/100 + kJobsPerClient * client + job, /*generations=*/20,
                       /*islands=*/2, /*population=*/20);
 }
 
