@@ -5,44 +5,13 @@
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
 #include "server/ga/engine.h"
+#include "server/ga/stopping.h"
 #include "server/jobs/engine_state.h"
 #include "server/jobs/job_spec.h"
 #include "server/jobs/remote_evaluator.h"
 
 namespace pumatune::server {
 namespace {
-
-const char* StopReasonText(ga::StopReason reason) {
-  switch (reason) {
-    case ga::StopReason::kCancelled:
-      return "cancelled";
-    case ga::StopReason::kFitnessLimit:
-      return "fitness limit reached";
-    case ga::StopReason::kGenerations:
-      return "generation limit reached";
-    case ga::StopReason::kStallGenerations:
-      return "stalled";
-    case ga::StopReason::kTimeLimit:
-      return "time limit reached";
-  }
-  return "stopped";
-}
-
-const char* OutcomeRowName(AttemptOutcome outcome) {
-  switch (outcome) {
-    case AttemptOutcome::kOk:
-      return "OK";
-    case AttemptOutcome::kDeadline:
-      return "DEADLINE";
-    case AttemptOutcome::kDisconnected:
-      return "DISCONNECTED";
-    case AttemptOutcome::kLate:
-      return "LATE";
-    case AttemptOutcome::kError:
-      return "ERROR";
-  }
-  return "OK";
-}
 
 bool Final(v1::JobState state) {
   return state == v1::JOB_STATE_SUCCEEDED || state == v1::JOB_STATE_FAILED ||
@@ -220,7 +189,7 @@ void JobManager::RunJob(int64_t job_id) {
     std::vector<store::AttemptRow> attempts;
     for (const Attempt& a : pool_->TakeAttempts(job_id)) {
       attempts.push_back({a.job_id, a.task_id, a.attempt, a.worker_id, a.started, a.finished,
-                          OutcomeRowName(a.outcome)});
+                          AttemptOutcomeName(a.outcome)});
     }
     v1::JobEvent generation_event;
     generation_event.set_job_id(job_id);
@@ -247,7 +216,8 @@ void JobManager::RunJob(int64_t job_id) {
   } else if (!outcome.ok()) {
     Transition(job_id, v1::JOB_STATE_FAILED, std::string(outcome.status().message()));
   } else {
-    Transition(job_id, v1::JOB_STATE_SUCCEEDED, StopReasonText(outcome->reason));
+    Transition(job_id, v1::JOB_STATE_SUCCEEDED,
+               absl::StrCat("stopped by ", std::string(ga::StopReasonName(outcome->reason))));
   }
 }
 

@@ -5,17 +5,17 @@ namespace pumatune::server {
 const char* AttemptOutcomeName(AttemptOutcome outcome) {
   switch (outcome) {
     case AttemptOutcome::kOk:
-      return "ok";
+      return "OK";
     case AttemptOutcome::kDeadline:
-      return "deadline";
+      return "DEADLINE";
     case AttemptOutcome::kDisconnected:
-      return "disconnected";
+      return "DISCONNECTED";
     case AttemptOutcome::kLate:
-      return "late";
+      return "LATE";
     case AttemptOutcome::kError:
-      return "error";
+      return "ERROR";
   }
-  return "ok";
+  return "OK";
 }
 
 }  // namespace pumatune::server

@@ -16,6 +16,7 @@ enum class AttemptOutcome {
   kError,         // the worker could not evaluate the genome; the job fails
 };
 
+// As the evaluation_attempts table spells it: OK, DEADLINE, DISCONNECTED, LATE, ERROR.
 const char* AttemptOutcomeName(AttemptOutcome outcome);
 
 struct Attempt {
