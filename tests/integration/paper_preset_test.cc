@@ -84,6 +84,13 @@ TEST_F(PaperPresetTest, BestJsonIsWhatGetBestReturns) {
   for (int g = 0; g < best.gene_names_size(); ++g) {
     EXPECT_EQ(file["genes"][best.gene_names(g)].get<double>(), best.gains(g)) << best.gene_names(g);
   }
+  // Where it was found: that generation's population holds it.
+  EXPECT_EQ(file["generation"].get<uint32_t>(), best.best().generation());
+  EXPECT_EQ(file["island"].get<uint32_t>(), best.best().island());
+  ASSERT_OK_AND_ASSIGN(const v1::GetIndividualsResponse found,
+                       Client().GetIndividuals(job_.id(), best.best().generation()));
+  ASSERT_LT(best.best().slot(), static_cast<uint32_t>(found.individuals_size()));
+  EXPECT_EQ(found.individuals(best.best().slot()).DebugString(), best.best().DebugString());
   // The best is the lowest best of every generation.
   double lowest = generations_.generations(0).islands(0).best();
   for (const v1::GenerationRecord& record : generations_.generations()) {
