@@ -155,6 +155,8 @@ void JobManager::RunJob(int64_t job_id) {
   const int n_genes = compiled->problem.n_genes();
 
   absl::StatusOr<ga::Engine> engine = absl::UnknownError("not created");
+  // Events that go into the next generation's transaction, ahead of its GENERATION event.
+  std::vector<v1::JobEvent> pending;
   absl::StatusOr<std::optional<int>> last = store_->LastCommittedGeneration(job_id);
   if (!last.ok()) {
     Transition(job_id, v1::JOB_STATE_FAILED, std::string(last.status().message()));
@@ -174,6 +176,9 @@ void JobManager::RunJob(int64_t job_id) {
     }
     engine =
         ga::Engine::Resume(compiled->problem, compiled->options, &evaluator, *std::move(state));
+    v1::JobEvent& resumed = pending.emplace_back();
+    resumed.set_kind(v1::JOB_EVENT_KIND_MESSAGE);
+    resumed.set_message(absl::StrCat("resumed from generation ", **last));
   } else {
     engine = ga::Engine::Create(compiled->problem, compiled->options, &evaluator);
   }
@@ -191,18 +196,18 @@ void JobManager::RunJob(int64_t job_id) {
       attempts.push_back({a.job_id, a.task_id, a.attempt, a.worker_id, a.started, a.finished,
                           AttemptOutcomeName(a.outcome)});
     }
-    v1::JobEvent generation_event;
-    generation_event.set_job_id(job_id);
+    v1::JobEvent& generation_event = pending.emplace_back();
     generation_event.set_kind(v1::JOB_EVENT_KIND_GENERATION);
     generation_event.set_message(absl::StrCat("generation ", event.generation, " committed"));
     *generation_event.mutable_generation() = rows.record;
     absl::Status s =
-        store_->CommitGeneration(rows.record, rows.individuals, {&generation_event, 1}, attempts);
+        store_->CommitGeneration(rows.record, rows.individuals, absl::MakeSpan(pending), attempts);
     if (!s.ok()) {
       commit_error = s;
       return;
     }
-    hub_.Publish(generation_event);
+    for (const v1::JobEvent& e : pending) hub_.Publish(e);
+    pending.clear();
   });
 
   absl::StatusOr<ga::Outcome> outcome = engine->Run();

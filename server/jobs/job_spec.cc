@@ -23,6 +23,42 @@ absl::Status CheckRange(absl::string_view field, double value, double lo, double
   return absl::OkStatus();
 }
 
+// The counts of an MRAC tuning spec's lists, before anything is built from it.
+absl::Status CheckMracSizes(const v1::MracTuning& mrac) {
+  if (mrac.scenarios_size() > kMaxScenarios) {
+    return Invalid("mrac.scenarios",
+                   absl::StrFormat("at most %d, got %d", kMaxScenarios, mrac.scenarios_size()));
+  }
+  if (mrac.bounds_size() > kMaxGeneBounds) {
+    return Invalid("mrac.bounds",
+                   absl::StrFormat("at most %d, got %d", kMaxGeneBounds, mrac.bounds_size()));
+  }
+  for (int k = 0; k < mrac.scenarios_size(); ++k) {
+    const v1::WeightedScenario& ws = mrac.scenarios(k);
+    if (ws.samples_size() > kMaxTrajectorySamples) {
+      return Invalid(
+          absl::StrCat("mrac.scenarios[", k, "].samples"),
+          absl::StrFormat("at most %d, got %d", kMaxTrajectorySamples, ws.samples_size()));
+    }
+  }
+  return absl::OkStatus();
+}
+
+// The work of one evaluation, once every scenario's fields are known to be in range.
+absl::Status CheckMracSteps(const v1::MracTuning& mrac) {
+  double steps = 0;
+  for (const v1::WeightedScenario& ws : mrac.scenarios()) {
+    steps += (ws.duration_s() == 0 ? 5.0 : ws.duration_s()) / (ws.dt_s() == 0 ? 1e-3 : ws.dt_s());
+  }
+  if (steps > kMaxStepsPerEvaluation) {
+    return Invalid("mrac.scenarios",
+                   absl::StrFormat("one evaluation may integrate at most %g steps (duration_s / "
+                                   "dt_s summed over the scenarios), got %g",
+                                   kMaxStepsPerEvaluation, steps));
+  }
+  return absl::OkStatus();
+}
+
 // The default genes of the parameterization with the spec's overrides.
 absl::StatusOr<std::vector<ga::Gene>> MracGenes(const v1::MracTuning& mrac) {
   const control::Parameterization p = mrac.parameterization() == v1::PARAMETERIZATION_FULL
@@ -205,10 +241,12 @@ absl::StatusOr<CompiledJob> CompileJob(const v1::JobSpec& spec) {
   v1::ProblemSpec worker_problem;
   switch (spec.problem_case()) {
     case v1::JobSpec::kMrac: {
+      if (absl::Status sizes = CheckMracSizes(spec.mrac()); !sizes.ok()) return sizes;
       if (absl::StatusOr<worker::MracProblem> mrac = worker::MracProblemFromProto(spec.mrac());
           !mrac.ok()) {
         return absl::InvalidArgumentError(absl::StrCat("spec.", mrac.status().message()));
       }
+      if (absl::Status steps = CheckMracSteps(spec.mrac()); !steps.ok()) return steps;
       genes = MracGenes(spec.mrac());
       *worker_problem.mutable_mrac() = spec.mrac();
       worker_problem.mutable_mrac()->clear_bounds();

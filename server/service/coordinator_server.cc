@@ -127,8 +127,11 @@ absl::Status RunCoordinator(const CoordinatorOptions& options) {
   SetServing(clients.get(), false);
   SetServing(workers.get(), false);
   jobs.Shutdown();
-  clients->Shutdown(std::chrono::system_clock::now() + absl::ToChronoSeconds(kServerDrain));
-  workers->Shutdown(std::chrono::system_clock::now() + absl::ToChronoSeconds(kServerDrain));
+  // One deadline for both servers: their open streams are cancelled together.
+  const auto drained = std::chrono::system_clock::now() + absl::ToChronoSeconds(kServerDrain);
+  std::thread drain_workers([&] { workers->Shutdown(drained); });
+  clients->Shutdown(drained);
+  drain_workers.join();
   stopping = true;
   deadlines.join();
   return absl::OkStatus();

@@ -13,6 +13,7 @@ namespace pumatune::server {
 namespace {
 
 constexpr uint32_t kMaxPageSize = 1000;
+constexpr size_t kMaxReplyBytes = 3 << 20;  // below gRPC's default 4 MiB receive limit
 constexpr size_t kMaxTraceRows = 100000;
 
 bool Final(v1::JobState state) {
@@ -88,8 +89,18 @@ grpc::Status CoordinatorService::ListJobs(grpc::ServerContext* context,
   store::PageRequest page{static_cast<int>(request->page_size()), request->page_token()};
   absl::StatusOr<store::JobPage> result = jobs_->store()->ListJobs(filter, page);
   if (!result.ok()) return ToGrpc(result.status());
-  for (v1::Job& job : result->jobs) *response->add_jobs() = std::move(job);
+  // A page also ends before the reply outgrows what a client accepts by default; the next page
+  // starts after the last job sent (the store's token is that job's id).
   response->set_next_page_token(result->next_page_token);
+  size_t bytes = 0;
+  for (v1::Job& job : result->jobs) {
+    bytes += job.ByteSizeLong();
+    if (bytes > kMaxReplyBytes && response->jobs_size() > 0) {
+      response->set_next_page_token(absl::StrCat(response->jobs(response->jobs_size() - 1).id()));
+      break;
+    }
+    *response->add_jobs() = std::move(job);
+  }
   return grpc::Status::OK;
 }
 

@@ -31,6 +31,24 @@ v1::WeightedScenario& Scenario(v1::JobSpec& s) { return *s.mutable_mrac()->mutab
 std::vector<BadSpec> BadSpecs() {
   return {
       {"spec.name", [](v1::JobSpec& s) { s.set_name(std::string(201, 'n')); }},
+      {"spec.mrac.scenarios",
+       [](v1::JobSpec& s) {
+         for (int k = 0; k < 16; ++k) *s.mutable_mrac()->add_scenarios() = Scenario(s);
+       }},
+      {"spec.mrac.scenarios",
+       [](v1::JobSpec& s) {
+         Scenario(s).set_duration_s(30);
+         Scenario(s).set_dt_s(1e-5);
+       }},
+      {"spec.mrac.bounds",
+       [](v1::JobSpec& s) {
+         for (int k = 0; k < 186; ++k) s.mutable_mrac()->add_bounds()->set_name("Kp1");
+       }},
+      {"spec.mrac.scenarios[0].samples",
+       [](v1::JobSpec& s) {
+         Scenario(s).set_name("custom");
+         for (int k = 0; k < 20001; ++k) Scenario(s).add_samples()->set_t(k);
+       }},
       {"spec.problem", [](v1::JobSpec& s) { s.clear_mrac(); }},
       {"spec.ga.islands", [](v1::JobSpec& s) { s.mutable_ga()->set_islands(65); }},
       {"spec.ga.population_size", [](v1::JobSpec& s) { s.mutable_ga()->set_population_size(1); }},
