@@ -7,7 +7,7 @@ packages=(
   build-essential cmake pkg-config
   libeigen3-dev
   libgrpc++-dev libgrpc-dev protobuf-compiler protobuf-compiler-grpc libprotobuf-dev
-  libabsl-dev libsqlite3-dev sqlite3
+  libabsl-dev libsqlite3-dev sqlite3 openssl
   libgtest-dev libgmock-dev
   libcli11-dev nlohmann-json3-dev
 )

@@ -26,7 +26,8 @@ add_executable(integration_test
   penalty_test.cc
   cancel_test.cc
   concurrency_test.cc
-  paper_preset_test.cc)
+  paper_preset_test.cc
+  tls_test.cc)
 target_link_libraries(integration_test PRIVATE pumatune_integration_harness
   nlohmann_json::nlohmann_json GTest::gtest_main)
 # One at a time: each test runs several processes on the machine's cores, and some wait on

@@ -66,6 +66,10 @@ absl::Status ClusterTest::StartCoordinator(const CoordinatorConfig& config) {
                                    absl::StrCat("--db=", dir_, "/", config.db)};
   if (!config.token.empty()) args.push_back("--token=" + config.token);
   if (!config.task_deadline.empty()) args.push_back("--task-deadline=" + config.task_deadline);
+  if (!config.tls_cert.empty()) {
+    args.push_back("--tls-cert=" + config.tls_cert);
+    args.push_back("--tls-key=" + config.tls_key);
+  }
   if (config.max_running_jobs > 0) {
     args.push_back(absl::StrCat("--max-running-jobs=", config.max_running_jobs));
   }
@@ -99,11 +103,13 @@ absl::Status ClusterTest::StopCoordinator() {
   return absl::OkStatus();
 }
 
-absl::StatusOr<Process*> ClusterTest::StartWorker(const std::string& token, int threads) {
+absl::StatusOr<Process*> ClusterTest::StartWorker(const std::string& token, int threads,
+                                                  const std::vector<std::string>& extra_args) {
   std::vector<std::string> args = {"--coordinator=" + worker_address_,
                                    absl::StrCat("--threads=", threads),
                                    absl::StrCat("--name=worker-", children_ + 1)};
   if (!token.empty()) args.push_back("--token=" + token);
+  args.insert(args.end(), extra_args.begin(), extra_args.end());
   absl::StatusOr<std::unique_ptr<Process>> process =
       Process::Start(PUMATUNE_WORKER_BINARY, args, NextLogPath("worker"));
   if (!process.ok()) return process.status();

@@ -26,6 +26,7 @@ struct CoordinatorConfig {
   std::string task_deadline;       // e.g. "2s"; empty: the coordinator's default.
   int max_running_jobs = 0;        // 0: the coordinator's default.
   std::string db = "pumatune.db";  // In the test's directory.
+  std::string tls_cert, tls_key;   // PEM files; empty: plaintext.
 };
 
 // What one run of the pumatune CLI did.
@@ -55,7 +56,8 @@ class ClusterTest : public ::testing::Test {
   const std::string& worker_address() const { return worker_address_; }
 
   // A worker of the current coordinator with `threads` threads.
-  absl::StatusOr<Process*> StartWorker(const std::string& token = "", int threads = 1);
+  absl::StatusOr<Process*> StartWorker(const std::string& token = "", int threads = 1,
+                                       const std::vector<std::string>& extra_args = {});
   // SIGKILL to every child.
   void KillAll();
   // Runs `spec` to its end on a coordinator of its own (database `db`) with `workers` workers of
