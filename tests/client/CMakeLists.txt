@@ -9,11 +9,21 @@ pumatune_add_test(client_jobs_test
   LIBS pumatune_cli)
 
 pumatune_add_test(client_cli_test
-  SOURCES cli_test.cc jobs_cli_test.cc fake_coordinator.cc subprocess.cc
-  LIBS nlohmann_json::nlohmann_json pumatune_proto gRPC::grpc++
+  SOURCES cli_test.cc subprocess.cc
+  LIBS nlohmann_json::nlohmann_json
   LABELS cli)
 target_include_directories(client_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(client_cli_test PRIVATE
   PUMATUNE_BINARY="$<TARGET_FILE:pumatune>"
   PUMATUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(client_cli_test pumatune)
+
+# The job commands against the real coordinator and workers, started as processes on 127.0.0.1
+# by the integration harness; one at a time, like tests/integration.
+add_executable(client_jobs_cli_test jobs_cli_test.cc)
+target_link_libraries(client_jobs_cli_test PRIVATE pumatune_integration_harness
+  nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(client_jobs_cli_test PRIVATE PUMATUNE_BINARY="$<TARGET_FILE:pumatune>")
+add_dependencies(client_jobs_cli_test pumatune)
+gtest_discover_tests(client_jobs_cli_test PROPERTIES LABELS integration TIMEOUT 120
+  RESOURCE_LOCK pumatune_integration DISCOVERY_TIMEOUT 60)
