@@ -80,7 +80,7 @@ absl::StatusOr<v1::Job> JobManager::Cancel(int64_t job_id, const std::string& re
   bool queued = false;
   {
     absl::MutexLock lock(&mu_);
-    cancelled_.insert(job_id);
+    cancelled_.emplace(job_id, why);
     auto it = std::find(queue_.begin(), queue_.end(), job_id);
     if (it != queue_.end() && job->state() == v1::JOB_STATE_QUEUED) {
       queue_.erase(it);
@@ -104,6 +104,12 @@ absl::StatusOr<v1::Job> JobManager::Cancel(int64_t job_id, const std::string& re
 bool JobManager::Cancelled(int64_t job_id) {
   absl::MutexLock lock(&mu_);
   return cancelled_.count(job_id) > 0;
+}
+
+std::string JobManager::CancelReason(int64_t job_id) {
+  absl::MutexLock lock(&mu_);
+  auto it = cancelled_.find(job_id);
+  return it == cancelled_.end() ? "cancelled" : it->second;
 }
 
 bool JobManager::ShuttingDown() {
@@ -215,7 +221,7 @@ void JobManager::RunJob(int64_t job_id) {
     Transition(job_id, v1::JOB_STATE_FAILED,
                absl::StrCat("recording failed: ", commit_error.message()));
   } else if (Cancelled(job_id)) {
-    Transition(job_id, v1::JOB_STATE_CANCELLED, "cancelled by client");
+    Transition(job_id, v1::JOB_STATE_CANCELLED, CancelReason(job_id));
   } else if (ShuttingDown()) {
     // Left RUNNING: the next coordinator resumes it from the last committed generation.
   } else if (!outcome.ok()) {

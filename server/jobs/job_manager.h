@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <map>
 #include <memory>
 #include <set>
 #include <string>
@@ -59,6 +60,7 @@ class JobManager {
   // Stores and publishes a state transition.
   void Transition(int64_t job_id, v1::JobState state, const std::string& reason);
   bool Cancelled(int64_t job_id);
+  std::string CancelReason(int64_t job_id);
   bool ShuttingDown();
 
   store::JobStore* const store_;
@@ -68,7 +70,7 @@ class JobManager {
 
   absl::Mutex mu_;
   std::deque<int64_t> queue_ ABSL_GUARDED_BY(mu_);
-  std::set<int64_t> cancelled_ ABSL_GUARDED_BY(mu_);
+  std::map<int64_t, std::string> cancelled_ ABSL_GUARDED_BY(mu_);  // job id → reason
   std::set<int64_t> running_ ABSL_GUARDED_BY(mu_);
   bool shutting_down_ ABSL_GUARDED_BY(mu_) = false;
   std::vector<std::thread> runners_;

@@ -636,9 +636,8 @@ TEST_F(JobCommands, CancelPrintsTheState) {
   EXPECT_EQ(job["reason"], "enough");
 }
 
-// The coordinator drops --reason for a RUNNING job: its runner stores "cancelled by client"
-// (server/jobs/job_manager.cc, JobManager::RunJob). Enable once that is fixed.
-TEST_F(JobCommands, DISABLED_CancelReasonOfARunningJobIsStored) {
+// A running job (here waiting for workers) keeps the reason given to cancel.
+TEST_F(JobCommands, CancelReasonOfARunningJobIsStored) {
   ASSERT_OK(StartCluster(0));
   ASSERT_EQ(Run({"submit", "--preset", "paper"}).exit_code, 0);
   ASSERT_EQ(Run({"cancel", "1", "--reason", "enough"}).exit_code, 0);
