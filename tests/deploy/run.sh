@@ -1,0 +1,359 @@
+#!/usr/bin/env bash
+# Deployment tests: the image and deploy/docker-compose.yml with real containers.
+#   bash tests/deploy/run.sh            (after the build: it uses build/ for the local reference run)
+# Environment:
+#   PUMATUNE_DEPLOY_GENERATIONS  generations of each test job (default 20, the paper preset's)
+#   PUMATUNE_DEPLOY_SEED         the jobs' seed (default 7)
+#   PUMATUNE_COMPOSE             the compose command (default docker-compose, else `docker compose`)
+# Prints `deploy: N passed, M failed[, K skipped]` last; exits non-zero when a test failed. Without a
+# Docker engine it prints SKIPPED and exits 0. All traffic stays on loopback and on the Docker
+# networks it makes; everything it starts is removed on exit.
+set -uo pipefail
+root=$(cd "$(dirname "$0")/../.." && pwd)
+cd "$root"
+
+tests=(reference up3 kill_worker restart_coordinator scale_1_to_4 external_worker down_up
+  no_token)
+passed=0
+failed=0
+skipped=0
+failures=()
+log() { printf '%s deploy: %s\n' "$(date +%H:%M:%S)" "$*" >&2; }
+pass() { passed=$((passed + 1)); echo "PASS $1${2:+: $2}"; }
+fail() { failed=$((failed + 1)); failures+=("$1"); echo "FAIL $1${2:+: $2}"; }
+summary() { echo "deploy: $passed passed, $failed failed$([ "$skipped" -gt 0 ] && echo ", $skipped skipped")"; }
+
+if ! docker info >/dev/null 2>&1; then
+  echo "SKIPPED deploy tests: no Docker engine (docker info failed)"
+  skipped=${#tests[@]}
+  summary
+  exit 0
+fi
+
+if [ -n "${PUMATUNE_COMPOSE:-}" ]; then
+  read -r -a compose_cmd <<<"$PUMATUNE_COMPOSE"
+elif command -v docker-compose >/dev/null 2>&1; then
+  compose_cmd=(docker-compose)
+elif docker compose version >/dev/null 2>&1; then
+  compose_cmd=(docker compose)
+else
+  echo "SKIPPED deploy tests: neither docker-compose nor docker compose"
+  skipped=${#tests[@]}
+  summary
+  exit 0
+fi
+
+generations=${PUMATUNE_DEPLOY_GENERATIONS:-20}
+seed=${PUMATUNE_DEPLOY_SEED:-7}
+image=pumatune:local
+project=pumatune-deploy-test-$$
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/pumatune-deploy.XXXXXX")
+extnet=$project-outside
+ext_worker=$project-outside-worker
+local_pids=()
+t_start=$(date +%s)
+
+cli=$root/build/client/pumatune
+for b in "$cli" build/server/service/pumatune-coordinator build/worker/pumatune-worker; do
+  [ -x "$b" ] || { echo "deploy: $b is missing: build first (bash tests/run.sh)"; exit 1; }
+done
+
+compose() { "${compose_cmd[@]}" -f "$root/deploy/docker-compose.yml" -p "$project" --env-file "$tmp/env" "$@"; }
+
+cleanup() {
+  set +e
+  for pid in "${local_pids[@]}"; do kill -TERM "$pid" 2>/dev/null; done
+  for pid in "${local_pids[@]}"; do wait "$pid" 2>/dev/null; done
+  if [ "$failed" -gt 0 ] && [ -f "$tmp/env" ]; then
+    compose logs --no-color --tail 40 >"$tmp/compose.log" 2>&1
+    echo "--- last compose logs (the failures were: ${failures[*]})"
+    tail -n 80 "$tmp/compose.log"
+  fi
+  docker rm -f "$ext_worker" >/dev/null 2>&1
+  [ -f "$tmp/env" ] && compose down -v --remove-orphans -t 5 >/dev/null 2>&1
+  docker network rm "$extnet" >/dev/null 2>&1
+  rm -rf "$tmp"
+}
+trap cleanup EXIT
+trap 'exit 130' INT TERM
+
+free_port() { python3 -c 'import socket,sys; s=socket.socket(); s.bind((sys.argv[1], 0)); print(s.getsockname()[1])' "$1"; }
+
+# Runs "$@" every 0.5 s until it succeeds, returns 77 (never will), or $1 seconds pass.
+wait_for() {
+  local limit=$1 end
+  shift
+  end=$(($(date +%s) + limit))
+  until "$@" >/dev/null 2>&1; do
+    [ $? -ne 77 ] || return 1 # the probe says it will never succeed
+    [ "$(date +%s)" -lt "$end" ] || return 1
+    sleep 0.5
+  done
+}
+
+# ---- image ----
+log "base image (skipped when the tag is there)"
+bash deploy/build-base-image.sh >&2 || { fail image "base image"; summary; exit 1; }
+log "image $image"
+t_build=$(date +%s)
+if ! docker build -q -f deploy/Dockerfile -t "$image" . >"$tmp/build.log" 2>&1; then
+  tail -n 40 "$tmp/build.log"
+  fail image "docker build"
+  summary
+  exit 1
+fi
+log "image built in $(($(date +%s) - t_build)) s"
+
+# The network of the worker "on another machine": it reaches the coordinator only through the
+# worker port that the compose project publishes on this network's gateway (the host's address
+# there), as a worker elsewhere would through the host's address.
+docker network create "$extnet" >/dev/null || { fail setup "docker network create"; summary; exit 1; }
+gateway=$(docker network inspect -f '{{range .IPAM.Config}}{{.Gateway}}{{end}}' "$extnet")
+client_port=$(free_port 127.0.0.1)
+worker_port=$(free_port 127.0.0.1)
+token=deploy-test-$RANDOM$RANDOM
+cat >"$tmp/env" <<EOF
+PUMATUNE_TOKEN=$token
+PUMATUNE_IMAGE=$image
+PUMATUNE_CLIENT_PORT=127.0.0.1:$client_port
+PUMATUNE_WORKER_PORT=$gateway:$worker_port
+PUMATUNE_WORKER_THREADS=1
+EOF
+export PUMATUNE_ADDR=127.0.0.1:$client_port PUMATUNE_TOKEN=$token
+
+sql() { compose exec -T coordinator sqlite3 -batch -noheader /var/lib/pumatune/pumatune.db "$1" 2>/dev/null | tr -d '\r'; }
+job_state() { sql "SELECT state FROM jobs WHERE id = $1;"; }
+job_generation() { sql "SELECT COALESCE(MAX(generation), -1) FROM generations WHERE job_id = $1;"; }
+generation_at_least() { [ "$(job_generation "$1")" -ge "$2" ] 2>/dev/null; }
+worker_containers() {
+  docker ps -q --filter "label=com.docker.compose.project=$project" \
+    --filter "label=com.docker.compose.service=worker" | sort
+}
+hostname_of() { docker inspect -f '{{.Config.Hostname}}' "$1"; }
+# Attempts of job $1 served by the worker named $2 (worker ids are wN-NAME, NAME hostname:pid).
+attempts_by() {
+  sql "SELECT COUNT(*) FROM evaluation_attempts WHERE job_id = $1 AND outcome = 'OK' AND
+       worker_id IN (SELECT id FROM workers WHERE id LIKE 'w%-$2%');"
+}
+
+# The job's result as the host CLI prints it, without the job id; and the stored genome, bit-exact.
+result_of() {
+  "$cli" best "$1" | sed 's/^job [0-9]*: //'
+  sql "SELECT printf('%.17g', fitness), hex(genome) FROM individuals WHERE job_id = $1
+       ORDER BY fitness, generation, island, slot LIMIT 1;"
+}
+
+# Waits (bounded) until job $1 is SUCCEEDED; the watch stream may break while the coordinator
+# restarts, so the state is read from the store.
+wait_job() {
+  local job=$1 limit=${2:-300} end state
+  end=$(($(date +%s) + limit))
+  while [ "$(date +%s)" -lt "$end" ]; do
+    state=$(job_state "$job")
+    case "$state" in
+      SUCCEEDED) return 0 ;;
+      FAILED | CANCELLED) echo "job $job $state" >&2; return 1 ;;
+    esac
+    sleep 1
+  done
+  echo "job $job still ${state:-unknown} after ${limit}s" >&2
+  return 1
+}
+
+submit() { "$cli" submit --preset paper --seed "$seed" --generations "$generations" --name "$1"; }
+
+up_workers() { compose up -d --no-recreate --scale worker="$1" >>"$tmp/compose-up.log" 2>&1; }
+wait_workers_healthy() {
+  local n=$1
+  count_healthy() {
+    [ "$(docker ps -q --filter "label=com.docker.compose.project=$project" \
+      --filter "label=com.docker.compose.service=worker" --filter health=healthy | wc -l)" -ge "$n" ]
+  }
+  wait_for 60 count_healthy
+}
+
+# ---- reference: the same job on this machine, from build/ ----
+log "reference: local coordinator and 2 workers, paper preset, $generations generations, seed $seed"
+t0=$(date +%s)
+mkdir -p "$tmp/local"
+build/server/service/pumatune-coordinator --listen 127.0.0.1:0 --worker-listen 127.0.0.1:0 \
+  --token "$token" --db "$tmp/local/pumatune.db" >"$tmp/local/coordinator.out" \
+  2>"$tmp/local/coordinator.log" &
+local_pids+=($!)
+listening() { grep -q '^listening' "$tmp/local/coordinator.out" 2>/dev/null || return 1; }
+if wait_for 20 listening; then
+  line=$(grep '^listening' "$tmp/local/coordinator.out")
+  local_clients=$(sed -n 's/.*clients=\([^ ]*\).*/\1/p' <<<"$line")
+  local_workers=$(sed -n 's/.*workers=\([^ ]*\).*/\1/p' <<<"$line")
+  for i in 1 2; do
+    build/worker/pumatune-worker --coordinator "$local_workers" --token "$token" --threads 1 \
+      --name "local-$i" 2>"$tmp/local/worker-$i.log" &
+    local_pids+=($!)
+  done
+  if job=$(PUMATUNE_ADDR=$local_clients submit reference) &&
+    PUMATUNE_ADDR=$local_clients timeout 300 "$cli" watch "$job" >"$tmp/local/watch.out" 2>&1; then
+    reference=$(
+      PUMATUNE_ADDR=$local_clients "$cli" best "$job" | sed 's/^job [0-9]*: //'
+      sqlite3 -batch -noheader "$tmp/local/pumatune.db" "SELECT printf('%.17g', fitness),
+        hex(genome) FROM individuals WHERE job_id = $job ORDER BY fitness, generation, island,
+        slot LIMIT 1;"
+    )
+    pass reference "$(head -n 1 <<<"$reference") in $(($(date +%s) - t0)) s"
+  else
+    fail reference "local job did not complete"
+    tail -n 20 "$tmp/local/"*.log
+  fi
+else
+  fail reference "local coordinator did not start"
+  cat "$tmp/local/coordinator.log"
+fi
+for pid in "${local_pids[@]}"; do kill -TERM "$pid" 2>/dev/null; done
+for pid in "${local_pids[@]}"; do wait "$pid" 2>/dev/null; done
+local_pids=()
+reference=${reference:-none}
+
+same_result() { # NAME JOB
+  local got
+  got=$(result_of "$2")
+  if [ -n "$got" ] && [ "$got" = "$reference" ]; then
+    return 0
+  fi
+  echo "$1: result differs from the local run" >&2
+  diff <(echo "$reference") <(echo "$got") | head -n 12 >&2
+  return 1
+}
+
+# ---- up with 3 workers; the job from the host CLI, watched ----
+log "up: coordinator and 3 workers"
+t0=$(date +%s)
+if up_workers 3 && wait_for 60 "$cli" health && wait_workers_healthy 3; then
+  log "up and healthy in $(($(date +%s) - t0)) s"
+  t0=$(date +%s)
+  if job_a=$(submit up3) && timeout 300 "$cli" watch "$job_a" >"$tmp/watch-a.out" 2>&1 &&
+    same_result up3 "$job_a"; then
+    pass up3 "job $job_a, the same best as the local run, in $(($(date +%s) - t0)) s"
+    "$cli" history --csv "$job_a" >"$tmp/history-before.csv" 2>&1
+  else
+    fail up3 "job ${job_a:-?}"
+    tail -n 5 "$tmp/watch-a.out"
+  fi
+else
+  fail up3 "the project did not come up healthy"
+  cat "$tmp/compose-up.log"
+  compose ps
+fi
+
+# ---- docker kill of one worker mid-job ----
+t0=$(date +%s)
+if job_b=$(submit kill-worker) && wait_for 120 generation_at_least "$job_b" 2; then
+  victim=$(worker_containers | head -n 1)
+  log "killing worker $(hostname_of "$victim") at generation $(job_generation "$job_b")"
+  docker kill "$victim" >/dev/null
+  if wait_job "$job_b" && same_result kill_worker "$job_b"; then
+    pass kill_worker "job $job_b, identical result, in $(($(date +%s) - t0)) s"
+  else
+    fail kill_worker "job $job_b"
+  fi
+else
+  fail kill_worker "job ${job_b:-?} did not reach generation 2"
+fi
+up_workers 3 && wait_workers_healthy 3 || log "the workers did not come back to 3"
+
+# ---- docker-compose restart coordinator mid-job ----
+t0=$(date +%s)
+if job_c=$(submit restart-coordinator) && wait_for 120 generation_at_least "$job_c" 2; then
+  before=$(job_generation "$job_c")
+  started=$(docker inspect -f '{{.State.StartedAt}}' "$(compose ps -q coordinator)")
+  log "restarting the coordinator at generation $before"
+  compose restart -t 20 coordinator >/dev/null 2>&1
+  now=$(docker inspect -f '{{.State.StartedAt}}' "$(compose ps -q coordinator)")
+  if [ "$now" != "$started" ] && wait_for 60 "$cli" health && wait_job "$job_c" &&
+    same_result restart_coordinator "$job_c"; then
+    pass restart_coordinator "job $job_c resumed after generation $before, identical result, in $(($(date +%s) - t0)) s"
+  else
+    fail restart_coordinator "job $job_c"
+  fi
+else
+  fail restart_coordinator "job ${job_c:-?} did not reach generation 2"
+fi
+
+# ---- scale 1 -> 4 mid-job ----
+t0=$(date +%s)
+up_workers 1
+if job_d=$(submit scale-up) && wait_for 120 generation_at_least "$job_d" 1; then
+  old=$(worker_containers)
+  log "scaling 1 -> 4 workers at generation $(job_generation "$job_d")"
+  up_workers 4
+  log "4 workers up at generation $(job_generation "$job_d")"
+  new=$(comm -13 <(echo "$old") <(worker_containers))
+  got_work() {
+    local c
+    case "$(job_state "$job_d")" in SUCCEEDED | FAILED | CANCELLED) return 77 ;; esac
+    for c in $new; do
+      [ "$(attempts_by "$job_d" "$(hostname_of "$c"):")" -gt 0 ] 2>/dev/null || return 1
+    done
+  }
+  served=""
+  if [ "$(wc -w <<<"$new")" -eq 3 ] && wait_for 120 got_work; then
+    for c in $new; do served+=" $(hostname_of "$c")=$(attempts_by "$job_d" "$(hostname_of "$c"):")"; done
+  fi
+  if [ -n "$served" ] && wait_job "$job_d" && same_result scale_1_to_4 "$job_d"; then
+    pass scale_1_to_4 "job $job_d, evaluations by the new workers:$served; identical result, in $(($(date +%s) - t0)) s"
+  else
+    fail scale_1_to_4 "job $job_d (new workers: $(echo $new))"
+  fi
+else
+  fail scale_1_to_4 "job ${job_d:-?} did not reach generation 1"
+fi
+
+# ---- a worker outside the project, through the published worker port ----
+t0=$(date +%s)
+up_workers 1
+if job_e=$(submit outside-worker) && wait_for 120 generation_at_least "$job_e" 1; then
+  log "starting a worker on network $extnet, dialing $gateway:$worker_port"
+  docker run -d --name "$ext_worker" --network "$extnet" -e PUMATUNE_TOKEN="$token" "$image" \
+    worker --coordinator "$gateway:$worker_port" --threads 1 --name outside >/dev/null
+  outside_work() { [ "$(attempts_by "$job_e" outside)" -gt 0 ] 2>/dev/null; }
+  if wait_for 90 outside_work && n=$(attempts_by "$job_e" outside) && wait_job "$job_e" &&
+    same_result external_worker "$job_e"; then
+    pass external_worker "job $job_e, $n evaluations by the outside worker, identical result, in $(($(date +%s) - t0)) s"
+  else
+    fail external_worker "job $job_e"
+    docker logs --tail 20 "$ext_worker" 2>&1
+  fi
+else
+  fail external_worker "job ${job_e:-?} did not reach generation 1"
+fi
+docker rm -f "$ext_worker" >/dev/null 2>&1
+
+# ---- down, then up: the history is still there ----
+t0=$(date +%s)
+log "down, then up"
+compose down -t 20 >/dev/null 2>&1
+if up_workers 1 && wait_for 60 "$cli" health &&
+  "$cli" history --csv "${job_a:-1}" >"$tmp/history.out" 2>&1 &&
+  [ "$(grep -c . "$tmp/history.out")" -ge "$generations" ] &&
+  cmp -s "$tmp/history.out" "$tmp/history-before.csv" &&
+  "$cli" jobs >"$tmp/jobs.out" 2>&1 && grep -q up3 "$tmp/jobs.out" && same_result down_up "${job_a:-1}"; then
+  pass down_up "history of job ${job_a:-1} as before ($(grep -c . "$tmp/history.out") rows), in $(($(date +%s) - t0)) s"
+else
+  fail down_up "history of job ${job_a:-1}"
+  cat "$tmp/history.out" "$tmp/jobs.out" 2>/dev/null | tail -n 20
+fi
+
+# ---- a client without the token, or with a wrong one, is refused ----
+if out=$(env -u PUMATUNE_TOKEN "$cli" jobs 2>&1); then
+  fail no_token "jobs without a token succeeded"
+elif ! grep -qi 'unauthenticated\|token' <<<"$out"; then
+  fail no_token "refused, but not for the token: $out"
+elif PUMATUNE_TOKEN=wrong "$cli" jobs >/dev/null 2>&1; then
+  fail no_token "jobs with a wrong token succeeded"
+elif env -u PUMATUNE_TOKEN "$cli" submit --preset paper --generations 1 >/dev/null 2>&1; then
+  fail no_token "submit without a token succeeded"
+else
+  pass no_token "$(head -n 1 <<<"$out")"
+fi
+
+log "done in $(($(date +%s) - t_start)) s"
+summary
+[ "$failed" -eq 0 ]
