@@ -37,12 +37,12 @@ RUN chmod 0755 /usr/local/bin/pumatune-entrypoint \
           /usr/local/bin/pumatune | grep 'not found' \
  && pumatune --version && pumatune-worker --version
 
-# The coordinator's history (SQLite, WAL) lives in the volume; the CLI in the container talks to
-# the coordinator in the same container by default.
+# The coordinator's history (SQLite, WAL) goes to /var/lib/pumatune: mount a volume there
+# (compose mounts a named one; `docker run -v pumatune-data:/var/lib/pumatune ...`). No VOLUME
+# line, so that workers and CLI containers leave no anonymous volumes behind.
 ENV PUMATUNE_DB=/var/lib/pumatune/pumatune.db \
     PUMATUNE_LISTEN=0.0.0.0:50051 \
     PUMATUNE_WORKER_LISTEN=0.0.0.0:50052
-VOLUME /var/lib/pumatune
 WORKDIR /var/lib/pumatune
 USER pumatune:pumatune
 # 50051: clients (Coordinator service); 50052: workers (WorkerPool service).

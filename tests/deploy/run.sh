@@ -69,7 +69,7 @@ cleanup() {
     echo "--- last compose logs (the failures were: ${failures[*]})"
     tail -n 80 "$tmp/compose.log"
   fi
-  docker rm -f "$ext_worker" >/dev/null 2>&1
+  docker rm -f -v "$ext_worker" >/dev/null 2>&1
   [ -f "$tmp/env" ] && compose down -v --remove-orphans -t 5 >/dev/null 2>&1
   docker network rm "$extnet" >/dev/null 2>&1
   rm -rf "$tmp"
@@ -324,7 +324,7 @@ if job_e=$(submit outside-worker) && wait_for 120 generation_at_least "$job_e" 1
 else
   fail external_worker "job ${job_e:-?} did not reach generation 1"
 fi
-docker rm -f "$ext_worker" >/dev/null 2>&1
+docker rm -f -v "$ext_worker" >/dev/null 2>&1
 
 # ---- down, then up: the history is still there ----
 t0=$(date +%s)
