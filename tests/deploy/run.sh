@@ -334,8 +334,10 @@ if up_workers 1 && wait_for 60 "$cli" health &&
   "$cli" history --csv "${job_a:-1}" >"$tmp/history.out" 2>&1 &&
   [ "$(grep -c . "$tmp/history.out")" -ge "$generations" ] &&
   cmp -s "$tmp/history.out" "$tmp/history-before.csv" &&
-  "$cli" jobs >"$tmp/jobs.out" 2>&1 && grep -q up3 "$tmp/jobs.out" && same_result down_up "${job_a:-1}"; then
-  pass down_up "history of job ${job_a:-1} as before ($(grep -c . "$tmp/history.out") rows), in $(($(date +%s) - t0)) s"
+  "$cli" jobs >"$tmp/jobs.out" 2>&1 && grep -q up3 "$tmp/jobs.out" && same_result down_up "${job_a:-1}" &&
+  compose exec -T coordinator pumatune history --csv "${job_a:-1}" 2>&1 | tr -d '\r' |
+  cmp -s - "$tmp/history-before.csv"; then
+  pass down_up "history of job ${job_a:-1} as before ($(grep -c . "$tmp/history.out") rows, from the host and by exec), in $(($(date +%s) - t0)) s"
 else
   fail down_up "history of job ${job_a:-1}"
   cat "$tmp/history.out" "$tmp/jobs.out" 2>/dev/null | tail -n 20
