@@ -9,7 +9,14 @@ FROM ${BASE_IMAGE} AS build
 # The dependency script alone first, so that the apt layer stays cached while the sources change.
 COPY deploy/deps.sh /src/deploy/deps.sh
 RUN bash /src/deploy/deps.sh && rm -rf /var/lib/apt/lists/*
-COPY . /src
+# The sources by folder, so that changes under deploy/ keep the compile layer cached (a new
+# top-level folder of the build goes here too).
+COPY CMakeLists.txt /src/
+COPY proto /src/proto
+COPY worker /src/worker
+COPY server /src/server
+COPY client /src/client
+COPY tests /src/tests
 RUN cmake -S /src -B /build -DCMAKE_BUILD_TYPE=Release >/dev/null \
  && cmake --build /build -j"$(nproc)" --target pumatune-coordinator pumatune-worker pumatune \
  && mkdir -p /out \

@@ -13,5 +13,8 @@ case "${1:-coordinator}" in
   pumatune|cli) shift; exec pumatune "$@" ;;
   -*) exec pumatune "$@" ;;
 esac
-if command -v "$1" >/dev/null 2>&1; then exec "$@"; fi
+# A program, not a shell builtin (`jobs` is both a builtin and a CLI subcommand).
+case "$(command -v "$1" 2>/dev/null)" in
+  /*) exec "$@" ;;
+esac
 exec pumatune "$@"
