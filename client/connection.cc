@@ -87,8 +87,8 @@ absl::Status StatusFromGrpc(const grpc::Status& status, const std::string& addre
                                          "PUMATUNE_TOKEN)",
                                          Detail(status)));
     case grpc::StatusCode::NOT_FOUND:
-      if (!job.empty())
-        return absl::Status(code, absl::StrCat("no job '", job, "'", Detail(status)));
+      // The coordinator's message says what was not found; the job id is ours to name.
+      if (!job.empty()) return absl::Status(code, absl::StrCat("no job '", job, "'"));
       return absl::Status(code, status.error_message());
     case grpc::StatusCode::FAILED_PRECONDITION:  // e.g. no committed generation yet
       return absl::Status(code, status.error_message());

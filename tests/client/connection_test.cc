@@ -48,9 +48,9 @@ TEST(StatusFromGrpc, MessagesSayWhatWentWrong) {
                 .message(),
             "the coordinator requires a token (--token or PUMATUNE_TOKEN)");
   EXPECT_EQ(
-      StatusFromGrpc(grpc::Status(grpc::StatusCode::NOT_FOUND, "job 12"), kAddress, true, "12")
+      StatusFromGrpc(grpc::Status(grpc::StatusCode::NOT_FOUND, "no job 12"), kAddress, true, "12")
           .message(),
-      "no job '12' (job 12)");
+      "no job '12'");
   EXPECT_NE(StatusFromGrpc(grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED, ""), kAddress, true)
                 .message()
                 .find("did not answer in time"),
