@@ -10,6 +10,7 @@ packages=(
   libabsl-dev libsqlite3-dev sqlite3 openssl
   libgtest-dev libgmock-dev
   libcli11-dev nlohmann-json3-dev
+  python3  # tests/deploy picks free ports with it
 )
 
 missing=()

@@ -30,6 +30,12 @@ if ! docker info >/dev/null 2>&1; then
   exit 0
 fi
 
+# With an engine but no compose tool, Debian's docker-compose is what the tests need.
+if [ -z "${PUMATUNE_COMPOSE:-}" ] && ! command -v docker-compose >/dev/null 2>&1 &&
+  ! docker compose version >/dev/null 2>&1 && [ "$(id -u)" -eq 0 ]; then
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends docker-compose \
+    >/dev/null 2>&1 || true
+fi
 if [ -n "${PUMATUNE_COMPOSE:-}" ]; then
   read -r -a compose_cmd <<<"$PUMATUNE_COMPOSE"
 elif command -v docker-compose >/dev/null 2>&1; then
