@@ -1,5 +1,6 @@
 #include "client/vector_arg.h"
 
+#include <ostream>
 #include <gtest/gtest.h>
 
 namespace pumatune::cli {
@@ -23,6 +24,9 @@ struct BadVector {
   const char* text;
   const char* message;
 };
+
+// Prints the case by its text in CTest's listing rather than as raw bytes.
+void PrintTo(const BadVector& v, std::ostream* os) { *os << "'" << v.text << "'"; }
 
 class ParseVector6Error : public testing::TestWithParam<BadVector> {};
 
