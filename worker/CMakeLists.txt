@@ -17,18 +17,26 @@ set(PUMATUNE_SIM_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/sim/trace.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/sim/tuning.cc
   CACHE INTERNAL "")
+# GA path planning (SPEC 6): the built-in paths, the per-point fitness and the tracking loop.
+set(PUMATUNE_PATH_SOURCES
+  ${CMAKE_CURRENT_SOURCE_DIR}/path/shapes.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/path/point_fitness.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/path/tracking.cc
+  CACHE INTERNAL "")
 set(PUMATUNE_WORKER_DEPS Eigen3::Eigen absl::status absl::statusor absl::strings
     absl::str_format absl::time absl::span CACHE INTERNAL "")
 
 add_library(pumatune_robot ${PUMATUNE_ROBOT_SOURCES})
 add_library(pumatune_control ${PUMATUNE_CONTROL_SOURCES})
 add_library(pumatune_sim ${PUMATUNE_SIM_SOURCES})
-foreach(lib pumatune_robot pumatune_control pumatune_sim)
+add_library(pumatune_path ${PUMATUNE_PATH_SOURCES})
+foreach(lib pumatune_robot pumatune_control pumatune_sim pumatune_path)
   target_include_directories(${lib} PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(${lib} PUBLIC ${PUMATUNE_WORKER_DEPS})
 endforeach()
 target_link_libraries(pumatune_control PUBLIC pumatune_robot)
 target_link_libraries(pumatune_sim PUBLIC pumatune_control pumatune_robot)
+target_link_libraries(pumatune_path PUBLIC pumatune_sim)
 
 # The worker service: problems from their ProblemSpec and their evaluation (no gRPC), and the
 # client of the coordinator's WorkerPool.

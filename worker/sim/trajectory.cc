@@ -82,4 +82,28 @@ Desired SplineTrajectory::At(double t) const {
   return d;
 }
 
+absl::StatusOr<HoldTrajectory> HoldTrajectory::Create(std::vector<Vector6> theta, double hold) {
+  if (theta.empty()) return absl::InvalidArgumentError("trajectory: needs at least 1 position");
+  if (!(std::isfinite(hold) && hold > 0)) {
+    return absl::InvalidArgumentError(
+        absl::StrFormat("trajectory: hold must be finite and > 0, got %g", hold));
+  }
+  for (size_t j = 0; j < theta.size(); ++j) {
+    if (!theta[j].allFinite()) {
+      return absl::InvalidArgumentError(
+          absl::StrFormat("trajectory: position %d is not finite", j + 1));
+    }
+  }
+  return HoldTrajectory(std::move(theta), hold);
+}
+
+Desired HoldTrajectory::At(double t) const {
+  const double j = std::floor(t / hold_);
+  const size_t last = theta_.size() - 1;
+  Desired d;
+  d.theta = j <= 0 ? theta_.front() : j >= static_cast<double>(last) ? theta_.back()
+                                                                     : theta_[static_cast<size_t>(j)];
+  return d;
+}
+
 }  // namespace pumatune::sim

@@ -1,6 +1,7 @@
 // Desired joint trajectories θd(t) with their first two derivatives (SPEC 3). Units: s, rad.
 #pragma once
 
+#include <utility>
 #include <vector>
 
 #include "absl/status/statusor.h"
@@ -58,6 +59,21 @@ class SplineTrajectory final : public Trajectory {
   std::vector<double> t_;
   std::vector<Vector6> theta_;
   std::vector<Vector6> m_;  // second derivatives at the knots
+};
+
+// θd(t) = θ_j for j·hold ≤ t < (j + 1)·hold, and the last θ from (n − 1)·hold on: each of the
+// given positions held in turn, at rest (the stepwise path tracking of SPEC 6, Fig. 21). The
+// impulses of θ̇d and θ̈d at the switches are not applied.
+class HoldTrajectory final : public Trajectory {
+ public:
+  // At least one position, all finite, hold > 0 and finite; INVALID_ARGUMENT otherwise.
+  static absl::StatusOr<HoldTrajectory> Create(std::vector<Vector6> theta, double hold);
+  Desired At(double t) const override;
+
+ private:
+  HoldTrajectory(std::vector<Vector6> theta, double hold) : theta_(std::move(theta)), hold_(hold) {}
+  std::vector<Vector6> theta_;
+  double hold_;
 };
 
 }  // namespace pumatune::sim
