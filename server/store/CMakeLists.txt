@@ -7,7 +7,8 @@ add_library(pumatune_store
   sqlite/transaction.cc
   doubles_blob.cc
   schema.cc
-  job_store.cc)
+  job_store.cc
+  path_records.cc)
 target_include_directories(pumatune_store PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pumatune_store
   PUBLIC pumatune_proto absl::status absl::statusor absl::strings absl::span

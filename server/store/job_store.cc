@@ -11,6 +11,7 @@
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
 #include "server/store/doubles_blob.h"
+#include "server/store/path_statements.h"
 #include "server/store/schema.h"
 #include "server/store/sqlite/transaction.h"
 
@@ -221,11 +222,17 @@ absl::StatusOr<std::unique_ptr<JobStore>> JobStore::Open(const std::string& path
   if (absl::Status status = Migrate(*db); !status.ok()) return status;
   absl::StatusOr<std::unique_ptr<Statements>> statements = Statements::Prepare(*db);
   if (!statements.ok()) return statements.status();
-  return std::unique_ptr<JobStore>(new JobStore(*std::move(db), *std::move(statements)));
+  absl::StatusOr<std::unique_ptr<PathStatements>> path_statements = PreparePath(*db);
+  if (!path_statements.ok()) return path_statements.status();
+  return std::unique_ptr<JobStore>(
+      new JobStore(*std::move(db), *std::move(statements), *std::move(path_statements)));
 }
 
-JobStore::JobStore(sqlite::Database db, std::unique_ptr<Statements> statements)
-    : db_(std::move(db)), statements_(std::move(statements)) {}
+JobStore::JobStore(sqlite::Database db, std::unique_ptr<Statements> statements,
+                   std::unique_ptr<PathStatements> path_statements)
+    : db_(std::move(db)),
+      statements_(std::move(statements)),
+      path_statements_(std::move(path_statements)) {}
 
 JobStore::~JobStore() = default;
 
@@ -378,6 +385,14 @@ absl::Status JobStore::CommitGeneration(const v1::GenerationRecord& record,
       return status;
     }
   }
+  if (absl::Status status = InsertAttempts(attempts); !status.ok()) return status;
+  const int64_t now = NowMs();
+  if (absl::Status status = AppendEvents(job_id, now, events); !status.ok()) return status;
+  if (absl::Status status = TouchJob(job_id, now); !status.ok()) return status;
+  return transaction->Commit();
+}
+
+absl::Status JobStore::InsertAttempts(absl::Span<const AttemptRow> attempts) {
   for (const AttemptRow& a : attempts) {
     Statement& insert = (*statements_)[kInsertAttempt];
     Statement::Scope scope(insert);
@@ -393,18 +408,13 @@ absl::Status JobStore::CommitGeneration(const v1::GenerationRecord& record,
       return status;
     }
   }
-  const int64_t now = NowMs();
-  for (v1::JobEvent& event : events) {
-    if (absl::Status status = AppendEvent(job_id, now, event); !status.ok()) return status;
-  }
-  {
-    Statement& touch = (*statements_)[kTouchJob];
-    Statement::Scope scope(touch);
-    if (absl::Status status = touch.Bind(1, job_id).Bind(2, now).Run(); !status.ok()) {
-      return status;
-    }
-  }
-  return transaction->Commit();
+  return absl::OkStatus();
+}
+
+absl::Status JobStore::TouchJob(int64_t job_id, int64_t time_ms) {
+  Statement& touch = (*statements_)[kTouchJob];
+  Statement::Scope scope(touch);
+  return touch.Bind(1, job_id).Bind(2, time_ms).Run();
 }
 
 absl::Status JobStore::RecordWorker(const std::string& worker_id, const std::string& address,
@@ -558,6 +568,9 @@ absl::StatusOr<v1::Job> JobStore::ReadJob(Statement& row) {
   SetTimestamp(row.ColumnInt64(3), job.mutable_created_at());
   SetTimestamp(row.ColumnInt64(4), job.mutable_updated_at());
   job.set_reason(row.ColumnText(5));
+  if (job.spec().has_path()) {
+    if (absl::Status status = ReadPathSummary(job); !status.ok()) return status;
+  }
   if (row.ColumnIsNull(6)) return job;
   job.set_generation(static_cast<uint32_t>(row.ColumnInt64(6)));
 
@@ -607,6 +620,14 @@ absl::Status JobStore::AppendEvent(int64_t job_id, int64_t time_ms, v1::JobEvent
   event.set_job_id(job_id);
   event.set_seq(static_cast<uint64_t>(insert.ColumnInt64(0)));
   *event.mutable_time() = google::protobuf::util::TimeUtil::MillisecondsToTimestamp(time_ms);
+  return absl::OkStatus();
+}
+
+absl::Status JobStore::AppendEvents(int64_t job_id, int64_t time_ms,
+                                    absl::Span<v1::JobEvent> events) {
+  for (v1::JobEvent& event : events) {
+    if (absl::Status status = AppendEvent(job_id, time_ms, event); !status.ok()) return status;
+  }
   return absl::OkStatus();
 }
 

@@ -130,10 +130,32 @@ class JobStore {
 
   absl::StatusOr<StoreSettings> Settings();
 
+  // Path jobs (SPEC 6; path_records.cc). A path job's Job carries its PathSummary.
+
+  // In one transaction: `waypoint` (its index must be the job's next: 0 for the start
+  // configuration, then the last committed + 1; ALREADY_EXISTS, changing nothing, for one
+  // committed before), the generations of its GA, `events` (numbered and stamped as stored) and
+  // the evaluation attempts that served it.
+  absl::Status CommitWaypoint(int64_t job_id, const v1::Waypoint& waypoint,
+                              absl::Span<const v1::PathPointGeneration> history,
+                              absl::Span<v1::JobEvent> events,
+                              absl::Span<const AttemptRow> attempts = {});
+  // The committed waypoints, start configuration (index 0) first.
+  absl::StatusOr<std::vector<v1::Waypoint>> GetWaypoints(int64_t job_id);
+  // The GA history of `points`, by point then generation.
+  absl::StatusOr<std::vector<v1::PathPointGeneration>> GetPointHistory(
+      int64_t job_id, absl::Span<const uint32_t> points);
+  // Replaces the job's tracked flange path, and stores `events`, in one transaction.
+  absl::Status CommitTrack(int64_t job_id, absl::Span<const v1::TrackedSample> track,
+                           absl::Span<v1::JobEvent> events);
+  absl::StatusOr<std::vector<v1::TrackedSample>> GetTrack(int64_t job_id);
+
  private:
   struct Statements;
+  struct PathStatements;
 
-  JobStore(sqlite::Database db, std::unique_ptr<Statements> statements);
+  JobStore(sqlite::Database db, std::unique_ptr<Statements> statements,
+           std::unique_ptr<PathStatements> path_statements);
 
   absl::StatusOr<v1::Job> ReadJob(sqlite::Statement& row) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   absl::StatusOr<std::vector<v1::Job>> ReadJobs(sqlite::Statement& rows, int limit)
@@ -141,14 +163,25 @@ class JobStore {
   absl::StatusOr<v1::JobState> StateOf(int64_t job_id) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   absl::Status AppendEvent(int64_t job_id, int64_t time_ms, v1::JobEvent& event)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  // As AppendEvent for each, all stamped `time_ms`.
+  absl::Status AppendEvents(int64_t job_id, int64_t time_ms, absl::Span<v1::JobEvent> events)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   absl::StatusOr<std::vector<v1::GenerationRecord>> ReadGenerations(int64_t job_id,
                                                                     std::optional<int> generation)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  absl::Status InsertAttempts(absl::Span<const AttemptRow> attempts)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  // Sets the job's updated_at.
+  absl::Status TouchJob(int64_t job_id, int64_t time_ms) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  // Fills job.path from the path tables (path_records.cc).
+  absl::Status ReadPathSummary(v1::Job& job) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  static absl::StatusOr<std::unique_ptr<PathStatements>> PreparePath(sqlite::Database& db);
 
   absl::Mutex mu_;
   sqlite::Database db_ ABSL_GUARDED_BY(mu_);
   // Declared after db_, so finalized before it closes.
   std::unique_ptr<Statements> statements_ ABSL_GUARDED_BY(mu_);
+  std::unique_ptr<PathStatements> path_statements_ ABSL_GUARDED_BY(mu_);
 };
 
 }  // namespace pumatune::store

@@ -99,6 +99,69 @@ CREATE TABLE evaluation_attempts (
   PRIMARY KEY (job_id, task_id, attempt)
 );
 )sql",
+    // 2: path jobs (SPEC 6): waypoints, their GAs' history, the tracked flange path, and
+    // WAYPOINT events (SQLite cannot alter a CHECK, so job_events is rebuilt).
+    R"sql(
+CREATE TABLE job_events_2 (
+  job_id INTEGER NOT NULL REFERENCES jobs (id),
+  seq INTEGER NOT NULL,
+  time INTEGER NOT NULL,
+  kind TEXT NOT NULL CHECK (kind IN ('STATE', 'GENERATION', 'MESSAGE', 'WAYPOINT')),
+  message TEXT NOT NULL,
+  state TEXT
+    CHECK (state IN ('QUEUED', 'RUNNING', 'SUCCEEDED', 'FAILED', 'CANCELLED')),
+  PRIMARY KEY (job_id, seq)
+) WITHOUT ROWID;
+INSERT INTO job_events_2 SELECT job_id, seq, time, kind, message, state FROM job_events;
+DROP TABLE job_events;
+ALTER TABLE job_events_2 RENAME TO job_events;
+
+CREATE TABLE path_waypoints (
+  job_id INTEGER NOT NULL REFERENCES jobs (id),
+  point INTEGER NOT NULL,
+  target_x REAL NOT NULL,
+  target_y REAL NOT NULL,
+  target_z REAL NOT NULL,
+  theta BLOB NOT NULL,
+  reached_x REAL NOT NULL,
+  reached_y REAL NOT NULL,
+  reached_z REAL NOT NULL,
+  position_error REAL NOT NULL,
+  kinetic_energy REAL NOT NULL,
+  max_torque_ratio REAL NOT NULL,
+  fitness REAL NOT NULL,
+  generations INTEGER NOT NULL,
+  evaluations INTEGER NOT NULL,
+  within_tolerance INTEGER NOT NULL,
+  wall_time_s REAL NOT NULL,
+  PRIMARY KEY (job_id, point)
+) WITHOUT ROWID;
+
+CREATE TABLE path_generations (
+  job_id INTEGER NOT NULL,
+  point INTEGER NOT NULL,
+  generation INTEGER NOT NULL,
+  best REAL NOT NULL,
+  mean REAL NOT NULL,
+  evaluations INTEGER NOT NULL,
+  PRIMARY KEY (job_id, point, generation),
+  FOREIGN KEY (job_id, point) REFERENCES path_waypoints (job_id, point)
+) WITHOUT ROWID;
+
+CREATE TABLE path_track (
+  job_id INTEGER NOT NULL REFERENCES jobs (id),
+  sample INTEGER NOT NULL,
+  t REAL NOT NULL,
+  desired_x REAL NOT NULL,
+  desired_y REAL NOT NULL,
+  desired_z REAL NOT NULL,
+  actual_x REAL NOT NULL,
+  actual_y REAL NOT NULL,
+  actual_z REAL NOT NULL,
+  deviation REAL NOT NULL,
+  PRIMARY KEY (job_id, sample)
+) WITHOUT ROWID;
+)sql",
 };
 
 }  // namespace

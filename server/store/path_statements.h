@@ -1,0 +1,33 @@
+// The prepared statements of JobStore's path-job half (path_records.cc), indexed by PathQuery.
+#ifndef PUMATUNE_SERVER_STORE_PATH_STATEMENTS_H_
+#define PUMATUNE_SERVER_STORE_PATH_STATEMENTS_H_
+
+#include <vector>
+
+#include "server/store/job_store.h"
+#include "server/store/sqlite/statement.h"
+
+namespace pumatune::store {
+
+enum PathQuery : int {
+  kLastWaypoint,
+  kInsertWaypoint,
+  kInsertPointGeneration,
+  kSelectWaypoints,
+  kSelectPointHistory,
+  kDeleteTrack,
+  kInsertTrackSample,
+  kSelectTrack,
+  kWaypointSummary,
+  kTrackSummary,
+  kPathQueryCount,
+};
+
+struct JobStore::PathStatements {
+  std::vector<sqlite::Statement> prepared;
+  sqlite::Statement& operator[](PathQuery query) { return prepared[query]; }
+};
+
+}  // namespace pumatune::store
+
+#endif  // PUMATUNE_SERVER_STORE_PATH_STATEMENTS_H_
