@@ -1,4 +1,5 @@
 add_subdirectory(ga)
+add_subdirectory(path)
 add_subdirectory(store)
 add_subdirectory(pool)
 add_subdirectory(jobs)
