@@ -20,3 +20,4 @@ target_compile_definitions(service_flags_test PRIVATE
 add_dependencies(service_flags_test pumatune-worker)
 pumatune_add_test(service_worker_client_test SOURCES service_worker_client_test.cc
                   LIBS pumatune_worker_service)
+pumatune_add_test(path_test SOURCES path_test.cc LIBS pumatune_path)

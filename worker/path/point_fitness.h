@@ -20,7 +20,7 @@ using robot::Vector3;
 using robot::Vector6;
 
 struct PointProblem {
-  Vector3 target;                                // p_k, m
+  Vector3 target = Vector3::Zero();              // p_k, m
   Vector6 previous = Vector6::Zero();            // θ_{k−1}, rad
   double tolerance = 1e-3;                       // tol, m, > 0
   double lambda = 1.0;                           // λ, 1/J, ≥ 0
