@@ -43,9 +43,10 @@ target_link_libraries(pumatune_path PUBLIC pumatune_sim)
 add_library(pumatune_worker_service
   service/benchmark.cc
   service/mrac_problem.cc
+  service/path_point_problem.cc
   service/problem_registry.cc)
 target_include_directories(pumatune_worker_service PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(pumatune_worker_service PUBLIC pumatune_sim pumatune_proto)
+target_link_libraries(pumatune_worker_service PUBLIC pumatune_sim pumatune_path pumatune_proto)
 target_sources(pumatune_worker_service PRIVATE
   service/backoff.cc
   service/task_pool.cc

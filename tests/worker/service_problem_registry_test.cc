@@ -1,19 +1,26 @@
 // The worker's problems: ProblemSpec conversion (defaults, each bad field named), MRAC evaluation
-// identical to sim::Evaluate, the benchmark functions, and genome errors in the Result.
+// identical to sim::Evaluate, the benchmark functions, path points as path::EvaluatePoint, genome
+// errors in the Result, and forgotten problems.
 #include <gtest/gtest.h>
 
 #include <bit>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <numbers>
 #include <string>
 #include <vector>
 
+#include "absl/strings/match.h"
 #include "worker/control/gains.h"
+#include "worker/path/point_fitness.h"
+#include "worker/path/shapes.h"
 #include "worker/robot/dynamics.h"
+#include "worker/robot/kinematics.h"
 #include "worker/robot/puma560.h"
 #include "worker/service/benchmark.h"
 #include "worker/service/mrac_problem.h"
+#include "worker/service/path_point_problem.h"
 #include "worker/service/problem_registry.h"
 
 namespace pumatune::worker {
@@ -260,6 +267,100 @@ TEST(ProblemRegistryTest, ErrorsGoInTheResult) {
   EXPECT_NE(registry.Evaluate(TaskFor("bad", {})).error().find("mrac.model"), std::string::npos);
   EXPECT_NE(registry.Evaluate(TaskFor("unknown", {})).error().find("problem_id"),
             std::string::npos);
+}
+
+// A path point 5 mm beside the flange at the default start, with the default fields.
+v1::ProblemSpec PathPointSpec(const std::string& problem_id) {
+  const robot::Model model = *robot::MakeModel(robot::kPuma560Akb);
+  const robot::Vector6 start = *path::DefaultStart(robot::kPuma560Akb);
+  const robot::Vector3 p = robot::FlangePose(model, start).p;
+  v1::ProblemSpec spec;
+  spec.set_problem_id(problem_id);
+  v1::PathPointProblem* point = spec.mutable_path_point();
+  point->mutable_target()->set_x(p.x());
+  point->mutable_target()->set_y(p.y() - 0.005);
+  point->mutable_target()->set_z(p.z());
+  for (int i = 0; i < 6; ++i) {
+    point->add_previous(start[i]);
+    point->add_step_bound(0.05);
+  }
+  point->set_tolerance_m(1e-3);
+  point->set_lambda(1);
+  point->set_segment_time_s(0.1);
+  return spec;
+}
+
+TEST(PathPointProblemTest, AGenomeScoresAsEvaluatePoint) {
+  const v1::ProblemSpec spec = PathPointSpec("p");
+  const PathPoint point = *PathPointProblemFromProto(spec.path_point());
+  EXPECT_EQ(point.model.name, robot::kPuma560Akb);
+  ProblemRegistry registry;
+  ASSERT_TRUE(registry.Add(spec).ok());
+  const robot::Vector6 theta = point.problem.previous + robot::Vector6::Constant(0.01);
+  const std::vector<double> genome(theta.data(), theta.data() + 6);
+  const v1::Result result = registry.Evaluate(TaskFor("p", genome));
+  ASSERT_EQ(result.error(), "");
+  const path::PointEvaluation e = path::EvaluatePoint(point.model, point.problem, theta);
+  EXPECT_EQ(result.fitness(), e.fitness);
+  ASSERT_EQ(result.diagnostics_size(), path::kPointDiagnostics);
+  EXPECT_EQ(result.diagnostics(0), e.position_error);
+  EXPECT_EQ(result.diagnostics(1), e.kinetic_energy);
+  EXPECT_EQ(result.diagnostics(2), e.max_torque_ratio);
+  EXPECT_EQ(result.diagnostics(3), e.max_step_ratio);
+  EXPECT_NE(registry.Evaluate(TaskFor("p", {1, 2, 3})).error().find("6 genes"),
+            std::string::npos);
+}
+
+TEST(PathPointProblemTest, EachBadFieldIsNamed) {
+  struct Case {
+    std::string expected;
+    std::function<void(v1::PathPointProblem&)> spoil;
+  };
+  const std::vector<Case> cases = {
+      {"path_point.model: unknown 'puma600'", [](auto& p) { p.set_model("puma600"); }},
+      {"path_point.target: not finite", [](auto& p) { p.mutable_target()->set_z(NAN); }},
+      {"path_point.previous: needs 6 values (rad), got 5", [](auto& p) {
+         p.mutable_previous()->RemoveLast();
+       }},
+      {"path_point.previous: not finite", [](auto& p) { p.set_previous(2, INFINITY); }},
+      {"path_point.tolerance_m: must be > 0, got 0", [](auto& p) { p.set_tolerance_m(0); }},
+      {"path_point.lambda: must be finite and >= 0, got -1", [](auto& p) { p.set_lambda(-1); }},
+      {"path_point.step_bound: needs 6 values (rad), got 0", [](auto& p) {
+         p.clear_step_bound();
+       }},
+      {"path_point.step_bound[3]: must be finite and > 0, got 0", [](auto& p) {
+         p.set_step_bound(3, 0);
+       }},
+      {"path_point.segment_time_s: must be finite and > 0, got -0.1", [](auto& p) {
+         p.set_segment_time_s(-0.1);
+       }},
+  };
+  for (const Case& c : cases) {
+    v1::ProblemSpec spec = PathPointSpec("bad");
+    c.spoil(*spec.mutable_path_point());
+    absl::StatusOr<PathPoint> point = PathPointProblemFromProto(spec.path_point());
+    ASSERT_FALSE(point.ok()) << c.expected;
+    EXPECT_EQ(point.status().code(), absl::StatusCode::kInvalidArgument);
+    EXPECT_TRUE(absl::StartsWith(point.status().message(), c.expected)) << point.status();
+    ProblemRegistry registry;
+    EXPECT_FALSE(registry.Add(spec).ok());
+    EXPECT_NE(registry.Evaluate(TaskFor("bad", std::vector<double>(6, 0))).error().find(c.expected),
+              std::string::npos);
+  }
+}
+
+TEST(ProblemRegistryTest, AForgottenProblemIsUnknown) {
+  ProblemRegistry registry;
+  ASSERT_TRUE(registry.Add(PathPointSpec("p1")).ok());
+  ASSERT_TRUE(registry.Add(PathPointSpec("p2")).ok());
+  const std::vector<double> genome(6, 0.0);
+  registry.Forget("p1");
+  registry.Forget("never added");
+  EXPECT_NE(registry.Evaluate(TaskFor("p1", genome)).error().find("has no ProblemSpec"),
+            std::string::npos);
+  EXPECT_EQ(registry.Evaluate(TaskFor("p2", genome)).error(), "");
+  ASSERT_TRUE(registry.Add(PathPointSpec("p1")).ok());
+  EXPECT_EQ(registry.Evaluate(TaskFor("p1", genome)).error(), "");
 }
 
 }  // namespace

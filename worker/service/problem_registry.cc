@@ -8,6 +8,7 @@
 #include "absl/strings/str_format.h"
 #include "worker/service/benchmark.h"
 #include "worker/service/mrac_problem.h"
+#include "worker/service/path_point_problem.h"
 
 namespace pumatune::worker {
 namespace {
@@ -26,6 +27,28 @@ class MracTuningProblem final : public Problem {
 
  private:
   const MracProblem mrac_;
+};
+
+// Genome θ (6 joint angles, rad); diagnostics position_error, kinetic_energy, max_torque_ratio,
+// max_step_ratio (path::kPointDiagnostics).
+class PathPointEvaluation final : public Problem {
+ public:
+  explicit PathPointEvaluation(PathPoint point) : point_(std::move(point)) {}
+
+  absl::StatusOr<Evaluation> Evaluate(absl::Span<const double> genome) const override {
+    if (genome.size() != robot::kDof) {
+      return absl::InvalidArgumentError(
+          absl::StrFormat("genome: a path point has 6 genes, got %d", genome.size()));
+    }
+    const robot::Vector6 theta(genome.data());
+    if (!theta.allFinite()) return absl::InvalidArgumentError("genome: not finite");
+    const path::PointEvaluation e = path::EvaluatePoint(point_.model, point_.problem, theta);
+    return Evaluation{e.fitness,
+                      {e.position_error, e.kinetic_energy, e.max_torque_ratio, e.max_step_ratio}};
+  }
+
+ private:
+  const PathPoint point_;
 };
 
 class BenchmarkFunctionProblem final : public Problem {
@@ -81,10 +104,15 @@ absl::StatusOr<std::shared_ptr<const Problem>> BuildProblem(const v1::ProblemSpe
     }
     case v1::ProblemSpec::kBenchmark:
       return BuildBenchmark(spec.benchmark());
+    case v1::ProblemSpec::kPathPoint: {
+      absl::StatusOr<PathPoint> point = PathPointProblemFromProto(spec.path_point());
+      if (!point.ok()) return point.status();
+      return std::make_shared<const PathPointEvaluation>(*std::move(point));
+    }
     case v1::ProblemSpec::PROBLEM_NOT_SET:
       break;
   }
-  return absl::InvalidArgumentError("problem: one of mrac or benchmark is required");
+  return absl::InvalidArgumentError("problem: one of mrac, benchmark or path_point is required");
 }
 
 absl::Status ProblemRegistry::Add(const v1::ProblemSpec& spec) {
@@ -93,6 +121,11 @@ absl::Status ProblemRegistry::Add(const v1::ProblemSpec& spec) {
   std::lock_guard<std::mutex> lock(mutex_);
   problems_.insert_or_assign(spec.problem_id(), std::move(problem));
   return status;
+}
+
+void ProblemRegistry::Forget(const std::string& problem_id) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  problems_.erase(problem_id);
 }
 
 v1::Result ProblemRegistry::Evaluate(const v1::Task& task) const {

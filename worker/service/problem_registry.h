@@ -30,7 +30,7 @@ class Problem {
 };
 
 // The problem of `spec`. Defaults: benchmark function UNSPECIFIED is Rastrigin, dimension 0 is
-// 10; for mrac see MracProblemFromProto. INVALID_ARGUMENT names the field, e.g.
+// 10; for mrac see MracProblemFromProto, for path_point PathPointProblemFromProto. INVALID_ARGUMENT names the field, e.g.
 // "benchmark.function: unknown value 7" or "mrac.scenarios[0].weight: ...".
 absl::StatusOr<std::shared_ptr<const Problem>> BuildProblem(const v1::ProblemSpec& spec);
 
@@ -40,6 +40,11 @@ class ProblemRegistry {
   // Builds and stores the problem of `spec`, replacing one of the same id. A spec that does not
   // build is stored as its error, so that every task naming it gets that error in its Result.
   absl::Status Add(const v1::ProblemSpec& spec);
+
+  // Drops the problem of `problem_id` (CoordinatorMessage.forget_problem_id): tasks naming it
+  // afterwards get the unknown-problem error. Evaluations already under way keep their problem.
+  // An unknown id is ignored.
+  void Forget(const std::string& problem_id);
 
   // The Result of `task` (task_id and attempt copied). `error` is set, and fitness left 0, for an
   // unknown problem_id, a problem whose spec was rejected, or a genome it cannot evaluate.

@@ -107,6 +107,9 @@ SessionEnd Session::Run(const std::function<void(const v1::Welcome&)>& on_welcom
                            "' rejected; its tasks get the error: ", status.message()));
         }
         break;
+      case v1::CoordinatorMessage::kForgetProblemId:
+        s.registry.Forget(message.forget_problem_id());
+        break;
       case v1::CoordinatorMessage::kBatch: {
         const Clock::time_point received = Clock::now();
         auto& tasks = *message.mutable_batch()->mutable_tasks();
