@@ -14,3 +14,7 @@ target_compile_definitions(bench_service PRIVATE
   PUMATUNE_WORKER_BINARY="$<TARGET_FILE:pumatune-worker>"
   PUMATUNE_BENCH_TUNE_BINARY="$<TARGET_FILE:bench_tune>")
 add_dependencies(bench_service pumatune-coordinator pumatune-worker bench_tune)
+
+add_executable(bench_plan bench_plan.cc)
+target_link_libraries(bench_plan PRIVATE pumatune_path pumatune_path_planner
+                      nlohmann_json::nlohmann_json)
