@@ -2,11 +2,15 @@
 
 namespace pumatune::cli {
 
+// `pumatune report JOB -o DIR`: the paper's figures for a job (commands/report_command.cc).
+Command AddReportCommand(CLI::App& app);
+
 std::vector<Command> AddCommands(CLI::App& app) {
   return {AddSubmitCommand(app), AddWatchCommand(app),   AddJobsCommand(app),
           AddShowCommand(app),   AddHistoryCommand(app), AddBestCommand(app),
           AddCancelCommand(app), AddHealthCommand(app),  AddSimulateCommand(app),
-          AddModelCommand(app),  AddGainsCommand(app)};
+          AddModelCommand(app),  AddGainsCommand(app),
+          AddReportCommand(app)};
 }
 
 }  // namespace pumatune::cli

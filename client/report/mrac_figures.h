@@ -1,0 +1,52 @@
+// The paper's figures of MRAC tuning (§V, Figs. 4–19) as plots of the report's .dat files.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "client/report/plot.h"
+#include "client/report/resimulation.h"
+#include "pumatune/v1/coordinator.pb.h"
+#include "worker/sim/closed_loop.h"
+#include "worker/sim/scenario.h"
+
+namespace pumatune::cli::report {
+
+// One re-simulation of the best gains, written as ID.dat (RunDat).
+struct Run {
+  std::string id;      // file stem, e.g. "step_unlimited"
+  std::string label;   // e.g. "step, unlimited actuators, 5 s"
+  std::string source;  // where it was simulated
+  sim::Scenario scenario;
+  Trace trace;
+
+  std::string dat() const { return id + ".dat"; }
+};
+
+// ID.dat: t (s), theta_d1..6 (rad), xm1..6 (rad), q1..6 (rad), e1..6 = x_ref − q (rad, x_ref the
+// reference model's xm or theta_d as the job's fitness measures), tau_cmd1..6 (N·m), tau1..6
+// (applied, N·m).
+std::string RunDat(const Run& run, sim::FitnessReference reference);
+
+// Fig. 4 (paper §V "optimization fitness function per each generation"): best and mean J per
+// generation, one pair of lines per island, from GetGenerations. Its data goes to FitnessDat.
+Plot FitnessPlot(const v1::GetGenerationsResponse& generations);
+std::string FitnessDat(const v1::GetGenerationsResponse& generations);
+
+// The tracking error e = x_ref − q of joints first..first+2 (0-based `first`): Figs. 5–6 (step),
+// 12–13 (sinusoid), 16–17 (disturbance). `figure` is e.g. "Fig. 5".
+Plot ErrorPlot(const Run& run, const std::string& figure, int first,
+               sim::FitnessReference reference);
+
+// The torques applied to joints first..first+2: Figs. 7–8 (step, unlimited), 9–10 (step,
+// Table 4 limits), 14–15 (sinusoid), 18–19 (disturbance).
+Plot TorquePlot(const Run& run, const std::string& figure, int first);
+
+// Fig. 11: the desired signal theta_d of the sinusoid, joints 1–6.
+Plot DesiredPlot(const Run& run, const std::string& figure);
+
+// The response q of joints 1–6 to the disturbance, with theta_d and the load interval shaded
+// (the paper shows only the errors and torques of Figs. 16–19; this is their context).
+Plot ResponsePlot(const Run& run, const std::string& figure);
+
+}  // namespace pumatune::cli::report

@@ -1,0 +1,227 @@
+#include "client/report/mrac_report.h"
+
+#include <set>
+
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
+#include "client/best_gains.h"
+#include "client/text_table.h"
+#include "worker/service/mrac_problem.h"
+
+namespace pumatune::cli::report {
+namespace {
+
+constexpr char kCoordinator[] = "re-simulated on the coordinator (TraceGenome)";
+constexpr char kInProcess[] = "re-simulated in process (--local)";
+constexpr char kNotTheJobs[] =
+    "re-simulated in process: TraceGenome runs only the job's own scenarios";
+constexpr char kSameName[] =
+    "re-simulated in process: TraceGenome finds a scenario by its name, and an earlier one of "
+    "the job's has this name";
+
+// The paper's scenarios (SPEC 3), each simulated with the job's best gains whatever the job was
+// tuned on.
+struct PaperRun {
+  const char* id;
+  const char* scenario;
+  sim::ActuatorMode mode;
+};
+constexpr PaperRun kStep{"step_unlimited", "step", sim::ActuatorMode::kUnlimited};
+constexpr PaperRun kStepTable4{"step_table4", "step", sim::ActuatorMode::kTable4};
+constexpr PaperRun kSinusoid{"sinusoid_unlimited", "sinusoid", sim::ActuatorMode::kUnlimited};
+constexpr PaperRun kDisturbance{"disturbance_unlimited", "disturbance",
+                                sim::ActuatorMode::kUnlimited};
+constexpr PaperRun kPaperRuns[] = {kStep, kStepTable4, kSinusoid, kDisturbance};
+
+std::string Label(const sim::Scenario& s) {
+  return absl::StrFormat("%s, %s actuators, %g s", s.name, sim::ActuatorModeName(s.actuators.mode),
+                         s.duration);
+}
+
+// The paper run that a job's scenario is, if any: the same built-in scenario, actuators,
+// duration and step.
+const PaperRun* PaperRunOf(const sim::Scenario& s, double g) {
+  for (const PaperRun& paper : kPaperRuns) {
+    const absl::StatusOr<sim::Scenario> builtin = sim::BuiltinScenario(paper.scenario, g);
+    if (s.name == paper.scenario && s.actuators.mode == paper.mode &&
+        s.duration == builtin->duration && s.dt == builtin->dt) {
+      return &paper;
+    }
+  }
+  return nullptr;
+}
+
+std::vector<std::string> Cells(const Run& run, int joint) {
+  const sim::Diagnostics& d = run.trace.diagnostics;
+  return {run.id,
+          std::to_string(joint + 1),
+          FormatNumber(d.settling_time[joint]),
+          FormatNumber(d.overshoot[joint]),
+          FormatNumber(d.rms_error[joint]),
+          FormatNumber(d.max_error[joint]),
+          FormatNumber(d.max_tau[joint]),
+          FormatNumber(100 * d.saturation_fraction[joint])};
+}
+
+// diagnostics.dat: the numbers of the diagnostics table, run by run (numbered as in its comment).
+std::string DiagnosticsDat(const std::vector<const Run*>& runs) {
+  std::vector<std::string> comment = {"Diagnostics per run and joint (SPEC 4); runs:"};
+  std::vector<std::vector<double>> rows;
+  for (size_t r = 0; r < runs.size(); ++r) {
+    const Run& run = *runs[r];
+    comment.push_back(absl::StrCat(r + 1, ": ", run.id, " (", run.label, ")"));
+    const sim::Diagnostics& d = run.trace.diagnostics;
+    for (int i = 0; i < robot::kDof; ++i) {
+      rows.push_back({static_cast<double>(r + 1), static_cast<double>(i + 1), d.settling_time[i],
+                      d.overshoot[i], d.rms_error[i], d.max_error[i], d.max_tau[i],
+                      d.saturation_fraction[i], run.trace.J, d.diverged ? 1.0 : 0.0});
+    }
+  }
+  return DatTable(comment,
+                  {"run", "joint", "settling_time_s", "overshoot_percent", "rms_error_rad",
+                   "max_error_rad", "max_tau_Nm", "saturation_fraction", "J", "diverged"},
+                  rows);
+}
+
+}  // namespace
+
+absl::StatusOr<MracReport> WriteMracData(const Connection& connection, const MracJob& in,
+                                         bool local, const std::string& dir) {
+  const int64_t id = in.job.id();
+  absl::StatusOr<worker::MracProblem> mrac = worker::MracProblemFromProto(in.job.spec().mrac());
+  if (!mrac.ok()) return mrac.status();
+  const absl::StatusOr<BestGains> best = BestGainsOf(id, in.best);
+  if (!best.ok()) return best.status();
+  const std::vector<double> genome(in.best.gains().begin(), in.best.gains().end());
+  const sim::SimOptions& options = mrac->problem.options;
+  const sim::FitnessReference reference = options.fitness_reference;
+  const double g = mrac->model.gravity.norm();
+
+  // The job's own scenarios, then the paper's that are not among them.
+  std::vector<Run> runs;
+  std::vector<std::string> tuned_on;
+  std::set<std::string> names, ids;
+  double weighted_J = 0;
+  for (size_t k = 0; k < mrac->problem.scenarios.size(); ++k) {
+    const sim::WeightedScenario& ws = mrac->problem.scenarios[k];
+    Run run;
+    run.scenario = ws.scenario;
+    run.label = Label(ws.scenario);
+    tuned_on.push_back(absl::StrFormat("%s (weight %g)", run.label, ws.weight));
+    const PaperRun* paper = PaperRunOf(ws.scenario, g);
+    run.id = paper != nullptr && !ids.contains(paper->id)
+                 ? paper->id
+                 : absl::StrCat("scenario", k + 1, "_", ws.scenario.name, "_",
+                                sim::ActuatorModeName(ws.scenario.actuators.mode));
+    const bool first_of_name = names.insert(ws.scenario.name).second;
+    absl::StatusOr<Trace> trace =
+        local || !first_of_name ? SimulateLocally(mrac->model, ws.scenario, best->gains, options)
+                                : TraceOnCoordinator(connection, id, genome, ws.scenario.name,
+                                                     static_cast<int>(k), in.best.best());
+    if (!trace.ok()) return trace.status();
+    run.source = local ? kInProcess : first_of_name ? kCoordinator : kSameName;
+    run.trace = *std::move(trace);
+    weighted_J += ws.weight * run.trace.J;
+    ids.insert(run.id);
+    runs.push_back(std::move(run));
+  }
+  const size_t job_runs = runs.size();
+  for (const PaperRun& paper : kPaperRuns) {
+    if (ids.contains(paper.id)) continue;
+    Run run;
+    run.id = paper.id;
+    run.scenario = *sim::BuiltinScenario(paper.scenario, g);
+    run.scenario.actuators.mode = paper.mode;
+    run.label = Label(run.scenario);
+    absl::StatusOr<Trace> trace = SimulateLocally(mrac->model, run.scenario, best->gains, options);
+    if (!trace.ok()) return trace.status();
+    run.source = local ? kInProcess : kNotTheJobs;
+    run.trace = *std::move(trace);
+    ids.insert(run.id);
+    runs.push_back(std::move(run));
+  }
+  const auto find = [&runs](const char* run_id) -> const Run& {
+    for (const Run& run : runs) {
+      if (run.id == run_id) return run;
+    }
+    return runs.front();  // unreachable: every paper run was added above
+  };
+
+  MracReport report;
+  report.tuned_on = absl::StrJoin(tuned_on, "; ");
+  for (const Run& run : runs) {
+    if (absl::Status s = WriteTextFile(dir, run.dat(), RunDat(run, reference)); !s.ok()) return s;
+  }
+  if (absl::Status s = WriteTextFile(dir, "fig04_fitness.dat", FitnessDat(in.generations));
+      !s.ok()) {
+    return s;
+  }
+
+  report.sections.push_back(
+      {"Fitness per generation (Fig. 4)",
+       absl::StrFormat("The best individual: fitness %s (generation %d, island %d). Its gains "
+                       "re-simulated on the job's scenarios give Σ weight·J = %s.",
+                       FormatNumber(in.best.best().fitness()), in.best.best().generation(),
+                       in.best.best().island(), FormatNumber(weighted_J)),
+       {FitnessPlot(in.generations)}});
+  const Run& step = find(kStep.id);
+  const Run& table4 = find(kStepTable4.id);
+  report.sections.push_back(
+      {"Step response (Figs. 5–10)",
+       "The step of SPEC 3 (θd jumps at t = 0 to (0.8, −0.5, 0.6, 0.5, 0.5, 0.5) rad). Figs. 5–8 "
+       "with unlimited actuators (the paper's \"more powerful actuators\"), Figs. 9–10 with the "
+       "torques saturated at Table 4's maxima.",
+       {ErrorPlot(step, "Fig. 5", 0, reference), ErrorPlot(step, "Fig. 6", 3, reference),
+        TorquePlot(step, "Fig. 7", 0), TorquePlot(step, "Fig. 8", 3),
+        TorquePlot(table4, "Fig. 9", 0), TorquePlot(table4, "Fig. 10", 3)}});
+  const Run& sinusoid = find(kSinusoid.id);
+  report.sections.push_back(
+      {"Sinusoid tracking (Figs. 11–15)",
+       "θd(t) = q(0) + 0.5 rad · sin(2π · 0.5 Hz · t) on every joint, unlimited actuators.",
+       {DesiredPlot(sinusoid, "Fig. 11"), ErrorPlot(sinusoid, "Fig. 12", 0, reference),
+        ErrorPlot(sinusoid, "Fig. 13", 3, reference), TorquePlot(sinusoid, "Fig. 14", 0),
+        TorquePlot(sinusoid, "Fig. 15", 3)}});
+  const Run& disturbance = find(kDisturbance.id);
+  report.sections.push_back(
+      {"Disturbance rejection (Figs. 16–19)",
+       "The step, plus a downward force of 10 kg · g on the flange during 2.6 s ≤ t < 2.7 s, "
+       "unlimited actuators.",
+       {ResponsePlot(disturbance, "Figs. 16–19"), ErrorPlot(disturbance, "Fig. 16", 0, reference),
+        ErrorPlot(disturbance, "Fig. 17", 3, reference), TorquePlot(disturbance, "Fig. 18", 0),
+        TorquePlot(disturbance, "Fig. 19", 3)}});
+  for (size_t k = 0; k < job_runs; ++k) {
+    const Run& run = runs[k];
+    if (!absl::StartsWith(run.id, "scenario")) continue;  // drawn as a paper figure
+    const std::string figure = absl::StrCat("Job scenario ", k + 1);
+    report.sections.push_back(
+        {absl::StrCat("The job's scenario ", k + 1, ": ", run.label),
+         "One of the scenarios the job was tuned on that is none of the paper's; drawn as "
+         "Figs. 5–8.",
+         {ErrorPlot(run, figure, 0, reference), ErrorPlot(run, figure, 3, reference),
+          TorquePlot(run, figure, 0), TorquePlot(run, figure, 3)}});
+  }
+
+  Table run_table{"Re-simulations of the best gains",
+                  {"run", "scenario", "J (rad·s^½)", "diverged", "how"},
+                  {}};
+  Table diagnostics{"Diagnostics per joint (SPEC 4)",
+                    {"run", "joint", "settling (s)", "overshoot (%)", "RMS error (rad)",
+                     "max error (rad)", "max |τcmd| (N·m)", "saturated (%)"},
+                    {}};
+  std::vector<const Run*> all;
+  for (const Run& run : runs) {
+    run_table.rows.push_back({run.id, run.label, FormatNumber(run.trace.J),
+                              run.trace.diagnostics.diverged ? "yes" : "no", run.source});
+    for (int i = 0; i < robot::kDof; ++i) diagnostics.rows.push_back(Cells(run, i));
+    all.push_back(&run);
+  }
+  report.tables = {run_table, diagnostics};
+  if (absl::Status s = WriteTextFile(dir, "diagnostics.dat", DiagnosticsDat(all)); !s.ok()) {
+    return s;
+  }
+  return report;
+}
+
+}  // namespace pumatune::cli::report

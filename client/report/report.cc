@@ -1,0 +1,160 @@
+#include "client/report/report.h"
+
+#include <filesystem>
+#include <fstream>
+#include <system_error>
+
+#include "absl/strings/str_cat.h"
+#include "client/job_state.h"
+#include "client/proto_json.h"
+#include "client/report/gnuplot.h"
+#include "client/report/mrac_report.h"
+#include "client/report/path_report.h"
+#include "client/text_table.h"
+#include "pumatune/v1/coordinator.grpc.pb.h"
+
+namespace pumatune::cli::report {
+namespace {
+
+constexpr char kIndex[] = "index.html";
+
+absl::Status PrepareDir(const std::string& dir) {
+  std::error_code error;
+  std::filesystem::create_directories(dir, error);
+  if (error) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("-o: cannot create the directory '", dir, "': ", error.message()));
+  }
+  const std::string probe = absl::StrCat(dir, "/.pumatune-report-probe");
+  const bool writable = static_cast<bool>(std::ofstream(probe));
+  std::filesystem::remove(probe, error);
+  if (!writable) {
+    return absl::InvalidArgumentError(absl::StrCat("-o: cannot write in '", dir, "'"));
+  }
+  return absl::OkStatus();
+}
+
+// A unary Coordinator call; NOT_FOUND, an unknown job, is bad input here.
+template <typename Request, typename Response, typename Method>
+absl::Status Call(const Connection& connection, int64_t job_id, Method method,
+                  const Request& request, Response* response) {
+  auto stub = v1::Coordinator::NewStub(connection.channel());
+  const grpc::Status status = ((*stub).*method)(connection.UnaryContext().get(), request, response);
+  if (status.error_code() == grpc::StatusCode::NOT_FOUND) {
+    return absl::InvalidArgumentError(absl::StrCat("JOB: no job '", job_id, "'"));
+  }
+  if (!status.ok()) return connection.Error(status, std::to_string(job_id));
+  return absl::OkStatus();
+}
+
+absl::Status AddMrac(const Connection& connection, const ReportOptions& options, const v1::Job& job,
+                     Page& page) {
+  MracJob in;
+  in.job = job;
+  v1::GetBestRequest best;
+  best.set_job_id(job.id());
+  if (absl::Status s = Call(connection, job.id(), &v1::Coordinator::Stub::GetBest, best, &in.best);
+      !s.ok()) {
+    return s;
+  }
+  v1::GetGenerationsRequest generations;
+  generations.set_job_id(job.id());
+  if (absl::Status s = Call(connection, job.id(), &v1::Coordinator::Stub::GetGenerations,
+                            generations, &in.generations);
+      !s.ok()) {
+    return s;
+  }
+  absl::StatusOr<MracReport> report = WriteMracData(connection, in, options.local, options.dir);
+  if (!report.ok()) return report.status();
+  page.facts.push_back({"tuned on", report->tuned_on});
+  page.facts.push_back({"figures",
+                        "the paper's step, sinusoid and disturbance scenarios, "
+                        "simulated with the job's best gains whatever it was tuned "
+                        "on"});
+  page.facts.push_back({"best fitness", FormatNumber(in.best.best().fitness())});
+  page.sections = std::move(report->sections);
+  page.tables = std::move(report->tables);
+  Table genes{"The best genes", {"gene", "value"}, {}};
+  for (int g = 0; g < in.best.gains_size(); ++g) {
+    genes.rows.push_back({in.best.gene_names(g), FormatNumber(in.best.gains(g))});
+  }
+  page.tables.push_back(std::move(genes));
+  return absl::OkStatus();
+}
+
+absl::Status AddPath(const Connection& connection, const ReportOptions& options, const v1::Job& job,
+                     Page& page) {
+  absl::StatusOr<std::vector<uint32_t>> points = ChoosePoints(options.points, job.path().points());
+  if (!points.ok()) return points.status();
+  v1::GetPathRequest request;
+  request.set_job_id(job.id());
+  for (uint32_t p : *points) request.add_history_points(p);
+  v1::GetPathResponse path;
+  if (absl::Status s = Call(connection, job.id(), &v1::Coordinator::Stub::GetPath, request, &path);
+      !s.ok()) {
+    return s;
+  }
+  absl::StatusOr<PathReport> report = WritePathData(path, *points, options.dir);
+  if (!report.ok()) return report.status();
+  page.facts.push_back({"figures",
+                        "from the coordinator's stored path results (GetPath); "
+                        "nothing is re-simulated"});
+  page.sections = std::move(report->sections);
+  page.tables = std::move(report->tables);
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+absl::StatusOr<std::vector<std::string>> WriteReport(const Connection& connection,
+                                                     const ReportOptions& options) {
+  if (absl::Status s = PrepareDir(options.dir); !s.ok()) return s;
+  absl::StatusOr<std::string> gnuplot = FindGnuplot();
+  if (!gnuplot.ok()) return gnuplot.status();
+  v1::GetJobRequest get;
+  get.set_job_id(options.job_id);
+  v1::Job job;
+  if (absl::Status s = Call(connection, options.job_id, &v1::Coordinator::Stub::GetJob, get, &job);
+      !s.ok()) {
+    return s;
+  }
+
+  Page page;
+  page.title = absl::StrCat("pumatune job ", job.id(), ": ",
+                            job.spec().name().empty() ? "(no name)" : job.spec().name());
+  page.facts = {{"job", std::to_string(job.id())},
+                {"state", StateName(job.state())},
+                {"seed", std::to_string(job.spec().seed())}};
+  page.spec_json = ProtoToJson(job.spec()).dump(2);
+  absl::Status added;
+  if (job.spec().has_mrac()) {
+    added = AddMrac(connection, options, job, page);
+  } else if (job.spec().has_path()) {
+    added = AddPath(connection, options, job, page);
+  } else {
+    added = absl::InvalidArgumentError(absl::StrCat(
+        "JOB: job ", job.id(), " is a benchmark job; reports are for MRAC tuning and path jobs"));
+  }
+  if (!added.ok()) return added;
+
+  return WritePage(page, options.dir, *gnuplot);
+}
+
+absl::StatusOr<std::vector<std::string>> WritePage(const Page& page, const std::string& dir,
+                                                   const std::string& gnuplot) {
+  std::vector<std::string> files;
+  for (const Section& section : page.sections) {
+    for (const Plot& plot : section.plots) {
+      if (absl::Status s = WriteTextFile(dir, plot.script(), GnuplotScript(plot)); !s.ok()) {
+        return s;
+      }
+      if (absl::Status s = RunGnuplot(gnuplot, dir, plot.script()); !s.ok()) return s;
+      files.insert(files.end(), {plot.script(), plot.svg(), plot.png()});
+    }
+  }
+  if (absl::Status s = WriteTextFile(dir, kIndex, Html(page)); !s.ok()) return s;
+  files.push_back(kIndex);
+  return files;
+}
+
+}  // namespace pumatune::cli::report

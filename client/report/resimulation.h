@@ -1,0 +1,48 @@
+// Re-simulating a job's best gains, for the report's figures: on the coordinator (TraceGenome,
+// which runs only the job's own scenarios) or in process with the same worker/sim library. The
+// simulation is deterministic, so both give the same rows, J and diagnostics.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "client/connection.h"
+#include "pumatune/v1/ga.pb.h"
+#include "worker/control/gains.h"
+#include "worker/robot/model.h"
+#include "worker/sim/scenario.h"
+#include "worker/sim/simulator.h"
+
+namespace pumatune::cli::report {
+
+// Every kStride-th integration step is kept (TraceGenome's default), at most kMaxRows rows (the
+// coordinator's cap).
+inline constexpr uint32_t kStride = 10;
+inline constexpr size_t kMaxRows = 100000;
+
+// Columns of a trace row, as TraceGenome and sim::CsvTraceWriter order them.
+inline constexpr int kT = 0, kThetaD = 1, kXm = 7, kQ = 13, kQd = 19, kTauCmd = 25, kTau = 31;
+
+struct Trace {
+  std::vector<std::vector<double>> rows;  // t, theta_d1..6, xm1..6, q1..6, qd1..6, tau_cmd1..6,
+                                          // tau1..6, then the adapted gain diagonals
+  double J = 0;                           // of this scenario alone
+  sim::Diagnostics diagnostics;           // over every integration step; wall_time left 0
+};
+
+// In process.
+absl::StatusOr<Trace> SimulateLocally(const robot::Model& model, const sim::Scenario& scenario,
+                                      const control::MracGains& gains,
+                                      const sim::SimOptions& options);
+
+// On the coordinator: TraceGenome of `genome` (problem units) on the job's scenario `scenario`,
+// which is the job's `index`-th; its diagnostics are those the worker stored with `best` (the
+// layout of sim::DiagnosticNames), as TraceGenome returns none.
+absl::StatusOr<Trace> TraceOnCoordinator(const Connection& connection, int64_t job_id,
+                                         const std::vector<double>& genome,
+                                         const std::string& scenario, int index,
+                                         const v1::Individual& best);
+
+}  // namespace pumatune::cli::report
