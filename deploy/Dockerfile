@@ -27,10 +27,10 @@ RUN cmake -S /src -B /build -DCMAKE_BUILD_TYPE=Release >/dev/null \
 # ---- runtime: the three binaries and the shared libraries they link ----
 FROM ${BASE_IMAGE}
 # gRPC++ 1.51 pulls libgrpc29, c-ares, re2 and OpenSSL; sqlite3 is the shell for looking into the
-# coordinator's history file.
+# coordinator's history file; gnuplot-nox draws the figures of `pumatune report`.
 RUN apt-get update -qq \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
-      libgrpc++1.51 libprotobuf32 libabsl20220623 libsqlite3-0 sqlite3 >/dev/null \
+      libgrpc++1.51 libprotobuf32 libabsl20220623 libsqlite3-0 sqlite3 gnuplot-nox >/dev/null \
  && rm -rf /var/lib/apt/lists/* \
  && groupadd --system --gid 10001 pumatune \
  && useradd --system --uid 10001 --gid pumatune --home-dir /var/lib/pumatune \
@@ -42,7 +42,7 @@ COPY deploy/docker-entrypoint.sh /usr/local/bin/pumatune-entrypoint
 RUN chmod 0755 /usr/local/bin/pumatune-entrypoint \
  && ! ldd /usr/local/bin/pumatune-coordinator /usr/local/bin/pumatune-worker \
           /usr/local/bin/pumatune | grep 'not found' \
- && pumatune --version && pumatune-worker --version
+ && pumatune --version && pumatune-worker --version && gnuplot --version
 
 # The coordinator's history (SQLite, WAL) goes to /var/lib/pumatune: mount a volume there
 # (compose mounts a named one; `docker run -v pumatune-data:/var/lib/pumatune ...`). No VOLUME
