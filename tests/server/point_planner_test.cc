@@ -154,8 +154,8 @@ TEST(PointPlannerTest, CancellationStopsThePoint) {
   PointPlanner planner(1);
   const Vector6 start = *DefaultStart(robot::kPuma560Akb);
   int calls = 0;
-  absl::StatusOr<PointResult> result =
-      planner.Plan(1, robot::FlangePose(Akb(), start).p, start, nullptr, [&] { return ++calls > 3; });
+  absl::StatusOr<PointResult> result = planner.Plan(1, robot::FlangePose(Akb(), start).p, start,
+                                                    nullptr, [&] { return ++calls > 3; });
   EXPECT_EQ(result.status().code(), absl::StatusCode::kCancelled);
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <functional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "absl/strings/match.h"
@@ -130,9 +131,9 @@ TEST(PointFitnessTest, TermsMatchIndependentComputations) {
   const Vector6 zero = Vector6::Zero();
   const Vector6 a = 6 * dtheta / (0.2 * 0.2);
   Vector6 ratio = zero;
-  for (const auto& [q, qd, qdd] : {std::tuple{start, zero, a},
-                                   std::tuple{Vector6(start + 0.5 * dtheta), Vector6(1.5 * dtheta / 0.2), zero},
-                                   std::tuple{theta, zero, Vector6(-a)}}) {
+  const Vector6 mid = start + 0.5 * dtheta, qd_mid = 1.5 * dtheta / 0.2, a_end = -a;
+  for (const auto& [q, qd, qdd] :
+       {std::tuple{start, zero, a}, std::tuple{mid, qd_mid, zero}, std::tuple{theta, zero, a_end}}) {
     ratio = ratio.cwiseMax(
         robot::Rnea(Akb(), data, q, qd, qdd).cwiseAbs().cwiseQuotient(Akb().tau_max));
   }

@@ -99,10 +99,9 @@ absl::StatusOr<HoldTrajectory> HoldTrajectory::Create(std::vector<Vector6> theta
 
 Desired HoldTrajectory::At(double t) const {
   const double j = std::floor(t / hold_);
-  const size_t last = theta_.size() - 1;
+  const double last = static_cast<double>(theta_.size() - 1);
   Desired d;
-  d.theta = j <= 0 ? theta_.front() : j >= static_cast<double>(last) ? theta_.back()
-                                                                     : theta_[static_cast<size_t>(j)];
+  d.theta = theta_[static_cast<size_t>(std::clamp(j, 0.0, last))];
   return d;
 }
 
