@@ -8,6 +8,7 @@
 #include "server/ga/stopping.h"
 #include "server/jobs/engine_state.h"
 #include "server/jobs/job_spec.h"
+#include "server/jobs/path_job.h"
 #include "server/jobs/remote_evaluator.h"
 
 namespace pumatune::server {
@@ -52,7 +53,12 @@ void JobManager::Shutdown() {
   runners_.clear();
 }
 
-absl::StatusOr<v1::Job> JobManager::Submit(const v1::JobSpec& spec) {
+absl::StatusOr<v1::Job> JobManager::Submit(const v1::JobSpec& submitted) {
+  v1::JobSpec spec = submitted;
+  if (spec.has_path()) {
+    *spec.mutable_path() = NormalizedPath(spec.path());
+    if (absl::Status s = ResolveGains(*spec.mutable_path()); !s.ok()) return s;
+  }
   if (absl::StatusOr<CompiledJob> compiled = CompileJob(spec); !compiled.ok()) {
     return compiled.status();
   }
@@ -70,6 +76,38 @@ absl::StatusOr<v1::Job> JobManager::Submit(const v1::JobSpec& spec) {
     queue_.push_back(*id);
   }
   return store_->GetJob(*id);
+}
+
+absl::Status JobManager::ResolveGains(v1::PathPlanning& path) {
+  if (path.gains_from_job() == 0) return absl::OkStatus();
+  const std::string field = "spec.path.gains_from_job";
+  if (path.gains_size() > 0) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(field, ": give gains or gains_from_job, not both"));
+  }
+  absl::StatusOr<v1::Job> source = store_->GetJob(path.gains_from_job());
+  if (!source.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat(field, ": ", source.status().message()));
+  }
+  if (!source->spec().has_mrac()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(field, ": job ", source->id(), " is not an MRAC tuning job"));
+  }
+  absl::StatusOr<std::optional<v1::Individual>> best = store_->BestIndividual(source->id());
+  if (!best.ok()) return best.status();
+  if (!best->has_value()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(field, ": job ", source->id(), " has no committed generation yet"));
+  }
+  absl::StatusOr<CompiledJob> compiled = CompileJob(source->spec());
+  if (!compiled.ok()) return compiled.status();
+  for (int g = 0; g < compiled->problem.n_genes(); ++g) {
+    path.add_gains(compiled->problem.Decode(g, (*best)->genome(g)));
+  }
+  path.set_parameterization(source->spec().mrac().parameterization() == v1::PARAMETERIZATION_FULL
+                                ? v1::PARAMETERIZATION_FULL
+                                : v1::PARAMETERIZATION_DIAGONAL);
+  return absl::OkStatus();
 }
 
 absl::StatusOr<v1::Job> JobManager::Cancel(int64_t job_id, const std::string& reason,
@@ -153,12 +191,34 @@ void JobManager::RunJob(int64_t job_id) {
     return;
   }
   if (job->state() == v1::JOB_STATE_QUEUED) Transition(job_id, v1::JOB_STATE_RUNNING, "started");
+  if (compiled->path.has_value()) {
+    RunPath(job_id, *compiled);
+  } else {
+    RunTuning(job_id, *compiled);
+  }
+}
 
+void JobManager::RunPath(int64_t job_id, const CompiledJob& compiled) {
   const auto stop = [this, job_id] { return Cancelled(job_id) || ShuttingDown(); };
-  v1::ProblemSpec problem = compiled->worker_problem;
+  absl::StatusOr<std::string> outcome =
+      RunPathJob(job_id, compiled, PathJobContext{store_, pool_, &hub_, stop});
+  if (Cancelled(job_id)) {
+    Transition(job_id, v1::JOB_STATE_CANCELLED, CancelReason(job_id));
+  } else if (ShuttingDown()) {
+    // Left RUNNING: the next coordinator resumes it after the last committed waypoint.
+  } else if (!outcome.ok()) {
+    Transition(job_id, v1::JOB_STATE_FAILED, std::string(outcome.status().message()));
+  } else {
+    Transition(job_id, v1::JOB_STATE_SUCCEEDED, *outcome);
+  }
+}
+
+void JobManager::RunTuning(int64_t job_id, const CompiledJob& compiled) {
+  const auto stop = [this, job_id] { return Cancelled(job_id) || ShuttingDown(); };
+  v1::ProblemSpec problem = compiled.worker_problem;
   problem.set_problem_id(absl::StrCat("job-", job_id));
   RemoteEvaluator evaluator(pool_, job_id, problem, stop);
-  const int n_genes = compiled->problem.n_genes();
+  const int n_genes = compiled.problem.n_genes();
 
   absl::StatusOr<ga::Engine> engine = absl::UnknownError("not created");
   // Events that go into the next generation's transaction, ahead of its GENERATION event.
@@ -175,18 +235,17 @@ void JobManager::RunJob(int64_t job_id) {
     absl::StatusOr<ga::State> state =
         !records.ok()  ? absl::StatusOr<ga::State>(records.status())
         : !stored.ok() ? absl::StatusOr<ga::State>(stored.status())
-                       : FromRows(compiled->options, n_genes, *records, stored->individuals);
+                       : FromRows(compiled.options, n_genes, *records, stored->individuals);
     if (!state.ok()) {
       Transition(job_id, v1::JOB_STATE_FAILED, std::string(state.status().message()));
       return;
     }
-    engine =
-        ga::Engine::Resume(compiled->problem, compiled->options, &evaluator, *std::move(state));
+    engine = ga::Engine::Resume(compiled.problem, compiled.options, &evaluator, *std::move(state));
     v1::JobEvent& resumed = pending.emplace_back();
     resumed.set_kind(v1::JOB_EVENT_KIND_MESSAGE);
     resumed.set_message(absl::StrCat("resumed from generation ", **last));
   } else {
-    engine = ga::Engine::Create(compiled->problem, compiled->options, &evaluator);
+    engine = ga::Engine::Create(compiled.problem, compiled.options, &evaluator);
   }
   if (!engine.ok()) {
     Transition(job_id, v1::JOB_STATE_FAILED, std::string(engine.status().message()));

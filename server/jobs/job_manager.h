@@ -20,6 +20,7 @@
 #include "absl/synchronization/mutex.h"
 #include "pumatune/v1/job.pb.h"
 #include "server/jobs/event_hub.h"
+#include "server/jobs/job_spec.h"
 #include "server/pool/worker_pool.h"
 #include "server/store/job_store.h"
 
@@ -40,7 +41,8 @@ class JobManager {
   // Stops dispatching and joins the runners.
   void Shutdown();
 
-  // INVALID_ARGUMENT naming the field for a bad spec (nothing is stored then);
+  // INVALID_ARGUMENT naming the field for a bad spec (nothing is stored then). A path spec is
+  // stored with its point count and the gains of gains_from_job filled in;
   // RESOURCE_EXHAUSTED when the queue is full.
   absl::StatusOr<v1::Job> Submit(const v1::JobSpec& spec);
   // Marks a queued job CANCELLED at once; a running one stops within one generation, and this
@@ -57,6 +59,11 @@ class JobManager {
  private:
   void RunnerLoop();
   void RunJob(int64_t job_id);
+  void RunTuning(int64_t job_id, const CompiledJob& compiled);
+  void RunPath(int64_t job_id, const CompiledJob& compiled);
+  // A path spec's gains_from_job: the best gains of that finished tuning job copied into gains,
+  // so that the job stays the same whatever happens to the other one.
+  absl::Status ResolveGains(v1::PathPlanning& path);
   // Stores and publishes a state transition.
   void Transition(int64_t job_id, v1::JobState state, const std::string& reason);
   bool Cancelled(int64_t job_id);

@@ -109,16 +109,39 @@ absl::StatusOr<std::vector<ga::Gene>> BenchmarkGenes(const v1::BenchmarkProblem&
   return genes;
 }
 
-absl::StatusOr<ga::Options> GaOptions(const v1::JobSpec& spec) {
+// The defaults of GaOptions and Stopping fields left at 0: a tuning job's (SPEC 5), or a path
+// job's per-point GA (SPEC 6).
+struct GaDefaults {
+  int islands = 4;
+  int population_size = 70;
+  int generations = 20;
+  double mutation_scale = 1.0;
+};
+// path::DefaultPointOptions(): σ starts at a tenth of the ±ε box, which every point of the
+// built-in paths needs to land within 1 mm in 30 generations.
+constexpr GaDefaults kPathGaDefaults = {1, 40, 30, 0.1};
+
+// θ1..θ6 within the model's joint limits, rad: a path point's genes before its step bounds.
+std::vector<ga::Gene> JointGenes(const robot::Model& model) {
+  std::vector<ga::Gene> genes;
+  for (int i = 0; i < robot::kDof; ++i) {
+    genes.push_back({absl::StrCat("theta", i + 1), model.q_min[i], model.q_max[i], false});
+  }
+  return genes;
+}
+
+absl::StatusOr<ga::Options> GaOptions(const v1::JobSpec& spec, const GaDefaults& defaults) {
   const v1::GaOptions& ga = spec.ga();
   ga::Options o;
   o.seed = spec.seed();
-  o.islands = ga.islands() == 0 ? 4 : static_cast<int>(ga.islands());
+  o.mutation.scale = defaults.mutation_scale;
+  o.islands = ga.islands() == 0 ? defaults.islands : static_cast<int>(ga.islands());
   if (o.islands > kMaxIslands) {
     return Invalid("ga.islands",
                    absl::StrFormat("must be at most %d, got %d", kMaxIslands, o.islands));
   }
-  o.population_size = ga.population_size() == 0 ? 70 : static_cast<int>(ga.population_size());
+  o.population_size =
+      ga.population_size() == 0 ? defaults.population_size : static_cast<int>(ga.population_size());
   if (o.population_size < 2 || o.population_size > kMaxPopulation) {
     return Invalid("ga.population_size", absl::StrFormat("must be in [2, %d], got %d",
                                                          kMaxPopulation, o.population_size));
@@ -198,7 +221,8 @@ absl::StatusOr<ga::Options> GaOptions(const v1::JobSpec& spec) {
     return Invalid("stopping.generations", absl::StrFormat("must be at most %d, got %d",
                                                            kMaxGenerations, stop.generations()));
   }
-  if (stop.generations() != 0) o.stopping.generations = static_cast<int>(stop.generations());
+  o.stopping.generations =
+      stop.generations() != 0 ? static_cast<int>(stop.generations()) : defaults.generations;
   if (stop.has_stall_generations()) {
     if (stop.stall_generations() < 1 ||
         stop.stall_generations() > static_cast<uint32_t>(kMaxGenerations)) {
@@ -239,6 +263,8 @@ absl::StatusOr<CompiledJob> CompileJob(const v1::JobSpec& spec) {
   }
   absl::StatusOr<std::vector<ga::Gene>> genes;
   v1::ProblemSpec worker_problem;
+  std::optional<CompiledPath> path;
+  GaDefaults defaults;
   switch (spec.problem_case()) {
     case v1::JobSpec::kMrac: {
       if (absl::Status sizes = CheckMracSizes(spec.mrac()); !sizes.ok()) return sizes;
@@ -262,18 +288,27 @@ absl::StatusOr<CompiledJob> CompileJob(const v1::JobSpec& spec) {
       }
       break;
     }
+    case v1::JobSpec::kPath: {
+      absl::StatusOr<CompiledPath> compiled = CompilePath(spec.path());
+      if (!compiled.ok()) return compiled.status();
+      genes = JointGenes(compiled->model);
+      path = *std::move(compiled);
+      defaults = kPathGaDefaults;
+      break;
+    }
     case v1::JobSpec::PROBLEM_NOT_SET:
-      return Invalid("problem", "set one of mrac or benchmark");
+      return Invalid("problem", "set one of mrac, benchmark or path");
   }
   if (!genes.ok()) return genes.status();
   absl::StatusOr<ga::Problem> problem = ga::Problem::Create(*std::move(genes));
   if (!problem.ok()) return Invalid("problem", problem.status().message());
-  absl::StatusOr<ga::Options> options = GaOptions(spec);
+  absl::StatusOr<ga::Options> options = GaOptions(spec, defaults);
   if (!options.ok()) return options.status();
   if (absl::Status s = ga::Options::Validate(*options, *problem); !s.ok()) {
     return Invalid("ga", s.message());
   }
-  return CompiledJob{*std::move(problem), *std::move(options), std::move(worker_problem)};
+  return CompiledJob{*std::move(problem), *std::move(options), std::move(worker_problem),
+                     std::move(path)};
 }
 
 }  // namespace pumatune::server

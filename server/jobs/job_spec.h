@@ -2,6 +2,7 @@
 // need (SPEC 7 Job, Limits). Every defaulted field takes the default its proto comment states.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -10,6 +11,7 @@
 #include "pumatune/v1/worker.pb.h"
 #include "server/ga/options.h"
 #include "server/ga/problem.h"
+#include "server/jobs/path_spec.h"
 
 namespace pumatune::server {
 
@@ -31,8 +33,11 @@ inline constexpr double kMaxStepsPerEvaluation = 2e6;
 struct CompiledJob {
   ga::Problem problem;
   ga::Options options;
-  // What workers evaluate; problem_id is left for the caller to set.
+  // What workers evaluate; problem_id is left for the caller to set. Unset for a path job, whose
+  // runner makes one per point.
   v1::ProblemSpec worker_problem;
+  // For a path job: `problem` is θ1..θ6 within the joint limits and `options` one point's GA.
+  std::optional<CompiledPath> path;
 };
 
 // INVALID_ARGUMENT naming the field below the spec ("spec.ga.population_size: ...") for anything

@@ -158,6 +158,16 @@ void WorkerPool::DispatchLocked() {
   }
 }
 
+void WorkerPool::Forget(const std::string& problem_id) {
+  absl::MutexLock lock(&mu_);
+  problems_.erase(problem_id);
+  v1::CoordinatorMessage message;
+  message.set_forget_problem_id(problem_id);
+  for (auto& [id, worker] : workers_) {
+    if (worker.problems.erase(problem_id) > 0) worker.link->Send(message);
+  }
+}
+
 absl::Status WorkerPool::Evaluate(int64_t job_id, const v1::ProblemSpec& problem,
                                   absl::Span<const double> genomes, int n_genes,
                                   absl::Span<ga::Evaluation> out,

@@ -62,6 +62,10 @@ class WorkerPool {
                         absl::Span<const double> genomes, int n_genes,
                         absl::Span<ga::Evaluation> out, const std::function<bool()>& cancelled);
 
+  // `problem_id` will be named by no more tasks: the pool drops its spec, and tells the workers
+  // that have it so that they can drop theirs (a path job has one problem per point).
+  void Forget(const std::string& problem_id);
+
   // The attempts recorded for `job_id` since the last call, in order.
   std::vector<Attempt> TakeAttempts(int64_t job_id);
 

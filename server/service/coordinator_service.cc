@@ -15,6 +15,7 @@ namespace {
 constexpr uint32_t kMaxPageSize = 1000;
 constexpr size_t kMaxReplyBytes = 3 << 20;  // below gRPC's default 4 MiB receive limit
 constexpr size_t kMaxTraceRows = 100000;
+constexpr size_t kMaxHistoryPoints = 1000;  // GetPath: points whose GA history one reply holds
 
 bool Final(v1::JobState state) {
   return state == v1::JOB_STATE_SUCCEEDED || state == v1::JOB_STATE_FAILED ||
@@ -181,6 +182,11 @@ grpc::Status CoordinatorService::GetBest(grpc::ServerContext* context,
   if (grpc::Status s = token_.Check(*context); !s.ok()) return s;
   absl::StatusOr<v1::Job> job = jobs_->store()->GetJob(request->job_id());
   if (!job.ok()) return ToGrpc(job.status());
+  if (job->spec().has_path()) {
+    return Invalid(
+        absl::StrCat("job_id: job ", job->id(),
+                     " is a path job, which has waypoints (GetPath), not a best genome"));
+  }
   absl::StatusOr<std::optional<v1::Individual>> best =
       jobs_->store()->BestIndividual(request->job_id());
   if (!best.ok()) return ToGrpc(best.status());
@@ -242,6 +248,48 @@ grpc::Status CoordinatorService::TraceGenome(grpc::ServerContext* context,
       sim::Simulate(mrac->model, scenarios[k].scenario, *gains, mrac->problem.options, &rows);
   if (!result.ok()) return ToGrpc(result.status());
   response->set_fitness(result->J);
+  return grpc::Status::OK;
+}
+
+grpc::Status CoordinatorService::GetPath(grpc::ServerContext* context,
+                                         const v1::GetPathRequest* request,
+                                         v1::GetPathResponse* response) {
+  if (grpc::Status s = token_.Check(*context); !s.ok()) return s;
+  store::JobStore* store = jobs_->store();
+  absl::StatusOr<v1::Job> job = store->GetJob(request->job_id());
+  if (!job.ok()) return ToGrpc(job.status());
+  if (!job->spec().has_path()) {
+    return Invalid(absl::StrCat("job_id: job ", job->id(), " is not a path job"));
+  }
+  const uint32_t n = job->path().points();
+  if (request->history_points_size() > static_cast<int>(kMaxHistoryPoints)) {
+    return Invalid(absl::StrCat("history_points: at most ", kMaxHistoryPoints, ", got ",
+                                request->history_points_size()));
+  }
+  for (int i = 0; i < request->history_points_size(); ++i) {
+    const uint32_t k = request->history_points(i);
+    if (k < 1 || k > n) {
+      return Invalid(absl::StrCat("history_points[", i, "]: points are 1..", n, ", got ", k));
+    }
+  }
+  absl::StatusOr<std::vector<v1::Waypoint>> waypoints = store->GetWaypoints(job->id());
+  if (!waypoints.ok()) return ToGrpc(waypoints.status());
+  absl::StatusOr<std::vector<v1::PathPointGeneration>> history = store->GetPointHistory(
+      job->id(),
+      std::vector<uint32_t>(request->history_points().begin(), request->history_points().end()));
+  if (!history.ok()) return ToGrpc(history.status());
+  absl::StatusOr<std::vector<v1::TrackedSample>> track = store->GetTrack(job->id());
+  if (!track.ok()) return ToGrpc(track.status());
+  *response->mutable_summary() = job->path();
+  for (v1::Waypoint& w : *waypoints) {
+    if (w.index() == 0) {
+      *response->mutable_start() = std::move(w);
+    } else {
+      *response->add_waypoints() = std::move(w);
+    }
+  }
+  for (v1::PathPointGeneration& g : *history) *response->add_history() = std::move(g);
+  for (v1::TrackedSample& t : *track) *response->add_track() = std::move(t);
   return grpc::Status::OK;
 }
 

@@ -32,6 +32,8 @@ class CoordinatorService final : public v1::Coordinator::Service {
                        v1::GetBestResponse* response) override;
   grpc::Status TraceGenome(grpc::ServerContext* context, const v1::TraceGenomeRequest* request,
                            v1::TraceGenomeResponse* response) override;
+  grpc::Status GetPath(grpc::ServerContext* context, const v1::GetPathRequest* request,
+                       v1::GetPathResponse* response) override;
 
  private:
   JobManager* jobs_;

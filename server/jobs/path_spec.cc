@@ -1,0 +1,241 @@
+#include "server/jobs/path_spec.h"
+
+#include <cmath>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
+#include "worker/path/shapes.h"
+#include "worker/robot/kinematics.h"
+#include "worker/robot/puma560.h"
+
+namespace pumatune::server {
+namespace {
+
+// Defaults of PathPlanning fields left at 0 (job.proto).
+constexpr double kDefaultSize = 0.1;         // m
+constexpr double kDefaultTolerance = 1e-3;   // m
+constexpr double kDefaultLambda = 1.0;       // 1/J
+constexpr double kDefaultStepBound = 0.05;   // rad
+constexpr double kDefaultSegmentTime = 0.1;  // s
+constexpr double kDefaultHold = 0.5;         // s
+constexpr double kDefaultDt = 1e-3;          // s
+constexpr double kMaxCoordinate = 10.0;      // m, |x|, |y|, |z| of a given point
+constexpr double kMaxTime = 100.0;           // s, a segment or a hold
+
+absl::Status Invalid(absl::string_view field, absl::string_view reason) {
+  return absl::InvalidArgumentError(absl::StrCat("spec.path.", field, ": ", reason));
+}
+
+absl::Status CheckPositive(absl::string_view field, double value, double hi) {
+  if (!std::isfinite(value) || value <= 0 || value > hi) {
+    return Invalid(field, absl::StrFormat("must be in (0, %g], got %g", hi, value));
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<robot::Vector6> SixValues(absl::string_view field,
+                                         const google::protobuf::RepeatedField<double>& values,
+                                         absl::string_view unit) {
+  if (values.size() != robot::kDof) {
+    return Invalid(field, absl::StrCat("needs 6 values (", unit, "), got ", values.size()));
+  }
+  robot::Vector6 v;
+  for (int i = 0; i < robot::kDof; ++i) {
+    if (!std::isfinite(values[i])) return Invalid(absl::StrCat(field, "[", i, "]"), "not finite");
+    v[i] = values[i];
+  }
+  return v;
+}
+
+absl::StatusOr<std::vector<robot::Vector3>> DesiredPoints(const v1::PathPlanning& path,
+                                                          const robot::Vector3& p0) {
+  if (path.waypoints_size() > kMaxPathPoints) {
+    return Invalid("waypoints",
+                   absl::StrFormat("at most %d, got %d", kMaxPathPoints, path.waypoints_size()));
+  }
+  std::vector<robot::Vector3> points;
+  if (path.waypoints_size() > 0) {
+    for (int k = 0; k < path.waypoints_size(); ++k) {
+      const v1::Point3& p = path.waypoints(k);
+      const robot::Vector3 v(p.x(), p.y(), p.z());
+      if (!v.allFinite() || v.cwiseAbs().maxCoeff() > kMaxCoordinate) {
+        return Invalid(absl::StrCat("waypoints[", k, "]"),
+                       absl::StrFormat("coordinates must be finite and within ±%g m, got "
+                                       "(%g, %g, %g)",
+                                       kMaxCoordinate, v.x(), v.y(), v.z()));
+      }
+      points.push_back(v);
+    }
+    return points;
+  }
+  path::Shape shape = path::Shape::kCircle;
+  switch (path.shape()) {
+    case v1::PATH_SHAPE_UNSPECIFIED:
+    case v1::PATH_SHAPE_CIRCLE:
+      break;
+    case v1::PATH_SHAPE_LINE:
+      shape = path::Shape::kLine;
+      break;
+    case v1::PATH_SHAPE_FIGURE8:
+      shape = path::Shape::kFigure8;
+      break;
+    default:
+      return Invalid("shape", absl::StrCat("unknown value ", path.shape()));
+  }
+  const int n = path.points() == 0 ? kDefaultPathPoints : static_cast<int>(path.points());
+  if (n < 1 || n > kMaxPathPoints) {
+    return Invalid("points", absl::StrFormat("must be in [1, %d], got %d", kMaxPathPoints, n));
+  }
+  const double size = path.size_m() == 0 ? kDefaultSize : path.size_m();
+  if (absl::Status s = CheckPositive("size_m", size, 1.0); !s.ok()) return s;
+  return path::BuiltinPath(shape, p0, size, n);
+}
+
+absl::Status TrackingFromProto(const v1::PathPlanning& path, int n_points,
+                               path::TrackingOptions& out) {
+  switch (path.mode()) {
+    case v1::TRACKING_MODE_UNSPECIFIED:
+    case v1::TRACKING_MODE_STEPWISE:
+      out.mode = path::TrackingMode::kStepwise;
+      break;
+    case v1::TRACKING_MODE_SMOOTH:
+      out.mode = path::TrackingMode::kSmooth;
+      break;
+    default:
+      return Invalid("mode", absl::StrCat("unknown value ", path.mode()));
+  }
+  out.hold = path.hold_s() == 0 ? kDefaultHold : path.hold_s();
+  if (absl::Status s = CheckPositive("hold_s", out.hold, kMaxTime); !s.ok()) return s;
+  out.dt = path.dt_s() == 0 ? kDefaultDt : path.dt_s();
+  if (absl::Status s = CheckPositive("dt_s", out.dt, 0.01); !s.ok()) return s;
+  switch (path.actuators()) {
+    case v1::ACTUATOR_MODE_UNSPECIFIED:
+    case v1::ACTUATOR_MODE_UNLIMITED:
+      out.actuators.mode = sim::ActuatorMode::kUnlimited;
+      break;
+    case v1::ACTUATOR_MODE_TABLE4:
+      out.actuators.mode = sim::ActuatorMode::kTable4;
+      break;
+    case v1::ACTUATOR_MODE_PER_JOINT: {
+      out.actuators.mode = sim::ActuatorMode::kPerJoint;
+      absl::StatusOr<robot::Vector6> limit = SixValues("tau_limit", path.tau_limit(), "N·m");
+      if (!limit.ok()) return limit.status();
+      if ((limit->array() <= 0).any()) return Invalid("tau_limit", "every limit must be > 0");
+      out.actuators.tau_limit = *limit;
+      break;
+    }
+    default:
+      return Invalid("actuators", absl::StrCat("unknown value ", path.actuators()));
+  }
+  if (path.actuators() != v1::ACTUATOR_MODE_PER_JOINT && path.tau_limit_size() > 0) {
+    return Invalid("tau_limit", "for ACTUATOR_MODE_PER_JOINT only");
+  }
+  // Stepwise: each waypoint held for `hold`; smooth: N segments, then the last point held.
+  const double duration = out.mode == path::TrackingMode::kStepwise
+                              ? n_points * out.hold
+                              : n_points * out.segment_time + out.hold;
+  if (duration / out.dt > kMaxTrackingSteps) {
+    return Invalid("hold_s", absl::StrFormat("the tracking simulation may integrate at most %g "
+                                             "steps (its duration / dt_s), got %g",
+                                             kMaxTrackingSteps, duration / out.dt));
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+absl::StatusOr<CompiledPath> CompilePath(const v1::PathPlanning& path) {
+  CompiledPath out;
+  const std::string model_name =
+      path.model().empty() ? std::string(robot::kPuma560Akb) : path.model();
+  absl::StatusOr<robot::Model> model = robot::MakeModel(model_name);
+  if (!model.ok()) {
+    return Invalid("model", absl::StrCat("unknown '", model_name, "'; expected one of ",
+                                         absl::StrJoin(robot::ModelNames(), ", ")));
+  }
+  out.model = *std::move(model);
+
+  if (path.start_size() == 0) {
+    absl::StatusOr<robot::Vector6> start = path::DefaultStart(model_name);
+    if (!start.ok()) return Invalid("start", start.status().message());
+    out.start = *start;
+  } else {
+    absl::StatusOr<robot::Vector6> start = SixValues("start", path.start(), "rad");
+    if (!start.ok()) return start.status();
+    for (int i = 0; i < robot::kDof; ++i) {
+      const double lo = out.model.q_min[i], hi = out.model.q_max[i];
+      if ((*start)[i] < lo || (*start)[i] > hi) {
+        return Invalid(absl::StrCat("start[", i, "]"),
+                       absl::StrFormat("joint %d limits are [%g, %g] rad, got %g", i + 1, lo, hi,
+                                       (*start)[i]));
+      }
+    }
+    out.start = *start;
+  }
+  const robot::Vector3 p0 = robot::FlangePose(out.model, out.start).p;
+  absl::StatusOr<std::vector<robot::Vector3>> points = DesiredPoints(path, p0);
+  if (!points.ok()) return points.status();
+  out.path.push_back(p0);
+  out.path.insert(out.path.end(), points->begin(), points->end());
+
+  out.point.tolerance = path.tolerance_m() == 0 ? kDefaultTolerance : path.tolerance_m();
+  if (absl::Status s = CheckPositive("tolerance_m", out.point.tolerance, 1.0); !s.ok()) return s;
+  out.point.lambda = path.has_lambda() ? path.lambda() : kDefaultLambda;
+  if (!std::isfinite(out.point.lambda) || out.point.lambda < 0) {
+    return Invalid("lambda", absl::StrFormat("must be finite and >= 0, got %g", out.point.lambda));
+  }
+  if (path.step_bound_size() == 0) {
+    out.point.step_bound = robot::Vector6::Constant(kDefaultStepBound);
+  } else {
+    absl::StatusOr<robot::Vector6> epsilon = SixValues("step_bound", path.step_bound(), "rad");
+    if (!epsilon.ok()) return epsilon.status();
+    for (int i = 0; i < robot::kDof; ++i) {
+      if (absl::Status s = CheckPositive(absl::StrCat("step_bound[", i, "]"), (*epsilon)[i], 3.2);
+          !s.ok()) {
+        return s;
+      }
+    }
+    out.point.step_bound = *epsilon;
+  }
+  out.point.segment_time = path.segment_time_s() == 0 ? kDefaultSegmentTime : path.segment_time_s();
+  if (absl::Status s = CheckPositive("segment_time_s", out.point.segment_time, kMaxTime); !s.ok()) {
+    return s;
+  }
+  out.point.previous = out.start;
+  out.point.target = out.path[1];
+  if (absl::Status s = path::ValidatePointProblem(out.point); !s.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat("spec.path.", s.message()));
+  }
+
+  out.tracking.segment_time = out.point.segment_time;
+  if (absl::Status s = TrackingFromProto(path, static_cast<int>(points->size()), out.tracking);
+      !s.ok()) {
+    return s;
+  }
+
+  out.parameterization = path.parameterization() == v1::PARAMETERIZATION_FULL
+                             ? control::Parameterization::kFull
+                             : control::Parameterization::kDiagonal;
+  out.gains.assign(path.gains().begin(), path.gains().end());
+  if (!out.gains.empty()) {
+    if (absl::StatusOr<control::MracGains> gains =
+            control::GainsFromGenome(out.parameterization, out.gains);
+        !gains.ok()) {
+      return Invalid("gains", gains.status().message());
+    }
+  }
+  return out;
+}
+
+v1::PathPlanning NormalizedPath(v1::PathPlanning path) {
+  if (path.waypoints_size() > 0) {
+    path.set_points(path.waypoints_size());
+  } else if (path.points() == 0) {
+    path.set_points(kDefaultPathPoints);
+  }
+  return path;
+}
+
+}  // namespace pumatune::server
