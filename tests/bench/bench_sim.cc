@@ -1,10 +1,14 @@
 // bench_sim: the default step scenario (5 s, dt 1 ms, RK4, friction on, hand-set gains) on one
 // core. Prints the wall time per simulation, the simulated seconds per CPU second, and the ns per
 // forward-dynamics call for CRBA + Cholesky (the simulator's) and for M from six RNEA columns.
-//   bench_sim [--runs N] [--json]
+//   bench_sim [--runs N] [--calls N] [--json]
+// --calls sets the number of forward-dynamics calls timed (2,000,000; a quarter of it for the RNEA
+// columns), e.g. small for a run under callgrind.
 #include <time.h>
 
+#include <Eigen/Cholesky>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 
@@ -48,14 +52,17 @@ double NsPerCall(Fd fd, int calls) {
 
 int main(int argc, char** argv) {
   int runs = 200;
+  int calls = 2000000;
   bool json = false;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--json") == 0) {
       json = true;
     } else if (std::strcmp(argv[i], "--runs") == 0 && i + 1 < argc) {
       runs = std::atoi(argv[++i]);
+    } else if (std::strcmp(argv[i], "--calls") == 0 && i + 1 < argc) {
+      calls = std::atoi(argv[++i]);
     } else {
-      std::fprintf(stderr, "usage: bench_sim [--runs N] [--json]\n");
+      std::fprintf(stderr, "usage: bench_sim [--runs N] [--calls N] [--json]\n");
       return 2;
     }
   }
@@ -73,19 +80,18 @@ int main(int argc, char** argv) {
   const double wall_per_sim = wall / runs;
   const double realtime_factor = scenario.duration * runs / cpu;
 
-  constexpr int kCalls = 2000000;
   const double ns_crba = NsPerCall(
       [&](const robot::Vector6& q, const robot::Vector6& qd, const robot::Vector6& tau) {
         return robot::ForwardDynamics(model, data, q, qd, tau);
       },
-      kCalls);
+      calls);
   const double ns_rnea_columns = NsPerCall(
       [&](const robot::Vector6& q, const robot::Vector6& qd, const robot::Vector6& tau) {
         const robot::Matrix6 M = robot::MassMatrixByRnea(model, data, q);
         const robot::Vector6 bias = robot::Rnea(model, data, q, qd, robot::Vector6::Zero());
         return robot::Vector6(M.llt().solve(tau - bias));
       },
-      kCalls / 4);
+      calls / 4);
 
   if (json) {
     std::printf(
