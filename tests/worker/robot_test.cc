@@ -2,7 +2,10 @@
 // both PUMA 560 models, then published golden values.
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <array>
+#include <cmath>
 #include <random>
 #include <string>
 
@@ -114,6 +117,22 @@ TEST_P(ModelIdentities, ForwardDynamicsInvertsRnea) {
   }
 }
 
+// The simulator's forward dynamics (CRBA + L D Lᵀ) against the naive method: M from six RNEA
+// columns and the bias from one RNEA pass, solved with Eigen's LLT.
+TEST_P(ModelIdentities, ForwardDynamicsEqualsNaiveSolve) {
+  const Model model = Make();
+  for (int n = 0; n < kStates; ++n) {
+    const Vector6 q = RandomVector(rng_, 3.14);
+    const Vector6 qd = RandomVector(rng_, 2.0);
+    const Vector6 tau = RandomVector(rng_, 50.0);
+    const Matrix6 M = MassMatrixByRnea(model, data_, q);
+    const Vector6 bias = Rnea(model, data_, q, qd, Vector6::Zero());
+    const Vector6 expected = M.llt().solve(tau - bias);
+    const Vector6 qdd = ForwardDynamics(model, data_, q, qd, tau);
+    EXPECT_LT((qdd - expected).cwiseAbs().maxCoeff(), 1e-10 * expected.cwiseAbs().maxCoeff());
+  }
+}
+
 TEST_P(ModelIdentities, ExternalWrenchEntersAsJacobianTranspose) {
   const Model model = Make();
   for (int n = 0; n < kStates; ++n) {
@@ -221,6 +240,47 @@ TEST(Golden, RtbGravityAndInertiaAtQn) {
   EXPECT_NEAR(M(3, 3), 0.1925, 1e-4);
   EXPECT_NEAR(M(4, 4), 0.1713, 1e-4);
   EXPECT_NEAR(M(5, 5), 0.1941, 1e-4);
+}
+
+// qdd from the CRBA + unrolled L Lᵀ Cholesky implementation before the L D Lᵀ solve (commit
+// a805a23), at fixed states: the faster code computes the same numbers to rounding.
+TEST(Golden, ForwardDynamicsUnchangedByOptimisation) {
+  const std::array<std::array<Vector6, 3>, 2> expected = {{
+      {(Vector6() << -3.9465981473321761, -1.849327156687713, -19.263965105566232,
+        9.4267935643328364, 103.10705300631179, -78.038627788568533)
+           .finished(),
+       (Vector6() << -3.3369639451948756, 5.1508111419478677, 11.099323733607376,
+        -73.51020601862156, 93.15110483312553, -14.235550519149173)
+           .finished(),
+       (Vector6() << -1.7580485579519649, 6.1164113730750325, 6.2188458346773912,
+        -99.208447512538953, 4.1244166151620112, 71.101855546601257)
+           .finished()},
+      {(Vector6() << -10.218068463475584, 3.9153691159648334, -31.096394646059625,
+        9.8381332705678162, 109.52609571124177, -84.924641946493608)
+           .finished(),
+       (Vector6() << 7.349445659075581, 10.957651172344404, 9.5729982597527439, -78.008962039422485,
+        100.86577870100665, -10.475381726316552)
+           .finished(),
+       (Vector6() << 4.3098169172788898, -6.5798682145486351, 7.5047122557933053,
+        -102.65759279000353, 6.3507661686940926, 80.1229600131296)
+           .finished()},
+  }};
+  const std::array<absl::string_view, 2> names = {kPuma560Akb, kPuma560Rtb};
+  for (int m = 0; m < 2; ++m) {
+    const Model model = *MakeModel(names[m]);
+    Data data;
+    for (int k = 0; k < 3; ++k) {
+      Vector6 q, qd, tau;
+      for (int i = 0; i < kDof; ++i) {
+        q[i] = 2.5 * std::sin(1.3 * i + k);
+        qd[i] = 1.5 * std::cos(0.7 * i + 2 * k);
+        tau[i] = 20.0 * std::sin(2.1 * i - k);
+      }
+      const Vector6 qdd = ForwardDynamics(model, data, q, qd, tau);
+      EXPECT_LT((qdd - expected[m][k]).cwiseAbs().maxCoeff(), 1e-12 * expected[m][k].norm())
+          << names[m] << " state " << k << ": " << qdd.transpose();
+    }
+  }
 }
 
 TEST(Friction, AkbIsSmoothSymmetricCoulombPlusViscous) {
