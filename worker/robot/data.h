@@ -2,7 +2,6 @@
 // intermediate lives here, at fixed size, so that the algorithms never allocate.
 #pragma once
 
-#include <Eigen/Cholesky>
 #include <array>
 
 #include "worker/robot/types.h"
@@ -27,7 +26,7 @@ struct Data {
   std::array<Matrix3, kDof> Ic;
   Matrix6 M;
 
-  Matrix6 L;  // Cholesky factor of M, lower triangle
+  Matrix6 LD;  // M = L D Lᵀ: L strictly below the diagonal, D⁻¹ on it (cholesky.h)
   Vector6 qdd;
 };
 

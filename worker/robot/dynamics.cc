@@ -85,15 +85,23 @@ void CompositeRigidBody(const Model& model, Data& data) {
     }
     if (j > 0) {
       // Add the composite body j to its parent: with Rh = R h_c,
-      // I_parent += R I_c Rᵀ − [Rh]×[p]× − [p]×[Rh]× − m [p]×[p]×, expanded with
-      // [a]×[b]× = b aᵀ − (a·b) 1.
+      // I_parent += R I_c Rᵀ − [Rh]×[p]× − [p]×[Rh]× − m [p]×[p]×. With [a]×[b]× = b aᵀ − (a·b) 1
+      // and u = Rh + m p / 2 the last three terms are 2 (p·u) 1 − (p uᵀ + u pᵀ). The sum is
+      // symmetric: its upper triangle is computed and mirrored.
       const Matrix3& R = data.X[j].R;
       const Vector3& p = data.X[j].p;
       const Vector3 Rh = R * data.hc[j];
       const double m = data.mc[j];
-      Matrix3 I = R * data.Ic[j] * R.transpose();
-      I.noalias() -= p * Rh.transpose() + Rh * p.transpose() + m * p * p.transpose();
-      I.diagonal().array() += 2 * p.dot(Rh) + m * p.squaredNorm();
+      const Vector3 u = Rh + 0.5 * m * p;
+      const double pu2 = 2 * p.dot(u);
+      const Matrix3 RI = R * data.Ic[j];
+      Matrix3 I;
+      for (int r = 0; r < 3; ++r) {
+        for (int c = r; c < 3; ++c) {
+          I(r, c) = I(c, r) =
+              RI.row(r).dot(R.row(c)) - p[r] * u[c] - u[r] * p[c] + (r == c ? pu2 : 0);
+        }
+      }
       data.Ic[j - 1] += I;
       data.hc[j - 1] += Rh + m * p;
       data.mc[j - 1] += m;
@@ -158,8 +166,8 @@ const Vector6& ForwardDynamics(const Model& model, Data& data, const Vector6& q,
   NewtonEuler(model, data, qd, Vector6::Zero(), /*with_gravity=*/true, f_ext);
   const Vector6 rhs = tau - data.tau - Friction(model, qd);
   CompositeRigidBody(model, data);
-  if (CholeskyFactor(data.M, data.L)) {
-    data.qdd = CholeskySolve(data.L, rhs);
+  if (LdltFactor(data.M, data.LD)) {
+    data.qdd = LdltSolve(data.LD, rhs);
   } else {
     data.qdd.setConstant(std::numeric_limits<double>::quiet_NaN());
   }
