@@ -26,7 +26,10 @@ add_library(pumatune_cli
   cli.cc
   vector_arg.cc
   gains_file.cc
+  number_csv.cc
   trajectory_file.cc
+  path_file.cc
+  path_history_rows.cc
   json_output.cc
   text_table.cc
   quantity.cc
@@ -48,6 +51,7 @@ add_library(pumatune_cli
   commands/simulate_command.cc
   commands/gains_command.cc
   commands/submit_command.cc
+  commands/plan_command.cc
   commands/watch_command.cc
   commands/jobs_command.cc
   commands/show_command.cc

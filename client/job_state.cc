@@ -37,7 +37,8 @@ bool IsFinal(v1::JobState state) {
 
 uint32_t TotalGenerations(const v1::JobSpec& spec) {
   const uint32_t g = spec.stopping().generations();
-  return g == 0 ? 20 : g;
+  if (g != 0) return g;
+  return spec.has_path() ? 30 : 20;
 }
 
 }  // namespace pumatune::cli

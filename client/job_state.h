@@ -18,7 +18,8 @@ absl::StatusOr<v1::JobState> ParseState(const std::string& text);
 // SUCCEEDED, FAILED or CANCELLED.
 bool IsFinal(v1::JobState state);
 
-// Generations the job runs to (Stopping.generations, 0 meaning 20).
+// Generations the job runs to (Stopping.generations, 0 meaning 20; for a path job, per point,
+// 0 meaning 30).
 uint32_t TotalGenerations(const v1::JobSpec& spec);
 
 }  // namespace pumatune::cli

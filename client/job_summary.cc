@@ -42,11 +42,18 @@ std::string FormatTimestamp(const google::protobuf::Timestamp& t) {
 }
 
 std::string GenerationProgress(const v1::Job& job) {
+  if (job.spec().has_path()) {
+    return absl::StrCat(job.path().planned(), "/", job.path().points(), " points");
+  }
   return absl::StrCat(job.has_generation() ? absl::StrCat(job.generation()) : "-", "/",
                       TotalGenerations(job.spec()));
 }
 
 std::string BestFitness(const v1::Job& job) {
+  if (job.spec().has_path()) {
+    if (job.path().planned() == 0) return "-";
+    return absl::StrCat("max error ", FormatNumber(1e3 * job.path().max_position_error_m()), " mm");
+  }
   return job.has_generation() ? FormatNumber(job.best_fitness()) : "-";
 }
 
@@ -59,6 +66,21 @@ std::string ProblemSummary(const v1::JobSpec& spec) {
         Label(v1::BenchmarkFunction_Name(b.function()), "BENCHMARK_FUNCTION_", "rastrigin"),
         b.dimension() == 0 ? 10 : b.dimension(), default_bounds ? "-5.12" : FormatNumber(b.lo()),
         default_bounds ? "5.12" : FormatNumber(b.hi()));
+  }
+  if (spec.has_path()) {
+    const v1::PathPlanning& p = spec.path();
+    const std::string path =
+        p.waypoints_size() > 0
+            ? absl::StrCat(p.waypoints_size(), " given points")
+            : absl::StrCat(Label(v1::PathShape_Name(p.shape()), "PATH_SHAPE_", "circle"), " of ",
+                           p.points() == 0 ? 148 : p.points(), " points (",
+                           FormatNumber(p.size_m() == 0 ? 0.1 : p.size_m()), " m)");
+    return absl::StrCat(
+        "path planning: ", path, ", ", p.model().empty() ? "puma560-akb" : p.model(),
+        ", tolerance ", FormatNumber(1e3 * (p.tolerance_m() == 0 ? 1e-3 : p.tolerance_m())),
+        " mm, ", Label(v1::TrackingMode_Name(p.mode()), "TRACKING_MODE_", "stepwise"),
+        p.gains_size() > 0 ? absl::StrCat(", ", p.gains_size(), " gains") : ", hand-set gains",
+        p.gains_from_job() != 0 ? absl::StrCat(" of job ", p.gains_from_job()) : "");
   }
   if (!spec.has_mrac()) return "none";
   const v1::MracTuning& m = spec.mrac();
@@ -73,13 +95,16 @@ std::string ProblemSummary(const v1::JobSpec& spec) {
   return summary;
 }
 
-std::string GaSummary(const v1::GaOptions& ga) {
+std::string GaSummary(const v1::JobSpec& spec) {
+  const v1::GaOptions& ga = spec.ga();
   const v1::MigrationOptions& migration = ga.migration();
-  const uint32_t islands = ga.islands() == 0 ? 4 : ga.islands();
+  const uint32_t islands = ga.islands() != 0 ? ga.islands() : spec.has_path() ? 1 : 4;
+  const uint32_t population = ga.population_size() != 0 ? ga.population_size()
+                              : spec.has_path()         ? 40
+                                                        : 70;
   return absl::StrFormat(
       "%d %s × %d, %d elites, crossover %s, %s mutation, migration %s %s every %d", islands,
-      islands == 1 ? "island" : "islands", ga.population_size() == 0 ? 70 : ga.population_size(),
-      ga.has_elite_count() ? ga.elite_count() : 10,
+      islands == 1 ? "island" : "islands", population, ga.has_elite_count() ? ga.elite_count() : 10,
       FormatNumber(ga.has_crossover_fraction() ? ga.crossover_fraction() : 0.8),
       Label(v1::MutationKind_Name(ga.mutation().kind()), "MUTATION_KIND_", "gaussian"),
       Label(v1::MigrationDirection_Name(migration.direction()), "MIGRATION_DIRECTION_", "forward"),
@@ -87,10 +112,11 @@ std::string GaSummary(const v1::GaOptions& ga) {
       migration.interval() == 0 ? 5 : migration.interval());
 }
 
-std::string StoppingSummary(const v1::Stopping& stopping) {
+std::string StoppingSummary(const v1::JobSpec& spec) {
+  const v1::Stopping& stopping = spec.stopping();
   std::string summary = absl::StrFormat(
-      "%d generations, stall %d, tolerance %s",
-      stopping.generations() == 0 ? 20 : stopping.generations(),
+      "%d generations%s, stall %d, tolerance %s", TotalGenerations(spec),
+      spec.has_path() ? " per point" : "",
       stopping.has_stall_generations() ? stopping.stall_generations() : 50,
       FormatNumber(stopping.has_function_tolerance() ? stopping.function_tolerance() : 1e-6));
   if (stopping.has_fitness_limit()) {
@@ -98,6 +124,19 @@ std::string StoppingSummary(const v1::Stopping& stopping) {
   }
   if (stopping.max_time_s() > 0) {
     absl::StrAppend(&summary, ", at most ", FormatNumber(stopping.max_time_s()), " s");
+  }
+  return summary;
+}
+
+std::string PathResultSummary(const v1::PathSummary& path) {
+  std::string summary = absl::StrFormat(
+      "%d/%d points, %d outside the tolerance, error max %.3g mm RMS %.3g mm, planning %.3g s",
+      path.planned(), path.points(), path.outside_tolerance(), 1e3 * path.max_position_error_m(),
+      1e3 * path.rms_position_error_m(), path.planning_time_s());
+  if (path.tracked()) {
+    absl::StrAppend(&summary,
+                    absl::StrFormat("; tracked: deviation max %.3g mm RMS %.3g mm",
+                                    1e3 * path.max_deviation_m(), 1e3 * path.rms_deviation_m()));
   }
   return summary;
 }

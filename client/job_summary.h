@@ -12,21 +12,29 @@ namespace pumatune::cli {
 // "2026-12-12 16:50:04" (UTC), or "-" for an unset time.
 std::string FormatTimestamp(const google::protobuf::Timestamp& t);
 
-// "6/20", or "-/20" before the first committed generation.
+// "6/20", or "-/20" before the first committed generation; for a path job the points planned,
+// "12/148 points".
 std::string GenerationProgress(const v1::Job& job);
 
-// The best fitness, or "-" before the first committed generation.
+// The best fitness, or "-" before the first committed generation; for a path job the largest
+// waypoint error so far, "max error 0.41 mm", or "-" before the first point.
 std::string BestFitness(const v1::Job& job);
 
 // "MRAC tuning: puma560-akb, diagonal, scenarios step (weight 1, unlimited)", or
-// "benchmark: rastrigin, 10 genes in [-5.12, 5.12]".
+// "benchmark: rastrigin, 10 genes in [-5.12, 5.12]", or
+// "path planning: circle of 148 points (0.1 m), puma560-akb, tolerance 1 mm, stepwise".
 std::string ProblemSummary(const v1::JobSpec& spec);
 
 // "4 islands × 70, 10 elites, crossover 0.8, gaussian mutation, migration forward 0.2 every 5",
-// with the proto's defaults filled in.
-std::string GaSummary(const v1::GaOptions& ga);
+// with the proto's defaults for the job's kind filled in (a path job's per-point GA: 1 × 40).
+std::string GaSummary(const v1::JobSpec& spec);
 
-// "20 generations, stall 50, tolerance 1e-06", with the proto's defaults filled in.
-std::string StoppingSummary(const v1::Stopping& stopping);
+// "20 generations, stall 50, tolerance 1e-06", with the proto's defaults for the job's kind
+// filled in (a path job: 30 generations per point).
+std::string StoppingSummary(const v1::JobSpec& spec);
+
+// A path job's result so far: "148/148 points, 0 outside the tolerance, error max 0.62 mm RMS
+// 0.31 mm, planning 41.2 s; tracked: deviation max 3.1 mm RMS 1.2 mm".
+std::string PathResultSummary(const v1::PathSummary& path);
 
 }  // namespace pumatune::cli

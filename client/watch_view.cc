@@ -26,10 +26,12 @@ std::string Bar(uint32_t done, uint32_t total) {
 
 WatchView::WatchView(const v1::Job& snapshot)
     : job_id_(snapshot.id()),
-      total_(TotalGenerations(snapshot.spec())),
+      path_(snapshot.spec().has_path()),
+      total_(path_ ? snapshot.path().points() : TotalGenerations(snapshot.spec())),
       state_(snapshot.state()),
       reason_(snapshot.reason()) {
   if (snapshot.has_generation()) generation_ = snapshot.generation();
+  if (path_ && snapshot.path().planned() > 0) generation_ = snapshot.path().planned();
 }
 
 std::optional<std::string> WatchView::Add(const v1::JobEvent& event) {
@@ -39,17 +41,27 @@ std::optional<std::string> WatchView::Add(const v1::JobEvent& event) {
       reason_ = event.message();
       return absl::StrCat("job ", job_id_, " ", StateName(state_),
                           reason_.empty() ? "" : ": " + reason_);
-    case v1::JOB_EVENT_KIND_GENERATION: {
+    case v1::JOB_EVENT_KIND_GENERATION:
       last_ = event.generation();
-      generation_ = last_.generation();
-      const std::pair<uint32_t, double> seen = {last_.generation(), Seconds(event.time())};
-      if (!first_seen_) first_seen_ = seen;
-      last_seen_ = seen;
+      Progress(last_.generation(), event);
       return std::nullopt;
-    }
+    case v1::JOB_EVENT_KIND_WAYPOINT:
+      // Waypoint 0 is the start configuration, committed as planning begins.
+      if (event.waypoint().index() == 0)
+        return absl::StrCat("job ", job_id_, ": ", event.message());
+      last_waypoint_ = event.message();
+      Progress(event.waypoint().index(), event);
+      return std::nullopt;
     default:
       return absl::StrCat("job ", job_id_, ": ", event.message());
   }
+}
+
+void WatchView::Progress(uint32_t done, const v1::JobEvent& event) {
+  generation_ = done;
+  const std::pair<uint32_t, double> seen = {done, Seconds(event.time())};
+  if (!first_seen_) first_seen_ = seen;
+  last_seen_ = seen;
 }
 
 std::optional<double> WatchView::EtaSeconds() const {
@@ -63,9 +75,14 @@ std::optional<double> WatchView::EtaSeconds() const {
 std::vector<std::string> WatchView::Lines() const {
   const uint32_t g = generation_.value_or(0);
   const std::optional<double> eta = EtaSeconds();
-  std::vector<std::string> lines = {absl::StrFormat(
-      "job %d %s  %s  %s/%d  ETA %s", job_id_, StateName(state_), Bar(g, total_),
-      generation_ ? absl::StrCat(g) : "-", total_, eta ? FormatDuration(*eta) : "-")};
+  std::vector<std::string> lines = {
+      absl::StrFormat("job %d %s  %s  %s/%d%s  ETA %s", job_id_, StateName(state_), Bar(g, total_),
+                      generation_ ? absl::StrCat(g) : "-", total_, path_ ? " points" : "",
+                      eta ? FormatDuration(*eta) : "-")};
+  if (path_) {
+    if (!last_waypoint_.empty()) lines.push_back(last_waypoint_);
+    return lines;
+  }
   if (last_.islands().empty()) return lines;
   TextTable table({"island", "best", "mean", "worst", "std"});
   for (const v1::IslandStats& island : last_.islands()) {

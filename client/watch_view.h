@@ -1,6 +1,7 @@
 // What `pumatune watch` shows of a job while it runs: a progress bar (generation g of G), the
 // ETA from the times of the generations seen so far, and a table of each island's best, mean,
-// worst and std after the last generation.
+// worst and std after the last generation. For a path job the bar counts points, and the last
+// waypoint's line replaces the table.
 #pragma once
 
 #include <cstdint>
@@ -18,7 +19,7 @@ class WatchView {
   explicit WatchView(const v1::Job& snapshot);
 
   // Takes in an event. Returns a line to print above the view for a state transition or a
-  // message, nullopt for a generation.
+  // message, nullopt for a generation or a planned point.
   std::optional<std::string> Add(const v1::JobEvent& event);
 
   // The progress line, e.g.
@@ -33,12 +34,17 @@ class WatchView {
   std::optional<double> EtaSeconds() const;
 
  private:
+  // `done` generations or points at the event's time.
+  void Progress(uint32_t done, const v1::JobEvent& event);
+
   int64_t job_id_;
+  bool path_;
   uint32_t total_;
   v1::JobState state_;
   std::string reason_;
   std::optional<uint32_t> generation_;
   v1::GenerationRecord last_;
+  std::string last_waypoint_;  // the message of the last planned point
   // Generation and event time (s) of the first and the last generation event seen.
   std::optional<std::pair<uint32_t, double>> first_seen_, last_seen_;
 };

@@ -1,13 +1,17 @@
-// `pumatune history JOB [--csv | --json]`: the job's committed generations, one row per generation
-// and island (client/history_rows.h).
+// `pumatune history JOB [--point K ...] [--csv | --json]`: the job's committed generations, one
+// row per generation and island (client/history_rows.h); for a path job its waypoints, or with
+// --point the generations of those points' GAs (client/path_history_rows.h).
 #include <iostream>
 #include <memory>
 #include <string>
+#include <vector>
 
+#include "absl/strings/str_cat.h"
 #include "client/commands/registry.h"
 #include "client/connection.h"
 #include "client/history_rows.h"
 #include "client/job_id.h"
+#include "client/path_history_rows.h"
 #include "pumatune/v1/coordinator.grpc.pb.h"
 
 namespace pumatune::cli {
@@ -17,14 +21,48 @@ struct HistoryOptions {
   std::string job;
   bool csv = false;
   bool json = false;
+  std::vector<uint32_t> points;
   ConnectionOptions connection;
 };
+
+void Print(const HistoryOptions& o, int64_t job_id, const NumberTable& table) {
+  if (o.json) {
+    std::cout << TableJson(job_id, table).dump(2) << "\n";
+  } else {
+    std::cout << (o.csv ? TableCsv(table) : TableText(table));
+  }
+}
+
+absl::Status PathHistory(const HistoryOptions& o, const Connection& connection, int64_t job_id) {
+  v1::GetPathRequest request;
+  request.set_job_id(job_id);
+  request.mutable_history_points()->Add(o.points.begin(), o.points.end());
+  v1::GetPathResponse path;
+  const grpc::Status status = v1::Coordinator::NewStub(connection.channel())
+                                  ->GetPath(connection.UnaryContext().get(), request, &path);
+  if (!status.ok()) return connection.Error(status, o.job);
+  Print(o, job_id, o.points.empty() ? WaypointRows(path) : PointGenerationRows(path));
+  return absl::OkStatus();
+}
 
 absl::Status RunHistory(const HistoryOptions& o) {
   const absl::StatusOr<int64_t> id = ParseJobId(o.job);
   if (!id.ok()) return id.status();
   const absl::StatusOr<Connection> connection = Connection::Open(o.connection);
   if (!connection.ok()) return connection.status();
+  v1::GetJobRequest get;
+  get.set_job_id(*id);
+  v1::Job job;
+  if (grpc::Status s = v1::Coordinator::NewStub(connection->channel())
+                           ->GetJob(connection->UnaryContext().get(), get, &job);
+      !s.ok()) {
+    return connection->Error(s, o.job);
+  }
+  if (job.spec().has_path()) return PathHistory(o, *connection, *id);
+  if (!o.points.empty()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--point: job ", *id, " is a tuning job; --point is for path jobs"));
+  }
   v1::GetGenerationsRequest request;
   request.set_job_id(*id);
   v1::GetGenerationsResponse history;
@@ -44,12 +82,16 @@ absl::Status RunHistory(const HistoryOptions& o) {
 
 Command AddHistoryCommand(CLI::App& app) {
   CLI::App* history =
-      app.add_subcommand("history", "A job's generations: per island best, mean, worst, std");
+      app.add_subcommand("history",
+                         "A job's generations: per island best, mean, worst, std (a path job: "
+                         "its waypoints, or with --point the GA history of points)");
   auto o = std::make_shared<HistoryOptions>();
   history->add_option("JOB", o->job, "Job id")->required();
   CLI::Option* csv = history->add_flag("--csv", o->csv, "Print CSV with a header");
   CLI::Option* json = history->add_flag("--json", o->json, "Print {\"job\", \"rows\": [...]}");
   csv->excludes(json);
+  history->add_option("--point", o->points,
+                      "Path jobs: the generations of this point's GA (1..N; repeatable)");
   AddConnectionFlags(*history, o->connection);
   return {history, [o]() { return RunHistory(*o); }};
 }

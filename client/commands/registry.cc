@@ -6,10 +6,10 @@ namespace pumatune::cli {
 Command AddReportCommand(CLI::App& app);
 
 std::vector<Command> AddCommands(CLI::App& app) {
-  return {AddSubmitCommand(app), AddWatchCommand(app),   AddJobsCommand(app),
-          AddShowCommand(app),   AddHistoryCommand(app), AddBestCommand(app),
-          AddCancelCommand(app), AddHealthCommand(app),  AddSimulateCommand(app),
-          AddModelCommand(app),  AddGainsCommand(app),
+  return {AddSubmitCommand(app),   AddPlanCommand(app),   AddWatchCommand(app),
+          AddJobsCommand(app),     AddShowCommand(app),   AddHistoryCommand(app),
+          AddBestCommand(app),     AddCancelCommand(app), AddHealthCommand(app),
+          AddSimulateCommand(app), AddModelCommand(app),  AddGainsCommand(app),
           AddReportCommand(app)};
 }
 

@@ -38,5 +38,7 @@ Command AddBestCommand(CLI::App& app);
 Command AddCancelCommand(CLI::App& app);
 // `pumatune health`: the coordinator's gRPC health status.
 Command AddHealthCommand(CLI::App& app);
+// `pumatune plan --path ...`: submits a path job (commands/plan_command.cc).
+Command AddPlanCommand(CLI::App& app);
 
 }  // namespace pumatune::cli

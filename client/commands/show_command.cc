@@ -31,11 +31,15 @@ void PrintJob(const v1::Job& job) {
   field("created", FormatTimestamp(job.created_at()) + " UTC, QUEUED");
   field("updated", FormatTimestamp(job.updated_at()) + " UTC, " + StateName(job.state()));
   field("problem", ProblemSummary(job.spec()));
-  field("ga", GaSummary(job.spec().ga()));
-  field("stopping", StoppingSummary(job.spec().stopping()));
+  field("ga", GaSummary(job.spec()));
+  field("stopping", StoppingSummary(job.spec()));
   field("seed", std::to_string(job.spec().seed()));
-  field("generation", GenerationProgress(job));
-  field("best", BestFitness(job));
+  field(job.spec().has_path() ? "planned" : "generation", GenerationProgress(job));
+  if (job.spec().has_path()) {
+    field("points", PathResultSummary(job.path()));
+  } else {
+    field("best", BestFitness(job));
+  }
 }
 
 absl::Status RunShow(const ShowOptions& o) {
@@ -60,7 +64,9 @@ absl::Status RunShow(const ShowOptions& o) {
 }  // namespace
 
 Command AddShowCommand(CLI::App& app) {
-  CLI::App* show = app.add_subcommand("show", "Show a job: spec, state, generation, best fitness");
+  CLI::App* show = app.add_subcommand(
+      "show",
+      "Show a job: spec, state, generation, best fitness (a path job: its points and deviation)");
   auto o = std::make_shared<ShowOptions>();
   show->add_option("JOB", o->job, "Job id")->required();
   show->add_flag("--json", o->json, "Print the Job as JSON");

@@ -32,7 +32,7 @@ INSTANTIATE_TEST_SUITE_P(
     All, ParseTrajectoryCsvError,
     testing::Values(
         BadCsv{"t,q1,q2,q3,q4,q5,q6\n0,0,0,0,0,0,0\n1,0,0,0,0\n",
-               "traj.csv line 3: expected 7 comma-separated fields (t,q1,...,q6), got 5"},
+               "traj.csv line 3: expected 7 comma-separated fields (t,q1,q2,q3,q4,q5,q6), got 5"},
         BadCsv{"t,q1,q2,q3,q4,q5,q6\n0,0,0,0,0,0,0\n1,0,0,abc,0,0,0\n",
                "traj.csv line 3: field q3: 'abc' is not a finite number"},
         BadCsv{"t,q1,q2,q3,q4,q5,q6\nnan,0,0,0,0,0,0\n",
@@ -40,7 +40,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCsv{"t,q1,q2,q3,q4,q5,q6\n0,0,0,0,0,0,0\n0,0,0,0,0,0,1\n",
                "traj.csv line 3: field t: times must increase strictly, got 0 after 0"},
         BadCsv{"0,0,0,0,0,0,0\n1,0,0,0,0,0,0\n",
-               "traj.csv line 1: expected a header line (t,q1,...,q6), got numbers"},
+               "traj.csv line 1: expected a header line (t,q1,q2,q3,q4,q5,q6), got numbers"},
         BadCsv{"t,q1,q2,q3,q4,q5,q6\n0,0,0,0,0,0,0\n",
                "traj.csv: needs a header line and at least 2 samples, got 1"},
         BadCsv{"", "traj.csv: needs a header line and at least 2 samples, got 0"}));

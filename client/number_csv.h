@@ -1,0 +1,27 @@
+// CSV files of numbers, as the CLI reads them (custom trajectories, path points): a header line
+// naming the fields, then one row of as many finite numbers per line. Blank lines are skipped.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "absl/types/span.h"
+
+namespace pumatune::cli {
+
+struct NumberRow {
+  int line = 0;  // 1-based line of the text, for errors about the row's values
+  std::vector<double> values;
+};
+
+// The rows of `text`; `source` names it in errors. INVALID_ARGUMENT names the line and the
+// field, e.g. "path.csv line 4, field y: 'abc' is not a finite number", or a missing header.
+absl::StatusOr<std::vector<NumberRow>> ParseNumberCsv(const std::string& source,
+                                                      const std::string& text,
+                                                      absl::Span<const std::string> fields);
+
+// The contents of the file at `path`; INVALID_ARGUMENT "<what> '<path>': cannot read (...)".
+absl::StatusOr<std::string> ReadTextFile(const std::string& path, const std::string& what);
+
+}  // namespace pumatune::cli
