@@ -1,6 +1,7 @@
 # Unit tests of the client's parsers, and CLI tests that run the real pumatune binary.
 pumatune_add_test(client_test
-  SOURCES vector_arg_test.cc gains_file_test.cc trajectory_file_test.cc text_table_test.cc
+  SOURCES vector_arg_test.cc gains_file_test.cc trajectory_file_test.cc path_file_test.cc
+          text_table_test.cc
   LIBS pumatune_cli)
 
 pumatune_add_test(client_jobs_test
@@ -26,4 +27,15 @@ target_link_libraries(client_jobs_cli_test PRIVATE pumatune_integration_harness
 target_compile_definitions(client_jobs_cli_test PRIVATE PUMATUNE_BINARY="$<TARGET_FILE:pumatune>")
 add_dependencies(client_jobs_cli_test pumatune)
 gtest_discover_tests(client_jobs_cli_test PROPERTIES LABELS integration TIMEOUT 120
+  RESOURCE_LOCK pumatune_integration DISCOVERY_TIMEOUT 60)
+
+# `pumatune report` against the real coordinator and workers (as client_jobs_cli_test), gnuplot
+# and headless Chromium; the reports and screenshots are kept in report_test_artifacts/.
+add_executable(client_report_test report_test.cc)
+target_link_libraries(client_report_test PRIVATE pumatune_integration_harness pumatune_cli
+  GTest::gtest_main)
+target_compile_definitions(client_report_test PRIVATE
+  PUMATUNE_TEST_ARTIFACTS="${CMAKE_CURRENT_BINARY_DIR}/report_test_artifacts")
+add_dependencies(client_report_test pumatune)
+gtest_discover_tests(client_report_test PROPERTIES LABELS integration TIMEOUT 120
   RESOURCE_LOCK pumatune_integration DISCOVERY_TIMEOUT 60)

@@ -391,5 +391,152 @@ TEST_F(StoreTest, AttemptsGoInWithTheirGenerationAndLateAnswersReplaceTheirRow) 
   EXPECT_EQ(*store->LastCommittedGeneration(id), std::optional<int>(0));
 }
 
+// Path jobs (SPEC 6): waypoints in order with their GA history, the tracked path, the summary.
+v1::JobSpec PathSpec(uint32_t points) {
+  v1::JobSpec spec;
+  spec.set_name("path");
+  spec.mutable_path()->set_points(points);
+  return spec;
+}
+
+v1::Waypoint MakeWaypoint(uint32_t k, double error, bool within) {
+  v1::Waypoint w;
+  w.set_index(k);
+  w.mutable_target()->set_x(0.5);
+  w.mutable_target()->set_y(1.0 / 3.0);
+  w.mutable_target()->set_z(std::nextafter(0.6, 1.0));
+  for (int i = 0; i < 6; ++i) w.add_theta(std::nextafter(0.1 * i, 1.0) + k);
+  *w.mutable_reached() = w.target();
+  w.set_position_error_m(error);
+  w.set_kinetic_energy(0.25 * k);
+  w.set_max_torque_ratio(0.5);
+  w.set_fitness(error * error * 1e6);
+  w.set_generations(30);
+  w.set_evaluations(600);
+  w.set_within_tolerance(within);
+  w.set_wall_time_s(0.5);
+  return w;
+}
+
+std::vector<v1::PathPointGeneration> MakeHistory(uint32_t k, int generations) {
+  std::vector<v1::PathPointGeneration> history;
+  for (int g = 0; g < generations; ++g) {
+    v1::PathPointGeneration& row = history.emplace_back();
+    row.set_point(k);
+    row.set_generation(g);
+    row.set_best(1.0 / (g + 1));
+    row.set_mean(2.0 / (g + 1));
+    row.set_evaluations(40);
+  }
+  return history;
+}
+
+TEST_F(StoreTest, WaypointsCommitInOrderWithTheirHistoryAndEvents) {
+  std::unique_ptr<JobStore> store = OpenStore();
+  ASSERT_NE(store, nullptr);
+  const int64_t id = *store->CreateJob(PathSpec(2));
+  v1::JobEvent event;
+  event.set_kind(v1::JOB_EVENT_KIND_WAYPOINT);
+  event.set_message("point 1/2");
+  // Waypoint 0 (the start) first: 1 is refused until it is in.
+  EXPECT_EQ(store->CommitWaypoint(id, MakeWaypoint(1, 1e-4, true), {}, {}).code(),
+            absl::StatusCode::kFailedPrecondition);
+  ASSERT_TRUE(store->CommitWaypoint(id, MakeWaypoint(0, 0, true), {}, {}).ok());
+  ASSERT_TRUE(store
+                  ->CommitWaypoint(id, MakeWaypoint(1, 3e-4, true), MakeHistory(1, 31),
+                                   absl::MakeSpan(&event, 1))
+                  .ok());
+  EXPECT_EQ(event.seq(), 2u);  // after the QUEUED event
+  EXPECT_EQ(store->CommitWaypoint(id, MakeWaypoint(1, 3e-4, true), {}, {}).code(),
+            absl::StatusCode::kAlreadyExists);
+  // A history row of another point changes nothing.
+  EXPECT_EQ(store->CommitWaypoint(id, MakeWaypoint(2, 4e-3, false), MakeHistory(1, 1), {}).code(),
+            absl::StatusCode::kInvalidArgument);
+  ASSERT_TRUE(store->CommitWaypoint(id, MakeWaypoint(2, 4e-3, false), MakeHistory(2, 5), {}).ok());
+
+  absl::StatusOr<std::vector<v1::Waypoint>> waypoints = store->GetWaypoints(id);
+  ASSERT_TRUE(waypoints.ok()) << waypoints.status();
+  ASSERT_EQ(waypoints->size(), 3u);
+  for (uint32_t k = 0; k < 3; ++k) {
+    const v1::Waypoint expected = MakeWaypoint(k, k == 0 ? 0 : k == 1 ? 3e-4 : 4e-3, k != 2);
+    EXPECT_EQ((*waypoints)[k].SerializeAsString(), expected.SerializeAsString()) << k;
+  }
+  const std::vector<uint32_t> points = {2, 1};
+  absl::StatusOr<std::vector<v1::PathPointGeneration>> history = store->GetPointHistory(id, points);
+  ASSERT_TRUE(history.ok());
+  ASSERT_EQ(history->size(), 36u);
+  EXPECT_EQ((*history)[0].point(), 2u);
+  EXPECT_EQ((*history)[5].point(), 1u);
+  EXPECT_EQ((*history)[35].generation(), 30u);
+  EXPECT_EQ((*history)[35].best(), 1.0 / 31);
+
+  absl::StatusOr<v1::Job> job = store->GetJob(id);
+  ASSERT_TRUE(job.ok());
+  EXPECT_EQ(job->path().points(), 2u);
+  EXPECT_EQ(job->path().planned(), 2u);
+  EXPECT_EQ(job->path().outside_tolerance(), 1u);
+  EXPECT_EQ(job->path().max_position_error_m(), 4e-3);
+  EXPECT_DOUBLE_EQ(job->path().rms_position_error_m(), std::sqrt((9e-8 + 1.6e-5) / 2));
+  EXPECT_EQ(job->path().planning_time_s(), 1.0);
+  EXPECT_FALSE(job->path().tracked());
+}
+
+TEST_F(StoreTest, ATrackReplacesTheLastOne) {
+  std::unique_ptr<JobStore> store = OpenStore();
+  ASSERT_NE(store, nullptr);
+  const int64_t id = *store->CreateJob(PathSpec(1));
+  auto track = [](int n, double deviation) {
+    std::vector<v1::TrackedSample> samples(n);
+    for (int i = 0; i < n; ++i) {
+      samples[i].set_t(0.01 * i);
+      samples[i].mutable_desired()->set_x(0.5);
+      samples[i].mutable_actual()->set_x(0.5 + deviation);
+      samples[i].set_deviation_m(i == 0 ? 0 : deviation);
+    }
+    return samples;
+  };
+  ASSERT_TRUE(store->CommitTrack(id, track(5, 0.1), {}).ok());
+  v1::JobEvent event;
+  event.set_kind(v1::JOB_EVENT_KIND_MESSAGE);
+  event.set_message("tracked");
+  ASSERT_TRUE(store->CommitTrack(id, track(3, 0.002), absl::MakeSpan(&event, 1)).ok());
+  absl::StatusOr<std::vector<v1::TrackedSample>> stored = store->GetTrack(id);
+  ASSERT_TRUE(stored.ok());
+  ASSERT_EQ(stored->size(), 3u);
+  EXPECT_EQ((*stored)[2].SerializeAsString(), track(3, 0.002)[2].SerializeAsString());
+  absl::StatusOr<v1::Job> job = store->GetJob(id);
+  EXPECT_TRUE(job->path().tracked());
+  EXPECT_EQ(job->path().max_deviation_m(), 0.002);
+  EXPECT_DOUBLE_EQ(job->path().rms_deviation_m(), std::sqrt(2 * 0.002 * 0.002 / 3));
+  EXPECT_EQ(store->CommitTrack(id + 1, track(1, 0), {}).code(), absl::StatusCode::kNotFound);
+}
+
+TEST_F(StoreTest, AFileOfSchemaOneGainsThePathTablesAndKeepsItsEvents) {
+  int64_t id = 0;
+  {
+    std::unique_ptr<JobStore> store = OpenStore();
+    ASSERT_NE(store, nullptr);
+    id = *store->CreateJob(Spec("old", 1));
+    ASSERT_TRUE(store->SetState(id, v1::JOB_STATE_RUNNING, "started").ok());
+  }
+  {
+    // Back to version 1: no path tables.
+    absl::StatusOr<sqlite::Database> db = sqlite::Database::Open(path_);
+    ASSERT_TRUE(db.ok());
+    ASSERT_TRUE(db->Exec("DROP TABLE path_track; DROP TABLE path_generations; "
+                         "DROP TABLE path_waypoints; PRAGMA user_version = 1")
+                    .ok());
+  }
+  std::unique_ptr<JobStore> store = OpenStore();
+  ASSERT_NE(store, nullptr);
+  EXPECT_EQ(store->Settings()->user_version, kSchemaVersion);
+  EXPECT_EQ(store->GetJob(id)->state(), v1::JOB_STATE_RUNNING);
+  v1::JobEvent event;
+  ASSERT_TRUE(store->SetState(id, v1::JOB_STATE_SUCCEEDED, "done", &event).ok());
+  EXPECT_EQ(event.seq(), 3u);  // QUEUED and RUNNING were kept
+  const int64_t path = *store->CreateJob(PathSpec(1));
+  EXPECT_TRUE(store->CommitWaypoint(path, MakeWaypoint(0, 0, true), {}, {}).ok());
+}
+
 }  // namespace
 }  // namespace pumatune::store

@@ -1,0 +1,56 @@
+#include "client/path_file.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+
+namespace pumatune::cli {
+namespace {
+
+TEST(ParsePathCsv, ReadsPointsAfterTheHeader) {
+  const absl::StatusOr<std::vector<v1::Point3>> points =
+      ParsePathCsv("path.csv", "x,y,z\r\n0.5,0.1,0.6\n\n 0.5 , -0.1,0.65\n");
+  ASSERT_TRUE(points.ok()) << points.status();
+  ASSERT_EQ(points->size(), 2u);
+  EXPECT_EQ((*points)[1].x(), 0.5);
+  EXPECT_EQ((*points)[1].y(), -0.1);
+  EXPECT_EQ((*points)[1].z(), 0.65);
+}
+
+struct BadCsv {
+  const char* text;
+  const char* message;
+};
+
+class ParsePathCsvError : public testing::TestWithParam<BadCsv> {};
+
+TEST_P(ParsePathCsvError, NamesTheLineAndTheField) {
+  const absl::StatusOr<std::vector<v1::Point3>> points = ParsePathCsv("path.csv", GetParam().text);
+  ASSERT_FALSE(points.ok());
+  EXPECT_EQ(points.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(points.status().message(), GetParam().message);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Malformed, ParsePathCsvError,
+    testing::Values(
+        BadCsv{"x,y,z\n0.5,0.1,0.6\n0.5,abc,0.6\n",
+               "path.csv line 3: field y: 'abc' is not a finite number"},
+        BadCsv{"x,y,z\n0.5,0.1\n",
+               "path.csv line 2: expected 3 comma-separated fields (x,y,z), got 2"},
+        BadCsv{"x,y,z\n0.5,0.1,inf\n", "path.csv line 2: field z: 'inf' is not a finite number"},
+        BadCsv{"0.5,0.1,0.6\n", "path.csv line 1: expected a header line (x,y,z), got numbers"},
+        BadCsv{"x,y,z\n", "path.csv: needs a header line (x,y,z) and at least 1 point, got none"},
+        BadCsv{"", "path.csv: needs a header line (x,y,z) and at least 1 point, got none"}),
+    [](const testing::TestParamInfo<BadCsv>& info) { return std::to_string(info.index); });
+
+TEST(ReadPathCsv, NamesAnUnreadableFile) {
+  const absl::StatusOr<std::vector<v1::Point3>> points = ReadPathCsv("/nonexistent/path.csv");
+  ASSERT_FALSE(points.ok());
+  EXPECT_EQ(points.status().message(),
+            "path '/nonexistent/path.csv': cannot read (No such file or directory)");
+}
+
+}  // namespace
+}  // namespace pumatune::cli
