@@ -44,6 +44,16 @@ std::string ReferenceName(sim::FitnessReference reference) {
   return reference == sim::FitnessReference::kDesired ? "θd" : "xm";
 }
 
+// The islands' numbers, as the coordinator numbers them (from 0).
+std::vector<uint32_t> Islands(const v1::GetGenerationsResponse& generations) {
+  std::vector<uint32_t> islands;
+  if (generations.generations().empty()) return islands;
+  for (const v1::IslandStats& island : generations.generations(0).islands()) {
+    islands.push_back(island.island());
+  }
+  return islands;
+}
+
 }  // namespace
 
 std::string RunDat(const Run& run, sim::FitnessReference reference) {
@@ -76,26 +86,23 @@ Plot FitnessPlot(const v1::GetGenerationsResponse& generations) {
   plot.xlabel = "generation";
   plot.ylabel = "fitness J (rad·s^½)";
   plot.log_y = true;
-  const int islands =
-      generations.generations().empty() ? 0 : generations.generations(0).islands_size();
-  for (int k = 0; k < islands; ++k) {
+  const std::vector<uint32_t> islands = Islands(generations);
+  for (size_t k = 0; k < islands.size(); ++k) {
     const std::string color = absl::StrCat(" lc ", k + 1);
     plot.series.push_back({"fig04_fitness.dat", absl::StrCat("1:", 2 + 2 * k),
-                           absl::StrCat("best, island ", k + 1),
+                           absl::StrCat("best, island ", islands[k]),
                            "linespoints lw 2 pt 7 ps 0.5" + color});
     plot.series.push_back({"fig04_fitness.dat", absl::StrCat("1:", 3 + 2 * k),
-                           absl::StrCat("mean, island ", k + 1), "lines dt 2 lw 1.5" + color});
+                           absl::StrCat("mean, island ", islands[k]), "lines dt 2 lw 1.5" + color});
   }
   return plot;
 }
 
 std::string FitnessDat(const v1::GetGenerationsResponse& generations) {
   std::vector<std::string> columns = {"generation"};
-  const int islands =
-      generations.generations().empty() ? 0 : generations.generations(0).islands_size();
-  for (int k = 1; k <= islands; ++k) {
-    columns.push_back(absl::StrCat("best_island", k));
-    columns.push_back(absl::StrCat("mean_island", k));
+  for (uint32_t island : Islands(generations)) {
+    columns.push_back(absl::StrCat("best_island", island));
+    columns.push_back(absl::StrCat("mean_island", island));
   }
   std::vector<std::vector<double>> rows;
   for (const v1::GenerationRecord& g : generations.generations()) {

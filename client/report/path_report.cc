@@ -79,7 +79,7 @@ Plot PathPlot(const std::string& view, bool tracked) {
   plot.caption =
       "The desired flange path (the waypoints p_k) and the flange path of the MRAC "
       "closed loop driven through the GA's joint waypoints.";
-  plot.equal_axes = true;
+  plot.equal_axes = view != "3d";
   std::string path_cols, track_cols;
   if (view == "3d") {
     plot.title = "Fig. 21: desired and tracked flange path (3-D)";

@@ -31,20 +31,19 @@ std::string PlotCommand(const Plot& plot) {
 std::string GnuplotScript(const Plot& plot) {
   std::string out = absl::StrCat("# ", plot.title, "\n# ", plot.caption,
                                  "\n# Re-plot with: gnuplot ", plot.script(), "\n");
-  absl::StrAppend(&out, "set encoding utf8\nset termoption noenhanced\n");
+  absl::StrAppend(&out, "set encoding utf8\n");
   absl::StrAppend(&out, "set title ", Quote(plot.title), "\n");
   absl::StrAppend(&out, "set xlabel ", Quote(plot.xlabel), "\n");
   absl::StrAppend(&out, "set ylabel ", Quote(plot.ylabel), "\n");
   if (!plot.zlabel.empty()) absl::StrAppend(&out, "set zlabel ", Quote(plot.zlabel), " rotate\n");
   absl::StrAppend(&out, "set grid\nset key box opaque\n");
   if (plot.log_y) absl::StrAppend(&out, "set logscale y\n");
-  if (plot.equal_axes) {
-    absl::StrAppend(&out, plot.three_d ? "set view equal xyz\n" : "set size ratio -1\n");
-  }
+  if (plot.equal_axes) absl::StrAppend(&out, "set size ratio -1\n");
+  if (plot.three_d) absl::StrAppend(&out, "set view 60,30\nset xyplane 0\n");
   for (const std::string& command : plot.commands) absl::StrAppend(&out, command, "\n");
-  absl::StrAppend(&out, "set terminal svg ", kSize, " dynamic font 'Sans,12'\n");
+  absl::StrAppend(&out, "set terminal svg ", kSize, " dynamic noenhanced font 'Sans,12'\n");
   absl::StrAppend(&out, "set output ", Quote(plot.svg()), "\n", PlotCommand(plot));
-  absl::StrAppend(&out, "set terminal pngcairo ", kSize, " font 'Sans,10'\n");
+  absl::StrAppend(&out, "set terminal pngcairo ", kSize, " noenhanced font 'Sans,10'\n");
   absl::StrAppend(&out, "set output ", Quote(plot.png()), "\nreplot\nunset output\n");
   return out;
 }

@@ -24,9 +24,9 @@ struct Plot {
   std::string xlabel, ylabel, zlabel;  // with units
   bool log_y = false;
   bool three_d = false;
-  bool equal_axes = false;  // x and y (and z) at the same scale
-  std::vector<std::string>
-      commands;  // more gnuplot commands before the plot, e.g. a shaded interval
+  bool equal_axes = false;  // x and y at the same scale (2-D plots)
+  // More gnuplot commands before the plot, e.g. a shaded interval.
+  std::vector<std::string> commands;
   std::vector<Series> series;
 
   std::string svg() const { return name + ".svg"; }
