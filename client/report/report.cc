@@ -122,9 +122,11 @@ absl::StatusOr<std::vector<std::string>> WriteReport(const Connection& connectio
   Page page;
   page.title = absl::StrCat("pumatune job ", job.id(), ": ",
                             job.spec().name().empty() ? "(no name)" : job.spec().name());
-  page.facts = {{"job", std::to_string(job.id())},
-                {"state", StateName(job.state())},
-                {"seed", std::to_string(job.spec().seed())}};
+  page.facts = {
+      {"job", std::to_string(job.id())},
+      {"state", job.reason().empty() ? StateName(job.state())
+                                     : absl::StrCat(StateName(job.state()), ": ", job.reason())},
+      {"seed", std::to_string(job.spec().seed())}};
   page.spec_json = ProtoToJson(job.spec()).dump(2);
   absl::Status added;
   if (job.spec().has_mrac()) {

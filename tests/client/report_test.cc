@@ -2,7 +2,7 @@
 // cluster.h): every figure of a small MRAC job as a valid PNG and SVG, index.html referencing
 // exactly the images there and opening in headless Chromium without errors, the same data from
 // TraceGenome and from --local, and exit code 2 for bad input. The path figures (Figs. 20–21)
-// from a GetPathResponse built here, as the coordinator's GetPath is not written yet.
+// of a small path job from the coordinator's GetPath, and of a GetPathResponse built here.
 #include "client/report/report.h"
 
 #include <gtest/gtest.h>
@@ -229,6 +229,28 @@ TEST_F(ReportTest, BadInputExitsTwo) {
 
   run = Run({"report", "x", "-o", (fs::path(dir()) / "r").string()});
   EXPECT_EQ(run.exit_code, 2) << run.err;
+}
+
+TEST_F(ReportTest, PathJobFiguresFromGetPath) {
+  ASSERT_OK(StartCoordinator());
+  ASSERT_OK(StartWorker().status());
+  CliRun run = Run({"plan", "--path", "line", "--points", "6", "--generations", "5", "--population",
+                    "10", "--hold", "0.2"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  ASSERT_OK_AND_ASSIGN(const v1::Job job, Client().WaitForEnd(1, kJobTimeout));
+  ASSERT_EQ(job.state(), v1::JOB_STATE_SUCCEEDED) << job.reason();
+  const fs::path report = fs::path(dir()) / "report";
+  run = Run({"report", "1", "-o", report.string(), "--points", "2,6"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  std::vector<std::string> stems = {"fig20_convergence", "fig21_path_3d", "fig21_path_yz",
+                                    "fig21_path_xy"};
+  if (job.path().tracked()) stems.push_back("fig21_deviation");
+  ExpectReport(report, stems);
+  EXPECT_TRUE(fs::exists(report / "fig20_point2.dat"));
+  EXPECT_TRUE(fs::exists(report / "fig20_point6.dat"));
+  run = Run({"report", "1", "-o", report.string(), "--points", "7"});
+  EXPECT_EQ(run.exit_code, 2) << run.err;
+  EXPECT_TRUE(absl::StrContains(run.err, "--points: point 7")) << run.err;
 }
 
 // A path job's GetPath as the coordinator would answer: a circle of 12 points of radius 0.1 m in
