@@ -102,20 +102,23 @@ absl::Status Recording(const absl::Status& status) {
   return absl::Status(status.code(), absl::StrCat("recording failed: ", status.message()));
 }
 
-// Commits `waypoint` with its history and a WAYPOINT event, and publishes the event.
+// Commits `waypoint` with its history, the `pending` events and a WAYPOINT event, and publishes
+// them; `pending` is cleared.
 absl::Status CommitAndPublish(int64_t job_id, const v1::Waypoint& waypoint,
                               absl::Span<const v1::PathPointGeneration> history,
-                              const std::string& message, const PathJobContext& context) {
-  v1::JobEvent event;
+                              const std::string& message, std::vector<v1::JobEvent>& pending,
+                              const PathJobContext& context) {
+  v1::JobEvent& event = pending.emplace_back();
   event.set_kind(v1::JOB_EVENT_KIND_WAYPOINT);
   event.set_message(message);
   *event.mutable_waypoint() = waypoint;
   if (absl::Status s = context.store->CommitWaypoint(
-          job_id, waypoint, history, absl::MakeSpan(&event, 1), AttemptRows(context.pool, job_id));
+          job_id, waypoint, history, absl::MakeSpan(pending), AttemptRows(context.pool, job_id));
       !s.ok()) {
     return Recording(s);
   }
-  context.hub->Publish(event);
+  for (const v1::JobEvent& e : pending) context.hub->Publish(e);
+  pending.clear();
   return absl::OkStatus();
 }
 
@@ -123,6 +126,7 @@ absl::Status CommitAndPublish(int64_t job_id, const v1::Waypoint& waypoint,
 absl::StatusOr<v1::Waypoint> PlanAndCommit(int64_t job_id, const CompiledJob& compiled,
                                            const std::string& model, int k,
                                            const std::vector<v1::Waypoint>& done,
+                                           std::vector<v1::JobEvent>& pending,
                                            const PathJobContext& context) {
   const CompiledPath& path = *compiled.path;
   const robot::Vector6 previous = ThetaOf(done[k - 1]);
@@ -160,7 +164,7 @@ absl::StatusOr<v1::Waypoint> PlanAndCommit(int64_t job_id, const CompiledJob& co
   }
   const int n = static_cast<int>(path.path.size()) - 1;
   if (absl::Status s =
-          CommitAndPublish(job_id, waypoint, history, WaypointLine(waypoint, n), context);
+          CommitAndPublish(job_id, waypoint, history, WaypointLine(waypoint, n), pending, context);
       !s.ok()) {
     return s;
   }
@@ -215,19 +219,25 @@ absl::StatusOr<std::string> RunPathJob(int64_t job_id, const CompiledJob& compil
   absl::StatusOr<std::vector<v1::Waypoint>> done = context.store->GetWaypoints(job_id);
   if (!done.ok()) return done.status();
   const int n = static_cast<int>(path.path.size()) - 1;
+  // Events that go into the next waypoint's transaction, ahead of its WAYPOINT event.
+  std::vector<v1::JobEvent> pending;
   if (done->empty()) {
     const v1::Waypoint start = StartWaypoint(path);
-    if (absl::Status s =
-            CommitAndPublish(job_id, start, {}, absl::StrCat("planning ", n, " points"), context);
+    if (absl::Status s = CommitAndPublish(
+            job_id, start, {}, absl::StrCat("planning ", n, " points"), pending, context);
         !s.ok()) {
       return s;
     }
     done->push_back(start);
+  } else if (static_cast<int>(done->size()) <= n) {
+    v1::JobEvent& resumed = pending.emplace_back();
+    resumed.set_kind(v1::JOB_EVENT_KIND_MESSAGE);
+    resumed.set_message(absl::StrCat("resumed after point ", done->size() - 1));
   }
   for (int k = static_cast<int>(done->size()); k <= n; ++k) {
     if (context.stop()) return absl::CancelledError("stopped");
     absl::StatusOr<v1::Waypoint> waypoint =
-        PlanAndCommit(job_id, compiled, model, k, *done, context);
+        PlanAndCommit(job_id, compiled, model, k, *done, pending, context);
     if (!waypoint.ok()) return waypoint.status();
     done->push_back(*std::move(waypoint));
   }

@@ -34,3 +34,10 @@ target_link_libraries(integration_test PRIVATE pumatune_integration_harness
 # deadlines.
 gtest_discover_tests(integration_test PROPERTIES LABELS integration TIMEOUT 120
   RESOURCE_LOCK pumatune_integration DISCOVERY_TIMEOUT 60)
+
+# Path jobs (issue 6): the robot library checks the waypoints' forward kinematics independently.
+add_executable(path_job_test path_job_test.cc)
+target_link_libraries(path_job_test PRIVATE pumatune_integration_harness pumatune_path
+  GTest::gtest_main)
+gtest_discover_tests(path_job_test PROPERTIES LABELS integration TIMEOUT 120
+  RESOURCE_LOCK pumatune_integration DISCOVERY_TIMEOUT 60)
