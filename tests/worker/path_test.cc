@@ -44,7 +44,9 @@ TEST(ShapesTest, PointsLieInTheVerticalPlaneAndClosedShapesEndAtTheStart) {
       EXPECT_EQ(p.x(), p0.x()) << ShapeName(shape);
       EXPECT_LE((p - p0).norm(), 0.2 + 1e-12) << ShapeName(shape);
     }
-    if (shape != Shape::kLine) EXPECT_NEAR((points.back() - p0).norm(), 0, 1e-15);
+    if (shape != Shape::kLine) {
+      EXPECT_NEAR((points.back() - p0).norm(), 0, 1e-15);
+    }
   }
   const std::vector<Vector3> circle = BuiltinPath(Shape::kCircle, p0, 0.1, 4);
   EXPECT_NEAR((circle[0] - Vector3(0.6, 0.05, 0.8)).norm(), 0, 1e-15);  // s = 1/4
