@@ -137,6 +137,10 @@ std::string PathResultSummary(const v1::PathSummary& path) {
     absl::StrAppend(&summary,
                     absl::StrFormat("; tracked: deviation max %.3g mm RMS %.3g mm",
                                     1e3 * path.max_deviation_m(), 1e3 * path.rms_deviation_m()));
+    if (path.diverged()) {
+      absl::StrAppend(&summary, absl::StrFormat(" until the closed loop diverged at t = %g s",
+                                                path.tracked_s()));
+    }
   }
   return summary;
 }

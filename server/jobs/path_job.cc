@@ -192,15 +192,18 @@ absl::StatusOr<std::string> TrackAndCommit(int64_t job_id, const CompiledPath& p
     SetPoint(s.actual, out.mutable_actual());
     out.set_deviation_m(s.deviation);
   }
-  const std::string line =
-      absl::StrFormat("tracked %s: max deviation %.3g mm, RMS %.3g mm%s",
-                      path.tracking.mode == path::TrackingMode::kStepwise ? "stepwise" : "smoothly",
-                      1e3 * tracked->max_deviation, 1e3 * tracked->rms_deviation,
-                      tracked->diverged ? " (the closed loop diverged)" : "");
+  const std::string line = absl::StrFormat(
+      "tracked %s: max deviation %.3g mm, RMS %.3g mm%s",
+      path.tracking.mode == path::TrackingMode::kStepwise ? "stepwise" : "smoothly",
+      1e3 * tracked->max_deviation, 1e3 * tracked->rms_deviation,
+      tracked->diverged
+          ? absl::StrFormat(" (the closed loop diverged at t = %g s)", tracked->t_stop)
+          : "");
   v1::JobEvent event;
   event.set_kind(v1::JOB_EVENT_KIND_MESSAGE);
   event.set_message(line);
-  if (absl::Status s = context.store->CommitTrack(job_id, samples, absl::MakeSpan(&event, 1));
+  if (absl::Status s = context.store->CommitTrack(job_id, samples, tracked->diverged,
+                                                  tracked->t_stop, absl::MakeSpan(&event, 1));
       !s.ok()) {
     return Recording(s);
   }

@@ -145,9 +145,10 @@ class JobStore {
   // The GA history of `points`, by point then generation.
   absl::StatusOr<std::vector<v1::PathPointGeneration>> GetPointHistory(
       int64_t job_id, absl::Span<const uint32_t> points);
-  // Replaces the job's tracked flange path, and stores `events`, in one transaction.
+  // Replaces the job's tracked flange path, whether the closed loop diverged and where it stopped
+  // (s), and stores `events`, in one transaction.
   absl::Status CommitTrack(int64_t job_id, absl::Span<const v1::TrackedSample> track,
-                           absl::Span<v1::JobEvent> events);
+                           bool diverged, double t_stop, absl::Span<v1::JobEvent> events);
   absl::StatusOr<std::vector<v1::TrackedSample>> GetTrack(int64_t job_id);
 
  private:

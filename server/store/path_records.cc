@@ -51,6 +51,8 @@ absl::StatusOr<std::unique_ptr<JobStore::PathStatements>> JobStore::PreparePath(
       "WHERE job_id = ?1 AND point = ?2 ORDER BY generation",
       // kDeleteTrack
       "DELETE FROM path_track WHERE job_id = ?1",
+      // kUpsertTracking
+      "INSERT OR REPLACE INTO path_tracking (job_id, diverged, t_stop) VALUES (?1, ?2, ?3)",
       // kInsertTrackSample
       "INSERT INTO path_track (job_id, sample, t, desired_x, desired_y, desired_z, actual_x, "
       "actual_y, actual_z, deviation) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)",
@@ -62,7 +64,9 @@ absl::StatusOr<std::unique_ptr<JobStore::PathStatements>> JobStore::PreparePath(
       "AVG(position_error * position_error), COALESCE(SUM(wall_time_s), 0) "
       "FROM path_waypoints WHERE job_id = ?1 AND point > 0",
       // kTrackSummary
-      "SELECT COUNT(*), COALESCE(MAX(deviation), 0), AVG(deviation * deviation) "
+      "SELECT COUNT(*), COALESCE(MAX(deviation), 0), AVG(deviation * deviation), "
+      "(SELECT diverged FROM path_tracking WHERE job_id = ?1), "
+      "(SELECT t_stop FROM path_tracking WHERE job_id = ?1) "
       "FROM path_track WHERE job_id = ?1",
   };
   auto statements = std::make_unique<PathStatements>();
@@ -211,7 +215,7 @@ absl::StatusOr<std::vector<v1::PathPointGeneration>> JobStore::GetPointHistory(
 }
 
 absl::Status JobStore::CommitTrack(int64_t job_id, absl::Span<const v1::TrackedSample> track,
-                                   absl::Span<v1::JobEvent> events) {
+                                   bool diverged, double t_stop, absl::Span<v1::JobEvent> events) {
   absl::MutexLock lock(&mu_);
   absl::StatusOr<sqlite::Transaction> transaction = sqlite::Transaction::Begin(db_);
   if (!transaction.ok()) return transaction.status();
@@ -220,6 +224,15 @@ absl::Status JobStore::CommitTrack(int64_t job_id, absl::Span<const v1::TrackedS
     Statement& clear = (*path_statements_)[kDeleteTrack];
     Statement::Scope scope(clear);
     if (absl::Status status = clear.Bind(1, job_id).Run(); !status.ok()) return status;
+  }
+  {
+    Statement& upsert = (*path_statements_)[kUpsertTracking];
+    Statement::Scope scope(upsert);
+    if (absl::Status status =
+            upsert.Bind(1, job_id).Bind(2, static_cast<int64_t>(diverged)).Bind(3, t_stop).Run();
+        !status.ok()) {
+      return status;
+    }
   }
   for (size_t i = 0; i < track.size(); ++i) {
     const v1::TrackedSample& s = track[i];
@@ -288,6 +301,8 @@ absl::Status JobStore::ReadPathSummary(v1::Job& job) {
   summary->set_tracked(select.ColumnInt64(0) > 0);
   summary->set_max_deviation_m(select.ColumnDouble(1));
   summary->set_rms_deviation_m(Rms(select, 2));
+  summary->set_diverged(!select.ColumnIsNull(3) && select.ColumnInt64(3) != 0);
+  summary->set_tracked_s(select.ColumnIsNull(4) ? 0.0 : select.ColumnDouble(4));
   return absl::OkStatus();
 }
 

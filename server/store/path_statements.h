@@ -16,6 +16,7 @@ enum PathQuery : int {
   kSelectWaypoints,
   kSelectPointHistory,
   kDeleteTrack,
+  kUpsertTracking,
   kInsertTrackSample,
   kSelectTrack,
   kWaypointSummary,

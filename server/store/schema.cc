@@ -148,6 +148,12 @@ CREATE TABLE path_generations (
   FOREIGN KEY (job_id, point) REFERENCES path_waypoints (job_id, point)
 ) WITHOUT ROWID;
 
+CREATE TABLE path_tracking (
+  job_id INTEGER PRIMARY KEY REFERENCES jobs (id),
+  diverged INTEGER NOT NULL,
+  t_stop REAL NOT NULL
+);
+
 CREATE TABLE path_track (
   job_id INTEGER NOT NULL REFERENCES jobs (id),
   sample INTEGER NOT NULL,

@@ -309,7 +309,7 @@ TEST_F(JobCommands, SubmitBadInputExitsTwoNamingTheField) {
            {{"submit", broken}, "malformed JSON"},
            {{"submit", "--preset", "paper", typo}, "excludes"},
            // Rejected by the coordinator (INVALID_ARGUMENT), whose message names the field.
-           {{"submit", no_problem}, "spec.problem: set one of mrac or benchmark"},
+           {{"submit", no_problem}, "spec.problem: set one of mrac, benchmark or path"},
            {{"submit", big}, "spec.ga.islands: must be at most 64, got 65"},
            {{"submit", tiny}, "spec.ga.population_size: must be in [2, "}}) {
     const CliRun c = Run(args);

@@ -43,7 +43,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCsv{"0.5,0.1,0.6\n", "path.csv line 1: expected a header line (x,y,z), got numbers"},
         BadCsv{"x,y,z\n", "path.csv: needs a header line (x,y,z) and at least 1 point, got none"},
         BadCsv{"", "path.csv: needs a header line (x,y,z) and at least 1 point, got none"}),
-    [](const testing::TestParamInfo<BadCsv>& info) { return std::to_string(info.index); });
+    [](const testing::TestParamInfo<BadCsv>& param) { return std::to_string(param.index); });
 
 TEST(ReadPathCsv, NamesAnUnreadableFile) {
   const absl::StatusOr<std::vector<v1::Point3>> points = ReadPathCsv("/nonexistent/path.csv");

@@ -148,6 +148,8 @@ TEST_F(PathJobTest, ACircleOfTheDefault148PointsIsTheSameOnOneAndThreeWorkers) {
     previous = &w;
   }
   EXPECT_TRUE(one.job.path().tracked());
+  EXPECT_FALSE(one.job.path().diverged());
+  EXPECT_EQ(one.job.path().tracked_s(), 148 * 0.5);  // stepwise, each point held 0.5 s
   EXPECT_LT(one.job.path().max_deviation_m(), kHandSetTrackingBound);
   EXPECT_GT(one.path.track_size(), 100);
 }

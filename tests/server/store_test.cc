@@ -495,20 +495,23 @@ TEST_F(StoreTest, ATrackReplacesTheLastOne) {
     }
     return samples;
   };
-  ASSERT_TRUE(store->CommitTrack(id, track(5, 0.1), {}).ok());
+  ASSERT_TRUE(store->CommitTrack(id, track(5, 0.1), true, 0.04, {}).ok());
   v1::JobEvent event;
   event.set_kind(v1::JOB_EVENT_KIND_MESSAGE);
   event.set_message("tracked");
-  ASSERT_TRUE(store->CommitTrack(id, track(3, 0.002), absl::MakeSpan(&event, 1)).ok());
+  ASSERT_TRUE(store->CommitTrack(id, track(3, 0.002), false, 0.02, absl::MakeSpan(&event, 1)).ok());
   absl::StatusOr<std::vector<v1::TrackedSample>> stored = store->GetTrack(id);
   ASSERT_TRUE(stored.ok());
   ASSERT_EQ(stored->size(), 3u);
   EXPECT_EQ((*stored)[2].SerializeAsString(), track(3, 0.002)[2].SerializeAsString());
   absl::StatusOr<v1::Job> job = store->GetJob(id);
   EXPECT_TRUE(job->path().tracked());
+  EXPECT_FALSE(job->path().diverged());
+  EXPECT_EQ(job->path().tracked_s(), 0.02);
   EXPECT_EQ(job->path().max_deviation_m(), 0.002);
   EXPECT_DOUBLE_EQ(job->path().rms_deviation_m(), std::sqrt(2 * 0.002 * 0.002 / 3));
-  EXPECT_EQ(store->CommitTrack(id + 1, track(1, 0), {}).code(), absl::StatusCode::kNotFound);
+  EXPECT_EQ(store->CommitTrack(id + 1, track(1, 0), false, 0, {}).code(),
+            absl::StatusCode::kNotFound);
 }
 
 TEST_F(StoreTest, AFileOfSchemaOneGainsThePathTablesAndKeepsItsEvents) {
@@ -523,7 +526,8 @@ TEST_F(StoreTest, AFileOfSchemaOneGainsThePathTablesAndKeepsItsEvents) {
     // Back to version 1: no path tables.
     absl::StatusOr<sqlite::Database> db = sqlite::Database::Open(path_);
     ASSERT_TRUE(db.ok());
-    ASSERT_TRUE(db->Exec("DROP TABLE path_track; DROP TABLE path_generations; "
+    ASSERT_TRUE(db->Exec("DROP TABLE path_track; DROP TABLE path_tracking; "
+                         "DROP TABLE path_generations; "
                          "DROP TABLE path_waypoints; PRAGMA user_version = 1")
                     .ok());
   }

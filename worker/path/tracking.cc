@@ -73,8 +73,7 @@ absl::StatusOr<control::MracGains> TrackingGains(const robot::Model& model,
   if (!genes.empty()) return control::GainsFromGenome(p, genes);
   robot::Data data;
   const control::ReferenceModel reference;
-  return control::HandTunedGains(robot::Crba(model, data, start), reference.zeta,
-                                 reference.omega);
+  return control::HandTunedGains(robot::Crba(model, data, start), reference.zeta, reference.omega);
 }
 
 double PolylineDistance(absl::Span<const Vector3> path, const Vector3& point) {
@@ -88,8 +87,7 @@ double PolylineDistance(absl::Span<const Vector3> path, const Vector3& point) {
   return std::sqrt(d2);
 }
 
-absl::StatusOr<TrackingResult> TrackPath(const robot::Model& model,
-                                         absl::Span<const Vector3> path,
+absl::StatusOr<TrackingResult> TrackPath(const robot::Model& model, absl::Span<const Vector3> path,
                                          absl::Span<const Vector6> waypoints,
                                          const control::MracGains& gains,
                                          const TrackingOptions& options) {
@@ -145,7 +143,9 @@ absl::StatusOr<TrackingResult> TrackPath(const robot::Model& model,
     if (++step % every == 0) record();
   }
   if (step % every != 0) record();
-  result.diverged = simulator.Run().diagnostics.diverged;
+  const sim::Diagnostics diagnostics = simulator.Run().diagnostics;
+  result.diverged = diagnostics.diverged;
+  result.t_stop = diagnostics.t_stop;
   result.rms_deviation = std::sqrt(sum_sq / static_cast<double>(result.samples.size()));
   return result;
 }

@@ -32,11 +32,11 @@ enum class TrackingMode { kStepwise, kSmooth };
 
 struct TrackingOptions {
   TrackingMode mode = TrackingMode::kStepwise;
-  double hold = 0.5;             // s each waypoint is held (stepwise), or the last one (smooth)
-  double segment_time = 0.1;     // s between waypoints (smooth)
-  double dt = 1e-3;              // RK4 step, s
-  double sample_interval = 0.01; // s between recorded samples
-  sim::Actuators actuators;      // as the tuning scenarios
+  double hold = 0.5;              // s each waypoint is held (stepwise), or the last one (smooth)
+  double segment_time = 0.1;      // s between waypoints (smooth)
+  double dt = 1e-3;               // RK4 step, s
+  double sample_interval = 0.01;  // s between recorded samples
+  sim::Actuators actuators;       // as the tuning scenarios
 };
 
 struct TrackedSample {
@@ -51,6 +51,7 @@ struct TrackingResult {
   double max_deviation = 0;            // m
   double rms_deviation = 0;            // m
   bool diverged = false;               // the run left the limits of SPEC 4 and was stopped
+  double t_stop = 0;                   // s: the duration, or where a diverging run was stopped
 };
 
 // The gains that drive the arm: `genes` (problem units of `p`) through control::GainsFromGenome,
@@ -68,8 +69,7 @@ double PolylineDistance(absl::Span<const Vector3> path, const Vector3& point);
 // their flange targets (p_0 = FK(θ_0)). INVALID_ARGUMENT for sizes that differ, fewer than 2
 // points, non-finite values, or options out of range (hold, segment_time, sample_interval > 0;
 // dt in [1e-5, 1e-2] s; per-joint torque limits > 0).
-absl::StatusOr<TrackingResult> TrackPath(const robot::Model& model,
-                                         absl::Span<const Vector3> path,
+absl::StatusOr<TrackingResult> TrackPath(const robot::Model& model, absl::Span<const Vector3> path,
                                          absl::Span<const Vector6> waypoints,
                                          const control::MracGains& gains,
                                          const TrackingOptions& options);
