@@ -4,6 +4,7 @@ set(PUMATUNE_ROBOT_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/robot/puma560.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/robot/kinematics.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/robot/dynamics.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/robot/closed_form/puma560_closed_form.cc
   CACHE INTERNAL "")
 set(PUMATUNE_CONTROL_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/control/reference_model.cc

@@ -1,9 +1,10 @@
 // bench_sim: the default step scenario (5 s, dt 1 ms, RK4, friction on, hand-set gains) on one
 // core. Prints the wall time per simulation, the simulated seconds per CPU second, and the ns per
-// forward-dynamics call for CRBA + Cholesky (the simulator's) and for M from six RNEA columns.
+// forward-dynamics call for the closed-form M and bias (the simulator's, closed_form/), for the
+// generic chain's RNEA + CRBA, and for M from six RNEA columns, each with a Cholesky solve.
 //   bench_sim [--runs N] [--calls N] [--json]
-// --calls sets the number of forward-dynamics calls timed (2,000,000; a quarter of it for the RNEA
-// columns), e.g. small for a run under callgrind.
+// --calls sets the number of forward-dynamics calls timed per method (2,000,000; a quarter of it
+// for the RNEA columns), e.g. small for a run under callgrind.
 #include <time.h>
 
 #include <Eigen/Cholesky>
@@ -80,9 +81,16 @@ int main(int argc, char** argv) {
   const double wall_per_sim = wall / runs;
   const double realtime_factor = scenario.duration * runs / cpu;
 
-  const double ns_crba = NsPerCall(
+  const double ns_closed_form = NsPerCall(
       [&](const robot::Vector6& q, const robot::Vector6& qd, const robot::Vector6& tau) {
         return robot::ForwardDynamics(model, data, q, qd, tau);
+      },
+      calls);
+  robot::Model generic = model;
+  generic.closed_form = nullptr;
+  const double ns_crba = NsPerCall(
+      [&](const robot::Vector6& q, const robot::Vector6& qd, const robot::Vector6& tau) {
+        return robot::ForwardDynamics(generic, data, q, qd, tau);
       },
       calls);
   const double ns_rnea_columns = NsPerCall(
@@ -96,12 +104,14 @@ int main(int argc, char** argv) {
   if (json) {
     std::printf(
         "{\"scenario\": \"step\", \"runs\": %d, \"J\": %.17g, \"wall_time_per_sim_s\": %.6g, "
-        "\"realtime_factor\": %.1f, \"fd_ns_crba_cholesky\": %.1f, \"fd_ns_rnea_columns\": %.1f}\n",
-        runs, J, wall_per_sim, realtime_factor, ns_crba, ns_rnea_columns);
+        "\"realtime_factor\": %.1f, \"fd_ns_closed_form\": %.1f, \"fd_ns_crba_cholesky\": %.1f, "
+        "\"fd_ns_rnea_columns\": %.1f}\n",
+        runs, J, wall_per_sim, realtime_factor, ns_closed_form, ns_crba, ns_rnea_columns);
   } else {
     std::printf("step scenario, 5 s at dt 1 ms, RK4, friction on, %d runs, J = %.9g\n", runs, J);
     std::printf("wall time per simulation      %10.3f ms\n", 1e3 * wall_per_sim);
     std::printf("simulated s per CPU s         %10.1f x real time\n", realtime_factor);
+    std::printf("forward dynamics, closed form %10.1f ns/call\n", ns_closed_form);
     std::printf("forward dynamics, CRBA + Chol. %10.1f ns/call\n", ns_crba);
     std::printf("forward dynamics, RNEA cols   %10.1f ns/call\n", ns_rnea_columns);
   }

@@ -133,6 +133,53 @@ TEST_P(ModelIdentities, ForwardDynamicsEqualsNaiveSolve) {
   }
 }
 
+// The generated closed forms (closed_form/puma560_closed_form.cc) against the generic RNEA and
+// CRBA, with every feature combination: armature is added by the caller and friction is not part
+// of the bias. Fails, too, if the generator's copy of the parameter tables drifts from puma560.cc.
+TEST_P(ModelIdentities, ClosedFormEqualsGenericRneaAndCrba) {
+  for (const bool friction : {false, true}) {
+    for (const bool armature : {false, true}) {
+      const Model model = Make({.friction = friction, .armature = armature});
+      ASSERT_NE(model.closed_form, nullptr);
+      for (int n = 0; n < kStates; ++n) {
+        const Vector6 q = RandomVector(rng_, 3.14);
+        const Vector6 qd = RandomVector(rng_, 2.0);
+        Matrix6 M;
+        Vector6 bias;
+        model.closed_form(q, qd, M, bias);
+        M.diagonal() += model.Im;
+        const Matrix6 M_generic = Crba(model, data_, q);
+        const Vector6 bias_generic =
+            Rnea(model, data_, q, qd, Vector6::Zero()) - Friction(model, qd);
+        EXPECT_LT((M - M_generic).cwiseAbs().maxCoeff(), 1e-10 * M_generic.cwiseAbs().maxCoeff());
+        EXPECT_LT((bias - bias_generic).cwiseAbs().maxCoeff(),
+                  1e-10 * bias_generic.cwiseAbs().maxCoeff());
+      }
+    }
+  }
+}
+
+// ForwardDynamics through the closed form equals the generic chain's, with a flange wrench.
+TEST_P(ModelIdentities, ClosedFormForwardDynamicsEqualsGenericChain) {
+  const Model model = Make();
+  Model generic = model;
+  generic.closed_form = nullptr;
+  Data data_generic;
+  for (int n = 0; n < kStates; ++n) {
+    const Vector6 q = RandomVector(rng_, 3.14);
+    const Vector6 qd = RandomVector(rng_, 2.0);
+    const Vector6 tau = RandomVector(rng_, 50.0);
+    Wrench f_ext;
+    if (n % 2 == 1) {
+      f_ext.force = RandomVector(rng_, 50.0).head<3>();
+      f_ext.moment = RandomVector(rng_, 5.0).head<3>();
+    }
+    const Vector6 expected = ForwardDynamics(generic, data_generic, q, qd, tau, f_ext);
+    const Vector6 qdd = ForwardDynamics(model, data_, q, qd, tau, f_ext);
+    EXPECT_LT((qdd - expected).cwiseAbs().maxCoeff(), 1e-10 * expected.cwiseAbs().maxCoeff());
+  }
+}
+
 TEST_P(ModelIdentities, ExternalWrenchEntersAsJacobianTranspose) {
   const Model model = Make();
   for (int n = 0; n < kStates; ++n) {

@@ -161,11 +161,24 @@ Matrix6 MassMatrixByRnea(const Model& model, Data& data, const Vector6& q) {
 
 const Vector6& ForwardDynamics(const Model& model, Data& data, const Vector6& q, const Vector6& qd,
                                const Vector6& tau, const Wrench& f_ext) {
-  ComputeJointPlacements(model, data, q);
-  // Bias torque C qd + g − Jᵀ F_ext from one Newton–Euler pass with qdd = 0.
-  NewtonEuler(model, data, qd, Vector6::Zero(), /*with_gravity=*/true, f_ext);
-  const Vector6 rhs = tau - data.tau - Friction(model, qd);
-  CompositeRigidBody(model, data);
+  Vector6 rhs;
+  if (model.closed_form != nullptr) {
+    // M and C qd + g in closed form; the armature on M's diagonal and + Jᵀ F_ext (SPEC 1.3).
+    model.closed_form(q, qd, data.M, data.tau);
+    data.M.diagonal() += model.Im;
+    rhs = tau - data.tau - Friction(model, qd);
+    if (!f_ext.force.isZero() || !f_ext.moment.isZero()) {
+      Eigen::Matrix<double, 6, 1> F;
+      F << f_ext.force, f_ext.moment;
+      rhs.noalias() += FlangeJacobian(model, q).transpose() * F;
+    }
+  } else {
+    ComputeJointPlacements(model, data, q);
+    // Bias torque C qd + g − Jᵀ F_ext from one Newton–Euler pass with qdd = 0.
+    NewtonEuler(model, data, qd, Vector6::Zero(), /*with_gravity=*/true, f_ext);
+    rhs = tau - data.tau - Friction(model, qd);
+    CompositeRigidBody(model, data);
+  }
   if (LdltFactor(data.M, data.LD)) {
     data.qdd = LdltSolve(data.LD, rhs);
   } else {

@@ -50,6 +50,10 @@ struct Features {
   bool armature = true;
 };
 
+// M(q) without armature (both triangles) and the bias C(q, qd) qd + g(q) without friction or
+// wrench, in closed form for one parameter table (closed_form/).
+using RigidBodyTerms = void (*)(const Vector6& q, const Vector6& qd, Matrix6& M, Vector6& bias);
+
 // The compiled chain. Every joint turns about the z axis of its body frame, through the body
 // frame's origin; X_tree places that frame in the parent body frame at q = 0.
 struct Model {
@@ -72,6 +76,9 @@ struct Model {
   Vector6 tau_max;               // actuator limit, N·m
   Vector6 q_min, q_max;          // joint limits, rad
   Features features;
+  // Set by MakeModel for a known table; ForwardDynamics then uses it instead of RNEA and CRBA.
+  // Whoever changes the geometry or inertias above must reset it to nullptr.
+  RigidBodyTerms closed_form = nullptr;
 };
 
 // Compiles a parameter table into a Model, zeroing the effects that `features` switches off.

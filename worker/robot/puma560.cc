@@ -4,6 +4,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "worker/robot/closed_form/puma560_closed_form.h"
 
 namespace pumatune::robot {
 namespace {
@@ -111,8 +112,17 @@ ModelDescription Puma560Rtb() {
 }
 
 absl::StatusOr<Model> MakeModel(absl::string_view name, const Features& features) {
-  if (name == kPuma560Akb) return BuildModel(Puma560Akb(), features);
-  if (name == kPuma560Rtb) return BuildModel(Puma560Rtb(), features);
+  // Each table with its closed-form dynamics, generated from the same numbers (closed_form/).
+  if (name == kPuma560Akb) {
+    Model model = BuildModel(Puma560Akb(), features);
+    model.closed_form = &Puma560AkbRigidBody;
+    return model;
+  }
+  if (name == kPuma560Rtb) {
+    Model model = BuildModel(Puma560Rtb(), features);
+    model.closed_form = &Puma560RtbRigidBody;
+    return model;
+  }
   return absl::InvalidArgumentError(absl::StrCat(
       "model: unknown model '", name, "'; expected one of ", absl::StrJoin(ModelNames(), ", ")));
 }
