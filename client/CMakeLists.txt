@@ -40,6 +40,7 @@ add_library(pumatune_cli
   job_state.cc
   job_summary.cc
   job_file.cc
+  job_submission.cc
   presets.cc
   proto_json.cc
   watch_view.cc

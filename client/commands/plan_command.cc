@@ -11,10 +11,10 @@
 #include "client/commands/registry.h"
 #include "client/connection.h"
 #include "client/gains_file.h"
+#include "client/job_submission.h"
 #include "client/job_summary.h"
 #include "client/job_watch.h"
 #include "client/path_file.h"
-#include "client/proto_json.h"
 #include "client/vector_arg.h"
 #include "pumatune/v1/coordinator.grpc.pb.h"
 
@@ -114,26 +114,18 @@ absl::Status RunPlan(const PlanOptions& o) {
   if (!spec.ok()) return spec.status();
   const absl::StatusOr<Connection> connection = Connection::Open(o.connection);
   if (!connection.ok()) return connection.status();
-  auto stub = v1::Coordinator::NewStub(connection->channel());
-  v1::SubmitJobRequest request;
-  *request.mutable_spec() = *std::move(spec);
-  v1::Job job;
-  if (grpc::Status s = stub->SubmitJob(connection->UnaryContext().get(), request, &job); !s.ok()) {
-    return connection->Error(s);
-  }
-  if (!o.json) {
-    std::cout << job.id() << std::endl;
-  } else if (o.watch) {
-    std::cout << ProtoToJson(job).dump() << std::endl;  // the first of the JSON lines
-  } else {
-    std::cout << ProtoToJson(job).dump(2) << "\n";
-  }
+  absl::StatusOr<v1::Job> submitted = SubmitJob(*connection, *spec);
+  if (!submitted.ok()) return submitted.status();
+  v1::Job job = *std::move(submitted);
+  PrintSubmitted(job, o.json, o.watch);
   if (!o.watch) return absl::OkStatus();
   absl::Status watched = WatchJobToEnd(*connection, job.id(), ChooseWatchOutput(o.json), std::cout);
   if (!o.json) {
     v1::GetJobRequest get;
     get.set_job_id(job.id());
-    if (stub->GetJob(connection->UnaryContext().get(), get, &job).ok()) {
+    if (v1::Coordinator::NewStub(connection->channel())
+            ->GetJob(connection->UnaryContext().get(), get, &job)
+            .ok()) {
       std::cout << "job " << job.id() << ": " << PathResultSummary(job.path()) << "\n";
     }
   }

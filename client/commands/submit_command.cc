@@ -9,9 +9,9 @@
 #include "client/commands/registry.h"
 #include "client/connection.h"
 #include "client/job_file.h"
+#include "client/job_submission.h"
 #include "client/job_watch.h"
 #include "client/presets.h"
-#include "client/proto_json.h"
 #include "pumatune/v1/coordinator.grpc.pb.h"
 
 namespace pumatune::cli {
@@ -49,23 +49,11 @@ absl::Status RunSubmit(const SubmitOptions& o) {
   if (!spec.ok()) return spec.status();
   const absl::StatusOr<Connection> connection = Connection::Open(o.connection);
   if (!connection.ok()) return connection.status();
-
-  v1::SubmitJobRequest request;
-  *request.mutable_spec() = *std::move(spec);
-  v1::Job job;
-  const grpc::Status status = v1::Coordinator::NewStub(connection->channel())
-                                  ->SubmitJob(connection->UnaryContext().get(), request, &job);
-  if (!status.ok()) return connection->Error(status);
-
-  if (!o.json) {
-    std::cout << job.id() << std::endl;
-  } else if (o.watch) {
-    std::cout << ProtoToJson(job).dump() << std::endl;  // the first of the JSON lines
-  } else {
-    std::cout << ProtoToJson(job).dump(2) << "\n";
-  }
+  const absl::StatusOr<v1::Job> job = SubmitJob(*connection, *spec);
+  if (!job.ok()) return job.status();
+  PrintSubmitted(*job, o.json, o.watch);
   if (!o.watch) return absl::OkStatus();
-  return WatchJobToEnd(*connection, job.id(), ChooseWatchOutput(o.json), std::cout);
+  return WatchJobToEnd(*connection, job->id(), ChooseWatchOutput(o.json), std::cout);
 }
 
 }  // namespace

@@ -14,16 +14,8 @@ class RowCollector final : public sim::TraceSink {
   explicit RowCollector(std::vector<std::vector<double>>* rows) : rows_(rows) {}
   void Record(const sim::TraceRow& row) override {
     if (count_++ % kStride != 0 || rows_->size() >= kMaxRows) return;
-    std::vector<double>& out = rows_->emplace_back();
-    out.push_back(row.t);
-    const auto add = [&out](const sim::Vector6& v) { out.insert(out.end(), v.begin(), v.end()); };
-    add(row.signals.desired.theta);
-    add(row.xm);
-    add(row.q);
-    add(row.qd);
-    add(row.signals.tau_cmd);
-    add(row.signals.tau);
-    for (const sim::Vector6& g : row.signals.gain_diag) add(g);
+    const std::array<double, sim::kTraceColumns> values = sim::TraceValues(row);
+    rows_->emplace_back(values.begin(), values.end());
   }
 
  private:

@@ -35,18 +35,8 @@ class RowCollector final : public sim::TraceSink {
     if (count_++ % stride_ != 0 || response_->rows_size() >= static_cast<int>(kMaxTraceRows)) {
       return;
     }
-    v1::TraceRow* out = response_->add_rows();
-    out->add_values(row.t);
-    const auto add = [out](const sim::Vector6& v) {
-      for (int i = 0; i < 6; ++i) out->add_values(v[i]);
-    };
-    add(row.signals.desired.theta);
-    add(row.xm);
-    add(row.q);
-    add(row.qd);
-    add(row.signals.tau_cmd);
-    add(row.signals.tau);
-    for (const sim::Vector6& g : row.signals.gain_diag) add(g);
+    const std::array<double, sim::kTraceColumns> values = sim::TraceValues(row);
+    response_->add_rows()->mutable_values()->Add(values.begin(), values.end());
   }
 
  private:

@@ -121,8 +121,8 @@ void ClusterTest::KillAll() {
   for (std::unique_ptr<Process>& p : processes_) p->Kill();
 }
 
-absl::StatusOr<JobResult> ClusterTest::RunUndisturbed(const v1::JobSpec& spec, int workers,
-                                                      const std::string& db) {
+absl::StatusOr<int64_t> ClusterTest::RunAlone(const v1::JobSpec& spec, int workers,
+                                              const std::string& db) {
   CoordinatorConfig config;
   config.db = db;
   if (absl::Status s = StartCoordinator(config); !s.ok()) return s;
@@ -134,7 +134,15 @@ absl::StatusOr<JobResult> ClusterTest::RunUndisturbed(const v1::JobSpec& spec, i
   if (!job.ok()) return job.status();
   absl::StatusOr<v1::Job> end = client.WaitForEnd(job->id(), kJobTimeout);
   if (!end.ok()) return end.status();
-  absl::StatusOr<JobResult> result = FetchResult(client, job->id());
+  return job->id();
+}
+
+absl::StatusOr<JobResult> ClusterTest::RunUndisturbed(const v1::JobSpec& spec, int workers,
+                                                      const std::string& db) {
+  absl::StatusOr<int64_t> id = RunAlone(spec, workers, db);
+  if (!id.ok()) return id.status();
+  CoordinatorClient client = Client();
+  absl::StatusOr<JobResult> result = FetchResult(client, *id);
   KillAll();
   return result;
 }

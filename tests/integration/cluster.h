@@ -61,7 +61,10 @@ class ClusterTest : public ::testing::Test {
   // SIGKILL to every child.
   void KillAll();
   // Runs `spec` to its end on a coordinator of its own (database `db`) with `workers` workers of
-  // one thread, then kills them all: the undisturbed run to compare another with.
+  // one thread, and returns the job's id; the processes stay up for the caller to query.
+  absl::StatusOr<int64_t> RunAlone(const v1::JobSpec& spec, int workers, const std::string& db);
+  // RunAlone, the result fetched, then every process killed: the undisturbed run to compare
+  // another with.
   absl::StatusOr<JobResult> RunUndisturbed(const v1::JobSpec& spec, int workers,
                                            const std::string& db);
 

@@ -103,19 +103,10 @@ class PathJobTest : public ClusterTest {
  protected:
   absl::StatusOr<PathResult> RunUndisturbedPath(const v1::JobSpec& spec, int workers,
                                                 const std::string& db) {
-    CoordinatorConfig config;
-    config.db = db;
-    if (absl::Status s = StartCoordinator(config); !s.ok()) return s;
-    for (int w = 0; w < workers; ++w) {
-      if (absl::StatusOr<Process*> worker = StartWorker(); !worker.ok()) return worker.status();
-    }
+    absl::StatusOr<int64_t> id = RunAlone(spec, workers, db);
+    if (!id.ok()) return id.status();
     CoordinatorClient client = Client();
-    absl::StatusOr<v1::Job> job = client.Submit(spec);
-    if (!job.ok()) return job.status();
-    if (absl::StatusOr<v1::Job> end = client.WaitForEnd(job->id(), kJobTimeout); !end.ok()) {
-      return end.status();
-    }
-    absl::StatusOr<PathResult> result = FetchPath(client, job->id());
+    absl::StatusOr<PathResult> result = FetchPath(client, *id);
     KillAll();
     return result;
   }

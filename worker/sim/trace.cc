@@ -1,5 +1,6 @@
 #include "worker/sim/trace.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 
@@ -12,15 +13,22 @@ void AppendColumns(std::string& line, const char* name) {
   for (int i = 1; i <= robot::kDof; ++i) absl::StrAppend(&line, ",", name, i);
 }
 
-void AppendValues(std::string& line, const Vector6& v) {
-  char buffer[32];
-  for (int i = 0; i < robot::kDof; ++i) {
-    std::snprintf(buffer, sizeof buffer, ",%.17g", v[i]);
-    line += buffer;
-  }
-}
-
 }  // namespace
+
+std::array<double, kTraceColumns> TraceValues(const TraceRow& row) {
+  std::array<double, kTraceColumns> values;
+  double* out = values.data();
+  *out++ = row.t;
+  const auto add = [&out](const Vector6& v) { out = std::copy(v.begin(), v.end(), out); };
+  add(row.signals.desired.theta);
+  add(row.xm);
+  add(row.q);
+  add(row.qd);
+  add(row.signals.tau_cmd);
+  add(row.signals.tau);
+  for (const Vector6& g : row.signals.gain_diag) add(g);
+  return values;
+}
 
 std::string CsvTraceWriter::Header() {
   std::string line = "t";
@@ -42,15 +50,11 @@ absl::StatusOr<std::unique_ptr<CsvTraceWriter>> CsvTraceWriter::Open(const std::
 
 void CsvTraceWriter::Record(const TraceRow& row) {
   char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", row.t);
-  std::string line = buffer;
-  AppendValues(line, row.signals.desired.theta);
-  AppendValues(line, row.xm);
-  AppendValues(line, row.q);
-  AppendValues(line, row.qd);
-  AppendValues(line, row.signals.tau_cmd);
-  AppendValues(line, row.signals.tau);
-  for (const Vector6& g : row.signals.gain_diag) AppendValues(line, g);
+  std::string line;
+  for (double value : TraceValues(row)) {
+    std::snprintf(buffer, sizeof buffer, line.empty() ? "%.17g" : ",%.17g", value);
+    line += buffer;
+  }
   out_ << line << '\n';
 }
 

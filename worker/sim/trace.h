@@ -17,6 +17,11 @@ struct TraceRow {
   Signals signals;
 };
 
+// A row's values in the column order of CsvTraceWriter::Header(): t, θd1..6, xm1..6, q1..6,
+// qd1..6, tau_cmd1..6, tau1..6, then the adapted gains' diagonals.
+inline constexpr int kTraceColumns = 1 + 6 * robot::kDof + control::kGainCount * robot::kDof;
+std::array<double, kTraceColumns> TraceValues(const TraceRow& row);
+
 class TraceSink {
  public:
   virtual ~TraceSink() = default;
