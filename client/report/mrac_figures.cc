@@ -84,7 +84,7 @@ Plot FitnessPlot(const v1::GetGenerationsResponse& generations) {
       "generation 0 is the initial population. Logarithmic scale: a diverging individual scores "
       "about 1e6.";
   plot.xlabel = "generation";
-  plot.ylabel = "fitness J (rad·s^½)";
+  plot.ylabel = "fitness J (rad·√s)";
   plot.log_y = true;
   const std::vector<uint32_t> islands = Islands(generations);
   for (size_t k = 0; k < islands.size(); ++k) {
@@ -112,7 +112,7 @@ std::string FitnessDat(const v1::GetGenerationsResponse& generations) {
       row.push_back(island.mean());
     }
   }
-  return DatTable({"Fitness per generation and island (GetGenerations); J in rad·s^½"}, columns,
+  return DatTable({"Fitness per generation and island (GetGenerations); J in rad·√s"}, columns,
                   rows);
 }
 

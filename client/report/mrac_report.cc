@@ -204,7 +204,7 @@ absl::StatusOr<MracReport> WriteMracData(const Connection& connection, const Mra
   }
 
   Table run_table{"Re-simulations of the best gains",
-                  {"run", "scenario", "J (rad·s^½)", "diverged", "how"},
+                  {"run", "scenario", "J (rad·√s)", "diverged", "how"},
                   {}};
   Table diagnostics{"Diagnostics per joint (SPEC 4)",
                     {"run", "joint", "settling (s)", "overshoot (%)", "RMS error (rad)",
