@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <functional>
+#include <numbers>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -134,8 +135,8 @@ TEST(PointFitnessTest, TermsMatchIndependentComputations) {
   const Vector6 a = 6 * dtheta / (0.2 * 0.2);
   Vector6 ratio = zero;
   const Vector6 mid = start + 0.5 * dtheta, qd_mid = 1.5 * dtheta / 0.2, a_end = -a;
-  for (const auto& [q, qd, qdd] :
-       {std::tuple{start, zero, a}, std::tuple{mid, qd_mid, zero}, std::tuple{theta, zero, a_end}}) {
+  for (const auto& [q, qd, qdd] : {std::tuple{start, zero, a}, std::tuple{mid, qd_mid, zero},
+                                   std::tuple{theta, zero, a_end}}) {
     ratio = ratio.cwiseMax(
         robot::Rnea(Akb(), data, q, qd, qdd).cwiseAbs().cwiseQuotient(Akb().tau_max));
   }
@@ -174,12 +175,10 @@ TEST(PointFitnessTest, ValidationNamesTheField) {
       {"previous: not finite", [](PointProblem& p) { p.previous[5] = INFINITY; }},
       {"tolerance_m: must be > 0, got 0", [](PointProblem& p) { p.tolerance = 0; }},
       {"lambda: must be finite and >= 0, got -0.5", [](PointProblem& p) { p.lambda = -0.5; }},
-      {"step_bound[1]: must be finite and > 0, got -1", [](PointProblem& p) {
-         p.step_bound[1] = -1;
-       }},
-      {"segment_time_s: must be finite and > 0, got 0", [](PointProblem& p) {
-         p.segment_time = 0;
-       }},
+      {"step_bound[1]: must be finite and > 0, got -1",
+       [](PointProblem& p) { p.step_bound[1] = -1; }},
+      {"segment_time_s: must be finite and > 0, got 0",
+       [](PointProblem& p) { p.segment_time = 0; }},
   };
   EXPECT_TRUE(ValidatePointProblem(PointProblem{}).ok());
   for (const auto& [expected, spoil] : cases) {
@@ -194,7 +193,8 @@ TEST(PointFitnessTest, ValidationNamesTheField) {
 TEST(TrackingTest, HeldWaypointsStayOnThePath) {
   // No motion commanded: the arm stays at rest at θ0 and on the path, provided gravity is
   // balanced from the start.
-  const Vector6 start = *DefaultStart(robot::kPuma560Akb);
+  // Joints 2, 3 and 5 away from 0, so that Mp θd can balance gravity there.
+  const Vector6 start(0, -std::numbers::pi / 4, std::numbers::pi, 0, -std::numbers::pi / 4, 0);
   const Vector3 p0 = robot::FlangePose(Akb(), start).p;
   const control::MracGains gains =
       *TrackingGains(Akb(), control::Parameterization::kDiagonal, {}, start);
@@ -222,7 +222,8 @@ TEST(TrackingTest, HeldWaypointsStayOnThePath) {
 }
 
 TEST(TrackingTest, BadInputsAreRejected) {
-  const Vector6 start = *DefaultStart(robot::kPuma560Akb);
+  // Joints 2, 3 and 5 away from 0, so that Mp θd can balance gravity there.
+  const Vector6 start(0, -std::numbers::pi / 4, std::numbers::pi, 0, -std::numbers::pi / 4, 0);
   const Vector3 p0 = robot::FlangePose(Akb(), start).p;
   const control::MracGains gains =
       *TrackingGains(Akb(), control::Parameterization::kDiagonal, {}, start);

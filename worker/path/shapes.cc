@@ -56,7 +56,7 @@ std::vector<Vector3> BuiltinPath(Shape shape, const Vector3& p0, double size, in
 
 absl::StatusOr<Vector6> DefaultStart(absl::string_view model) {
   constexpr double kPi = std::numbers::pi;
-  if (model == robot::kPuma560Akb) return Vector6(0, -kPi / 4, kPi, 0, -kPi / 4, 0);
+  if (model == robot::kPuma560Akb) return Vector6::Zero();
   if (model == robot::kPuma560Rtb) return Vector6(0, kPi / 4, -kPi, 0, kPi / 4, 0);
   return absl::InvalidArgumentError(absl::StrCat("model: no default start for unknown '", model,
                                                  "'; expected puma560-akb or puma560-rtb"));

@@ -28,12 +28,16 @@ std::string ShapeName(Shape shape);
 //   figure8  p(s) = p0 + r sin 2πs ŷ + r sin 2πs cos 2πs ẑ         (ends at p0)
 std::vector<Vector3> BuiltinPath(Shape shape, const Vector3& p0, double size, int n);
 
-// The start configuration of a path on `model` (robot::kPuma560Akb or kPuma560Rtb): the nominal
-// pose qn of SPEC 1.2, (0, π/4, π, 0, π/4, 0) for "puma560-rtb" with q3 = −π to stay inside its
-// joint limits, and (0, −π/4, π, 0, −π/4, 0) for "puma560-akb", whose joints 2 and 3 turn the
-// other way (SPEC 1.1). There the flange is about 0.6 m in front of the shoulder at its height,
-// the elbow bent by 90°, far from the shoulder and elbow singularities, and the built-in shapes of
-// size 0.1 m stay inside the workspace and the joint limits. INVALID_ARGUMENT for another name.
+// The start configuration of a path on `model` (robot::kPuma560Akb or kPuma560Rtb), with the
+// elbow bent by 90°, far from the shoulder and elbow singularities, and the built-in shapes of
+// size 0.1 m inside the workspace and the joint limits:
+//   "puma560-akb": qz, where the paper's scenarios start (§V), upper arm level and forearm up,
+//     the flange at (0.41, 0.15, 1.10) m. Tuned gains carry the feed-forward Mp·θd fitted to θd
+//     near qz, so they track a path from qz (the best of a paper-preset job: within 18 mm along
+//     the circle), while from a pose far from it they can diverge at once.
+//   "puma560-rtb": the nominal pose qn of SPEC 1.2, (0, π/4, π, 0, π/4, 0) with q3 = −π to stay
+//     inside its joint limits (its qz is the arm stretched upwards, singular).
+// INVALID_ARGUMENT for another name.
 absl::StatusOr<Vector6> DefaultStart(absl::string_view model);
 
 }  // namespace pumatune::path
