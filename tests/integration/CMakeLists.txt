@@ -39,5 +39,6 @@ gtest_discover_tests(integration_test PROPERTIES LABELS integration TIMEOUT 120
 add_executable(path_job_test path_job_test.cc)
 target_link_libraries(path_job_test PRIVATE pumatune_integration_harness pumatune_path
   GTest::gtest_main)
+target_compile_definitions(path_job_test PRIVATE PUMATUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(path_job_test PROPERTIES LABELS integration TIMEOUT 120
   RESOURCE_LOCK pumatune_integration DISCOVERY_TIMEOUT 60)

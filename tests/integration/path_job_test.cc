@@ -314,6 +314,18 @@ TEST_F(PathJobTest, TheCliPlansShowsAndListsTheHistoryOfAPathJob) {
   EXPECT_EQ(point.out.substr(0, point.out.find('\n')), "point,generation,best,mean,evaluations");
   EXPECT_EQ(std::count(point.out.begin(), point.out.end(), '\n'), 32) << point.out;
 
+  // A gains file drives the closed loop.
+  ASSERT_OK_AND_ASSIGN(
+      const CliRun gains,
+      RunCli({"plan", "--path", "line", "--points", "5", "--gains",
+              std::string(PUMATUNE_SOURCE_DIR) + "/client/examples/hand-tuned.json", "--watch"}));
+  EXPECT_EQ(gains.exit_code, 0) << gains.err;
+  CoordinatorClient client = Client();
+  ASSERT_OK_AND_ASSIGN(const v1::Job job,
+                       client.GetJob(std::stoll(gains.out.substr(0, gains.out.find('\n')))));
+  EXPECT_EQ(job.spec().path().gains_size(), 35);
+  EXPECT_EQ(job.spec().path().parameterization(), v1::PARAMETERIZATION_DIAGONAL);
+
   const std::string csv = dir() + "/bad.csv";
   std::ofstream(csv) << "x,y,z\n0.5,0.1,0.6\n0.5,0.1,oops\n";
   ASSERT_OK_AND_ASSIGN(const CliRun bad, RunCli({"plan", "--path", csv}));
