@@ -1,5 +1,9 @@
 include(GoogleTest)
 
+# Every test runs with the libm variants that every pumatune process uses (worker/sim/
+# portable_libm.h), so that what a test computes in process equals what the services compute.
+set(PUMATUNE_TEST_ENVIRONMENT "GLIBC_TUNABLES=glibc.cpu.hwcaps=-AVX2,-FMA,-FMA4")
+
 # pumatune_add_test(NAME SOURCES a.cc b.cc LIBS lib1 lib2 [LABELS l1 l2])
 # One GoogleTest binary per component, registered with CTest test by test.
 function(pumatune_add_test name)
@@ -10,7 +14,8 @@ function(pumatune_add_test name)
   if(ARG_LABELS)
     set(labels ${ARG_LABELS})
   endif()
-  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}"
+    ENVIRONMENT "${PUMATUNE_TEST_ENVIRONMENT}" DISCOVERY_TIMEOUT 60)
 endfunction()
 
 add_subdirectory(worker)

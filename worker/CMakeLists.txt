@@ -17,6 +17,7 @@ set(PUMATUNE_SIM_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/sim/simulator.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/sim/trace.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/sim/tuning.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/sim/portable_libm.cc
   CACHE INTERNAL "")
 # GA path planning (SPEC 6): the built-in paths, the per-point fitness and the tracking loop.
 set(PUMATUNE_PATH_SOURCES

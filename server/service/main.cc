@@ -5,8 +5,10 @@
 
 #include "server/service/coordinator_options.h"
 #include "server/service/coordinator_server.h"
+#include "worker/sim/portable_libm.h"
 
 int main(int argc, char** argv) {
+  pumatune::sim::UsePortableLibm(argv);  // libm as on every other machine (portable_libm.h)
   // Blocked here, before any thread starts, so that RunCoordinator alone receives them.
   sigset_t signals;
   sigemptyset(&signals);

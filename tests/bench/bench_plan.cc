@@ -24,6 +24,7 @@
 #include "worker/path/tracking.h"
 #include "worker/robot/kinematics.h"
 #include "worker/robot/puma560.h"
+#include "worker/sim/portable_libm.h"
 
 namespace {
 
@@ -107,8 +108,8 @@ int Run(const Flags& flags) {
       ga::ThreadPoolEvaluator::Create(flags.threads, [&](absl::Span<const double> genome) {
         const path::PointEvaluation e =
             path::EvaluatePoint(model, point, robot::Vector6(genome.data()));
-        return ga::Evaluation{e.fitness, {e.position_error, e.kinetic_energy,
-                                          e.max_torque_ratio, e.max_step_ratio}};
+        return ga::Evaluation{
+            e.fitness, {e.position_error, e.kinetic_energy, e.max_torque_ratio, e.max_step_ratio}};
       });
   if (!evaluator.ok()) {
     std::fprintf(stderr, "bench_plan: %s\n", evaluator.status().ToString().c_str());
@@ -191,14 +192,15 @@ int Run(const Flags& flags) {
   std::printf("waypoint position error max %.4g m, RMS %.4g m; %d of %d outside %.3g m\n",
               max_error, rms_error, outside, flags.points, point.tolerance);
   std::printf("tracked deviation max %.4g m, RMS %.4g m%s (simulated in %.2f s)\n",
-              tracked->max_deviation, tracked->rms_deviation,
-              tracked->diverged ? ", DIVERGED" : "", tracking_time);
+              tracked->max_deviation, tracked->rms_deviation, tracked->diverged ? ", DIVERGED" : "",
+              tracking_time);
   return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  pumatune::sim::UsePortableLibm(argv);  // libm as on every other machine (portable_libm.h)
   absl::StatusOr<Flags> flags = ParseFlags(argc, argv);
   if (!flags.ok()) {
     std::fprintf(stderr, "bench_plan: %s\n%s", std::string(flags.status().message()).c_str(),

@@ -15,6 +15,7 @@
 
 #include "worker/robot/dynamics.h"
 #include "worker/robot/puma560.h"
+#include "worker/sim/portable_libm.h"
 #include "worker/sim/simulator.h"
 
 namespace {
@@ -52,6 +53,7 @@ double NsPerCall(Fd fd, int calls) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  pumatune::sim::UsePortableLibm(argv);  // libm as on every other machine (portable_libm.h)
   int runs = 200;
   int calls = 2000000;
   bool json = false;

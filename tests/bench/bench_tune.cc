@@ -19,6 +19,7 @@
 #include "nlohmann/json.hpp"
 #include "server/ga/engine.h"
 #include "server/ga/thread_pool_evaluator.h"
+#include "worker/sim/portable_libm.h"
 #include "worker/sim/tuning.h"
 
 namespace {
@@ -200,6 +201,7 @@ int Run(const Flags& flags) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  pumatune::sim::UsePortableLibm(argv);  // libm as on every other machine (portable_libm.h)
   absl::StatusOr<Flags> flags = ParseFlags(argc, argv);
   if (!flags.ok()) {
     std::fprintf(stderr, "bench_tune: %s\n%s", std::string(flags.status().message()).c_str(),

@@ -27,6 +27,7 @@ target_link_libraries(client_jobs_cli_test PRIVATE pumatune_integration_harness
 target_compile_definitions(client_jobs_cli_test PRIVATE PUMATUNE_BINARY="$<TARGET_FILE:pumatune>")
 add_dependencies(client_jobs_cli_test pumatune)
 gtest_discover_tests(client_jobs_cli_test PROPERTIES LABELS integration TIMEOUT 120
+  ENVIRONMENT "${PUMATUNE_TEST_ENVIRONMENT}"
   RESOURCE_LOCK pumatune_integration DISCOVERY_TIMEOUT 60)
 
 # `pumatune report` against the real coordinator and workers (as client_jobs_cli_test), gnuplot
@@ -38,4 +39,5 @@ target_compile_definitions(client_report_test PRIVATE
   PUMATUNE_TEST_ARTIFACTS="${CMAKE_CURRENT_BINARY_DIR}/report_test_artifacts")
 add_dependencies(client_report_test pumatune)
 gtest_discover_tests(client_report_test PROPERTIES LABELS integration TIMEOUT 120
+  ENVIRONMENT "${PUMATUNE_TEST_ENVIRONMENT}"
   RESOURCE_LOCK pumatune_integration DISCOVERY_TIMEOUT 60)

@@ -27,12 +27,14 @@ add_executable(integration_test
   cancel_test.cc
   concurrency_test.cc
   paper_preset_test.cc
+  portable_libm_test.cc
   tls_test.cc)
-target_link_libraries(integration_test PRIVATE pumatune_integration_harness
+target_link_libraries(integration_test PRIVATE pumatune_integration_harness pumatune_sim
   nlohmann_json::nlohmann_json GTest::gtest_main)
 # One at a time: each test runs several processes on the machine's cores, and some wait on
 # deadlines.
 gtest_discover_tests(integration_test PROPERTIES LABELS integration TIMEOUT 120
+  ENVIRONMENT "${PUMATUNE_TEST_ENVIRONMENT}"
   RESOURCE_LOCK pumatune_integration DISCOVERY_TIMEOUT 60)
 
 # Path jobs (issue 6): the robot library checks the waypoints' forward kinematics independently.
@@ -41,4 +43,5 @@ target_link_libraries(path_job_test PRIVATE pumatune_integration_harness pumatun
   GTest::gtest_main)
 target_compile_definitions(path_job_test PRIVATE PUMATUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(path_job_test PROPERTIES LABELS integration TIMEOUT 120
+  ENVIRONMENT "${PUMATUNE_TEST_ENVIRONMENT}"
   RESOURCE_LOCK pumatune_integration DISCOVERY_TIMEOUT 60)

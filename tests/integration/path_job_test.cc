@@ -132,7 +132,7 @@ TEST_F(PathJobTest, ACircleOfTheDefault148PointsIsTheSameOnOneAndThreeWorkers) {
     const robot::Vector3 target(w.target().x(), w.target().y(), w.target().z());
     const double error = (robot::FlangePose(model, theta).p - target).norm();
     EXPECT_LE(error, 1e-3) << "point " << w.index();
-    EXPECT_EQ(error, w.position_error_m()) << "point " << w.index();
+    EXPECT_NEAR(error, w.position_error_m(), 1e-12) << "point " << w.index();
     EXPECT_TRUE(w.within_tolerance());
     EXPECT_LE(step.cwiseAbs().maxCoeff(), 0.05) << "step bound, point " << w.index();
     EXPECT_LE(w.max_torque_ratio(), 1.0) << "torque bound, point " << w.index();

@@ -2,8 +2,10 @@
 #include "worker/service/run_worker.h"
 #include "worker/service/stop_signals.h"
 #include "worker/service/worker_options.h"
+#include "worker/sim/portable_libm.h"
 
 int main(int argc, char** argv) {
+  pumatune::sim::UsePortableLibm(argv);  // libm as on every other machine (portable_libm.h)
   // Before any thread exists, so that only the signal thread takes SIGTERM and SIGINT.
   pumatune::worker::BlockStopSignals();
   pumatune::worker::WorkerOptions options;
