@@ -16,17 +16,21 @@ std::string Cell(double x, bool integer, bool exact) {
 }  // namespace
 
 NumberTable WaypointRows(const v1::GetPathResponse& path) {
-  NumberTable t{{"point", "target_x", "target_y", "target_z", "error_mm", "kinetic_energy",
-                 "max_torque_ratio", "fitness", "generations", "evaluations", "within_tolerance",
-                 "wall_time_s"},
-                {true, false, false, false, false, false, false, false, true, true, true, false},
+  NumberTable t{{"point", "target_x", "target_y", "target_z", "theta1", "theta2", "theta3",
+                 "theta4", "theta5", "theta6", "error_mm", "kinetic_energy", "max_torque_ratio",
+                 "fitness", "generations", "evaluations", "within_tolerance", "wall_time_s"},
+                {true, false, false, false, false, false, false, false, false, false, false, false,
+                 false, false, true, true, true, false},
                 {}};
   for (const v1::Waypoint& w : path.waypoints()) {
-    t.rows.push_back({static_cast<double>(w.index()), w.target().x(), w.target().y(),
-                      w.target().z(), 1e3 * w.position_error_m(), w.kinetic_energy(),
-                      w.max_torque_ratio(), w.fitness(), static_cast<double>(w.generations()),
-                      static_cast<double>(w.evaluations()), w.within_tolerance() ? 1.0 : 0.0,
-                      w.wall_time_s()});
+    std::vector<double> row = {static_cast<double>(w.index()), w.target().x(), w.target().y(),
+                               w.target().z()};
+    row.insert(row.end(), w.theta().begin(), w.theta().end());
+    row.insert(row.end(),
+               {1e3 * w.position_error_m(), w.kinetic_energy(), w.max_torque_ratio(), w.fitness(),
+                static_cast<double>(w.generations()), static_cast<double>(w.evaluations()),
+                w.within_tolerance() ? 1.0 : 0.0, w.wall_time_s()});
+    t.rows.push_back(std::move(row));
   }
   return t;
 }

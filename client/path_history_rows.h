@@ -1,6 +1,7 @@
 // A path job's records as rows for `pumatune history` (SPEC 6): one row per waypoint,
-//   point, target_x, target_y, target_z (m), error_mm, kinetic_energy (J), max_torque_ratio,
-//   fitness, generations, evaluations, within_tolerance (0 or 1), wall_time_s
+//   point, target_x, target_y, target_z (m), theta1..theta6 (the joint solution, rad), error_mm,
+//   kinetic_energy (J), max_torque_ratio, fitness, generations, evaluations, within_tolerance
+//   (0 or 1), wall_time_s
 // or, for chosen points, one row per generation of their GA (Fig. 20):
 //   point, generation, best, mean, evaluations
 #pragma once

@@ -309,6 +309,10 @@ TEST_F(PathJobTest, TheCliPlansShowsAndListsTheHistoryOfAPathJob) {
   ASSERT_OK_AND_ASSIGN(const CliRun history, RunCli({"history", id, "--csv"}));
   EXPECT_EQ(history.exit_code, 0) << history.err;
   EXPECT_EQ(std::count(history.out.begin(), history.out.end(), '\n'), 61) << history.out;
+  EXPECT_EQ(history.out.substr(0, history.out.find('\n')),
+            "point,target_x,target_y,target_z,theta1,theta2,theta3,theta4,theta5,theta6,error_mm,"
+            "kinetic_energy,max_torque_ratio,fitness,generations,evaluations,within_tolerance,"
+            "wall_time_s");
   ASSERT_OK_AND_ASSIGN(const CliRun point, RunCli({"history", id, "--point", "60", "--csv"}));
   EXPECT_EQ(point.exit_code, 0) << point.err;
   EXPECT_EQ(point.out.substr(0, point.out.find('\n')), "point,generation,best,mean,evaluations");
