@@ -5,6 +5,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "server/path/point_planner.h"
 #include "worker/control/gains.h"
 #include "worker/service/mrac_problem.h"
 #include "worker/service/problem_registry.h"
@@ -117,9 +118,12 @@ struct GaDefaults {
   int generations = 20;
   double mutation_scale = 1.0;
 };
-// path::DefaultPointOptions(): σ starts at a tenth of the ±ε box, which every point of the
-// built-in paths needs to land within 1 mm in 30 generations.
-constexpr GaDefaults kPathGaDefaults = {1, 40, 30, 0.1};
+// A path point's GA, as path::DefaultPointOptions() (1 island of 40, 30 generations, mutation
+// scale 0.1).
+GaDefaults PathGaDefaults() {
+  const ga::Options o = path::DefaultPointOptions();
+  return {o.islands, o.population_size, o.stopping.generations, o.mutation.scale};
+}
 
 // θ1..θ6 within the model's joint limits, rad: a path point's genes before its step bounds.
 std::vector<ga::Gene> JointGenes(const robot::Model& model) {
@@ -293,7 +297,7 @@ absl::StatusOr<CompiledJob> CompileJob(const v1::JobSpec& spec) {
       if (!compiled.ok()) return compiled.status();
       genes = JointGenes(compiled->model);
       path = *std::move(compiled);
-      defaults = kPathGaDefaults;
+      defaults = PathGaDefaults();
       break;
     }
     case v1::JobSpec::PROBLEM_NOT_SET:
