@@ -101,9 +101,9 @@ absl::Status JobManager::ResolveGains(v1::PathPlanning& path) {
   }
   absl::StatusOr<CompiledJob> compiled = CompileJob(source->spec());
   if (!compiled.ok()) return compiled.status();
-  for (int g = 0; g < compiled->problem.n_genes(); ++g) {
-    path.add_gains(compiled->problem.Decode(g, (*best)->genome(g)));
-  }
+  path.mutable_gains()->Resize((*best)->genome_size(), 0.0);
+  compiled->problem.DecodeRows(
+      (*best)->genome(), absl::MakeSpan(path.mutable_gains()->mutable_data(), path.gains_size()));
   path.set_parameterization(source->spec().mrac().parameterization() == v1::PARAMETERIZATION_FULL
                                 ? v1::PARAMETERIZATION_FULL
                                 : v1::PARAMETERIZATION_DIAGONAL);

@@ -38,10 +38,9 @@ void SetPoint(const robot::Vector3& p, v1::Point3* out) {
   out->set_z(p.z());
 }
 
-v1::PathPointProblem PointProto(const CompiledPath& path, const std::string& model, int k,
-                                const robot::Vector6& previous) {
+v1::PathPointProblem PointProto(const CompiledPath& path, int k, const robot::Vector6& previous) {
   v1::PathPointProblem p;
-  p.set_model(model);
+  p.set_model(path.model.name);
   SetPoint(path.path[k], p.mutable_target());
   p.mutable_previous()->Add(previous.data(), previous.data() + 6);
   p.set_tolerance_m(path.point.tolerance);
@@ -123,8 +122,7 @@ absl::Status CommitAndPublish(int64_t job_id, const v1::Waypoint& waypoint,
 }
 
 // Plans point k from θ_{k−1} (and θ_{k−2}) on the workers and commits it.
-absl::StatusOr<v1::Waypoint> PlanAndCommit(int64_t job_id, const CompiledJob& compiled,
-                                           const std::string& model, int k,
+absl::StatusOr<v1::Waypoint> PlanAndCommit(int64_t job_id, const CompiledJob& compiled, int k,
                                            const std::vector<v1::Waypoint>& done,
                                            std::vector<v1::JobEvent>& pending,
                                            const PathJobContext& context) {
@@ -141,7 +139,7 @@ absl::StatusOr<v1::Waypoint> PlanAndCommit(int64_t job_id, const CompiledJob& co
 
   v1::ProblemSpec problem;
   problem.set_problem_id(absl::StrCat("job-", job_id, "-point-", k));
-  *problem.mutable_path_point() = PointProto(path, model, k, previous);
+  *problem.mutable_path_point() = PointProto(path, k, previous);
   RemoteEvaluator evaluator(context.pool, job_id, problem, context.stop);
   absl::StatusOr<path::PointResult> result = path::PlanPoint(search, &evaluator, context.stop);
   context.pool->Forget(problem.problem_id());
@@ -216,9 +214,6 @@ absl::StatusOr<std::string> TrackAndCommit(int64_t job_id, const CompiledPath& p
 absl::StatusOr<std::string> RunPathJob(int64_t job_id, const CompiledJob& compiled,
                                        const PathJobContext& context) {
   const CompiledPath& path = *compiled.path;
-  absl::StatusOr<v1::Job> job = context.store->GetJob(job_id);
-  if (!job.ok()) return job.status();
-  const std::string model = job->spec().path().model();
   absl::StatusOr<std::vector<v1::Waypoint>> done = context.store->GetWaypoints(job_id);
   if (!done.ok()) return done.status();
   const int n = static_cast<int>(path.path.size()) - 1;
@@ -240,7 +235,7 @@ absl::StatusOr<std::string> RunPathJob(int64_t job_id, const CompiledJob& compil
   for (int k = static_cast<int>(done->size()); k <= n; ++k) {
     if (context.stop()) return absl::CancelledError("stopped");
     absl::StatusOr<v1::Waypoint> waypoint =
-        PlanAndCommit(job_id, compiled, model, k, *done, pending, context);
+        PlanAndCommit(job_id, compiled, k, *done, pending, context);
     if (!waypoint.ok()) return waypoint.status();
     done->push_back(*std::move(waypoint));
   }

@@ -189,10 +189,10 @@ grpc::Status CoordinatorService::GetBest(grpc::ServerContext* context,
   if (!compiled.ok()) return ToGrpc(compiled.status());
   *response->mutable_best() = **best;
   const ga::Problem& problem = compiled->problem;
-  for (int g = 0; g < problem.n_genes(); ++g) {
-    response->add_gains(problem.Decode(g, response->best().genome(g)));
-    response->add_gene_names(problem.genes()[g].name);
-  }
+  response->mutable_gains()->Resize(problem.n_genes(), 0.0);
+  problem.DecodeRows(response->best().genome(),
+                     absl::MakeSpan(response->mutable_gains()->mutable_data(), problem.n_genes()));
+  for (const ga::Gene& gene : problem.genes()) response->add_gene_names(gene.name);
   if (job->spec().has_mrac()) {
     response->set_parameterization(job->spec().mrac().parameterization() ==
                                            v1::PARAMETERIZATION_FULL

@@ -9,7 +9,7 @@ add_library(pumatune_integration_harness STATIC
   job_specs.cc
   job_result.cc)
 target_include_directories(pumatune_integration_harness PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(pumatune_integration_harness PUBLIC pumatune_proto gRPC::grpc++
+target_link_libraries(pumatune_integration_harness PUBLIC pumatune_proto pumatune_cli gRPC::grpc++
   SQLite::SQLite3 absl::status absl::statusor absl::strings absl::time GTest::gtest)
 target_compile_definitions(pumatune_integration_harness PRIVATE
   PUMATUNE_COORDINATOR_BINARY="$<TARGET_FILE:pumatune-coordinator>"

@@ -1,5 +1,7 @@
 #include "tests/integration/job_specs.h"
 
+#include "client/presets.h"
+
 namespace pumatune::integration {
 namespace {
 
@@ -23,16 +25,9 @@ void SetGa(v1::JobSpec& spec, uint64_t seed, uint32_t generations, uint32_t isla
 }  // namespace
 
 v1::JobSpec MracJob(uint64_t seed, uint32_t generations, uint32_t islands, uint32_t population) {
-  v1::JobSpec spec;
+  // The paper preset's problem (the step scenario), with smaller GA settings.
+  v1::JobSpec spec = *cli::Preset("paper");
   spec.set_name("mrac");
-  v1::MracTuning& mrac = *spec.mutable_mrac();
-  mrac.set_model("puma560-akb");
-  mrac.set_parameterization(v1::PARAMETERIZATION_DIAGONAL);
-  mrac.set_fitness_reference(v1::FITNESS_REFERENCE_MODEL);
-  v1::WeightedScenario& step = *mrac.add_scenarios();
-  step.set_name("step");
-  step.set_weight(1);
-  step.set_actuators(v1::ACTUATOR_MODE_UNLIMITED);
   SetGa(spec, seed, generations, islands, population);
   return spec;
 }
