@@ -18,6 +18,7 @@ function(pumatune_add_test name)
     ENVIRONMENT "${PUMATUNE_TEST_ENVIRONMENT}" DISCOVERY_TIMEOUT 60)
 endfunction()
 
+add_subdirectory(data)
 add_subdirectory(worker)
 add_subdirectory(server)
 add_subdirectory(client)

@@ -13,6 +13,7 @@ set(PUMATUNE_CONTROL_SOURCES
 set(PUMATUNE_SIM_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/sim/trajectory.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/sim/scenario.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/sim/dopri5.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/sim/closed_loop.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/sim/simulator.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/sim/trace.cc

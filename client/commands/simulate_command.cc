@@ -1,10 +1,15 @@
 // `pumatune simulate`: runs MRAC gains from a gains file on a scenario, locally (SPEC 2–4, 8), and
 // prints the fitness J and the diagnostics; optionally writes the trace as CSV.
+#include <cmath>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <string>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_replace.h"
+#include "absl/strings/strip.h"
 #include "absl/strings/str_join.h"
 #include "client/commands/registry.h"
 #include "client/diagnostics_output.h"
@@ -31,7 +36,13 @@ struct SimulateOptions {
   std::string trace;
   std::string fitness_reference = "model";
   std::string trajectory;
+  std::string steps;
   double duration = 0;
+  std::string solver = "dopri5";
+  double rtol = sim::kDefaultRtol;
+  double atol = sim::kDefaultAtol;
+  double dt = 1e-3;
+  double max_step = 0;
   bool json = false;
 };
 
@@ -79,8 +90,52 @@ absl::StatusOr<sim::Scenario> MakeScenario(const SimulateOptions& o, const CLI::
     if (!limit.ok()) return limit.status();
     scenario.actuators.tau_limit = *limit;
   }
+
+  absl::StatusOr<sim::SolverKind> solver = sim::ParseSolverKind(o.solver);
+  if (!solver.ok()) return absl::InvalidArgumentError(absl::StrCat("--", solver.status().message()));
+  if (*solver == sim::SolverKind::kRk4) {
+    for (const char* flag : {"--rtol", "--atol", "--max-step"}) {
+      if (app.count(flag) > 0) {
+        return absl::InvalidArgumentError(absl::StrCat(flag, ": for --solver dopri5 only"));
+      }
+    }
+  }
+  scenario.solver = {*solver, o.rtol, o.atol, o.max_step};
+  scenario.dt = o.dt;
+  if (absl::Status status = sim::ValidateScenario(scenario); !status.ok()) {
+    // "scenario.rtol: ..." names the flag --rtol.
+    absl::string_view message = status.message();
+    if (absl::ConsumePrefix(&message, "scenario.")) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("--", absl::StrReplaceAll(message, {{"max_step:", "max-step:"}})));
+    }
+    return status;
+  }
   return scenario;
 }
+
+// Writes each step the solver tried as a CSV line: t_s, h_s, error, accepted.
+class StepCsvWriter final : public sim::TraceSink {
+ public:
+  StepCsvWriter(sim::TraceSink* rows, std::ofstream out) : rows_(rows), out_(std::move(out)) {
+    out_ << "t_s,h_s,error,accepted\n";
+  }
+  void Record(const sim::TraceRow& row) override {
+    if (rows_ != nullptr) rows_->Record(row);
+  }
+  void RecordStep(const sim::SolverStep& step) override {
+    out_ << absl::StrFormat("%.17g,%.17g,%.6g,%d\n", step.t, step.h, step.error,
+                            step.accepted ? 1 : 0);
+  }
+  bool ok() {
+    out_.flush();
+    return static_cast<bool>(out_);
+  }
+
+ private:
+  sim::TraceSink* rows_;
+  std::ofstream out_;
+};
 
 absl::Status RunSimulate(const SimulateOptions& o, const CLI::App& app) {
   const absl::StatusOr<control::MracGains> gains = ReadGainsFile(o.gains);
@@ -101,16 +156,36 @@ absl::Status RunSimulate(const SimulateOptions& o, const CLI::App& app) {
     if (!writer.ok()) return writer.status();
     trace = *std::move(writer);
   }
+  std::unique_ptr<StepCsvWriter> steps;
+  if (!o.steps.empty()) {
+    std::ofstream out(o.steps);
+    if (!out) return absl::InvalidArgumentError(absl::StrCat("--steps: cannot write '", o.steps, "'"));
+    steps = std::make_unique<StepCsvWriter>(trace.get(), std::move(out));
+  }
+  sim::TraceSink* sink = steps ? static_cast<sim::TraceSink*>(steps.get()) : trace.get();
   const absl::StatusOr<sim::SimResult> result =
-      sim::Simulate(*model, *scenario, *gains, options, trace.get());
+      sim::Simulate(*model, *scenario, *gains, options, sink);
   if (!result.ok()) return result.status();
   if (trace) {
     if (absl::Status closed = trace->Close(); !closed.ok()) return closed;
   }
+  if (steps && !steps->ok()) {
+    return absl::InternalError(absl::StrCat("--steps: error writing '", o.steps, "'"));
+  }
+  const sim::SolverStats& stats = result->diagnostics.solver;
+  const double min_step = std::isfinite(stats.min_step) ? stats.min_step : 0.0;
 
   if (o.json) {
     const nlohmann::ordered_json out = {
         {"J", result->J},
+        {"solver", sim::SolverKindName(scenario->solver.kind)},
+        {"rtol", scenario->solver.rtol},
+        {"atol", scenario->solver.atol},
+        {"dt_s", scenario->dt},
+        {"steps_accepted", stats.steps_accepted},
+        {"steps_rejected", stats.steps_rejected},
+        {"min_step_s", min_step},
+        {"saturation_edges", stats.saturation_edges},
         {"scenario", scenario->name},
         {"model", o.model},
         {"actuators", sim::ActuatorModeName(scenario->actuators.mode)},
@@ -122,7 +197,15 @@ absl::Status RunSimulate(const SimulateOptions& o, const CLI::App& app) {
               << o.actuators << ", J against the "
               << (o.fitness_reference == "desired" ? "desired trajectory" : "reference model")
               << "\n"
-              << FormatSimResult(*result);
+              << FormatSimResult(*result)
+              << (scenario->solver.kind == sim::SolverKind::kRk4
+                      ? absl::StrFormat("solver: rk4, dt %g s: %d steps\n", scenario->dt,
+                                        stats.steps_accepted)
+                      : absl::StrFormat("solver: dopri5, rtol %g, atol %g: %d steps accepted, %d "
+                                        "rejected, smallest %.3g s, %d saturation edges\n",
+                                        scenario->solver.rtol, scenario->solver.atol,
+                                        stats.steps_accepted, stats.steps_rejected, min_step,
+                                        stats.saturation_edges));
   }
   return absl::OkStatus();
 }
@@ -142,7 +225,20 @@ Command AddSimulateCommand(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--tau-limit", o->tau_limit,
                   "Per-joint torque limits for --actuators per-joint, 6 values, N·m");
-  sub->add_option("--trace", o->trace, "Write the trace (every step) to this CSV file");
+  sub->add_option("--trace", o->trace,
+                  "Write the trace (every sample period --dt) to this CSV file");
+  sub->add_option("--steps", o->steps,
+                  "Write every step the solver tried to this CSV file (t_s,h_s,error,accepted)");
+  sub->add_option("--solver", o->solver,
+                  "dopri5 (error-controlled Dormand-Prince 5(4)) or rk4 (fixed step --dt)")
+      ->capture_default_str();
+  sub->add_option("--rtol", o->rtol, "dopri5's relative tolerance")->capture_default_str();
+  sub->add_option("--atol", o->atol, "dopri5's absolute tolerance of angles and rates (rad, rad/s)")
+      ->capture_default_str();
+  sub->add_option("--max-step", o->max_step, "dopri5's largest step, s (0: duration / 50)")
+      ->capture_default_str();
+  sub->add_option("--dt", o->dt, "RK4's step, and the sample period of diagnostics and traces, s")
+      ->capture_default_str();
   sub->add_option("--fitness-reference", o->fitness_reference,
                   "Measure J against the reference model xm (model) or the desired θd (desired)")
       ->check(CLI::IsMember({"model", "desired"}))

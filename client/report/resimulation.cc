@@ -34,7 +34,11 @@ absl::StatusOr<sim::Diagnostics> StoredDiagnostics(const v1::Individual& best, i
   const auto at = [&](int k) { return best.diagnostics(start + k); };
   sim::Diagnostics d;
   d.diverged = at(1) != 0;
-  d.t_stop = at(2);
+  d.stiff = at(2) != 0;
+  d.t_stop = at(3);
+  d.solver.steps_accepted = static_cast<long>(at(4));
+  d.solver.steps_rejected = static_cast<long>(at(5));
+  d.solver.min_step = at(6);
   sim::Vector6* fields[sim::kJointFields] = {&d.rms_error, &d.max_error, &d.settling_time,
                                              &d.overshoot, &d.max_tau,   &d.saturation_fraction};
   for (int f = 0; f < sim::kJointFields; ++f) {

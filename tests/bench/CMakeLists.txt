@@ -1,6 +1,6 @@
 # Benchmarks: executables that print their figures; not tests.
 add_executable(bench_sim bench_sim.cc)
-target_link_libraries(bench_sim PRIVATE pumatune_sim)
+target_link_libraries(bench_sim PRIVATE pumatune_sim pumatune_test_data)
 add_executable(bench_tune bench_tune.cc)
 target_link_libraries(bench_tune PRIVATE pumatune_sim pumatune_ga nlohmann_json::nlohmann_json)
 

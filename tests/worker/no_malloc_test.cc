@@ -32,10 +32,11 @@ namespace {
 
 using control::Parameterization;
 
-class NoMalloc : public ::testing::TestWithParam<std::tuple<const char*, Parameterization>> {};
+class NoMalloc
+    : public ::testing::TestWithParam<std::tuple<const char*, Parameterization, SolverKind>> {};
 
 TEST_P(NoMalloc, StepAllocatesNothing) {
-  const auto [name, parameterization] = GetParam();
+  const auto [name, parameterization, solver] = GetParam();
   const robot::Model model = *robot::MakeModel(robot::kPuma560Akb);
   robot::Data data;
   const control::ReferenceModel ref;
@@ -45,18 +46,29 @@ TEST_P(NoMalloc, StepAllocatesNothing) {
   gains.rate = {10, 1, 1, 1, 1};
   Scenario scenario = *BuiltinScenario(name);
   scenario.actuators.mode = ActuatorMode::kTable4;
+  scenario.solver.kind = solver;
   Simulator simulator(model, scenario, gains);
   const long before = g_allocations.load();
   int steps = 0;
   while (simulator.Step()) ++steps;
   EXPECT_EQ(g_allocations.load() - before, 0);
-  EXPECT_EQ(steps, 5000);
+  const Diagnostics d = simulator.Run().diagnostics;
+  EXPECT_FALSE(d.diverged || d.stiff);
+  if (solver == SolverKind::kRk4) {
+    EXPECT_EQ(steps, 5000);
+  } else {
+    // The dopri5 run took its steps and located saturation edges (Table 4 actuators).
+    EXPECT_EQ(steps + 1, d.solver.steps_accepted);
+    EXPECT_GT(d.solver.saturation_edges, 0);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenarios, NoMalloc,
                          ::testing::Combine(::testing::Values("step", "sinusoid", "disturbance"),
                                             ::testing::Values(Parameterization::kDiagonal,
-                                                              Parameterization::kFull)));
+                                                              Parameterization::kFull),
+                                            ::testing::Values(SolverKind::kDopri5,
+                                                              SolverKind::kRk4)));
 
 }  // namespace
 }  // namespace pumatune::sim

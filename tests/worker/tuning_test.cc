@@ -67,8 +67,15 @@ TEST_F(TuningTest, DiagnosticsFollowTheDocumentedLayout) {
   const int base = kDiagnosticsPerScenario;
   EXPECT_EQ(names[base + 0], "sinusoid[1].J");
   EXPECT_EQ(names[base + 1], "sinusoid[1].diverged");
-  EXPECT_EQ(names[base + 2], "sinusoid[1].t_stop");
-  EXPECT_EQ(evaluation.diagnostics[base + 2], sin.diagnostics.t_stop);
+  EXPECT_EQ(names[base + 2], "sinusoid[1].stiff");
+  EXPECT_EQ(names[base + 3], "sinusoid[1].t_stop");
+  EXPECT_EQ(evaluation.diagnostics[base + 3], sin.diagnostics.t_stop);
+  EXPECT_EQ(names[base + 4], "sinusoid[1].steps_accepted");
+  EXPECT_EQ(evaluation.diagnostics[base + 4], sin.diagnostics.solver.steps_accepted);
+  EXPECT_EQ(names[base + 5], "sinusoid[1].steps_rejected");
+  EXPECT_EQ(evaluation.diagnostics[base + 5], sin.diagnostics.solver.steps_rejected);
+  EXPECT_EQ(names[base + 6], "sinusoid[1].min_step");
+  EXPECT_EQ(evaluation.diagnostics[base + 6], sin.diagnostics.solver.min_step);
   // Per-joint fields follow, six joints each: rms_error, max_error, settling_time, overshoot,
   // max_tau, saturation_fraction.
   const int max_tau3 = base + kScenarioFields + 4 * robot::kDof + 2;

@@ -64,6 +64,54 @@ absl::StatusOr<std::shared_ptr<const sim::Trajectory>> DesiredTrajectory(
   return std::make_shared<const sim::SplineTrajectory>(*std::move(spline));
 }
 
+// Every `every`-th sample of the simulation and the last one, as flange positions against the
+// path.
+class FlangeRecorder final : public sim::TraceSink {
+ public:
+  FlangeRecorder(const robot::Model& model, absl::Span<const Vector3> path, long every)
+      : model_(model), path_(path), every_(every) {}
+
+  void Record(const sim::TraceRow& row) override {
+    if (!row.q.allFinite()) return;
+    if (count_++ % every_ == 0) {
+      Add(row);
+    } else {
+      last_ = row;
+      pending_ = true;
+    }
+  }
+
+  TrackingResult Finish() {
+    if (pending_) Add(last_);
+    result_.rms_deviation =
+        result_.samples.empty() ? 0.0
+                                : std::sqrt(sum_sq_ / static_cast<double>(result_.samples.size()));
+    return std::move(result_);
+  }
+
+ private:
+  void Add(const sim::TraceRow& row) {
+    TrackedSample sample;
+    sample.t = row.t;
+    sample.desired = robot::FlangePose(model_, row.signals.desired.theta).p;
+    sample.actual = robot::FlangePose(model_, row.q).p;
+    sample.deviation = PolylineDistance(path_, sample.actual);
+    result_.max_deviation = std::max(result_.max_deviation, sample.deviation);
+    sum_sq_ += sample.deviation * sample.deviation;
+    result_.samples.push_back(sample);
+    pending_ = false;
+  }
+
+  const robot::Model& model_;
+  absl::Span<const Vector3> path_;
+  const long every_;
+  long count_ = 0;
+  sim::TraceRow last_{};
+  bool pending_ = false;
+  double sum_sq_ = 0;
+  TrackingResult result_;
+};
+
 }  // namespace
 
 absl::StatusOr<control::MracGains> TrackingGains(const robot::Model& model,
@@ -120,33 +168,20 @@ absl::StatusOr<TrackingResult> TrackPath(const robot::Model& model, absl::Span<c
   if (!trajectory.ok()) return trajectory.status();
   scenario.trajectory = *std::move(trajectory);
 
+  scenario.solver = options.solver;
+  if (absl::Status status = sim::ValidateSolverOptions(options.solver, scenario.duration);
+      !status.ok()) {
+    return status;
+  }
+
   // Not sim::Simulate: a stepwise path is longer than the tuning scenarios' 60 s limit.
   sim::Simulator simulator(model, scenario, gains);
   const long every = std::max(1L, std::lround(options.sample_interval / options.dt));
-  TrackingResult result;
-  double sum_sq = 0;
-  auto record = [&] {
-    const Vector6 q = simulator.state().segment<robot::kDof>(sim::kQ);
-    if (!q.allFinite()) return;
-    TrackedSample sample;
-    sample.t = simulator.time();
-    sample.desired = robot::FlangePose(model, scenario.trajectory->At(sample.t).theta).p;
-    sample.actual = robot::FlangePose(model, q).p;
-    sample.deviation = PolylineDistance(path, sample.actual);
-    result.max_deviation = std::max(result.max_deviation, sample.deviation);
-    sum_sq += sample.deviation * sample.deviation;
-    result.samples.push_back(sample);
-  };
-  long step = 0;
-  record();
-  while (simulator.Step()) {
-    if (++step % every == 0) record();
-  }
-  if (step % every != 0) record();
-  const sim::Diagnostics diagnostics = simulator.Run().diagnostics;
-  result.diverged = diagnostics.diverged;
+  FlangeRecorder recorder(model, path, every);
+  const sim::Diagnostics diagnostics = simulator.Run(&recorder).diagnostics;
+  TrackingResult result = recorder.Finish();
+  result.diverged = diagnostics.diverged || diagnostics.stiff;
   result.t_stop = diagnostics.t_stop;
-  result.rms_deviation = std::sqrt(sum_sq / static_cast<double>(result.samples.size()));
   return result;
 }
 

@@ -35,9 +35,10 @@ struct TrackingOptions {
   TrackingMode mode = TrackingMode::kStepwise;
   double hold = 0.5;              // s each waypoint is held (stepwise), or the last one (smooth)
   double segment_time = 0.1;      // s between waypoints (smooth)
-  double dt = 1e-3;               // RK4 step, s
+  double dt = 1e-3;               // RK4's step, and the sample period of the simulation, s
   double sample_interval = 0.01;  // s between recorded samples
   sim::Actuators actuators;       // as the tuning scenarios
+  sim::SolverOptions solver;      // as the tuning scenarios: dopri5 by default
 };
 
 struct TrackedSample {
@@ -69,7 +70,7 @@ double PolylineDistance(absl::Span<const Vector3> path, const Vector3& point);
 // Simulates the closed loop from rest at θ_0 along `waypoints` θ_0..θ_N, with `path` p_0..p_N
 // their flange targets (p_0 = FK(θ_0)). INVALID_ARGUMENT for sizes that differ, fewer than 2
 // points, non-finite values, or options out of range (hold, segment_time, sample_interval > 0;
-// dt in [1e-5, 1e-2] s; per-joint torque limits > 0).
+// dt in [1e-5, 1e-2] s; per-joint torque limits > 0; solver options as sim::ValidateScenario).
 absl::StatusOr<TrackingResult> TrackPath(const robot::Model& model, absl::Span<const Vector3> path,
                                          absl::Span<const Vector6> waypoints,
                                          const control::MracGains& gains,

@@ -25,10 +25,14 @@ constexpr double kDefaultDt = 1e-3;       // s
 constexpr char kCustom[] = "custom";
 
 // The proto field for each field sim::ValidateScenario names in its messages.
-constexpr std::array<std::pair<absl::string_view, absl::string_view>, 3> kScenarioFieldNames = {{
+constexpr std::array<std::pair<absl::string_view, absl::string_view>, 7> kScenarioFieldNames = {{
     {"scenario.duration", "duration_s"},
     {"scenario.dt", "dt_s"},
     {"scenario.actuators.tau_limit", "tau_limit"},
+    {"scenario.solver", "solver"},
+    {"scenario.rtol", "rtol"},
+    {"scenario.atol", "atol"},
+    {"scenario.max_step", "max_step_s"},
 }};
 
 absl::Status FieldError(absl::string_view field, absl::string_view reason) {
@@ -123,6 +127,11 @@ absl::StatusOr<sim::WeightedScenario> ScenarioFromProto(const v1::WeightedScenar
     out.scenario.duration = duration;
   }
   out.scenario.dt = ws.dt_s() == 0 ? kDefaultDt : ws.dt_s();
+  absl::StatusOr<sim::SolverOptions> solver = SolverFromProto(ws);
+  if (!solver.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat("mrac.", prefix, solver.status().message()));
+  }
+  out.scenario.solver = *solver;
 
   absl::StatusOr<sim::ActuatorMode> mode = ActuatorModeFromProto(ws, prefix);
   if (!mode.ok()) return mode.status();
@@ -148,6 +157,17 @@ absl::StatusOr<sim::WeightedScenario> ScenarioFromProto(const v1::WeightedScenar
 }
 
 }  // namespace
+
+absl::Status ValidateSolverAs(const sim::SolverOptions& solver, double duration,
+                              absl::string_view prefix) {
+  absl::Status status = sim::ValidateSolverOptions(solver, duration);
+  if (status.ok()) return status;
+  absl::string_view message = status.message();
+  if (absl::ConsumePrefix(&message, "max_step:")) {
+    return absl::InvalidArgumentError(absl::StrCat(prefix, "max_step_s:", message));
+  }
+  return absl::InvalidArgumentError(absl::StrCat(prefix, message));
+}
 
 absl::StatusOr<MracProblem> MracProblemFromProto(const v1::MracTuning& mrac) {
   sim::TuningProblem problem;

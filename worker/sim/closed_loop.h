@@ -1,10 +1,7 @@
 // The MRAC closed loop as one ODE ẋ = f(t, x) over the robot, the reference model, the fitness
-// integral and the gain integrals (SPEC 2–4). State layout:
-//   [q (6), qd (6), xm (6), ẋm (6), ∫‖x_ref − q‖² dt (1), ∫ r sᵀ dt for s = ε, ε̇, θd, θ̇d, θ̈d]
-// where the gain integrals are 5 × 6 values (diagonal) or 5 × 36 (full, column-major 6×6).
+// integral and the gain integrals (SPEC 2–4), with the state layout of state.h.
 #pragma once
 
-#include <Eigen/Core>
 #include <array>
 
 #include "worker/control/gains.h"
@@ -12,15 +9,9 @@
 #include "worker/robot/data.h"
 #include "worker/robot/model.h"
 #include "worker/sim/scenario.h"
+#include "worker/sim/state.h"
 
 namespace pumatune::sim {
-
-using control::kGainCount;
-
-inline constexpr int kQ = 0, kQd = 6, kXm = 12, kXmd = 18, kCost = 24, kGainIntegrals = 25;
-inline constexpr int kMaxStates = kGainIntegrals + kGainCount * robot::kDof * robot::kDof;
-// Fixed capacity, run-time size: no heap allocation.
-using State = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxStates, 1>;
 
 // What the fitness measures the joint error against (SPEC 4): the reference model xm (default)
 // or the desired trajectory θd.
@@ -35,6 +26,10 @@ struct Signals {
   std::array<Vector6, kGainCount> gain_diag;  // diagonals of Kp(t), Kv(t), Mp(t), Mv(t), Ma(t)
 };
 
+// Per joint, which side of its torque limit a step integrates: −1 saturated at −τmax, +1 at
+// +τmax, 0 unsaturated (τ = τ_cmd, even past the limit until the crossing is located).
+using SaturationModes = std::array<int, robot::kDof>;
+
 class ClosedLoop {
  public:
   ClosedLoop(const robot::Model& model, const Scenario& scenario, const control::MracGains& gains,
@@ -48,7 +43,29 @@ class ClosedLoop {
   // ẋ = f(t, x). Fills `signals` when it is not null.
   void Derivative(double t, const State& x, State& xdot, Signals* signals);
 
+  // The control law (eq. 13) and saturation at (t, x), without the dynamics.
+  void Control(double t, const State& x, Signals& signals) const;
+
+  // The scenario's piece in force (disturbances and trajectory piece) is the one at t_piece, for
+  // an integrator that stops at the break points and passes a time inside the current segment;
+  // NaN (the default) takes it at each t, as fixed-step RK4 does.
+  void SetPiece(double t_piece) { t_piece_ = t_piece; }
+
+  // Saturation by frozen modes (a step of an integrator that locates the crossings), or by
+  // clipping at each evaluation when null (the default).
+  void SetSaturationModes(const SaturationModes* modes) { modes_ = modes; }
+
+  // The modes that clipping τ_cmd at the limits gives: sign(τ_cmd,i) where |τ_cmd,i| > τmax,i.
+  SaturationModes ClipModes(const Vector6& tau_cmd) const;
+
+  // Whether any joint has a finite torque limit.
+  bool limited() const { return limited_; }
+
  private:
+  // The gain-integral derivatives r sᵀ go to `xdot` when it is not null.
+  void Law(double t, const State& x, Signals& signals, State* xdot) const;
+  double Piece(double t) const { return t_piece_ == t_piece_ ? t_piece_ : t; }
+
   const robot::Model& model_;
   const Scenario& scenario_;
   const control::MracGains& gains_;
@@ -57,8 +74,12 @@ class ClosedLoop {
   const bool full_;
   const int size_;
   const Vector6 tau_limit_;
+  const bool limited_;
   const Vector6 p12_, p22_;
+  double t_piece_;
+  const SaturationModes* modes_ = nullptr;
   robot::Data data_;
+  Signals signals_;
 };
 
 }  // namespace pumatune::sim

@@ -12,8 +12,29 @@ namespace {
 // Bounds on what one simulation may ask for: at most 60 s and 10⁷ steps.
 constexpr double kMaxDuration = 60.0;
 constexpr double kMinDt = 1e-5, kMaxDt = 1e-2;
+// Tolerances beyond these are absurd: below 1e-14 the error test asks for less than 50 units of
+// round-off in a state of order 1; above 0.1 nothing of the dynamics is left.
+constexpr double kMinRtol = 1e-14, kMaxRtol = 0.1, kMaxAtol = 1.0;
+// Simulink's default maximum step: the duration over 50.
+constexpr double kMaxStepFraction = 1.0 / 50;
 
 }  // namespace
+
+absl::StatusOr<SolverKind> ParseSolverKind(absl::string_view name) {
+  if (name == "dopri5") return SolverKind::kDopri5;
+  if (name == "rk4") return SolverKind::kRk4;
+  return absl::InvalidArgumentError(
+      absl::StrCat("solver: unknown solver '", name, "'; expected dopri5 or rk4"));
+}
+
+std::string SolverKindName(SolverKind kind) {
+  return kind == SolverKind::kRk4 ? "rk4" : "dopri5";
+}
+
+double MaxStep(const Scenario& scenario) {
+  return scenario.solver.max_step > 0 ? scenario.solver.max_step
+                                      : scenario.duration * kMaxStepFraction;
+}
 
 absl::StatusOr<ActuatorMode> ParseActuatorMode(absl::string_view name) {
   if (name == "unlimited") return ActuatorMode::kUnlimited;
@@ -82,6 +103,26 @@ Scenario CustomScenario(std::shared_ptr<const Trajectory> trajectory, double dur
   return s;
 }
 
+absl::Status ValidateSolverOptions(const SolverOptions& solver, double duration) {
+  if (solver.kind != SolverKind::kDopri5 && solver.kind != SolverKind::kRk4) {
+    return absl::InvalidArgumentError("solver: unknown solver; expected dopri5 or rk4");
+  }
+  if (!(solver.rtol >= kMinRtol && solver.rtol <= kMaxRtol)) {
+    return absl::InvalidArgumentError(absl::StrFormat("rtol: must be in [%g, %g], got %g",
+                                                      kMinRtol, kMaxRtol, solver.rtol));
+  }
+  if (!(solver.atol > 0 && solver.atol <= kMaxAtol)) {
+    return absl::InvalidArgumentError(
+        absl::StrFormat("atol: must be in (0, %g], got %g", kMaxAtol, solver.atol));
+  }
+  if (!(solver.max_step >= 0 && solver.max_step <= duration)) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "max_step: must be in [0, %g] s (the duration; 0: duration / 50), got %g", duration,
+        solver.max_step));
+  }
+  return absl::OkStatus();
+}
+
 absl::Status ValidateScenario(const Scenario& s) {
   if (!s.trajectory) return absl::InvalidArgumentError("scenario.trajectory: missing");
   if (!s.q0.allFinite()) return absl::InvalidArgumentError("scenario.q0: not finite");
@@ -93,6 +134,9 @@ absl::Status ValidateScenario(const Scenario& s) {
   if (!(s.dt >= kMinDt && s.dt <= kMaxDt)) {
     return absl::InvalidArgumentError(
         absl::StrFormat("scenario.dt: must be in [%g, %g] s, got %g", kMinDt, kMaxDt, s.dt));
+  }
+  if (absl::Status status = ValidateSolverOptions(s.solver, s.duration); !status.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat("scenario.", status.message()));
   }
   if (s.actuators.mode == ActuatorMode::kPerJoint && !(s.actuators.tau_limit.array() > 0).all()) {
     return absl::InvalidArgumentError("scenario.actuators.tau_limit: every limit must be > 0");

@@ -36,12 +36,36 @@ struct Disturbance {
   robot::Wrench wrench;
 };
 
+enum class SolverKind {
+  kDopri5,  // error-controlled Dormand–Prince 5(4), Simulink's ode45 (SPEC 9)
+  kRk4,     // classical fixed-step RK4 of step dt
+};
+
+absl::StatusOr<SolverKind> ParseSolverKind(absl::string_view name);
+std::string SolverKindName(SolverKind kind);
+
+// The default tolerances: J within 0.1 % of a reference at rtol 1e-12, atol 1e-14 for the
+// hand-set gains and the tuned bests of tests/data, and for all but the poorly conditioned
+// closed loops among random genomes, whose J is not defined to 0.1 % by any solver at usable
+// cost (`bench_sim --genomes N` prints the spread; the README gives the figures). atol is in rad
+// and rad/s; simulator.h scales it for the other parts of the state.
+inline constexpr double kDefaultRtol = 1e-8;
+inline constexpr double kDefaultAtol = 1e-10;
+
+struct SolverOptions {
+  SolverKind kind = SolverKind::kDopri5;
+  double rtol = kDefaultRtol;  // relative tolerance, dopri5
+  double atol = kDefaultAtol;  // absolute tolerance of angles (rad) and rates (rad/s), dopri5
+  double max_step = 0;         // s, dopri5; 0: duration / 50 (Simulink's default)
+};
+
 struct Scenario {
   std::string name;
   Vector6 q0 = Vector6::Zero();   // rad
   Vector6 qd0 = Vector6::Zero();  // rad/s
   double duration = 5.0;          // s
-  double dt = 1e-3;               // fixed RK4 step, s
+  double dt = 1e-3;               // RK4's step, and the sample period of diagnostics and traces, s
+  SolverOptions solver;
   std::shared_ptr<const Trajectory> trajectory;
   std::vector<Disturbance> disturbances;
   Actuators actuators;
@@ -60,8 +84,17 @@ std::vector<std::string> BuiltinScenarioNames();
 // A "custom" scenario following `trajectory` from its value at t = 0, at rest.
 Scenario CustomScenario(std::shared_ptr<const Trajectory> trajectory, double duration);
 
+// The largest step dopri5 takes in `scenario`: its max_step, or duration / 50 when that is 0, s.
+double MaxStep(const Scenario& scenario);
+
+// INVALID_ARGUMENT naming the field ("rtol: ..."): an unknown solver, rtol not in [1e-14, 0.1],
+// atol not in (0, 1], max_step not in [0, duration]; NaN fails every test.
+absl::Status ValidateSolverOptions(const SolverOptions& solver, double duration);
+
 // INVALID_ARGUMENT naming the field when a scenario cannot be simulated: non-finite state,
-// duration or dt out of range, no trajectory, or a per-joint limit that is not positive.
+// duration or dt out of range, tolerances that are not finite or out of [1e-14, 0.1] (rtol) and
+// (0, 1] (atol), a max_step < 0 or > duration, no trajectory, or a per-joint limit that is not
+// positive.
 absl::Status ValidateScenario(const Scenario& scenario);
 
 }  // namespace pumatune::sim

@@ -1,9 +1,26 @@
-// Fixed-step RK4 over the whole MRAC closed-loop state, with the fitness and diagnostics of
-// SPEC 4. Units: s, rad, N·m.
+// The MRAC closed-loop simulation with the fitness and diagnostics of SPEC 4, integrated by the
+// error-controlled Dormand–Prince 5(4) pair (default) or fixed-step RK4 (SPEC 9). Diagnostics
+// and traces are sampled at the fixed period dt: RK4's steps, or dopri5's dense output.
+// Units: s, rad, N·m.
+//
+// dopri5 integrates segment by segment between the scenario's break points (the start and end
+// of each disturbance, the trajectory's switches), evaluating each segment's piece on both of
+// its ends, and locates every saturation edge: a step integrates with each joint's saturation
+// mode frozen, and a step over which a mode changes is retaken to end at the crossing, found by
+// bisection on the dense output (as Simulink's zero-crossing detection of its Saturation block).
+// The absolute tolerance of each part of the state (state.h), from the scenario's atol:
+//   q, qd, xm, ẋm:       atol (rad, rad/s)
+//   ∫‖x_ref − q‖² dt:    atol² (rad²·s), so that J = √(∫…) gets about atol's relative accuracy
+//   gain integral of K:  kGainAtol · atol / rate_K (excluded when rate_K = 0), so that K(t) is
+//                        accurate to kGainAtol · atol in its own units.
 #pragma once
+
+#include <limits>
+#include <vector>
 
 #include "absl/status/statusor.h"
 #include "worker/sim/closed_loop.h"
+#include "worker/sim/dopri5.h"
 #include "worker/sim/trace.h"
 
 namespace pumatune::sim {
@@ -13,7 +30,24 @@ struct SimOptions {
   FitnessReference fitness_reference = FitnessReference::kReferenceModel;
 };
 
-// Per-joint figures over the samples at every integration step.
+// dopri5's guard against stiffness and cost (issue "A simulation the GA cannot fool"): a run
+// stops as `stiff` when the error control asks for a step below kMinStep, or when it has tried
+// more than kMaxStepsPerSecond steps per simulated second (an average step of 50 µs: about 30
+// times the evaluations of RK4 at 1 ms). It scores the divergence penalty.
+inline constexpr double kMinStep = 1e-10;           // s
+inline constexpr double kMaxStepsPerSecond = 2e4;   // 1/s
+inline constexpr double kGainAtol = 1e5;            // gain units per rad of atol
+
+struct SolverStats {
+  long steps_accepted = 0;
+  long steps_rejected = 0;
+  // The smallest step the error control chose, s (steps cut short to land on a break point or a
+  // saturation edge not counted); RK4: dt.
+  double min_step = std::numeric_limits<double>::infinity();
+  long saturation_edges = 0;  // located crossings of a torque limit
+};
+
+// Per-joint figures over the samples at the fixed period dt.
 struct Diagnostics {
   Vector6 rms_error = Vector6::Zero();  // RMS of x_ref − q, rad
   Vector6 max_error = Vector6::Zero();  // max |x_ref − q|, rad
@@ -24,13 +58,16 @@ struct Diagnostics {
   Vector6 overshoot = Vector6::Zero();
   Vector6 max_tau = Vector6::Zero();              // max |commanded tau|, N·m
   Vector6 saturation_fraction = Vector6::Zero();  // fraction of samples with |tau_cmd| > limit
-  bool diverged = false;
-  double t_stop = 0;     // s: the duration, or where a diverging run was stopped
+  bool diverged = false;  // non-finite, |q| > 4π or |qd| > 50 rad/s (SPEC 4)
+  bool stiff = false;     // stopped by the step floor or the step budget
+  double t_stop = 0;      // s: the duration, or where a diverging or stiff run was stopped
+  SolverStats solver;
   double wall_time = 0;  // s
 };
 
 struct SimResult {
-  // J = sqrt(∫0^T ‖x_ref − q‖² dt), or the divergence penalty 1e6 · (2 − t_stop / T).
+  // J = sqrt(∫0^T ‖x_ref − q‖² dt), or the penalty 1e6 · (2 − t_stop / T) of a diverged or stiff
+  // run: worse than any finished run, and worse the earlier it stopped.
   double J = 0;
   Diagnostics diagnostics;
 };
@@ -39,26 +76,36 @@ struct SimResult {
 inline constexpr double kMaxAbsQ = 4 * 3.14159265358979323846;  // rad
 inline constexpr double kMaxAbsQd = 50.0;                       // rad/s
 
-// A closed-loop simulation advanced one RK4 step at a time. Allocation-free after construction.
-// Holds its own copies of the scenario, gains and options; `model` must outlive it.
+// A closed-loop simulation advanced one accepted step at a time. Allocation-free after
+// construction. Holds its own copies of the scenario, gains and options; `model` must outlive it.
 class Simulator {
  public:
   Simulator(const robot::Model& model, const Scenario& scenario, const control::MracGains& gains,
             const SimOptions& options = {});
 
-  // Advances one step of dt, sampling the signals at its start into the diagnostics (and into
-  // `trace`, when given). Returns false once the run has ended (duration reached or diverged); the
-  // final call also samples the end state.
+  // Advances one accepted step, sampling the signals at the sample times it covers into the
+  // diagnostics (and into `trace`, when given). Returns false once the run has ended (duration
+  // reached, diverged or stiff); the final call also samples the end state.
   bool Step(TraceSink* trace = nullptr);
 
-  const State& state() const { return x_; }
-  double time() const { return step_ * scenario_.dt; }
+  const State& state() const;
+  double time() const;
 
   // Runs the remaining steps and returns J and the diagnostics.
   SimResult Run(TraceSink* trace = nullptr);
 
  private:
-  void Sample(double t, const Signals& signals, TraceSink* trace);
+  bool StepRk4(TraceSink* trace);
+  bool StepDopri5(TraceSink* trace);
+  void StartDopri5();
+  // Whether a saturation mode changes over the trial step [t0, t1]; if so, `t_edge` gets the
+  // first crossing (to kEdgeBisections halvings of the step) and `next_modes` the modes after it.
+  bool FindSaturationEdge(double t0, double t1, double& t_edge, SaturationModes& next_modes);
+  void SampleDense(double t_end, TraceSink* trace);
+  void Sample(double t, const State& x, const Signals& signals, TraceSink* trace);
+  bool Diverged(const State& x) const;
+  void Stop(double t, bool stiff, bool diverged);
+  double SampleTime(long k) const;
   SimResult Result() const;
 
   const robot::Model& model_;
@@ -66,12 +113,24 @@ class Simulator {
   const control::MracGains gains_;
   const SimOptions options_;
   ClosedLoop loop_;
-  const long steps_;
+  const long steps_;  // sample periods (RK4 steps) in the duration
   const Vector6 tau_limit_;
   long step_ = 0;
   bool done_ = false;
   State x_, k1_, k2_, k3_, k4_, tmp_;
   Signals signals_;
+
+  // dopri5.
+  Dopri5 dopri_;
+  StepController controller_;
+  State atol_, work1_, work2_;
+  std::vector<double> breaks_;  // 0, the break points, duration
+  size_t segment_ = 0;
+  double h_ = 0;
+  long attempts_ = 0, max_attempts_ = 0;
+  long next_sample_ = 0;
+  SaturationModes modes_{};
+  bool started_ = false;
 
   // Diagnostics accumulators.
   Vector6 band_, delta_, theta_final_;
@@ -79,8 +138,9 @@ class Simulator {
   Vector6 settling_ = Vector6::Zero(), overshoot_ = Vector6::Zero(), max_tau_ = Vector6::Zero();
   Vector6 saturated_ = Vector6::Zero();
   long samples_ = 0;
-  bool diverged_ = false;
+  bool diverged_ = false, stiff_ = false;
   double t_stop_ = 0;
+  SolverStats stats_;
   double wall_time_ = 0;
 };
 

@@ -7,7 +7,7 @@
 
 namespace pumatune::sim {
 
-Desired SinusoidTrajectory::At(double t) const {
+Desired SinusoidTrajectory::Evaluate(double t, double) const {
   constexpr double kTwoPi = 6.28318530717958647692;
   Desired d;
   for (int i = 0; i < robot::kDof; ++i) {
@@ -59,17 +59,21 @@ absl::StatusOr<SplineTrajectory> SplineTrajectory::Create(std::vector<double> t,
   return SplineTrajectory(std::move(t), std::move(theta), std::move(m));
 }
 
-Desired SplineTrajectory::At(double t) const {
+Desired SplineTrajectory::Evaluate(double t, double t_piece) const {
   Desired d;
-  if (t <= t_.front()) {
+  if (t_piece < t_.front()) {
     d.theta = theta_.front();
     return d;
   }
-  if (t >= t_.back()) {
+  if (t_piece >= t_.back()) {
     d.theta = theta_.back();
     return d;
   }
-  const size_t k = std::upper_bound(t_.begin(), t_.end(), t) - t_.begin() - 1;
+  // The spline is C² inside (t_front, t_back): the cubic of the knot interval holding t, clamped
+  // to the first and last interval when t sits on an end of the piece.
+  const size_t last = t_.size() - 2;
+  const size_t k = std::min<size_t>(
+      last, std::upper_bound(t_.begin(), t_.end(), std::max(t, t_.front())) - t_.begin() - 1);
   const double h = t_[k + 1] - t_[k];
   const double A = (t_[k + 1] - t) / h, B = (t - t_[k]) / h;
   const Vector6& m0 = m_[k];
@@ -97,12 +101,26 @@ absl::StatusOr<HoldTrajectory> HoldTrajectory::Create(std::vector<Vector6> theta
   return HoldTrajectory(std::move(theta), hold);
 }
 
-Desired HoldTrajectory::At(double t) const {
-  const double j = std::floor(t / hold_);
+void SplineTrajectory::AppendBreakPoints(double t_end, std::vector<double>& out) const {
+  for (double t : {t_.front(), t_.back()}) {
+    if (t > 0 && t < t_end) out.push_back(t);
+  }
+}
+
+Desired HoldTrajectory::Evaluate(double, double t_piece) const {
+  const double j = std::floor(t_piece / hold_);
   const double last = static_cast<double>(theta_.size() - 1);
   Desired d;
   d.theta = theta_[static_cast<size_t>(std::clamp(j, 0.0, last))];
   return d;
+}
+
+void HoldTrajectory::AppendBreakPoints(double t_end, std::vector<double>& out) const {
+  for (size_t j = 1; j < theta_.size(); ++j) {
+    const double t = static_cast<double>(j) * hold_;
+    if (t >= t_end) break;
+    out.push_back(t);
+  }
 }
 
 }  // namespace pumatune::sim

@@ -19,7 +19,11 @@ void AppendDiagnostics(const SimResult& result, std::vector<double>& out) {
   const Diagnostics& d = result.diagnostics;
   out.push_back(result.J);
   out.push_back(d.diverged ? 1.0 : 0.0);
+  out.push_back(d.stiff ? 1.0 : 0.0);
   out.push_back(d.t_stop);
+  out.push_back(static_cast<double>(d.solver.steps_accepted));
+  out.push_back(static_cast<double>(d.solver.steps_rejected));
+  out.push_back(std::isfinite(d.solver.min_step) ? d.solver.min_step : 0.0);
   for (const Vector6* field : {&d.rms_error, &d.max_error, &d.settling_time, &d.overshoot,
                                &d.max_tau, &d.saturation_fraction}) {
     out.insert(out.end(), field->data(), field->data() + robot::kDof);
@@ -63,7 +67,10 @@ std::vector<std::string> DiagnosticNames(const TuningProblem& problem) {
   names.reserve(problem.scenarios.size() * kDiagnosticsPerScenario);
   for (size_t k = 0; k < problem.scenarios.size(); ++k) {
     const std::string prefix = absl::StrCat(problem.scenarios[k].scenario.name, "[", k, "].");
-    for (const char* field : {"J", "diverged", "t_stop"}) names.push_back(prefix + field);
+    for (const char* field : {"J", "diverged", "stiff", "t_stop", "steps_accepted",
+                              "steps_rejected", "min_step"}) {
+      names.push_back(prefix + field);
+    }
     for (const char* field : kJointFieldNames) {
       for (int i = 1; i <= robot::kDof; ++i) names.push_back(absl::StrCat(prefix, field, i));
     }

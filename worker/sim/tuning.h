@@ -34,10 +34,11 @@ struct TuningProblem {
 absl::Status ValidateTuningProblem(const TuningProblem& problem);
 
 // Diagnostics layout, per scenario k in order, kScenarioFields + kJointFields · 6 values:
-//   J_k, diverged_k (0 or 1), t_stop_k (s),
+//   J_k, diverged_k (0 or 1), stiff_k (0 or 1), t_stop_k (s), steps_accepted_k,
+//   steps_rejected_k, min_step_k (s; 0 when no step was accepted),
 //   then for each field, joints 1..6: rms_error (rad), max_error (rad), settling_time (s),
 //   overshoot (%), max_tau (N·m), saturation_fraction.
-inline constexpr int kScenarioFields = 3;
+inline constexpr int kScenarioFields = 7;
 inline constexpr int kJointFields = 6;
 inline constexpr int kDiagnosticsPerScenario = kScenarioFields + kJointFields * robot::kDof;
 
