@@ -21,3 +21,4 @@ add_dependencies(service_flags_test pumatune-worker)
 pumatune_add_test(service_worker_client_test SOURCES service_worker_client_test.cc
                   LIBS pumatune_worker_service)
 pumatune_add_test(path_test SOURCES path_test.cc LIBS pumatune_path)
+pumatune_add_test(solver_test SOURCES solver_test.cc LIBS pumatune_sim pumatune_test_data)

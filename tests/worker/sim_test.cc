@@ -36,8 +36,9 @@ TEST_F(ClosedLoopTest, HandSetGainsBringTheStepErrorBelowATenthRadianBy2s) {
   EXPECT_GT(worst_after_2s, 0.0);
 }
 
-TEST_F(ClosedLoopTest, HalvingDtChangesJByLessThanOnePpm) {
+TEST_F(ClosedLoopTest, HalvingRk4sDtChangesJByLessThanOnePpm) {
   Scenario scenario = *BuiltinScenario("step");
+  scenario.solver.kind = SolverKind::kRk4;
   const MracGains gains = HandTuned();
   const double J1 = Simulate(model_, scenario, gains)->J;
   scenario.dt /= 2;
