@@ -43,6 +43,12 @@ absl::StatusOr<BestGains> BestGainsOf(int64_t job_id, const v1::GetBestResponse&
       {"fitness", best.best().fitness()},
       {"generation", best.best().generation()},
       {"island", best.best().island()}};
+  if (best.has_verification()) {
+    const v1::Verification& v = best.verification();
+    annotations["verification"] = {{"fitness_verify", v.fitness_verify()},
+                                   {"rel_diff", v.rel_diff()},
+                                   {"verified", v.verified()}};
+  }
   return BestGains{*gains, std::move(annotations)};
 }
 

@@ -57,6 +57,12 @@ std::string BestFitness(const v1::Job& job) {
   return job.has_generation() ? FormatNumber(job.best_fitness()) : "-";
 }
 
+std::string VerificationSummary(const v1::Verification& v) {
+  return absl::StrFormat("%s: J = %s at tolerances 100 times tighter, %s %% from the best's %s",
+                         v.verified() ? "yes" : "NO (unverified)", FormatNumber(v.fitness_verify()),
+                         FormatNumber(100 * v.rel_diff()), FormatNumber(v.fitness()));
+}
+
 std::string ProblemSummary(const v1::JobSpec& spec) {
   if (spec.has_benchmark()) {
     const v1::BenchmarkProblem& b = spec.benchmark();

@@ -20,6 +20,9 @@ std::string GenerationProgress(const v1::Job& job);
 // waypoint error so far, "max error 0.41 mm", or "-" before the first point.
 std::string BestFitness(const v1::Job& job);
 
+// A job's verification: verified or not, J at the tighter tolerances, the difference.
+std::string VerificationSummary(const v1::Verification& v);
+
 // "MRAC tuning: puma560-akb, diagonal, scenarios step (weight 1, unlimited)", or
 // "benchmark: rastrigin, 10 genes in [-5.12, 5.12]", or
 // "path planning: circle of 148 points (0.1 m), puma560-akb, tolerance 1 mm, stepwise".

@@ -27,6 +27,12 @@ void PrintBest(const nlohmann::ordered_json& document) {
   std::cout << "job " << document["job"] << ": best fitness " << FormatNumber(document["fitness"])
             << " (generation " << document["generation"] << ", island " << document["island"]
             << ")\n";
+  if (document.contains("verification")) {
+    const nlohmann::ordered_json& v = document["verification"];
+    std::cout << (v["verified"].get<bool>() ? "verified" : "UNVERIFIED") << ": J = "
+              << FormatNumber(v["fitness_verify"]) << " at tolerances 100 times tighter, "
+              << FormatNumber(100 * v["rel_diff"].get<double>()) << " % from the best's\n";
+  }
   TextTable table({"gene", "value"});
   for (const auto& [name, value] : document["genes"].items()) {
     table.AddRow({name, FormatNumber(value)});

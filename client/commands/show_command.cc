@@ -40,6 +40,7 @@ void PrintJob(const v1::Job& job) {
   } else {
     field("best", BestFitness(job));
   }
+  if (job.has_verification()) field("verified", VerificationSummary(job.verification()));
 }
 
 absl::Status RunShow(const ShowOptions& o) {

@@ -70,7 +70,7 @@ std::string RunDat(const Run& run, sim::FitnessReference reference) {
   }
   return DatTable({absl::StrCat(run.label, "; ", run.source),
                    absl::StrCat("units: s, rad, N·m; e = ", ReferenceName(reference),
-                                " − q; every ", kStride, "th integration step")},
+                                " − q; every sample, dt = ", run.scenario.dt, " s")},
                   columns, rows);
 }
 

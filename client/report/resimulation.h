@@ -17,10 +17,10 @@
 
 namespace pumatune::cli::report {
 
-// Every kStride-th integration step is kept (TraceGenome's default), at most kMaxRows rows (the
-// coordinator's cap).
-inline constexpr uint32_t kStride = 10;
-inline constexpr size_t kMaxRows = 100000;
+// Every sample is kept, at the scenario's sample period dt (1 ms by default), up to kMaxRows
+// rows (what one TraceGenome reply holds).
+inline constexpr uint32_t kStride = 1;
+inline constexpr size_t kMaxRows = 5800;
 
 // Columns of a trace row, as TraceGenome and sim::CsvTraceWriter order them.
 inline constexpr int kT = 0, kThetaD = 1, kXm = 7, kQ = 13, kQd = 19, kTauCmd = 25, kTau = 31;

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 #include "absl/time/clock.h"
 #include "server/ga/engine.h"
 #include "server/ga/stopping.h"
@@ -10,6 +11,7 @@
 #include "server/jobs/job_spec.h"
 #include "server/jobs/path_job.h"
 #include "server/jobs/remote_evaluator.h"
+#include "server/jobs/verification.h"
 
 namespace pumatune::server {
 namespace {
@@ -286,9 +288,32 @@ void JobManager::RunTuning(int64_t job_id, const CompiledJob& compiled) {
   } else if (!outcome.ok()) {
     Transition(job_id, v1::JOB_STATE_FAILED, std::string(outcome.status().message()));
   } else {
-    Transition(job_id, v1::JOB_STATE_SUCCEEDED,
-               absl::StrCat("stopped by ", std::string(ga::StopReasonName(outcome->reason))));
+    std::string reason =
+        absl::StrCat("stopped by ", std::string(ga::StopReasonName(outcome->reason)));
+    if (compiled.worker_problem.has_mrac()) {
+      absl::StatusOr<std::string> verified = VerifyBest(job_id, compiled, *outcome);
+      if (!verified.ok()) {
+        Transition(job_id, v1::JOB_STATE_FAILED,
+                   absl::StrCat("verifying the best failed: ", verified.status().message()));
+        return;
+      }
+      absl::StrAppend(&reason, "; ", *verified);
+    }
+    Transition(job_id, v1::JOB_STATE_SUCCEEDED, reason);
   }
+}
+
+absl::StatusOr<std::string> JobManager::VerifyBest(int64_t job_id, const CompiledJob& compiled,
+                                                   const ga::Outcome& outcome) {
+  absl::StatusOr<double> J_verify = VerifyFitness(compiled.worker_problem.mrac(), outcome.genome);
+  if (!J_verify.ok()) return J_verify.status();
+  if (absl::Status s = store_->RecordVerification(job_id, outcome.fitness, *J_verify); !s.ok()) {
+    return s;
+  }
+  const v1::Verification v = store::MakeVerification(outcome.fitness, *J_verify);
+  return absl::StrFormat("%s: J = %.6g at tolerances %g times tighter, %.3g %% from %.6g",
+                         v.verified() ? "verified" : "unverified", *J_verify,
+                         kVerifyToleranceFactor, 100 * v.rel_diff(), outcome.fitness);
 }
 
 }  // namespace pumatune::server

@@ -19,6 +19,7 @@
 #include "absl/status/statusor.h"
 #include "absl/synchronization/mutex.h"
 #include "pumatune/v1/job.pb.h"
+#include "server/ga/engine.h"
 #include "server/jobs/event_hub.h"
 #include "server/jobs/job_spec.h"
 #include "server/pool/worker_pool.h"
@@ -60,6 +61,10 @@ class JobManager {
   void RunnerLoop();
   void RunJob(int64_t job_id);
   void RunTuning(int64_t job_id, const CompiledJob& compiled);
+  // Re-simulates an MRAC job's best at tolerances 100 times tighter, stores the verification
+  // and returns the part of the job's reason that tells it.
+  absl::StatusOr<std::string> VerifyBest(int64_t job_id, const CompiledJob& compiled,
+                                         const ga::Outcome& outcome);
   void RunPath(int64_t job_id, const CompiledJob& compiled);
   // A path spec's gains_from_job: the best gains of that finished tuning job copied into gains,
   // so that the job stays the same whatever happens to the other one.

@@ -7,6 +7,7 @@
 #include "absl/strings/str_format.h"
 #include "server/path/point_planner.h"
 #include "worker/control/gains.h"
+#include "worker/sim/simulator.h"
 #include "worker/service/mrac_problem.h"
 #include "worker/service/problem_registry.h"
 
@@ -45,17 +46,27 @@ absl::Status CheckMracSizes(const v1::MracTuning& mrac) {
   return absl::OkStatus();
 }
 
-// The work of one evaluation, once every scenario's fields are known to be in range.
+// The work of one evaluation, once every scenario's fields are known to be in range, in RK4
+// steps (4 evaluations of the dynamics): duration_s / dt_s for RK4; for dopri5 its step budget
+// (sim::kMaxStepsPerSecond per simulated second, 6 evaluations each) plus its samples, one every
+// dt_s, counted as a step each.
 absl::Status CheckMracSteps(const v1::MracTuning& mrac) {
+  constexpr double kDopri5StepsPerRk4Step = 6.0 / 4.0;
   double steps = 0;
   for (const v1::WeightedScenario& ws : mrac.scenarios()) {
-    steps += (ws.duration_s() == 0 ? 5.0 : ws.duration_s()) / (ws.dt_s() == 0 ? 1e-3 : ws.dt_s());
+    const double duration = ws.duration_s() == 0 ? 5.0 : ws.duration_s();
+    const double samples = duration / (ws.dt_s() == 0 ? 1e-3 : ws.dt_s());
+    steps += ws.solver() == v1::SOLVER_RK4
+                 ? samples
+                 : samples + kDopri5StepsPerRk4Step * sim::kMaxStepsPerSecond * duration;
   }
   if (steps > kMaxStepsPerEvaluation) {
     return Invalid("mrac.scenarios",
-                   absl::StrFormat("one evaluation may integrate at most %g steps (duration_s / "
-                                   "dt_s summed over the scenarios), got %g",
-                                   kMaxStepsPerEvaluation, steps));
+                   absl::StrFormat("one evaluation may cost at most %g RK4 steps (RK4: duration_s "
+                                   "/ dt_s; dopri5: as many samples plus its step budget, %g RK4 "
+                                   "steps per simulated second), summed over the scenarios, got %g",
+                                   kMaxStepsPerEvaluation,
+                                   kDopri5StepsPerRk4Step * sim::kMaxStepsPerSecond, steps));
   }
   return absl::OkStatus();
 }

@@ -1,5 +1,8 @@
 #include "server/service/coordinator_service.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "server/jobs/job_spec.h"
@@ -14,7 +17,10 @@ namespace {
 
 constexpr uint32_t kMaxPageSize = 1000;
 constexpr size_t kMaxReplyBytes = 3 << 20;  // below gRPC's default 4 MiB receive limit
-constexpr size_t kMaxTraceRows = 100000;
+// The bytes of one TraceRow and one SolverStep in a reply (packed doubles, tags, lengths).
+constexpr size_t kTraceRowBytes = sim::kTraceColumns * sizeof(double) + 6;
+constexpr size_t kSolverStepBytes = 3 * (sizeof(double) + 1) + 2 + 2;
+constexpr size_t kMaxTraceRows = kMaxReplyBytes / kTraceRowBytes;
 constexpr size_t kMaxHistoryPoints = 1000;  // GetPath: points whose GA history one reply holds
 
 bool Final(v1::JobState state) {
@@ -26,11 +32,14 @@ grpc::Status Invalid(const std::string& message) {
   return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, message);
 }
 
-// Keeps every stride-th row of a re-simulation.
+// Keeps every stride-th sample of a re-simulation, and its solver's steps when asked, within
+// one reply.
 class RowCollector final : public sim::TraceSink {
  public:
-  RowCollector(uint32_t stride, v1::TraceGenomeResponse* response)
-      : stride_(stride), response_(response) {}
+  RowCollector(uint32_t stride, bool steps, v1::TraceGenomeResponse* response)
+      : stride_(stride), steps_(steps), response_(response) {
+    response_->set_stride(stride);
+  }
   void Record(const sim::TraceRow& row) override {
     if (count_++ % stride_ != 0 || response_->rows_size() >= static_cast<int>(kMaxTraceRows)) {
       return;
@@ -38,10 +47,29 @@ class RowCollector final : public sim::TraceSink {
     const std::array<double, sim::kTraceColumns> values = sim::TraceValues(row);
     response_->add_rows()->mutable_values()->Add(values.begin(), values.end());
   }
+  void RecordStep(const sim::SolverStep& step) override {
+    if (!steps_) return;
+    if (response_->steps_size() >= static_cast<int>(max_steps_)) {
+      response_->set_steps_truncated(true);
+      return;
+    }
+    v1::SolverStep& out = *response_->add_steps();
+    out.set_t_s(step.t);
+    out.set_h_s(step.h);
+    out.set_error(step.error);
+    out.set_accepted(step.accepted);
+  }
+  // The rows take their share of the reply first; the steps get what is left.
+  void ReserveRows(size_t rows) {
+    const size_t used = std::min(rows, kMaxTraceRows) * kTraceRowBytes;
+    max_steps_ = (kMaxReplyBytes - used) / kSolverStepBytes;
+  }
 
  private:
   uint32_t stride_;
+  bool steps_;
   uint64_t count_ = 0;
+  size_t max_steps_ = 0;
   v1::TraceGenomeResponse* response_;
 };
 
@@ -193,6 +221,7 @@ grpc::Status CoordinatorService::GetBest(grpc::ServerContext* context,
   problem.DecodeRows(response->best().genome(),
                      absl::MakeSpan(response->mutable_gains()->mutable_data(), problem.n_genes()));
   for (const ga::Gene& gene : problem.genes()) response->add_gene_names(gene.name);
+  if (job->has_verification()) *response->mutable_verification() = job->verification();
   if (job->spec().has_mrac()) {
     response->set_parameterization(job->spec().mrac().parameterization() ==
                                            v1::PARAMETERIZATION_FULL
@@ -233,9 +262,14 @@ grpc::Status CoordinatorService::TraceGenome(grpc::ServerContext* context,
   for (absl::string_view column : absl::StrSplit(sim::CsvTraceWriter::Header(), ',')) {
     response->add_columns(std::string(column));
   }
-  RowCollector rows(request->stride() == 0 ? 10 : request->stride(), response);
+  const sim::Scenario& scenario = scenarios[k].scenario;
+  const double samples = std::ceil(scenario.duration / scenario.dt - 1e-9) + 1;
+  const uint32_t fit = static_cast<uint32_t>(std::ceil(samples / kMaxTraceRows));
+  const uint32_t stride = std::max({request->stride(), 1u, fit});
+  RowCollector rows(stride, request->solver_steps(), response);
+  rows.ReserveRows(static_cast<size_t>(std::ceil(samples / stride)));
   absl::StatusOr<sim::SimResult> result =
-      sim::Simulate(mrac->model, scenarios[k].scenario, *gains, mrac->problem.options, &rows);
+      sim::Simulate(mrac->model, scenario, *gains, mrac->problem.options, &rows);
   if (!result.ok()) return ToGrpc(result.status());
   response->set_fitness(result->J);
   return grpc::Status::OK;

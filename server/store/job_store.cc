@@ -2,6 +2,7 @@
 
 #include <google/protobuf/util/time_util.h>
 
+#include <cmath>
 #include <limits>
 #include <utility>
 
@@ -24,10 +25,15 @@ constexpr int64_t kBusyTimeoutMs = 5000;
 constexpr int kDefaultPageSize = 50;
 constexpr int kMaxPageSize = 1000;
 
-// The jobs columns ReadJob reads, then the last committed generation (NULL before the first).
+// The jobs columns ReadJob reads, the last committed generation (NULL before the first), and
+// the verification of the best (NULL without one).
 constexpr absl::string_view kJobColumns =
     "SELECT id, spec, state, created_at, updated_at, reason, "
-    "(SELECT MAX(generation) FROM generations AS g WHERE g.job_id = jobs.id) FROM jobs ";
+    "(SELECT MAX(generation) FROM generations AS g WHERE g.job_id = jobs.id), "
+    "v.fitness, v.fitness_verify FROM jobs LEFT JOIN job_verifications AS v ON v.job_id = id ";
+
+// A verification is verified when its fitnesses differ by at most this fraction.
+constexpr double kVerifiedRelDiff = 0.01;
 
 // "QUEUED" for JOB_STATE_QUEUED: the jobs.state and job_events.state text.
 std::string StateText(v1::JobState state) {
@@ -48,6 +54,22 @@ absl::StatusOr<std::string> KindText(v1::JobEventKind kind) {
   }
   return std::string(absl::StripPrefix(v1::JobEventKind_Name(kind), "JOB_EVENT_KIND_"));
 }
+
+}  // namespace
+
+v1::Verification MakeVerification(double fitness, double fitness_verify) {
+  v1::Verification v;
+  v.set_fitness(fitness);
+  v.set_fitness_verify(fitness_verify);
+  const double rel = fitness == fitness_verify ? 0.0
+                                                : std::abs(fitness_verify - fitness) /
+                                                      std::abs(fitness_verify);
+  v.set_rel_diff(rel);
+  v.set_verified(rel <= kVerifiedRelDiff);
+  return v;
+}
+
+namespace {
 
 bool Final(v1::JobState state) {
   return state == v1::JOB_STATE_SUCCEEDED || state == v1::JOB_STATE_FAILED ||
@@ -128,6 +150,7 @@ enum Query : int {
   kSelectIndividuals,
   kUpsertWorker,
   kInsertAttempt,
+  kUpsertVerification,
   kQueryCount,
 };
 
@@ -193,6 +216,9 @@ struct JobStore::Statements {
         // kInsertAttempt: a late answer replaces the row of the attempt it answers.
         "INSERT OR REPLACE INTO evaluation_attempts (job_id, task_id, attempt, worker_id, "
         "started_at, finished_at, outcome) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)",
+        // kUpsertVerification
+        "INSERT OR REPLACE INTO job_verifications (job_id, fitness, fitness_verify) "
+        "VALUES (?1, ?2, ?3)",
     };
     auto statements = std::make_unique<Statements>();
     for (const std::string& text : sql) {
@@ -429,6 +455,14 @@ absl::Status JobStore::RecordWorker(const std::string& worker_id, const std::str
       .Run();
 }
 
+absl::Status JobStore::RecordVerification(int64_t job_id, double fitness, double fitness_verify) {
+  absl::MutexLock lock(&mu_);
+  if (absl::StatusOr<v1::JobState> state = StateOf(job_id); !state.ok()) return state.status();
+  Statement& upsert = (*statements_)[kUpsertVerification];
+  Statement::Scope scope(upsert);
+  return upsert.Bind(1, job_id).Bind(2, fitness).Bind(3, fitness_verify).Run();
+}
+
 absl::StatusOr<std::optional<v1::Individual>> JobStore::BestIndividual(int64_t job_id) {
   absl::MutexLock lock(&mu_);
   if (absl::StatusOr<v1::JobState> state = StateOf(job_id); !state.ok()) return state.status();
@@ -568,6 +602,7 @@ absl::StatusOr<v1::Job> JobStore::ReadJob(Statement& row) {
   SetTimestamp(row.ColumnInt64(3), job.mutable_created_at());
   SetTimestamp(row.ColumnInt64(4), job.mutable_updated_at());
   job.set_reason(row.ColumnText(5));
+  if (!row.ColumnIsNull(7)) *job.mutable_verification() = MakeVerification(row.ColumnDouble(7), row.ColumnDouble(8));
   if (job.spec().has_path()) {
     if (absl::Status status = ReadPathSummary(job); !status.ok()) return status;
   }

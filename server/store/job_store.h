@@ -21,6 +21,9 @@
 
 namespace pumatune::store {
 
+// Job.verification from the two fitnesses: their relative difference, verified within 1 %.
+v1::Verification MakeVerification(double fitness, double fitness_verify);
+
 struct JobFilter {
   v1::JobState state = v1::JOB_STATE_UNSPECIFIED;  // UNSPECIFIED: any state.
   std::string name;                                // Empty: any name; otherwise the exact name.
@@ -114,6 +117,10 @@ class JobStore {
   // The lowest-fitness individual of every committed generation (ties: earliest generation, then
   // island, then slot); nullopt before generation 0 is committed.
   absl::StatusOr<std::optional<v1::Individual>> BestIndividual(int64_t job_id);
+
+  // Stores (or replaces) the verification of a job's best: its fitness as found and at
+  // tolerances 100 times tighter. Job.verification reads it back through MakeVerification.
+  absl::Status RecordVerification(int64_t job_id, double fitness, double fitness_verify);
 
   // Nullopt before generation 0 is committed.
   absl::StatusOr<std::optional<int>> LastCommittedGeneration(int64_t job_id);

@@ -168,6 +168,13 @@ CREATE TABLE path_track (
   PRIMARY KEY (job_id, sample)
 ) WITHOUT ROWID;
 )sql",
+    R"sql(
+CREATE TABLE job_verifications (
+  job_id INTEGER PRIMARY KEY REFERENCES jobs (id),
+  fitness REAL NOT NULL,
+  fitness_verify REAL NOT NULL
+);
+)sql",
 };
 
 }  // namespace

@@ -261,6 +261,10 @@ TEST_F(PathJobTest, BadPathSpecsAndRequestsAreRefusedNamingTheField) {
       {[](v1::PathPlanning& p) { p.add_step_bound(0.1); }, "spec.path.step_bound: "},
       {[](v1::PathPlanning& p) { p.set_points(20000); }, "spec.path.points: "},
       {[](v1::PathPlanning& p) { p.set_model("puma"); }, "spec.path.model: "},
+      {[](v1::PathPlanning& p) { p.set_rtol(0); }, "spec.path.rtol: "},
+      {[](v1::PathPlanning& p) { p.set_atol(-1); }, "spec.path.atol: "},
+      {[](v1::PathPlanning& p) { p.set_max_step_s(1e6); }, "spec.path.max_step_s: "},
+      {[](v1::PathPlanning& p) { p.set_solver(static_cast<v1::Solver>(9)); }, "spec.path.solver: "},
       {[](v1::PathPlanning& p) { p.add_gains(1); }, "spec.path.gains: "},
       {[](v1::PathPlanning& p) { p.set_gains_from_job(99); }, "spec.path.gains_from_job: "},
       {[](v1::PathPlanning& p) {

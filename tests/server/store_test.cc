@@ -526,8 +526,8 @@ TEST_F(StoreTest, AFileOfSchemaOneGainsThePathTablesAndKeepsItsEvents) {
     // Back to version 1: no path tables.
     absl::StatusOr<sqlite::Database> db = sqlite::Database::Open(path_);
     ASSERT_TRUE(db.ok());
-    ASSERT_TRUE(db->Exec("DROP TABLE path_track; DROP TABLE path_tracking; "
-                         "DROP TABLE path_generations; "
+    ASSERT_TRUE(db->Exec("DROP TABLE job_verifications; DROP TABLE path_track; "
+                         "DROP TABLE path_tracking; DROP TABLE path_generations; "
                          "DROP TABLE path_waypoints; PRAGMA user_version = 1")
                     .ok());
   }
@@ -540,6 +540,48 @@ TEST_F(StoreTest, AFileOfSchemaOneGainsThePathTablesAndKeepsItsEvents) {
   EXPECT_EQ(event.seq(), 3u);  // QUEUED and RUNNING were kept
   const int64_t path = *store->CreateJob(PathSpec(1));
   EXPECT_TRUE(store->CommitWaypoint(path, MakeWaypoint(0, 0, true), {}, {}).ok());
+}
+
+TEST_F(StoreTest, AVerificationIsStoredWithItsJobAndSurvivesAnUpgradeFromSchemaTwo) {
+  int64_t id = 0;
+  {
+    std::unique_ptr<JobStore> store = OpenStore();
+    ASSERT_NE(store, nullptr);
+    id = *store->CreateJob(Spec("verified", 1));
+    EXPECT_FALSE(store->GetJob(id)->has_verification());
+    ASSERT_TRUE(store->RecordVerification(id, 2.0e-4, 2.01e-4).ok());
+    const v1::Verification v = store->GetJob(id)->verification();
+    EXPECT_EQ(v.fitness(), 2.0e-4);
+    EXPECT_EQ(v.fitness_verify(), 2.01e-4);
+    EXPECT_NEAR(v.rel_diff(), 0.01 / 2.01, 1e-12);
+    EXPECT_TRUE(v.verified());
+    // Replaced, not duplicated; and listed jobs carry it too.
+    ASSERT_TRUE(store->RecordVerification(id, 2.0e-4, 3.0e-4).ok());
+    absl::StatusOr<JobPage> page = store->ListJobs({}, {});
+    ASSERT_TRUE(page.ok());
+    ASSERT_EQ(page->jobs.size(), 1u);
+    EXPECT_FALSE(page->jobs[0].verification().verified());
+    EXPECT_EQ(store->RecordVerification(id + 1, 1, 1).code(), absl::StatusCode::kNotFound);
+  }
+  {
+    // Back to version 2: no verification table.
+    absl::StatusOr<sqlite::Database> db = sqlite::Database::Open(path_);
+    ASSERT_TRUE(db.ok());
+    ASSERT_TRUE(db->Exec("DROP TABLE job_verifications; PRAGMA user_version = 2").ok());
+  }
+  std::unique_ptr<JobStore> store = OpenStore();
+  ASSERT_NE(store, nullptr);
+  EXPECT_EQ(store->Settings()->user_version, kSchemaVersion);
+  EXPECT_FALSE(store->GetJob(id)->has_verification());
+  ASSERT_TRUE(store->RecordVerification(id, 1.0, 1.0).ok());
+  EXPECT_EQ(store->GetJob(id)->verification().rel_diff(), 0.0);
+}
+
+TEST(MakeVerificationTest, VerifiedMeansWithinOnePercent) {
+  EXPECT_TRUE(MakeVerification(1.0, 1.0).verified());
+  EXPECT_TRUE(MakeVerification(0.995, 1.0).verified());
+  EXPECT_FALSE(MakeVerification(0.98, 1.0).verified());
+  EXPECT_FALSE(MakeVerification(1.5e6, 1.5e-3).verified());
 }
 
 }  // namespace
