@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "absl/strings/str_split.h"
 #include "nlohmann/json.hpp"
 #include "tests/client/subprocess.h"
 
@@ -135,6 +136,46 @@ TEST(SimulateCommand, HandTunedGainsOnTheStep) {
   EXPECT_EQ(out["diagnostics"]["diverged"], false);
   EXPECT_EQ(out["diagnostics"]["rms_error"].size(), 6u);
   EXPECT_DOUBLE_EQ(out["diagnostics"]["t_stop"].get<double>(), 5.0);
+}
+
+TEST(SimulateCommand, BothSolversPrintTheirSteps) {
+  const nlohmann::json dopri5 =
+      PumatuneJson({"simulate", "--gains", kHandTuned, "--scenario", "step", "--json"});
+  EXPECT_EQ(dopri5["solver"], "dopri5");
+  EXPECT_GT(dopri5["steps_accepted"].get<long>(), 100);
+  EXPECT_LT(dopri5["steps_accepted"].get<long>(), 5000);  // longer steps than RK4's 1 ms here
+  EXPECT_GE(dopri5["steps_rejected"].get<long>(), 0);
+  EXPECT_GT(dopri5["min_step_s"].get<double>(), 0);
+  const nlohmann::json rk4 = PumatuneJson(
+      {"simulate", "--gains", kHandTuned, "--solver", "rk4", "--dt", "5e-4", "--json"});
+  EXPECT_EQ(rk4["solver"], "rk4");
+  EXPECT_EQ(rk4["steps_accepted"], 10000);
+  EXPECT_EQ(rk4["steps_rejected"], 0);
+  EXPECT_DOUBLE_EQ(rk4["min_step_s"].get<double>(), 5e-4);
+  EXPECT_NEAR(rk4["J"].get<double>(), dopri5["J"].get<double>(), 1e-6 * dopri5["J"].get<double>());
+  const nlohmann::json tight = PumatuneJson(
+      {"simulate", "--gains", kHandTuned, "--rtol", "1e-11", "--atol", "1e-13", "--json"});
+  EXPECT_GT(tight["steps_accepted"].get<long>(), dopri5["steps_accepted"].get<long>());
+}
+
+TEST(SimulateCommand, StepsFileHasEveryStepTheSolverTried) {
+  const std::string steps = TempPath("steps.csv");
+  const nlohmann::json out = PumatuneJson({"simulate", "--gains", kHandTuned, "--scenario",
+                                           "disturbance", "--steps", steps, "--json"});
+  const std::vector<std::string> lines = Lines(steps);
+  ASSERT_EQ(lines[0], "t_s,h_s,error,accepted");
+  long accepted = 0, rejected = 0;
+  bool at_load = false;
+  for (size_t k = 1; k < lines.size(); ++k) {
+    const std::vector<std::string> cells = absl::StrSplit(lines[k], ',');
+    ASSERT_EQ(cells.size(), 4u) << lines[k];
+    (cells[3] == "1" ? accepted : rejected) += 1;
+    // A step starts exactly at the load's start: 2.6 s is a break point.
+    if (cells[3] == "1" && std::stod(cells[0]) == 2.6) at_load = true;
+  }
+  EXPECT_EQ(accepted, out["steps_accepted"].get<long>());
+  EXPECT_EQ(rejected, out["steps_rejected"].get<long>());
+  EXPECT_TRUE(at_load);
 }
 
 TEST(SimulateCommand, TraceHasTheHeaderAndOneRowPerStep) {
@@ -283,6 +324,27 @@ INSTANTIATE_TEST_SUITE_P(
                  {"model", "fk", "--q", kZero, "--qd", kZero},
                  "The following arguments were not expected"},
         BadInput{"NoCommand", {}, "A subcommand is required"},
+        BadInput{"UnknownSolver",
+                 {"simulate", "--gains", kHandTuned, "--solver", "ode45"},
+                 "--solver: unknown solver 'ode45'; expected dopri5 or rk4"},
+        BadInput{"ZeroRtol",
+                 {"simulate", "--gains", kHandTuned, "--rtol", "0"},
+                 "--rtol: must be in [1e-14, 0.1], got 0"},
+        BadInput{"AbsurdRtol",
+                 {"simulate", "--gains", kHandTuned, "--rtol", "1e-16"},
+                 "--rtol: must be in [1e-14, 0.1], got 1e-16"},
+        BadInput{"NegativeAtol",
+                 {"simulate", "--gains", kHandTuned, "--atol", "-1"},
+                 "--atol: must be in (0, 1], got -1"},
+        BadInput{"MaxStepOverDuration",
+                 {"simulate", "--gains", kHandTuned, "--max-step", "10"},
+                 "--max-step: must be in [0, 5] s"},
+        BadInput{"RtolWithRk4",
+                 {"simulate", "--gains", kHandTuned, "--solver", "rk4", "--rtol", "1e-6"},
+                 "--rtol: for --solver dopri5 only"},
+        BadInput{"TinyDt",
+                 {"simulate", "--gains", kHandTuned, "--dt", "1e-9"},
+                 "--dt: must be in [1e-05, 0.01] s, got 1e-09"},
         BadInput{"UnwritableTrace",
                  {"simulate", "--gains", kHandTuned, "--trace", "/nonexistent/trace.csv"},
                  "trace: cannot write '/nonexistent/trace.csv'"}),
