@@ -240,7 +240,8 @@ bool Simulator::StepDopri5(TraceSink* trace) {
     SaturationModes next_modes = modes_;
     double t_edge = t0 + h;
     const bool edge = loop_.limited() && FindSaturationEdge(t0, t0 + h, t_edge, next_modes);
-    if (edge && t_edge < t0 + h) {
+    const bool cut = edge && t_edge < t0 + h;
+    if (cut) {
       h = t_edge - t0;
       err = dopri_.Trial(rhs, h, atol_, rtol);
       if (err > 1) {
@@ -253,7 +254,7 @@ bool Simulator::StepDopri5(TraceSink* trace) {
     if (trace != nullptr) trace->RecordStep({t0, h, err, true});
     dopri_.Accept();
     ++stats_.steps_accepted;
-    const bool at_end = to_end && !edge;
+    const bool at_end = to_end && !cut;
     const double t1 = at_end ? t_end : dopri_.t();
     if (Diverged(dopri_.x())) {
       Stop(t1, false, true);
