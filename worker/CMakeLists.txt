@@ -41,16 +41,18 @@ target_link_libraries(pumatune_control PUBLIC pumatune_robot)
 target_link_libraries(pumatune_sim PUBLIC pumatune_control pumatune_robot)
 target_link_libraries(pumatune_path PUBLIC pumatune_sim)
 
-# The worker service: problems from their ProblemSpec and their evaluation (no gRPC), and the
-# client of the coordinator's WorkerPool.
+# The problems: each built from its ProblemSpec and evaluated, with the proto-to-domain mappings
+# (protobuf, no gRPC). The coordinator and the CLI use them as the worker does.
+add_library(pumatune_problems
+  problems/benchmark.cc
+  problems/mrac_problem.cc
+  problems/path_point_problem.cc
+  problems/problem_registry.cc)
+target_include_directories(pumatune_problems PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(pumatune_problems PUBLIC pumatune_sim pumatune_path pumatune_proto)
+
+# The worker service: the gRPC client of the coordinator's WorkerPool.
 add_library(pumatune_worker_service
-  service/benchmark.cc
-  service/mrac_problem.cc
-  service/path_point_problem.cc
-  service/problem_registry.cc)
-target_include_directories(pumatune_worker_service PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(pumatune_worker_service PUBLIC pumatune_sim pumatune_path pumatune_proto)
-target_sources(pumatune_worker_service PRIVATE
   service/backoff.cc
   service/task_pool.cc
   service/worker_options.cc
@@ -59,7 +61,8 @@ target_sources(pumatune_worker_service PRIVATE
   service/session.cc
   service/worker_client.cc
   service/run_worker.cc)
-target_link_libraries(pumatune_worker_service PUBLIC gRPC::grpc++ CLI11::CLI11)
+target_include_directories(pumatune_worker_service PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(pumatune_worker_service PUBLIC pumatune_problems gRPC::grpc++ CLI11::CLI11)
 target_compile_definitions(pumatune_worker_service PRIVATE PUMATUNE_VERSION="${PROJECT_VERSION}")
 add_executable(pumatune-worker service/main.cc)
 target_link_libraries(pumatune-worker PRIVATE pumatune_worker_service)

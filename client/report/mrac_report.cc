@@ -8,7 +8,7 @@
 #include "absl/strings/str_join.h"
 #include "client/best_gains.h"
 #include "client/text_table.h"
-#include "worker/service/mrac_problem.h"
+#include "worker/problems/mrac_problem.h"
 
 namespace pumatune::cli::report {
 namespace {
@@ -90,7 +90,7 @@ std::string DiagnosticsDat(const std::vector<const Run*>& runs) {
 absl::StatusOr<MracReport> WriteMracData(const Connection& connection, const MracJob& in,
                                          bool local, const std::string& dir) {
   const int64_t id = in.job.id();
-  absl::StatusOr<worker::MracProblem> mrac = worker::MracProblemFromProto(in.job.spec().mrac());
+  absl::StatusOr<problems::MracProblem> mrac = problems::MracProblemFromProto(in.job.spec().mrac());
   if (!mrac.ok()) return mrac.status();
   const absl::StatusOr<BestGains> best = BestGainsOf(id, in.best);
   if (!best.ok()) return best.status();

@@ -3,4 +3,4 @@ add_library(pumatune_jobs job_spec.cc path_spec.cc engine_state.cc event_hub.cc 
   path_job.cc verification.cc)
 target_include_directories(pumatune_jobs PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pumatune_jobs PUBLIC pumatune_ga pumatune_pool pumatune_store
-                      pumatune_worker_service pumatune_path pumatune_path_planner pumatune_proto)
+                      pumatune_problems pumatune_path pumatune_path_planner pumatune_proto)

@@ -8,8 +8,8 @@
 #include "server/path/point_planner.h"
 #include "worker/control/gains.h"
 #include "worker/sim/simulator.h"
-#include "worker/service/mrac_problem.h"
-#include "worker/service/problem_registry.h"
+#include "worker/problems/mrac_problem.h"
+#include "worker/problems/problem_registry.h"
 
 namespace pumatune::server {
 namespace {
@@ -283,7 +283,7 @@ absl::StatusOr<CompiledJob> CompileJob(const v1::JobSpec& spec) {
   switch (spec.problem_case()) {
     case v1::JobSpec::kMrac: {
       if (absl::Status sizes = CheckMracSizes(spec.mrac()); !sizes.ok()) return sizes;
-      if (absl::StatusOr<worker::MracProblem> mrac = worker::MracProblemFromProto(spec.mrac());
+      if (absl::StatusOr<problems::MracProblem> mrac = problems::MracProblemFromProto(spec.mrac());
           !mrac.ok()) {
         return absl::InvalidArgumentError(absl::StrCat("spec.", mrac.status().message()));
       }
@@ -296,8 +296,8 @@ absl::StatusOr<CompiledJob> CompileJob(const v1::JobSpec& spec) {
     case v1::JobSpec::kBenchmark: {
       genes = BenchmarkGenes(spec.benchmark());
       *worker_problem.mutable_benchmark() = spec.benchmark();
-      if (absl::StatusOr<std::shared_ptr<const worker::Problem>> built =
-              worker::BuildProblem(worker_problem);
+      if (absl::StatusOr<std::shared_ptr<const problems::Problem>> built =
+              problems::BuildProblem(worker_problem);
           !built.ok()) {
         return absl::InvalidArgumentError(absl::StrCat("spec.", built.status().message()));
       }

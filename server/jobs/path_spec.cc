@@ -7,7 +7,7 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "worker/path/shapes.h"
-#include "worker/service/mrac_problem.h"
+#include "worker/problems/mrac_problem.h"
 #include "worker/robot/kinematics.h"
 #include "worker/robot/puma560.h"
 
@@ -137,10 +137,10 @@ absl::Status TrackingFromProto(const v1::PathPlanning& path, int n_points,
   const double duration = out.mode == path::TrackingMode::kStepwise
                               ? n_points * out.hold
                               : n_points * out.segment_time + out.hold;
-  absl::StatusOr<sim::SolverOptions> solver = worker::SolverFromProto(path);
+  absl::StatusOr<sim::SolverOptions> solver = problems::SolverFromProto(path);
   if (!solver.ok()) return absl::InvalidArgumentError(absl::StrCat("spec.path.", solver.status().message()));
   out.solver = *solver;
-  if (absl::Status s = worker::ValidateSolverAs(out.solver, duration, "spec.path."); !s.ok()) {
+  if (absl::Status s = problems::ValidateSolverAs(out.solver, duration, "spec.path."); !s.ok()) {
     return s;
   }
   if (duration / out.dt > kMaxTrackingSteps) {

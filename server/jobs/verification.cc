@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "worker/service/mrac_problem.h"
+#include "worker/problems/mrac_problem.h"
 #include "worker/sim/scenario.h"
 #include "worker/sim/tuning.h"
 
@@ -30,8 +30,8 @@ v1::MracTuning TightenedTolerances(const v1::MracTuning& mrac) {
 
 absl::StatusOr<double> VerifyFitness(const v1::MracTuning& mrac,
                                      const std::vector<double>& genome) {
-  absl::StatusOr<worker::MracProblem> problem =
-      worker::MracProblemFromProto(TightenedTolerances(mrac));
+  absl::StatusOr<problems::MracProblem> problem =
+      problems::MracProblemFromProto(TightenedTolerances(mrac));
   if (!problem.ok()) return problem.status();
   absl::StatusOr<sim::TuningEvaluation> evaluation =
       sim::Evaluate(problem->problem, problem->model, genome);

@@ -8,7 +8,7 @@
 #include "server/jobs/job_spec.h"
 #include "server/service/status.h"
 #include "worker/control/gains.h"
-#include "worker/service/mrac_problem.h"
+#include "worker/problems/mrac_problem.h"
 #include "worker/sim/simulator.h"
 #include "worker/sim/trace.h"
 
@@ -238,7 +238,7 @@ grpc::Status CoordinatorService::TraceGenome(grpc::ServerContext* context,
   absl::StatusOr<v1::Job> job = jobs_->store()->GetJob(request->job_id());
   if (!job.ok()) return ToGrpc(job.status());
   if (!job->spec().has_mrac()) return Invalid("job_id: TraceGenome needs an MRAC tuning job");
-  absl::StatusOr<worker::MracProblem> mrac = worker::MracProblemFromProto(job->spec().mrac());
+  absl::StatusOr<problems::MracProblem> mrac = problems::MracProblemFromProto(job->spec().mrac());
   if (!mrac.ok()) return ToGrpc(mrac.status());
   std::vector<double> genome(request->genome().begin(), request->genome().end());
   if (genome.empty()) {

@@ -11,7 +11,7 @@ pumatune_add_test(client_jobs_test
 
 pumatune_add_test(client_cli_test
   SOURCES cli_test.cc subprocess.cc
-  LIBS nlohmann_json::nlohmann_json
+  LIBS nlohmann_json::nlohmann_json absl::strings
   LABELS cli)
 target_include_directories(client_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(client_cli_test PRIVATE

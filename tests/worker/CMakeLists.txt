@@ -12,8 +12,8 @@ target_compile_definitions(pumatune_worker_no_malloc PUBLIC EIGEN_RUNTIME_NO_MAL
 target_compile_options(pumatune_worker_no_malloc PUBLIC -UNDEBUG)
 pumatune_add_test(no_malloc_test SOURCES no_malloc_test.cc LIBS pumatune_worker_no_malloc)
 pumatune_add_test(tuning_test SOURCES tuning_test.cc LIBS pumatune_sim)
-pumatune_add_test(service_problem_registry_test SOURCES service_problem_registry_test.cc
-                  LIBS pumatune_worker_service)
+pumatune_add_test(problem_registry_test SOURCES problems/problem_registry_test.cc
+                  LIBS pumatune_problems)
 pumatune_add_test(service_flags_test SOURCES service_flags_test.cc LABELS cli)
 target_compile_definitions(service_flags_test PRIVATE
   PUMATUNE_WORKER_BINARY="$<TARGET_FILE:pumatune-worker>")

@@ -10,7 +10,7 @@
 #include "absl/strings/str_cat.h"
 #include "grpcpp/client_context.h"
 #include "worker/service/log.h"
-#include "worker/service/problem_registry.h"
+#include "worker/problems/problem_registry.h"
 
 namespace pumatune::worker {
 namespace {
@@ -28,7 +28,7 @@ constexpr Seconds kCloseGrace{2.0};
 struct Session::State {
   grpc::ClientContext context;
   std::unique_ptr<grpc::ClientReaderWriter<v1::WorkerMessage, v1::CoordinatorMessage>> stream;
-  ProblemRegistry registry;
+  problems::ProblemRegistry registry;
 
   std::mutex mutex;
   std::condition_variable changed;

@@ -1,4 +1,4 @@
-#include "worker/service/path_point_problem.h"
+#include "worker/problems/path_point_problem.h"
 
 #include <string>
 #include <utility>
@@ -7,7 +7,7 @@
 #include "absl/strings/str_join.h"
 #include "worker/robot/puma560.h"
 
-namespace pumatune::worker {
+namespace pumatune::problems {
 namespace {
 
 absl::Status FieldError(absl::string_view field, absl::string_view reason) {
@@ -52,4 +52,4 @@ absl::StatusOr<PathPoint> PathPointProblemFromProto(const v1::PathPointProblem& 
   return PathPoint{problem, *std::move(model)};
 }
 
-}  // namespace pumatune::worker
+}  // namespace pumatune::problems

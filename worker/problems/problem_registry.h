@@ -14,7 +14,7 @@
 #include "absl/types/span.h"
 #include "pumatune/v1/worker.pb.h"
 
-namespace pumatune::worker {
+namespace pumatune::problems {
 
 struct Evaluation {
   double fitness = 0;
@@ -56,4 +56,4 @@ class ProblemRegistry {
   std::map<std::string, absl::StatusOr<std::shared_ptr<const Problem>>> problems_;
 };
 
-}  // namespace pumatune::worker
+}  // namespace pumatune::problems

@@ -9,7 +9,7 @@
 #include "worker/robot/model.h"
 #include "worker/sim/tuning.h"
 
-namespace pumatune::worker {
+namespace pumatune::problems {
 
 struct MracProblem {
   sim::TuningProblem problem;  // passed sim::ValidateTuningProblem
@@ -50,4 +50,4 @@ absl::StatusOr<sim::SolverOptions> SolverFromProto(const Message& m) {
 absl::Status ValidateSolverAs(const sim::SolverOptions& solver, double duration,
                               absl::string_view prefix);
 
-}  // namespace pumatune::worker
+}  // namespace pumatune::problems

@@ -1,4 +1,4 @@
-#include "worker/service/mrac_problem.h"
+#include "worker/problems/mrac_problem.h"
 
 #include <array>
 #include <cmath>
@@ -16,7 +16,7 @@
 #include "worker/robot/puma560.h"
 #include "worker/sim/trajectory.h"
 
-namespace pumatune::worker {
+namespace pumatune::problems {
 namespace {
 
 // Defaults of WeightedScenario fields left at 0 (job.proto).
@@ -224,4 +224,4 @@ absl::StatusOr<MracProblem> MracProblemFromProto(const v1::MracTuning& mrac) {
   return MracProblem{std::move(problem), *std::move(model)};
 }
 
-}  // namespace pumatune::worker
+}  // namespace pumatune::problems

@@ -7,7 +7,7 @@
 #include "worker/path/point_fitness.h"
 #include "worker/robot/model.h"
 
-namespace pumatune::worker {
+namespace pumatune::problems {
 
 struct PathPoint {
   path::PointProblem problem;  // passed path::ValidatePointProblem
@@ -19,4 +19,4 @@ struct PathPoint {
 // below the spec, e.g. "path_point.tolerance_m: must be > 0, got 0".
 absl::StatusOr<PathPoint> PathPointProblemFromProto(const v1::PathPointProblem& point);
 
-}  // namespace pumatune::worker
+}  // namespace pumatune::problems

@@ -18,12 +18,12 @@
 #include "worker/robot/dynamics.h"
 #include "worker/robot/kinematics.h"
 #include "worker/robot/puma560.h"
-#include "worker/service/benchmark.h"
-#include "worker/service/mrac_problem.h"
-#include "worker/service/path_point_problem.h"
-#include "worker/service/problem_registry.h"
+#include "worker/problems/benchmark.h"
+#include "worker/problems/mrac_problem.h"
+#include "worker/problems/path_point_problem.h"
+#include "worker/problems/problem_registry.h"
 
-namespace pumatune::worker {
+namespace pumatune::problems {
 namespace {
 
 // Hand-tuned diagonal gains with adaptation on, as in tuning_test.
@@ -364,4 +364,4 @@ TEST(ProblemRegistryTest, AForgottenProblemIsUnknown) {
 }
 
 }  // namespace
-}  // namespace pumatune::worker
+}  // namespace pumatune::problems

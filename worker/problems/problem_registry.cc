@@ -1,4 +1,4 @@
-#include "worker/service/problem_registry.h"
+#include "worker/problems/problem_registry.h"
 
 #include <chrono>
 #include <cmath>
@@ -6,11 +6,11 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
-#include "worker/service/benchmark.h"
-#include "worker/service/mrac_problem.h"
-#include "worker/service/path_point_problem.h"
+#include "worker/problems/benchmark.h"
+#include "worker/problems/mrac_problem.h"
+#include "worker/problems/path_point_problem.h"
 
-namespace pumatune::worker {
+namespace pumatune::problems {
 namespace {
 
 constexpr uint32_t kDefaultDimension = 10;  // BenchmarkProblem.dimension 0 (job.proto)
@@ -162,4 +162,4 @@ v1::Result ProblemRegistry::Evaluate(const v1::Task& task) const {
   return result;
 }
 
-}  // namespace pumatune::worker
+}  // namespace pumatune::problems

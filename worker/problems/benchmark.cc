@@ -1,9 +1,9 @@
-#include "worker/service/benchmark.h"
+#include "worker/problems/benchmark.h"
 
 #include <cmath>
 #include <numbers>
 
-namespace pumatune::worker {
+namespace pumatune::problems {
 
 double Rastrigin(absl::Span<const double> x) {
   double f = 10.0 * static_cast<double>(x.size());
@@ -17,4 +17,4 @@ double Sphere(absl::Span<const double> x) {
   return f;
 }
 
-}  // namespace pumatune::worker
+}  // namespace pumatune::problems

@@ -4,7 +4,7 @@
 
 #include "absl/types/span.h"
 
-namespace pumatune::worker {
+namespace pumatune::problems {
 
 // Rastrigin: f(x) = 10 n + Σ_i (x_i² − 10 cos(2π x_i)).
 double Rastrigin(absl::Span<const double> x);
@@ -12,4 +12,4 @@ double Rastrigin(absl::Span<const double> x);
 // Sphere: f(x) = Σ_i x_i².
 double Sphere(absl::Span<const double> x);
 
-}  // namespace pumatune::worker
+}  // namespace pumatune::problems
