@@ -1,27 +1,5 @@
 # The pumatune command-line client: a library of commands and shared pieces, and a thin main.
 
-# grpc.health.v1, which the installed gRPC does not ship, generated as pumatune_health_proto.
-# Include as "grpc/health/v1/health.grpc.pb.h".
-set(health_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)
-set(health_stem ${health_dir}/grpc/health/v1/health)
-file(MAKE_DIRECTORY ${health_dir})
-add_custom_command(
-  OUTPUT ${health_stem}.pb.cc ${health_stem}.pb.h ${health_stem}.grpc.pb.cc ${health_stem}.grpc.pb.h
-  COMMAND protobuf::protoc
-  ARGS --proto_path=${CMAKE_CURRENT_SOURCE_DIR}/proto
-       --cpp_out=${health_dir}
-       --grpc_out=${health_dir}
-       --plugin=protoc-gen-grpc=$<TARGET_FILE:gRPC::grpc_cpp_plugin>
-       ${CMAKE_CURRENT_SOURCE_DIR}/proto/grpc/health/v1/health.proto
-  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/proto/grpc/health/v1/health.proto protobuf::protoc
-          gRPC::grpc_cpp_plugin
-  COMMENT "protoc grpc/health/v1/health.proto"
-  VERBATIM)
-add_library(pumatune_health_proto ${health_stem}.pb.cc ${health_stem}.grpc.pb.cc)
-target_include_directories(pumatune_health_proto PUBLIC ${health_dir})
-target_link_libraries(pumatune_health_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
-target_compile_options(pumatune_health_proto PRIVATE -w)  # generated code
-
 add_library(pumatune_cli
   cli.cc
   vector_arg.cc

@@ -40,3 +40,26 @@ target_include_directories(pumatune_proto PUBLIC ${generated_dir})
 target_link_libraries(pumatune_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
 # Generated code is not ours to warn about.
 target_compile_options(pumatune_proto PRIVATE -w)
+
+# grpc.health.v1, which the installed gRPC does not ship (third_party/, the gRPC Authors' file
+# under its Apache 2.0 licence), generated as pumatune_health_proto. Include as
+# "grpc/health/v1/health.grpc.pb.h".
+set(health_dir ${CMAKE_CURRENT_BINARY_DIR}/generated_third_party)
+set(health_stem ${health_dir}/grpc/health/v1/health)
+set(health_proto ${CMAKE_CURRENT_SOURCE_DIR}/third_party/grpc/health/v1/health.proto)
+file(MAKE_DIRECTORY ${health_dir})
+add_custom_command(
+  OUTPUT ${health_stem}.pb.cc ${health_stem}.pb.h ${health_stem}.grpc.pb.cc ${health_stem}.grpc.pb.h
+  COMMAND protobuf::protoc
+  ARGS --proto_path=${CMAKE_CURRENT_SOURCE_DIR}/third_party
+       --cpp_out=${health_dir}
+       --grpc_out=${health_dir}
+       --plugin=protoc-gen-grpc=$<TARGET_FILE:gRPC::grpc_cpp_plugin>
+       ${health_proto}
+  DEPENDS ${health_proto} protobuf::protoc gRPC::grpc_cpp_plugin
+  COMMENT "protoc grpc/health/v1/health.proto"
+  VERBATIM)
+add_library(pumatune_health_proto ${health_stem}.pb.cc ${health_stem}.grpc.pb.cc)
+target_include_directories(pumatune_health_proto PUBLIC ${health_dir})
+target_link_libraries(pumatune_health_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
+target_compile_options(pumatune_health_proto PRIVATE -w)  # generated code

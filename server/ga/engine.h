@@ -1,5 +1,4 @@
-#ifndef PUMATUNE_SERVER_GA_ENGINE_H_
-#define PUMATUNE_SERVER_GA_ENGINE_H_
+#pragma once
 
 #include <cstdint>
 #include <functional>
@@ -92,5 +91,3 @@ class Engine {
 };
 
 }  // namespace pumatune::ga
-
-#endif  // PUMATUNE_SERVER_GA_ENGINE_H_

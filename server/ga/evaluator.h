@@ -1,5 +1,4 @@
-#ifndef PUMATUNE_SERVER_GA_EVALUATOR_H_
-#define PUMATUNE_SERVER_GA_EVALUATOR_H_
+#pragma once
 
 #include <vector>
 
@@ -29,5 +28,3 @@ class BatchEvaluator {
 };
 
 }  // namespace pumatune::ga
-
-#endif  // PUMATUNE_SERVER_GA_EVALUATOR_H_

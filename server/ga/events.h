@@ -1,5 +1,4 @@
-#ifndef PUMATUNE_SERVER_GA_EVENTS_H_
-#define PUMATUNE_SERVER_GA_EVENTS_H_
+#pragma once
 
 #include <cstdint>
 #include <functional>
@@ -39,5 +38,3 @@ struct GenerationEvent {
 using Observer = std::function<void(const GenerationEvent& event, const State& state)>;
 
 }  // namespace pumatune::ga
-
-#endif  // PUMATUNE_SERVER_GA_EVENTS_H_

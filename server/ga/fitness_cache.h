@@ -1,5 +1,4 @@
-#ifndef PUMATUNE_SERVER_GA_FITNESS_CACHE_H_
-#define PUMATUNE_SERVER_GA_FITNESS_CACHE_H_
+#pragma once
 
 #include <cstddef>
 #include <string>
@@ -32,5 +31,3 @@ class FitnessCache {
 };
 
 }  // namespace pumatune::ga
-
-#endif  // PUMATUNE_SERVER_GA_FITNESS_CACHE_H_

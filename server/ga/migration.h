@@ -1,5 +1,4 @@
-#ifndef PUMATUNE_SERVER_GA_MIGRATION_H_
-#define PUMATUNE_SERVER_GA_MIGRATION_H_
+#pragma once
 
 #include <vector>
 
@@ -19,5 +18,3 @@ std::vector<Migration> Migrate(const MigrationOptions& options, int generation, 
                                std::vector<IslandState>& islands);
 
 }  // namespace pumatune::ga
-
-#endif  // PUMATUNE_SERVER_GA_MIGRATION_H_

@@ -1,5 +1,4 @@
-#ifndef PUMATUNE_SERVER_GA_MIGRATION_RECORD_H_
-#define PUMATUNE_SERVER_GA_MIGRATION_RECORD_H_
+#pragma once
 
 #include <cstdint>
 
@@ -18,5 +17,3 @@ struct Migration {
 };
 
 }  // namespace pumatune::ga
-
-#endif  // PUMATUNE_SERVER_GA_MIGRATION_RECORD_H_

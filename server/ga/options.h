@@ -1,5 +1,4 @@
-#ifndef PUMATUNE_SERVER_GA_OPTIONS_H_
-#define PUMATUNE_SERVER_GA_OPTIONS_H_
+#pragma once
 
 #include <cstdint>
 #include <limits>
@@ -67,5 +66,3 @@ struct Options {
 Options PaperPreset();
 
 }  // namespace pumatune::ga
-
-#endif  // PUMATUNE_SERVER_GA_OPTIONS_H_

@@ -1,5 +1,4 @@
-#ifndef PUMATUNE_SERVER_GA_PROBLEM_H_
-#define PUMATUNE_SERVER_GA_PROBLEM_H_
+#pragma once
 
 #include <string>
 #include <vector>
@@ -49,5 +48,3 @@ class Problem {
 };
 
 }  // namespace pumatune::ga
-
-#endif  // PUMATUNE_SERVER_GA_PROBLEM_H_

@@ -1,5 +1,4 @@
-#ifndef PUMATUNE_SERVER_GA_RANDOM_H_
-#define PUMATUNE_SERVER_GA_RANDOM_H_
+#pragma once
 
 #include <cstdint>
 
@@ -42,5 +41,3 @@ class Stream {
 void Shuffle(absl::Span<int> values, Stream& stream);
 
 }  // namespace pumatune::ga
-
-#endif  // PUMATUNE_SERVER_GA_RANDOM_H_

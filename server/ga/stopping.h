@@ -1,5 +1,4 @@
-#ifndef PUMATUNE_SERVER_GA_STOPPING_H_
-#define PUMATUNE_SERVER_GA_STOPPING_H_
+#pragma once
 
 #include <optional>
 #include <string_view>
@@ -33,5 +32,3 @@ std::optional<StopReason> CheckStop(const StoppingOptions& options, const State&
                                     bool cancelled);
 
 }  // namespace pumatune::ga
-
-#endif  // PUMATUNE_SERVER_GA_STOPPING_H_

@@ -1,5 +1,4 @@
-#ifndef PUMATUNE_SERVER_GA_THREAD_POOL_EVALUATOR_H_
-#define PUMATUNE_SERVER_GA_THREAD_POOL_EVALUATOR_H_
+#pragma once
 
 #include <functional>
 
@@ -32,5 +31,3 @@ class ThreadPoolEvaluator : public BatchEvaluator {
 };
 
 }  // namespace pumatune::ga
-
-#endif  // PUMATUNE_SERVER_GA_THREAD_POOL_EVALUATOR_H_

@@ -2,8 +2,7 @@
 // joint angles, with the fitness f of worker/path/point_fitness.h computed by whatever
 // ga::BatchEvaluator the caller gives (a thread pool in process, the worker pool remotely).
 // Units: rad.
-#ifndef PUMATUNE_SERVER_PATH_POINT_PLANNER_H_
-#define PUMATUNE_SERVER_PATH_POINT_PLANNER_H_
+#pragma once
 
 #include <array>
 #include <cstdint>
@@ -70,5 +69,3 @@ inline constexpr int kSeedNeighbours = 3;
 inline constexpr std::array<double, 3> kSeedScales = {1e-1, 1e-2, 1e-3};
 
 }  // namespace pumatune::path
-
-#endif  // PUMATUNE_SERVER_PATH_POINT_PLANNER_H_

@@ -1,5 +1,4 @@
-#ifndef PUMATUNE_SERVER_STORE_DOUBLES_BLOB_H_
-#define PUMATUNE_SERVER_STORE_DOUBLES_BLOB_H_
+#pragma once
 
 #include <string>
 #include <vector>
@@ -18,5 +17,3 @@ std::string EncodeDoubles(absl::Span<const double> values);
 absl::StatusOr<std::vector<double>> DecodeDoubles(absl::string_view blob);
 
 }  // namespace pumatune::store
-
-#endif  // PUMATUNE_SERVER_STORE_DOUBLES_BLOB_H_

@@ -1,5 +1,4 @@
-#ifndef PUMATUNE_SERVER_STORE_JOB_STORE_H_
-#define PUMATUNE_SERVER_STORE_JOB_STORE_H_
+#pragma once
 
 #include <cstdint>
 #include <memory>
@@ -193,5 +192,3 @@ class JobStore {
 };
 
 }  // namespace pumatune::store
-
-#endif  // PUMATUNE_SERVER_STORE_JOB_STORE_H_

@@ -1,6 +1,5 @@
 // The prepared statements of JobStore's path-job half (path_records.cc), indexed by PathQuery.
-#ifndef PUMATUNE_SERVER_STORE_PATH_STATEMENTS_H_
-#define PUMATUNE_SERVER_STORE_PATH_STATEMENTS_H_
+#pragma once
 
 #include <vector>
 
@@ -30,5 +29,3 @@ struct JobStore::PathStatements {
 };
 
 }  // namespace pumatune::store
-
-#endif  // PUMATUNE_SERVER_STORE_PATH_STATEMENTS_H_

@@ -1,5 +1,4 @@
-#ifndef PUMATUNE_SERVER_STORE_SCHEMA_H_
-#define PUMATUNE_SERVER_STORE_SCHEMA_H_
+#pragma once
 
 #include "absl/status/status.h"
 #include "server/store/sqlite/database.h"
@@ -14,5 +13,3 @@ inline constexpr int kSchemaVersion = 3;
 absl::Status Migrate(sqlite::Database& db);
 
 }  // namespace pumatune::store
-
-#endif  // PUMATUNE_SERVER_STORE_SCHEMA_H_

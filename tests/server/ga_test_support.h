@@ -1,5 +1,4 @@
-#ifndef PUMATUNE_TESTS_SERVER_GA_TEST_SUPPORT_H_
-#define PUMATUNE_TESTS_SERVER_GA_TEST_SUPPORT_H_
+#pragma once
 
 #include <algorithm>
 #include <atomic>
@@ -105,5 +104,3 @@ inline bool SameState(const State& a, const State& b) {
 }
 
 }  // namespace pumatune::ga::testing
-
-#endif  // PUMATUNE_TESTS_SERVER_GA_TEST_SUPPORT_H_

@@ -1,5 +1,4 @@
-#ifndef PUMATUNE_SERVER_GA_OPERATORS_COUNTS_H_
-#define PUMATUNE_SERVER_GA_OPERATORS_COUNTS_H_
+#pragma once
 
 namespace pumatune::ga {
 
@@ -15,5 +14,3 @@ struct ChildCounts {
 ChildCounts CountChildren(int population_size, int elite_count, double crossover_fraction);
 
 }  // namespace pumatune::ga
-
-#endif  // PUMATUNE_SERVER_GA_OPERATORS_COUNTS_H_

@@ -1,5 +1,4 @@
-#ifndef PUMATUNE_SERVER_GA_OPERATORS_CREATION_H_
-#define PUMATUNE_SERVER_GA_OPERATORS_CREATION_H_
+#pragma once
 
 #include "absl/types/span.h"
 #include "server/ga/random.h"
@@ -11,5 +10,3 @@ void UniformCreation(absl::Span<const double> lb, absl::Span<const double> ub, S
                      absl::Span<double> genome);
 
 }  // namespace pumatune::ga
-
-#endif  // PUMATUNE_SERVER_GA_OPERATORS_CREATION_H_

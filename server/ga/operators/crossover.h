@@ -1,5 +1,4 @@
-#ifndef PUMATUNE_SERVER_GA_OPERATORS_CROSSOVER_H_
-#define PUMATUNE_SERVER_GA_OPERATORS_CROSSOVER_H_
+#pragma once
 
 #include "absl/types/span.h"
 #include "server/ga/random.h"
@@ -12,5 +11,3 @@ void ScatteredCrossover(absl::Span<const double> parent_a, absl::Span<const doub
                         Stream& stream, absl::Span<double> child);
 
 }  // namespace pumatune::ga
-
-#endif  // PUMATUNE_SERVER_GA_OPERATORS_CROSSOVER_H_

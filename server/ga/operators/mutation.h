@@ -1,5 +1,4 @@
-#ifndef PUMATUNE_SERVER_GA_OPERATORS_MUTATION_H_
-#define PUMATUNE_SERVER_GA_OPERATORS_MUTATION_H_
+#pragma once
 
 #include "absl/types/span.h"
 #include "server/ga/options.h"
@@ -34,5 +33,3 @@ void AdaptiveFeasibleMutation(absl::Span<const double> parent, absl::Span<const 
                               absl::Span<double> child);
 
 }  // namespace pumatune::ga
-
-#endif  // PUMATUNE_SERVER_GA_OPERATORS_MUTATION_H_

@@ -1,5 +1,4 @@
-#ifndef PUMATUNE_SERVER_GA_OPERATORS_RANKING_H_
-#define PUMATUNE_SERVER_GA_OPERATORS_RANKING_H_
+#pragma once
 
 #include <vector>
 
@@ -12,5 +11,3 @@ namespace pumatune::ga {
 std::vector<int> SortByScore(absl::Span<const double> scores);
 
 }  // namespace pumatune::ga
-
-#endif  // PUMATUNE_SERVER_GA_OPERATORS_RANKING_H_

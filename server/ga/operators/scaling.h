@@ -1,5 +1,4 @@
-#ifndef PUMATUNE_SERVER_GA_OPERATORS_SCALING_H_
-#define PUMATUNE_SERVER_GA_OPERATORS_SCALING_H_
+#pragma once
 
 #include <vector>
 
@@ -14,5 +13,3 @@ namespace pumatune::ga {
 std::vector<double> RankScaling(absl::Span<const double> scores, int n_parents);
 
 }  // namespace pumatune::ga
-
-#endif  // PUMATUNE_SERVER_GA_OPERATORS_SCALING_H_

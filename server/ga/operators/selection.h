@@ -1,5 +1,4 @@
-#ifndef PUMATUNE_SERVER_GA_OPERATORS_SELECTION_H_
-#define PUMATUNE_SERVER_GA_OPERATORS_SELECTION_H_
+#pragma once
 
 #include <vector>
 
@@ -15,5 +14,3 @@ std::vector<int> StochasticUniform(absl::Span<const double> expectation, int n_p
                                    double start);
 
 }  // namespace pumatune::ga
-
-#endif  // PUMATUNE_SERVER_GA_OPERATORS_SELECTION_H_

@@ -1,5 +1,4 @@
-#ifndef PUMATUNE_SERVER_GA_POPULATION_IDS_H_
-#define PUMATUNE_SERVER_GA_POPULATION_IDS_H_
+#pragma once
 
 #include <cstdint>
 
@@ -28,5 +27,3 @@ constexpr BirthPlace ParseId(uint64_t id) {
 }
 
 }  // namespace pumatune::ga
-
-#endif  // PUMATUNE_SERVER_GA_POPULATION_IDS_H_

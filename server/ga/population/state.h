@@ -1,5 +1,4 @@
-#ifndef PUMATUNE_SERVER_GA_POPULATION_STATE_H_
-#define PUMATUNE_SERVER_GA_POPULATION_STATE_H_
+#pragma once
 
 #include <cstdint>
 #include <vector>
@@ -34,5 +33,3 @@ struct State {
 };
 
 }  // namespace pumatune::ga
-
-#endif  // PUMATUNE_SERVER_GA_POPULATION_STATE_H_

@@ -1,5 +1,4 @@
-#ifndef PUMATUNE_SERVER_STORE_SQLITE_DATABASE_H_
-#define PUMATUNE_SERVER_STORE_SQLITE_DATABASE_H_
+#pragma once
 
 #include <cstdint>
 #include <string>
@@ -48,5 +47,3 @@ class Database {
 };
 
 }  // namespace pumatune::store::sqlite
-
-#endif  // PUMATUNE_SERVER_STORE_SQLITE_DATABASE_H_

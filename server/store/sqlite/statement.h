@@ -1,5 +1,4 @@
-#ifndef PUMATUNE_SERVER_STORE_SQLITE_STATEMENT_H_
-#define PUMATUNE_SERVER_STORE_SQLITE_STATEMENT_H_
+#pragma once
 
 #include <cstdint>
 #include <string>
@@ -71,5 +70,3 @@ class Statement {
 };
 
 }  // namespace pumatune::store::sqlite
-
-#endif  // PUMATUNE_SERVER_STORE_SQLITE_STATEMENT_H_

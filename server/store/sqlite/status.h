@@ -1,5 +1,4 @@
-#ifndef PUMATUNE_SERVER_STORE_SQLITE_STATUS_H_
-#define PUMATUNE_SERVER_STORE_SQLITE_STATUS_H_
+#pragma once
 
 #include <optional>
 
@@ -18,5 +17,3 @@ absl::Status SqliteError(int extended_code, absl::string_view context, absl::str
 std::optional<int> SqliteCode(const absl::Status& status);
 
 }  // namespace pumatune::store::sqlite
-
-#endif  // PUMATUNE_SERVER_STORE_SQLITE_STATUS_H_

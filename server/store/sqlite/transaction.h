@@ -1,5 +1,4 @@
-#ifndef PUMATUNE_SERVER_STORE_SQLITE_TRANSACTION_H_
-#define PUMATUNE_SERVER_STORE_SQLITE_TRANSACTION_H_
+#pragma once
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
@@ -29,5 +28,3 @@ class Transaction {
 };
 
 }  // namespace pumatune::store::sqlite
-
-#endif  // PUMATUNE_SERVER_STORE_SQLITE_TRANSACTION_H_
