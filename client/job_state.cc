@@ -30,11 +30,6 @@ absl::StatusOr<v1::JobState> ParseState(const std::string& text) {
   return state;
 }
 
-bool IsFinal(v1::JobState state) {
-  return state == v1::JOB_STATE_SUCCEEDED || state == v1::JOB_STATE_FAILED ||
-         state == v1::JOB_STATE_CANCELLED;
-}
-
 uint32_t TotalGenerations(const v1::JobSpec& spec) {
   const uint32_t g = spec.stopping().generations();
   if (g != 0) return g;

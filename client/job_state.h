@@ -5,6 +5,7 @@
 
 #include "absl/status/statusor.h"
 #include "pumatune/v1/job.pb.h"
+#include "pumatune/v1/job_states.h"
 
 namespace pumatune::cli {
 
@@ -14,9 +15,6 @@ std::string StateName(v1::JobState state);
 // "queued", "RUNNING", "job_state_succeeded", ...: any case, with or without the prefix;
 // INVALID_ARGUMENT "--state: ..." otherwise.
 absl::StatusOr<v1::JobState> ParseState(const std::string& text);
-
-// SUCCEEDED, FAILED or CANCELLED.
-bool IsFinal(v1::JobState state);
 
 // Generations the job runs to (Stopping.generations, 0 meaning 20; for a path job, per point,
 // 0 meaning 30).

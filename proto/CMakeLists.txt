@@ -36,7 +36,8 @@ foreach(proto ${PUMATUNE_PROTOS})
 endforeach()
 
 add_library(pumatune_proto ${generated_sources})
-target_include_directories(pumatune_proto PUBLIC ${generated_dir})
+# The generated code, and the hand-written helpers beside the .proto files (job_states.h).
+target_include_directories(pumatune_proto PUBLIC ${generated_dir} ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pumatune_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
 # Generated code is not ours to warn about.
 target_compile_options(pumatune_proto PRIVATE -w)

@@ -29,8 +29,9 @@ void PrintBest(const nlohmann::ordered_json& document) {
             << ")\n";
   if (document.contains("verification")) {
     const nlohmann::ordered_json& v = document["verification"];
-    std::cout << (v["verified"].get<bool>() ? "verified" : "UNVERIFIED") << ": J = "
-              << FormatNumber(v["fitness_verify"]) << " at tolerances 100 times tighter, "
+    std::cout << (v["verified"].get<bool>() ? "verified" : "UNVERIFIED")
+              << ": J = " << FormatNumber(v["fitness_verify"])
+              << " at tolerances 100 times tighter, "
               << FormatNumber(100 * v["rel_diff"].get<double>()) << " % from the best's\n";
   }
   TextTable table({"gene", "value"});

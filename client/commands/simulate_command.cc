@@ -8,9 +8,9 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
 #include "absl/strings/str_replace.h"
 #include "absl/strings/strip.h"
-#include "absl/strings/str_join.h"
 #include "client/commands/registry.h"
 #include "client/diagnostics_output.h"
 #include "client/gains_file.h"
@@ -92,7 +92,8 @@ absl::StatusOr<sim::Scenario> MakeScenario(const SimulateOptions& o, const CLI::
   }
 
   absl::StatusOr<sim::SolverKind> solver = sim::ParseSolverKind(o.solver);
-  if (!solver.ok()) return absl::InvalidArgumentError(absl::StrCat("--", solver.status().message()));
+  if (!solver.ok())
+    return absl::InvalidArgumentError(absl::StrCat("--", solver.status().message()));
   if (*solver == sim::SolverKind::kRk4) {
     for (const char* flag : {"--rtol", "--atol", "--max-step"}) {
       if (app.count(flag) > 0) {
@@ -159,7 +160,8 @@ absl::Status RunSimulate(const SimulateOptions& o, const CLI::App& app) {
   std::unique_ptr<StepCsvWriter> steps;
   if (!o.steps.empty()) {
     std::ofstream out(o.steps);
-    if (!out) return absl::InvalidArgumentError(absl::StrCat("--steps: cannot write '", o.steps, "'"));
+    if (!out)
+      return absl::InvalidArgumentError(absl::StrCat("--steps: cannot write '", o.steps, "'"));
     steps = std::make_unique<StepCsvWriter>(trace.get(), std::move(out));
   }
   sim::TraceSink* sink = steps ? static_cast<sim::TraceSink*>(steps.get()) : trace.get();

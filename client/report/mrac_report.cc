@@ -203,9 +203,8 @@ absl::StatusOr<MracReport> WriteMracData(const Connection& connection, const Mra
           TorquePlot(run, figure, 0), TorquePlot(run, figure, 3)}});
   }
 
-  Table run_table{"Re-simulations of the best gains",
-                  {"run", "scenario", "J (rad·√s)", "diverged", "how"},
-                  {}};
+  Table run_table{
+      "Re-simulations of the best gains", {"run", "scenario", "J (rad·√s)", "diverged", "how"}, {}};
   Table diagnostics{"Diagnostics per joint (SPEC 4)",
                     {"run", "joint", "settling (s)", "overshoot (%)", "RMS error (rad)",
                      "max error (rad)", "max |τcmd| (N·m)", "saturated (%)"},

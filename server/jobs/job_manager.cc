@@ -5,6 +5,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/time/clock.h"
+#include "pumatune/v1/job_states.h"
 #include "server/ga/engine.h"
 #include "server/ga/stopping.h"
 #include "server/jobs/engine_state.h"
@@ -14,14 +15,7 @@
 #include "server/jobs/verification.h"
 
 namespace pumatune::server {
-namespace {
-
-bool Final(v1::JobState state) {
-  return state == v1::JOB_STATE_SUCCEEDED || state == v1::JOB_STATE_FAILED ||
-         state == v1::JOB_STATE_CANCELLED;
-}
-
-}  // namespace
+namespace {}  // namespace
 
 JobManager::JobManager(store::JobStore* store, WorkerPool* pool, JobManagerOptions options)
     : store_(store), pool_(pool), options_(options) {}
@@ -115,7 +109,7 @@ absl::Status JobManager::ResolveGains(v1::PathPlanning& path) {
 absl::StatusOr<v1::Job> JobManager::Cancel(int64_t job_id, const std::string& reason,
                                            absl::Duration wait) {
   absl::StatusOr<v1::Job> job = store_->GetJob(job_id);
-  if (!job.ok() || Final(job->state())) return job;
+  if (!job.ok() || v1::IsFinal(job->state())) return job;
   const std::string why = reason.empty() ? "cancelled by client" : reason;
   bool queued = false;
   {
@@ -134,7 +128,7 @@ absl::StatusOr<v1::Job> JobManager::Cancel(int64_t job_id, const std::string& re
     const absl::Time until = absl::Now() + wait;
     while (absl::Now() < until) {
       job = store_->GetJob(job_id);
-      if (!job.ok() || Final(job->state())) break;
+      if (!job.ok() || v1::IsFinal(job->state())) break;
       absl::SleepFor(absl::Milliseconds(20));
     }
   }

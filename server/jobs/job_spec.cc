@@ -7,9 +7,9 @@
 #include "absl/strings/str_format.h"
 #include "server/path/point_planner.h"
 #include "worker/control/gains.h"
-#include "worker/sim/simulator.h"
 #include "worker/problems/mrac_problem.h"
 #include "worker/problems/problem_registry.h"
+#include "worker/sim/simulator.h"
 
 namespace pumatune::server {
 namespace {

@@ -138,7 +138,8 @@ absl::Status TrackingFromProto(const v1::PathPlanning& path, int n_points,
                               ? n_points * out.hold
                               : n_points * out.segment_time + out.hold;
   absl::StatusOr<sim::SolverOptions> solver = problems::SolverFromProto(path);
-  if (!solver.ok()) return absl::InvalidArgumentError(absl::StrCat("spec.path.", solver.status().message()));
+  if (!solver.ok())
+    return absl::InvalidArgumentError(absl::StrCat("spec.path.", solver.status().message()));
   out.solver = *solver;
   if (absl::Status s = problems::ValidateSolverAs(out.solver, duration, "spec.path."); !s.ok()) {
     return s;

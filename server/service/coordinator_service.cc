@@ -5,6 +5,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
+#include "pumatune/v1/job_states.h"
 #include "server/jobs/job_spec.h"
 #include "server/service/status.h"
 #include "worker/control/gains.h"
@@ -22,11 +23,6 @@ constexpr size_t kTraceRowBytes = sim::kTraceColumns * sizeof(double) + 6;
 constexpr size_t kSolverStepBytes = 3 * (sizeof(double) + 1) + 2 + 2;
 constexpr size_t kMaxTraceRows = kMaxReplyBytes / kTraceRowBytes;
 constexpr size_t kMaxHistoryPoints = 1000;  // GetPath: points whose GA history one reply holds
-
-bool Final(v1::JobState state) {
-  return state == v1::JOB_STATE_SUCCEEDED || state == v1::JOB_STATE_FAILED ||
-         state == v1::JOB_STATE_CANCELLED;
-}
 
 grpc::Status Invalid(const std::string& message) {
   return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, message);
@@ -133,19 +129,19 @@ grpc::Status CoordinatorService::WatchJob(grpc::ServerContext* context,
   if (!job.ok()) return ToGrpc(job.status());
   v1::WatchJobResponse snapshot;
   *snapshot.mutable_snapshot() = *job;
-  if (!writer->Write(snapshot) || Final(job->state())) return grpc::Status::OK;
+  if (!writer->Write(snapshot) || v1::IsFinal(job->state())) return grpc::Status::OK;
   while (!context->IsCancelled()) {
     std::optional<v1::JobEvent> event = events->Next(absl::Milliseconds(500));
     if (!event) {
       // A final state stored without an event reaching us ends the stream all the same.
       absl::StatusOr<v1::Job> now = jobs_->store()->GetJob(request->job_id());
-      if (now.ok() && Final(now->state())) break;
+      if (now.ok() && v1::IsFinal(now->state())) break;
       continue;
     }
     v1::WatchJobResponse message;
     *message.mutable_event() = *event;
     if (!writer->Write(message)) break;
-    if (event->kind() == v1::JOB_EVENT_KIND_STATE && Final(event->state())) break;
+    if (event->kind() == v1::JOB_EVENT_KIND_STATE && v1::IsFinal(event->state())) break;
   }
   return grpc::Status::OK;
 }

@@ -11,6 +11,7 @@
 #include "absl/strings/strip.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
+#include "pumatune/v1/job_states.h"
 #include "server/store/doubles_blob.h"
 #include "server/store/path_statements.h"
 #include "server/store/schema.h"
@@ -61,9 +62,9 @@ v1::Verification MakeVerification(double fitness, double fitness_verify) {
   v1::Verification v;
   v.set_fitness(fitness);
   v.set_fitness_verify(fitness_verify);
-  const double rel = fitness == fitness_verify ? 0.0
-                                                : std::abs(fitness_verify - fitness) /
-                                                      std::abs(fitness_verify);
+  const double rel = fitness == fitness_verify
+                         ? 0.0
+                         : std::abs(fitness_verify - fitness) / std::abs(fitness_verify);
   v.set_rel_diff(rel);
   v.set_verified(rel <= kVerifiedRelDiff);
   return v;
@@ -71,18 +72,13 @@ v1::Verification MakeVerification(double fitness, double fitness_verify) {
 
 namespace {
 
-bool Final(v1::JobState state) {
-  return state == v1::JOB_STATE_SUCCEEDED || state == v1::JOB_STATE_FAILED ||
-         state == v1::JOB_STATE_CANCELLED;
-}
-
 bool Allowed(v1::JobState from, v1::JobState to) {
   switch (from) {
     case v1::JOB_STATE_QUEUED:
       return to == v1::JOB_STATE_RUNNING || to == v1::JOB_STATE_FAILED ||
              to == v1::JOB_STATE_CANCELLED;
     case v1::JOB_STATE_RUNNING:
-      return Final(to);
+      return v1::IsFinal(to);
     default:
       return false;
   }
@@ -602,7 +598,8 @@ absl::StatusOr<v1::Job> JobStore::ReadJob(Statement& row) {
   SetTimestamp(row.ColumnInt64(3), job.mutable_created_at());
   SetTimestamp(row.ColumnInt64(4), job.mutable_updated_at());
   job.set_reason(row.ColumnText(5));
-  if (!row.ColumnIsNull(7)) *job.mutable_verification() = MakeVerification(row.ColumnDouble(7), row.ColumnDouble(8));
+  if (!row.ColumnIsNull(7))
+    *job.mutable_verification() = MakeVerification(row.ColumnDouble(7), row.ColumnDouble(8));
   if (job.spec().has_path()) {
     if (absl::Status status = ReadPathSummary(job); !status.ok()) return status;
   }

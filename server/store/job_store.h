@@ -153,8 +153,8 @@ class JobStore {
       int64_t job_id, absl::Span<const uint32_t> points);
   // Replaces the job's tracked flange path, whether the closed loop diverged and where it stopped
   // (s), and stores `events`, in one transaction.
-  absl::Status CommitTrack(int64_t job_id, absl::Span<const v1::TrackedSample> track,
-                           bool diverged, double t_stop, absl::Span<v1::JobEvent> events);
+  absl::Status CommitTrack(int64_t job_id, absl::Span<const v1::TrackedSample> track, bool diverged,
+                           double t_stop, absl::Span<v1::JobEvent> events);
   absl::StatusOr<std::vector<v1::TrackedSample>> GetTrack(int64_t job_id);
 
  private:

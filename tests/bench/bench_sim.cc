@@ -24,11 +24,11 @@
 #include <string>
 #include <vector>
 
+#include "absl/strings/str_format.h"
+#include "tests/data/tuned_gains.h"
 #include "worker/robot/dynamics.h"
 #include "worker/robot/puma560.h"
 #include "worker/sim/portable_libm.h"
-#include "absl/strings/str_format.h"
-#include "tests/data/tuned_gains.h"
 #include "worker/sim/simulator.h"
 
 namespace {
@@ -83,9 +83,12 @@ Figures Measure(const robot::Model& model, const Case& c, sim::SolverKind solver
   for (int r = 0; r < runs; ++r) result = *sim::Simulate(model, scenario, c.gains);
   const double cpu = CpuSeconds() - cpu_start;
   const sim::SolverStats& stats = result.diagnostics.solver;
-  return {scenario.duration * runs / cpu,     result.J,
-          std::abs(result.J - J_ref) / J_ref, stats.steps_accepted,
-          stats.steps_rejected,               stats.min_step,
+  return {scenario.duration * runs / cpu,
+          result.J,
+          std::abs(result.J - J_ref) / J_ref,
+          stats.steps_accepted,
+          stats.steps_rejected,
+          stats.min_step,
           stats.saturation_edges};
 }
 
@@ -96,7 +99,8 @@ struct Spread {
 };
 
 Spread RandomGenomes(const robot::Model& model, int genomes) {
-  const std::vector<control::Gene> genes = control::DefaultGenes(control::Parameterization::kDiagonal);
+  const std::vector<control::Gene> genes =
+      control::DefaultGenes(control::Parameterization::kDiagonal);
   std::mt19937_64 bits(20261215);
   const auto uniform = [&bits] { return static_cast<double>(bits() >> 11) * 0x1p-53; };
   std::vector<double> errors;
@@ -130,8 +134,8 @@ Spread RandomGenomes(const robot::Model& model, int genomes) {
   spread.runs = static_cast<int>(errors.size());
   if (errors.empty()) return spread;
   std::sort(errors.begin(), errors.end());
-  spread.within = static_cast<int>(std::count_if(errors.begin(), errors.end(),
-                                                 [](double e) { return e <= 1e-3; }));
+  spread.within = static_cast<int>(
+      std::count_if(errors.begin(), errors.end(), [](double e) { return e <= 1e-3; }));
   spread.median = errors[errors.size() / 2];
   spread.worst = errors.back();
   return spread;
@@ -163,16 +167,20 @@ int main(int argc, char** argv) {
   robot::Data data;
   const control::ReferenceModel ref;
   const std::vector<Case> cases = {
-      {"hand-set", control::HandTunedGains(robot::Crba(model, data, robot::Qz()), ref.zeta, ref.omega),
+      {"hand-set",
+       control::HandTunedGains(robot::Crba(model, data, robot::Qz()), ref.zeta, ref.omega),
        sim::ActuatorMode::kUnlimited},
-      {"paper-tuned", *testdata::TunedGains("paper_seed1_unlimited"), sim::ActuatorMode::kUnlimited},
+      {"paper-tuned", *testdata::TunedGains("paper_seed1_unlimited"),
+       sim::ActuatorMode::kUnlimited},
       {"table4-tuned", *testdata::TunedGains("paper_seed1_table4"), sim::ActuatorMode::kTable4},
   };
 
   std::string rows;
   if (!json) {
-    std::printf("step scenario, 5 s, friction on, %d runs per row; dopri5 at rtol %g, atol %g; "
-                "RK4 at dt 1 ms\n", runs, sim::kDefaultRtol, sim::kDefaultAtol);
+    std::printf(
+        "step scenario, 5 s, friction on, %d runs per row; dopri5 at rtol %g, atol %g; "
+        "RK4 at dt 1 ms\n",
+        runs, sim::kDefaultRtol, sim::kDefaultAtol);
     std::printf("%-13s %-7s %10s %9s %9s %12s %6s %18s %10s\n", "gains", "solver", "x realtime",
                 "accepted", "rejected", "min step s", "edges", "J", "J error");
   }
@@ -181,28 +189,29 @@ int main(int argc, char** argv) {
       const Figures f = Measure(model, c, solver, runs);
       const std::string name = sim::SolverKindName(solver);
       if (json) {
-        absl::StrAppendFormat(&rows,
-                              "%s{\"gains\": \"%s\", \"actuators\": \"%s\", \"solver\": \"%s\", "
-                              "\"realtime_factor\": %.1f, \"steps_accepted\": %d, "
-                              "\"steps_rejected\": %d, \"min_step_s\": %.6g, \"saturation_edges\": %d, "
-                              "\"J\": %.17g, \"J_rel_error\": %.3g}",
-                              rows.empty() ? "" : ", ", c.name,
-                              sim::ActuatorModeName(c.actuators), name, f.realtime_factor,
-                              f.steps_accepted, f.steps_rejected, f.min_step, f.saturation_edges, f.J,
-                              f.J_error);
+        absl::StrAppendFormat(
+            &rows,
+            "%s{\"gains\": \"%s\", \"actuators\": \"%s\", \"solver\": \"%s\", "
+            "\"realtime_factor\": %.1f, \"steps_accepted\": %d, "
+            "\"steps_rejected\": %d, \"min_step_s\": %.6g, \"saturation_edges\": %d, "
+            "\"J\": %.17g, \"J_rel_error\": %.3g}",
+            rows.empty() ? "" : ", ", c.name, sim::ActuatorModeName(c.actuators), name,
+            f.realtime_factor, f.steps_accepted, f.steps_rejected, f.min_step, f.saturation_edges,
+            f.J, f.J_error);
       } else {
         std::printf("%-13s %-7s %10.1f %9ld %9ld %12.3g %6ld %18.12g %10.2e\n", c.name,
-                    name.c_str(), f.realtime_factor, f.steps_accepted, f.steps_rejected,
-                    f.min_step, f.saturation_edges, f.J, f.J_error);
+                    name.c_str(), f.realtime_factor, f.steps_accepted, f.steps_rejected, f.min_step,
+                    f.saturation_edges, f.J, f.J_error);
       }
     }
   }
 
   const Spread spread = RandomGenomes(model, genomes);
   if (genomes > 0 && !json) {
-    std::printf("%d random genomes: %d of %d runs with J within 0.1 %% (median error %.2e, worst "
-                "%.2e); the reference stopped %d runs (diverged or stiff)\n",
-                genomes, spread.within, spread.runs, spread.median, spread.worst, spread.stopped);
+    std::printf(
+        "%d random genomes: %d of %d runs with J within 0.1 %% (median error %.2e, worst "
+        "%.2e); the reference stopped %d runs (diverged or stiff)\n",
+        genomes, spread.within, spread.runs, spread.median, spread.worst, spread.stopped);
   }
 
   const double ns_closed_form = NsPerCall(

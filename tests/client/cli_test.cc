@@ -160,8 +160,8 @@ TEST(SimulateCommand, BothSolversPrintTheirSteps) {
 
 TEST(SimulateCommand, StepsFileHasEveryStepTheSolverTried) {
   const std::string steps = TempPath("steps.csv");
-  const nlohmann::json out = PumatuneJson({"simulate", "--gains", kHandTuned, "--scenario",
-                                           "disturbance", "--steps", steps, "--json"});
+  const nlohmann::json out = PumatuneJson(
+      {"simulate", "--gains", kHandTuned, "--scenario", "disturbance", "--steps", steps, "--json"});
   const std::vector<std::string> lines = Lines(steps);
   ASSERT_EQ(lines[0], "t_s,h_s,error,accepted");
   long accepted = 0, rejected = 0;

@@ -9,11 +9,6 @@ absl::Status ToAbsl(const grpc::Status& status) {
   return absl::Status(static_cast<absl::StatusCode>(status.error_code()), status.error_message());
 }
 
-bool IsFinal(v1::JobState state) {
-  return state == v1::JOB_STATE_SUCCEEDED || state == v1::JOB_STATE_FAILED ||
-         state == v1::JOB_STATE_CANCELLED;
-}
-
 CoordinatorClient::CoordinatorClient(const std::string& address, std::string token)
     : token_(std::move(token)),
       channel_(grpc::CreateChannel(address, grpc::InsecureChannelCredentials())),

@@ -13,6 +13,7 @@
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
 #include "pumatune/v1/coordinator.grpc.pb.h"
+#include "pumatune/v1/job_states.h"
 
 namespace pumatune::integration {
 
@@ -21,8 +22,6 @@ struct JobProgress {
   v1::JobState state = v1::JOB_STATE_UNSPECIFIED;
   std::optional<uint32_t> generation;  // The last committed one.
 };
-
-bool IsFinal(v1::JobState state);
 
 class CoordinatorClient {
  public:

@@ -44,9 +44,9 @@ TEST_F(VerificationTest, ADopri5JobsBestIsVerifiedAndStored) {
   ASSERT_TRUE(best.has_verification());
   EXPECT_EQ(best.verification().fitness_verify(), v.fitness_verify());
   const robot::Model model = *robot::MakeModel(robot::kPuma560Akb);
-  const control::MracGains gains = *control::GainsFromGenome(
-      control::Parameterization::kDiagonal,
-      std::vector<double>(best.gains().begin(), best.gains().end()));
+  const control::MracGains gains =
+      *control::GainsFromGenome(control::Parameterization::kDiagonal,
+                                std::vector<double>(best.gains().begin(), best.gains().end()));
   sim::Scenario step = *sim::BuiltinScenario("step");
   step.solver.rtol = sim::kDefaultRtol / 100;
   step.solver.atol = sim::kDefaultAtol / 100;

@@ -63,12 +63,11 @@ TEST_P(NoMalloc, StepAllocatesNothing) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenarios, NoMalloc,
-                         ::testing::Combine(::testing::Values("step", "sinusoid", "disturbance"),
-                                            ::testing::Values(Parameterization::kDiagonal,
-                                                              Parameterization::kFull),
-                                            ::testing::Values(SolverKind::kDopri5,
-                                                              SolverKind::kRk4)));
+INSTANTIATE_TEST_SUITE_P(
+    Scenarios, NoMalloc,
+    ::testing::Combine(::testing::Values("step", "sinusoid", "disturbance"),
+                       ::testing::Values(Parameterization::kDiagonal, Parameterization::kFull),
+                       ::testing::Values(SolverKind::kDopri5, SolverKind::kRk4)));
 
 }  // namespace
 }  // namespace pumatune::sim

@@ -156,7 +156,8 @@ TEST_F(WorkerClientTest, EvaluatesABatchSendsHeartbeatsAndDrainsOnStop) {
     const v1::Result& result = coordinator.results.at(id);
     EXPECT_EQ(result.error(), "");
     EXPECT_EQ(result.attempt(), 1u);
-    EXPECT_EQ(result.fitness(), problems::Sphere(std::vector<double>{static_cast<double>(id), 1.0}));
+    EXPECT_EQ(result.fitness(),
+              problems::Sphere(std::vector<double>{static_cast<double>(id), 1.0}));
   }
   EXPECT_TRUE(Connected());
   EXPECT_TRUE(coordinator.WaitFor([](const FakeCoordinator& c) { return c.heartbeats >= 2; }));

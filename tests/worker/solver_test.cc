@@ -157,8 +157,9 @@ TEST_F(ClosedLoopSolverTest, Dopri5ErrorFollowsItsTolerance) {
   const double reference = J(step, gains, SolverKind::kDopri5, 1e-3, 1e-12, 1e-14);
   double previous = 1;
   for (double rtol : {1e-4, 1e-6, 1e-8}) {
-    const double error = std::abs(J(step, gains, SolverKind::kDopri5, 1e-3, rtol, rtol / 100) -
-                                  reference) / reference;
+    const double error =
+        std::abs(J(step, gains, SolverKind::kDopri5, 1e-3, rtol, rtol / 100) - reference) /
+        reference;
     EXPECT_LT(error, 10 * rtol) << "rtol " << rtol;
     EXPECT_LT(error, previous);
     previous = error;

@@ -83,8 +83,8 @@ class FlangeRecorder final : public sim::TraceSink {
 
   TrackingResult Finish() {
     if (pending_) Add(last_);
-    result_.rms_deviation =
-        result_.samples.empty() ? 0.0
+    result_.rms_deviation = result_.samples.empty()
+                                ? 0.0
                                 : std::sqrt(sum_sq_ / static_cast<double>(result_.samples.size()));
     return std::move(result_);
   }

@@ -18,8 +18,9 @@ struct MracProblem {
 
 // Defaults: model "puma560-akb"; no scenarios: one "step" of weight 1; weight unset: 1;
 // duration_s 0: 5 s; dt_s 0: 1e-3 s; UNSPECIFIED enums: unlimited actuators, diagonal genome,
-// J against the reference model, dopri5 (tolerances as SolverFromProto). Gene bounds are the GA's business and are ignored.
-// INVALID_ARGUMENT names the field as a path below the spec, e.g. "mrac.scenarios[1].dt_s: ...".
+// J against the reference model, dopri5 (tolerances as SolverFromProto). Gene bounds are the GA's
+// business and are ignored. INVALID_ARGUMENT names the field as a path below the spec, e.g.
+// "mrac.scenarios[1].dt_s: ...".
 absl::StatusOr<MracProblem> MracProblemFromProto(const v1::MracTuning& mrac);
 
 // The solver fields that WeightedScenario and PathPlanning share: solver (UNSPECIFIED: dopri5),

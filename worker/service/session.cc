@@ -9,8 +9,8 @@
 
 #include "absl/strings/str_cat.h"
 #include "grpcpp/client_context.h"
-#include "worker/service/log.h"
 #include "worker/problems/problem_registry.h"
+#include "worker/service/log.h"
 
 namespace pumatune::worker {
 namespace {

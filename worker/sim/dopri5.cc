@@ -48,8 +48,8 @@ void Dopri5::Reset(double t, const State& x, const State& xdot) {
   k1_ = xdot;
   dense_ready_ = false;
   const Eigen::Index n = x.size();
-  for (State* s : {&x0_, &x1_, &k2_, &k3_, &k4_, &k5_, &k6_, &k7_, &tmp_, &r1_, &r2_, &r3_, &r4_,
-                   &r5_}) {
+  for (State* s :
+       {&x0_, &x1_, &k2_, &k3_, &k4_, &k5_, &k6_, &k7_, &tmp_, &r1_, &r2_, &r3_, &r4_, &r5_}) {
     s->setZero(n);
   }
 }
@@ -116,7 +116,8 @@ double StepController::Next(double h, double err, bool accepted) {
   }
   const double fac11 = std::pow(std::max(err, 1e-300), kExpo);
   if (accepted) {
-    double factor = std::clamp(kSafety * std::pow(err_prev_, kBeta) / fac11, kMinFactor, kMaxFactor);
+    double factor =
+        std::clamp(kSafety * std::pow(err_prev_, kBeta) / fac11, kMinFactor, kMaxFactor);
     if (rejected_) factor = std::min(factor, 1.0);
     err_prev_ = std::max(err, 1e-4);
     rejected_ = false;
@@ -139,7 +140,8 @@ double InitialStep(Rhs f, double t, const State& x, const State& xdot, const Sta
   const State euler = x + h0 * xdot;
   f(t + h0, euler, work2);
   work2 -= xdot;
-  const double d2 = std::sqrt(WeightedMeanSquare(work2, work1, counted) / std::max(counted, 1)) / h0;
+  const double d2 =
+      std::sqrt(WeightedMeanSquare(work2, work1, counted) / std::max(counted, 1)) / h0;
   const double dmax = std::max(d1, d2);
   const double h1 = dmax <= 1e-15 ? std::max(1e-6, h0 * 1e-3) : std::pow(0.01 / dmax, 0.2);
   return std::min({100 * h0, h1, h_max});

@@ -27,9 +27,7 @@ absl::StatusOr<SolverKind> ParseSolverKind(absl::string_view name) {
       absl::StrCat("solver: unknown solver '", name, "'; expected dopri5 or rk4"));
 }
 
-std::string SolverKindName(SolverKind kind) {
-  return kind == SolverKind::kRk4 ? "rk4" : "dopri5";
-}
+std::string SolverKindName(SolverKind kind) { return kind == SolverKind::kRk4 ? "rk4" : "dopri5"; }
 
 double MaxStep(const Scenario& scenario) {
   return scenario.solver.max_step > 0 ? scenario.solver.max_step
@@ -108,17 +106,17 @@ absl::Status ValidateSolverOptions(const SolverOptions& solver, double duration)
     return absl::InvalidArgumentError("solver: unknown solver; expected dopri5 or rk4");
   }
   if (!(solver.rtol >= kMinRtol && solver.rtol <= kMaxRtol)) {
-    return absl::InvalidArgumentError(absl::StrFormat("rtol: must be in [%g, %g], got %g",
-                                                      kMinRtol, kMaxRtol, solver.rtol));
+    return absl::InvalidArgumentError(
+        absl::StrFormat("rtol: must be in [%g, %g], got %g", kMinRtol, kMaxRtol, solver.rtol));
   }
   if (!(solver.atol > 0 && solver.atol <= kMaxAtol)) {
     return absl::InvalidArgumentError(
         absl::StrFormat("atol: must be in (0, %g], got %g", kMaxAtol, solver.atol));
   }
   if (!(solver.max_step >= 0 && solver.max_step <= duration)) {
-    return absl::InvalidArgumentError(absl::StrFormat(
-        "max_step: must be in [0, %g] s (the duration; 0: duration / 50), got %g", duration,
-        solver.max_step));
+    return absl::InvalidArgumentError(
+        absl::StrFormat("max_step: must be in [0, %g] s (the duration; 0: duration / 50), got %g",
+                        duration, solver.max_step));
   }
   return absl::OkStatus();
 }

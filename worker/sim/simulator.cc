@@ -60,9 +60,8 @@ Simulator::Simulator(const robot::Model& model, const Scenario& scenario,
     const double atol = scenario_.solver.atol;
     atol_ = State::Constant(loop_.size(), atol);
     atol_[kCost] = atol * atol;
-    const int per_gain = gains_.parameterization == control::Parameterization::kFull
-                             ? kDof * kDof
-                             : kDof;
+    const int per_gain =
+        gains_.parameterization == control::Parameterization::kFull ? kDof * kDof : kDof;
     for (int k = 0; k < kGainCount; ++k) {
       const double rate = std::abs(gains_.rate[k]);
       const double a = rate > 0 ? kGainAtol * atol / rate : std::numeric_limits<double>::infinity();
@@ -123,8 +122,7 @@ bool Simulator::Step(TraceSink* trace) {
   if (done_) return false;
   const absl::Time start = absl::Now();
   [[maybe_unused]] NoMallocScope no_malloc;
-  const bool more =
-      scenario_.solver.kind == SolverKind::kRk4 ? StepRk4(trace) : StepDopri5(trace);
+  const bool more = scenario_.solver.kind == SolverKind::kRk4 ? StepRk4(trace) : StepDopri5(trace);
   wall_time_ += absl::ToDoubleSeconds(absl::Now() - start);
   return more;
 }

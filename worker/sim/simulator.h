@@ -34,9 +34,9 @@ struct SimOptions {
 // stops as `stiff` when the error control asks for a step below kMinStep, or when it has tried
 // more than kMaxStepsPerSecond steps per simulated second (an average step of 50 µs: about 30
 // times the evaluations of RK4 at 1 ms). It scores the divergence penalty.
-inline constexpr double kMinStep = 1e-10;           // s
-inline constexpr double kMaxStepsPerSecond = 2e4;   // 1/s
-inline constexpr double kGainAtol = 1e5;            // gain units per rad of atol
+inline constexpr double kMinStep = 1e-10;          // s
+inline constexpr double kMaxStepsPerSecond = 2e4;  // 1/s
+inline constexpr double kGainAtol = 1e5;           // gain units per rad of atol
 
 struct SolverStats {
   long steps_accepted = 0;

@@ -67,8 +67,8 @@ std::vector<std::string> DiagnosticNames(const TuningProblem& problem) {
   names.reserve(problem.scenarios.size() * kDiagnosticsPerScenario);
   for (size_t k = 0; k < problem.scenarios.size(); ++k) {
     const std::string prefix = absl::StrCat(problem.scenarios[k].scenario.name, "[", k, "].");
-    for (const char* field : {"J", "diverged", "stiff", "t_stop", "steps_accepted",
-                              "steps_rejected", "min_step"}) {
+    for (const char* field :
+         {"J", "diverged", "stiff", "t_stop", "steps_accepted", "steps_rejected", "min_step"}) {
       names.push_back(prefix + field);
     }
     for (const char* field : kJointFieldNames) {

@@ -1,6 +1,8 @@
 // The worker's problems: ProblemSpec conversion (defaults, each bad field named), MRAC evaluation
 // identical to sim::Evaluate, the benchmark functions, path points as path::EvaluatePoint, genome
 // errors in the Result, and forgotten problems.
+#include "worker/problems/problem_registry.h"
+
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -15,13 +17,12 @@
 #include "worker/control/gains.h"
 #include "worker/path/point_fitness.h"
 #include "worker/path/shapes.h"
-#include "worker/robot/dynamics.h"
-#include "worker/robot/kinematics.h"
-#include "worker/robot/puma560.h"
 #include "worker/problems/benchmark.h"
 #include "worker/problems/mrac_problem.h"
 #include "worker/problems/path_point_problem.h"
-#include "worker/problems/problem_registry.h"
+#include "worker/robot/dynamics.h"
+#include "worker/robot/kinematics.h"
+#include "worker/robot/puma560.h"
 
 namespace pumatune::problems {
 namespace {
@@ -307,8 +308,7 @@ TEST(PathPointProblemTest, AGenomeScoresAsEvaluatePoint) {
   EXPECT_EQ(result.diagnostics(1), e.kinetic_energy);
   EXPECT_EQ(result.diagnostics(2), e.max_torque_ratio);
   EXPECT_EQ(result.diagnostics(3), e.max_step_ratio);
-  EXPECT_NE(registry.Evaluate(TaskFor("p", {1, 2, 3})).error().find("6 genes"),
-            std::string::npos);
+  EXPECT_NE(registry.Evaluate(TaskFor("p", {1, 2, 3})).error().find("6 genes"), std::string::npos);
 }
 
 TEST(PathPointProblemTest, EachBadFieldIsNamed) {
@@ -319,21 +319,16 @@ TEST(PathPointProblemTest, EachBadFieldIsNamed) {
   const std::vector<Case> cases = {
       {"path_point.model: unknown 'puma600'", [](auto& p) { p.set_model("puma600"); }},
       {"path_point.target: not finite", [](auto& p) { p.mutable_target()->set_z(NAN); }},
-      {"path_point.previous: needs 6 values (rad), got 5", [](auto& p) {
-         p.mutable_previous()->RemoveLast();
-       }},
+      {"path_point.previous: needs 6 values (rad), got 5",
+       [](auto& p) { p.mutable_previous()->RemoveLast(); }},
       {"path_point.previous: not finite", [](auto& p) { p.set_previous(2, INFINITY); }},
       {"path_point.tolerance_m: must be > 0, got 0", [](auto& p) { p.set_tolerance_m(0); }},
       {"path_point.lambda: must be finite and >= 0, got -1", [](auto& p) { p.set_lambda(-1); }},
-      {"path_point.step_bound: needs 6 values (rad), got 0", [](auto& p) {
-         p.clear_step_bound();
-       }},
-      {"path_point.step_bound[3]: must be finite and > 0, got 0", [](auto& p) {
-         p.set_step_bound(3, 0);
-       }},
-      {"path_point.segment_time_s: must be finite and > 0, got -0.1", [](auto& p) {
-         p.set_segment_time_s(-0.1);
-       }},
+      {"path_point.step_bound: needs 6 values (rad), got 0", [](auto& p) { p.clear_step_bound(); }},
+      {"path_point.step_bound[3]: must be finite and > 0, got 0",
+       [](auto& p) { p.set_step_bound(3, 0); }},
+      {"path_point.segment_time_s: must be finite and > 0, got -0.1",
+       [](auto& p) { p.set_segment_time_s(-0.1); }},
   };
   for (const Case& c : cases) {
     v1::ProblemSpec spec = PathPointSpec("bad");
