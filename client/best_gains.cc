@@ -4,19 +4,18 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "worker/problems/proto_mapping.h"
 
 namespace pumatune::cli {
-namespace {
-
-control::Parameterization FromProto(v1::Parameterization p) {
-  return p == v1::PARAMETERIZATION_FULL ? control::Parameterization::kFull
-                                        : control::Parameterization::kDiagonal;
-}
-
-}  // namespace
 
 absl::StatusOr<BestGains> BestGainsOf(int64_t job_id, const v1::GetBestResponse& best) {
-  const control::Parameterization p = FromProto(best.parameterization());
+  const absl::StatusOr<control::Parameterization> parameterization =
+      problems::ParameterizationFromProto(best.parameterization());
+  if (!parameterization.ok()) {
+    return absl::FailedPreconditionError(
+        absl::StrCat("job ", job_id, ": parameterization: ", parameterization.status().message()));
+  }
+  const control::Parameterization p = *parameterization;
   const std::vector<control::Gene> genes = control::DefaultGenes(p);
   const std::string kind = control::ParameterizationName(p);
   if (best.gains_size() != static_cast<int>(genes.size())) {

@@ -45,6 +45,7 @@ target_link_libraries(pumatune_path PUBLIC pumatune_sim)
 # (protobuf, no gRPC). The coordinator and the CLI use them as the worker does.
 add_library(pumatune_problems
   problems/benchmark.cc
+  problems/proto_mapping.cc
   problems/mrac_problem.cc
   problems/path_point_problem.cc
   problems/problem_registry.cc)

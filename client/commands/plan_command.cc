@@ -17,6 +17,7 @@
 #include "client/path_file.h"
 #include "client/vector_arg.h"
 #include "pumatune/v1/coordinator.grpc.pb.h"
+#include "worker/problems/proto_mapping.h"
 
 namespace pumatune::cli {
 namespace {
@@ -101,9 +102,7 @@ absl::StatusOr<v1::JobSpec> Spec(const PlanOptions& o) {
     absl::StatusOr<control::MracGains> gains = ReadGainsFile(o.gains);
     if (!gains.ok()) return gains.status();
     for (double g : control::GenomeFromGains(*gains)) path.add_gains(g);
-    path.set_parameterization(gains->parameterization == control::Parameterization::kFull
-                                  ? v1::PARAMETERIZATION_FULL
-                                  : v1::PARAMETERIZATION_DIAGONAL);
+    path.set_parameterization(problems::ParameterizationToProto(gains->parameterization));
   }
   path.set_gains_from_job(o.from_job);
   return spec;

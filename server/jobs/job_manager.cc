@@ -13,6 +13,7 @@
 #include "server/jobs/path_job.h"
 #include "server/jobs/remote_evaluator.h"
 #include "server/jobs/verification.h"
+#include "worker/problems/proto_mapping.h"
 
 namespace pumatune::server {
 namespace {}  // namespace
@@ -100,9 +101,9 @@ absl::Status JobManager::ResolveGains(v1::PathPlanning& path) {
   path.mutable_gains()->Resize((*best)->genome_size(), 0.0);
   compiled->problem.DecodeRows(
       (*best)->genome(), absl::MakeSpan(path.mutable_gains()->mutable_data(), path.gains_size()));
-  path.set_parameterization(source->spec().mrac().parameterization() == v1::PARAMETERIZATION_FULL
-                                ? v1::PARAMETERIZATION_FULL
-                                : v1::PARAMETERIZATION_DIAGONAL);
+  path.set_parameterization(problems::ParameterizationToProto(
+      problems::ParameterizationFromProto(source->spec().mrac().parameterization())
+          .value_or(control::Parameterization::kDiagonal)));
   return absl::OkStatus();
 }
 

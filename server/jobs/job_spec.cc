@@ -73,9 +73,12 @@ absl::Status CheckMracSteps(const v1::MracTuning& mrac) {
 
 // The default genes of the parameterization with the spec's overrides.
 absl::StatusOr<std::vector<ga::Gene>> MracGenes(const v1::MracTuning& mrac) {
-  const control::Parameterization p = mrac.parameterization() == v1::PARAMETERIZATION_FULL
-                                          ? control::Parameterization::kFull
-                                          : control::Parameterization::kDiagonal;
+  absl::StatusOr<control::Parameterization> parameterization =
+      problems::ParameterizationFromProto(mrac.parameterization());
+  if (!parameterization.ok()) {
+    return Invalid("mrac.parameterization", parameterization.status().message());
+  }
+  const control::Parameterization p = *parameterization;
   std::vector<ga::Gene> genes;
   std::map<std::string, size_t> index;
   for (const control::Gene& g : control::DefaultGenes(p)) {

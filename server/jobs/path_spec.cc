@@ -7,7 +7,7 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "worker/path/shapes.h"
-#include "worker/problems/mrac_problem.h"
+#include "worker/problems/proto_mapping.h"
 #include "worker/robot/kinematics.h"
 #include "worker/robot/puma560.h"
 
@@ -111,28 +111,12 @@ absl::Status TrackingFromProto(const v1::PathPlanning& path, int n_points,
   if (absl::Status s = CheckPositive("hold_s", out.hold, kMaxTime); !s.ok()) return s;
   out.dt = path.dt_s() == 0 ? kDefaultDt : path.dt_s();
   if (absl::Status s = CheckPositive("dt_s", out.dt, 0.01); !s.ok()) return s;
-  switch (path.actuators()) {
-    case v1::ACTUATOR_MODE_UNSPECIFIED:
-    case v1::ACTUATOR_MODE_UNLIMITED:
-      out.actuators.mode = sim::ActuatorMode::kUnlimited;
-      break;
-    case v1::ACTUATOR_MODE_TABLE4:
-      out.actuators.mode = sim::ActuatorMode::kTable4;
-      break;
-    case v1::ACTUATOR_MODE_PER_JOINT: {
-      out.actuators.mode = sim::ActuatorMode::kPerJoint;
-      absl::StatusOr<robot::Vector6> limit = SixValues("tau_limit", path.tau_limit(), "N·m");
-      if (!limit.ok()) return limit.status();
-      if ((limit->array() <= 0).any()) return Invalid("tau_limit", "every limit must be > 0");
-      out.actuators.tau_limit = *limit;
-      break;
-    }
-    default:
-      return Invalid("actuators", absl::StrCat("unknown value ", path.actuators()));
+  absl::StatusOr<sim::Actuators> actuators =
+      problems::ActuatorsFromProto(path.actuators(), path.tau_limit());
+  if (!actuators.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat("spec.path.", actuators.status().message()));
   }
-  if (path.actuators() != v1::ACTUATOR_MODE_PER_JOINT && path.tau_limit_size() > 0) {
-    return Invalid("tau_limit", "for ACTUATOR_MODE_PER_JOINT only");
-  }
+  out.actuators = *actuators;
   // Stepwise: each waypoint held for `hold`; smooth: N segments, then the last point held.
   const double duration = out.mode == path::TrackingMode::kStepwise
                               ? n_points * out.hold
@@ -223,9 +207,11 @@ absl::StatusOr<CompiledPath> CompilePath(const v1::PathPlanning& path) {
     return s;
   }
 
-  out.parameterization = path.parameterization() == v1::PARAMETERIZATION_FULL
-                             ? control::Parameterization::kFull
-                             : control::Parameterization::kDiagonal;
+  absl::StatusOr<control::Parameterization> parameterization =
+      problems::ParameterizationFromProto(path.parameterization());
+  if (!parameterization.ok())
+    return Invalid("parameterization", parameterization.status().message());
+  out.parameterization = *parameterization;
   out.gains.assign(path.gains().begin(), path.gains().end());
   if (!out.gains.empty()) {
     if (absl::StatusOr<control::MracGains> gains =

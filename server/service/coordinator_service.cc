@@ -10,6 +10,7 @@
 #include "server/service/status.h"
 #include "worker/control/gains.h"
 #include "worker/problems/mrac_problem.h"
+#include "worker/problems/proto_mapping.h"
 #include "worker/sim/simulator.h"
 #include "worker/sim/trace.h"
 
@@ -219,10 +220,9 @@ grpc::Status CoordinatorService::GetBest(grpc::ServerContext* context,
   for (const ga::Gene& gene : problem.genes()) response->add_gene_names(gene.name);
   if (job->has_verification()) *response->mutable_verification() = job->verification();
   if (job->spec().has_mrac()) {
-    response->set_parameterization(job->spec().mrac().parameterization() ==
-                                           v1::PARAMETERIZATION_FULL
-                                       ? v1::PARAMETERIZATION_FULL
-                                       : v1::PARAMETERIZATION_DIAGONAL);
+    response->set_parameterization(problems::ParameterizationToProto(
+        problems::ParameterizationFromProto(job->spec().mrac().parameterization())
+            .value_or(control::Parameterization::kDiagonal)));
   }
   return grpc::Status::OK;
 }

@@ -86,21 +86,6 @@ absl::StatusOr<std::shared_ptr<const sim::Trajectory>> CustomTrajectory(
   return std::make_shared<const sim::SplineTrajectory>(*std::move(spline));
 }
 
-absl::StatusOr<sim::ActuatorMode> ActuatorModeFromProto(const v1::WeightedScenario& ws,
-                                                        const std::string& prefix) {
-  switch (ws.actuators()) {
-    case v1::ACTUATOR_MODE_UNSPECIFIED:
-    case v1::ACTUATOR_MODE_UNLIMITED:
-      return sim::ActuatorMode::kUnlimited;
-    case v1::ACTUATOR_MODE_TABLE4:
-      return sim::ActuatorMode::kTable4;
-    case v1::ACTUATOR_MODE_PER_JOINT:
-      return sim::ActuatorMode::kPerJoint;
-    default:
-      return FieldError(prefix + "actuators", absl::StrCat("unknown value ", ws.actuators()));
-  }
-}
-
 absl::StatusOr<sim::WeightedScenario> ScenarioFromProto(const v1::WeightedScenario& ws, int k,
                                                         const robot::Model& model) {
   const std::string prefix = absl::StrCat("scenarios[", k, "].");
@@ -133,19 +118,11 @@ absl::StatusOr<sim::WeightedScenario> ScenarioFromProto(const v1::WeightedScenar
   }
   out.scenario.solver = *solver;
 
-  absl::StatusOr<sim::ActuatorMode> mode = ActuatorModeFromProto(ws, prefix);
-  if (!mode.ok()) return mode.status();
-  out.scenario.actuators.mode = *mode;
-  if (*mode == sim::ActuatorMode::kPerJoint) {
-    if (ws.tau_limit_size() != robot::kDof) {
-      return FieldError(prefix + "tau_limit",
-                        absl::StrCat("needs 6 values (N·m) with ACTUATOR_MODE_PER_JOINT, got ",
-                                     ws.tau_limit_size()));
-    }
-    for (int i = 0; i < robot::kDof; ++i) out.scenario.actuators.tau_limit[i] = ws.tau_limit(i);
-  } else if (ws.tau_limit_size() > 0) {
-    return FieldError(prefix + "tau_limit", "for ACTUATOR_MODE_PER_JOINT only");
+  absl::StatusOr<sim::Actuators> actuators = ActuatorsFromProto(ws.actuators(), ws.tau_limit());
+  if (!actuators.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat("mrac.", prefix, actuators.status().message()));
   }
+  out.scenario.actuators = *actuators;
 
   out.weight = ws.has_weight() ? ws.weight() : 1.0;
   if (!(std::isfinite(out.weight) && out.weight > 0)) {
@@ -158,17 +135,6 @@ absl::StatusOr<sim::WeightedScenario> ScenarioFromProto(const v1::WeightedScenar
 
 }  // namespace
 
-absl::Status ValidateSolverAs(const sim::SolverOptions& solver, double duration,
-                              absl::string_view prefix) {
-  absl::Status status = sim::ValidateSolverOptions(solver, duration);
-  if (status.ok()) return status;
-  absl::string_view message = status.message();
-  if (absl::ConsumePrefix(&message, "max_step:")) {
-    return absl::InvalidArgumentError(absl::StrCat(prefix, "max_step_s:", message));
-  }
-  return absl::InvalidArgumentError(absl::StrCat(prefix, message));
-}
-
 absl::StatusOr<MracProblem> MracProblemFromProto(const v1::MracTuning& mrac) {
   sim::TuningProblem problem;
   if (!mrac.model().empty()) problem.model = mrac.model();
@@ -178,30 +144,16 @@ absl::StatusOr<MracProblem> MracProblemFromProto(const v1::MracTuning& mrac) {
                                             absl::StrJoin(robot::ModelNames(), ", ")));
   }
 
-  switch (mrac.parameterization()) {
-    case v1::PARAMETERIZATION_UNSPECIFIED:
-    case v1::PARAMETERIZATION_DIAGONAL:
-      problem.parameterization = control::Parameterization::kDiagonal;
-      break;
-    case v1::PARAMETERIZATION_FULL:
-      problem.parameterization = control::Parameterization::kFull;
-      break;
-    default:
-      return FieldError("parameterization",
-                        absl::StrCat("unknown value ", mrac.parameterization()));
+  absl::StatusOr<control::Parameterization> parameterization =
+      ParameterizationFromProto(mrac.parameterization());
+  if (!parameterization.ok()) {
+    return FieldError("parameterization", parameterization.status().message());
   }
-  switch (mrac.fitness_reference()) {
-    case v1::FITNESS_REFERENCE_UNSPECIFIED:
-    case v1::FITNESS_REFERENCE_MODEL:
-      problem.options.fitness_reference = sim::FitnessReference::kReferenceModel;
-      break;
-    case v1::FITNESS_REFERENCE_DESIRED:
-      problem.options.fitness_reference = sim::FitnessReference::kDesired;
-      break;
-    default:
-      return FieldError("fitness_reference",
-                        absl::StrCat("unknown value ", mrac.fitness_reference()));
-  }
+  problem.parameterization = *parameterization;
+  absl::StatusOr<sim::FitnessReference> reference =
+      FitnessReferenceFromProto(mrac.fitness_reference());
+  if (!reference.ok()) return FieldError("fitness_reference", reference.status().message());
+  problem.options.fitness_reference = *reference;
 
   if (mrac.scenarios().empty()) {
     v1::WeightedScenario step;
