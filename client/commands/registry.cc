@@ -3,7 +3,6 @@
 namespace pumatune::cli {
 
 // `pumatune report JOB -o DIR`: the paper's figures for a job (commands/report_command.cc).
-Command AddReportCommand(CLI::App& app);
 
 std::vector<Command> AddCommands(CLI::App& app) {
   return {AddSubmitCommand(app),   AddPlanCommand(app),   AddWatchCommand(app),

@@ -40,5 +40,7 @@ Command AddCancelCommand(CLI::App& app);
 Command AddHealthCommand(CLI::App& app);
 // `pumatune plan --path ...`: submits a path job (commands/plan_command.cc).
 Command AddPlanCommand(CLI::App& app);
+// `pumatune report JOB -o DIR`: the paper's figures as SVG and PNG, and an HTML page.
+Command AddReportCommand(CLI::App& app);
 
 }  // namespace pumatune::cli

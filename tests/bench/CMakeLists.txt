@@ -18,3 +18,7 @@ add_dependencies(bench_service pumatune-coordinator pumatune-worker bench_tune)
 add_executable(bench_plan bench_plan.cc)
 target_link_libraries(bench_plan PRIVATE pumatune_path pumatune_path_planner
                       nlohmann_json::nlohmann_json)
+
+# Islands with migration against one population of the same total size.
+add_executable(bench_ga_functions bench_ga_functions.cc)
+target_link_libraries(bench_ga_functions PRIVATE pumatune_ga)

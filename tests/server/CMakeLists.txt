@@ -12,9 +12,6 @@ pumatune_add_test(ga_test
     ga_convergence_test.cc
   LIBS pumatune_ga GTest::gmock)
 
-# Islands with migration against one population of the same total size (not a test).
-add_executable(bench_ga_functions bench_ga_functions.cc)
-target_link_libraries(bench_ga_functions PRIVATE pumatune_ga)
 pumatune_add_test(store_test SOURCES store_test.cc LIBS pumatune_store)
 pumatune_add_test(pool_test SOURCES pool_test.cc LIBS pumatune_pool)
 pumatune_add_test(point_planner_test SOURCES point_planner_test.cc

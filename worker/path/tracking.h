@@ -5,14 +5,9 @@
 // Stepwise (the paper's way) holds each waypoint θ_1..θ_N for `hold` s; smooth follows a natural
 // cubic spline through θ_0..θ_N at times k·segment_time, then holds θ_N for `hold` s.
 //
-// With the hand-set gains (TrackingGains with no genes) on puma560-akb from DefaultStart, along the
-// 148-point circle of 0.1 m planned with the default PointProblem and GA options (waypoints within
-// 0.44 mm), the flange stays within 35 mm of the path (RMS 27 mm, stepwise and smooth);
-// tests/server/point_planner_test.cc bounds the maximum by 60 mm. Nearly all of it is the static
-// sag under gravity: the control law (eq. 13) has no gravity term and the hand-set gains do not
-// adapt (α…μ = 0), so each joint settles where Kp ε = g(q), ε ≈ 33 N·m / 700 N·m/rad ≈ 0.05 rad
-// for joint 2. Gains that adapt (or are tuned, PathPlanning.gains_from_job) track more closely:
-// the best of a paper-preset job, within 18 mm (RMS 5 mm).
+// With the hand-set gains the arm sags under gravity: the control law (eq. 13) has no gravity
+// term and those gains do not adapt (α…μ = 0), so each joint settles where Kp ε = g(q). The
+// README (Path planning) gives the deviations measured; bench_plan prints them.
 #pragma once
 
 #include <vector>
