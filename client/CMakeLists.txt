@@ -2,29 +2,29 @@
 
 add_library(pumatune_cli
   cli.cc
-  vector_arg.cc
-  gains_file.cc
-  number_csv.cc
-  trajectory_file.cc
-  path_file.cc
-  path_history_rows.cc
-  json_output.cc
-  text_table.cc
-  quantity.cc
-  model_queries.cc
-  diagnostics_output.cc
-  connection.cc
-  job_id.cc
-  job_state.cc
-  job_summary.cc
-  job_file.cc
-  job_submission.cc
-  presets.cc
-  proto_json.cc
-  watch_view.cc
-  job_watch.cc
-  history_rows.cc
-  best_gains.cc
+  args/vector_arg.cc
+  files/gains_file.cc
+  files/number_csv.cc
+  files/trajectory_file.cc
+  files/path_file.cc
+  output/path_history_rows.cc
+  output/json_output.cc
+  output/text_table.cc
+  model/quantity.cc
+  model/model_queries.cc
+  output/diagnostics_output.cc
+  rpc/connection.cc
+  args/job_id.cc
+  output/job_state.cc
+  output/job_summary.cc
+  files/job_file.cc
+  rpc/job_submission.cc
+  files/presets.cc
+  output/proto_json.cc
+  output/watch_view.cc
+  rpc/job_watch.cc
+  output/history_rows.cc
+  rpc/best_gains.cc
   commands/registry.cc
   commands/model_command.cc
   commands/simulate_command.cc

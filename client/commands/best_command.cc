@@ -1,16 +1,17 @@
 // `pumatune best JOB [--json] [-o FILE]`: the best genome of a job as a gains file that
-// `pumatune simulate --gains` reads (client/best_gains.h): written to FILE with -o, printed with
+// `pumatune simulate --gains` reads (client/rpc/best_gains.h): written to FILE with -o, printed
+// with
 // --json; otherwise its fitness and a table of its genes.
 #include <iostream>
 #include <memory>
 #include <string>
 
-#include "client/best_gains.h"
+#include "client/args/job_id.h"
 #include "client/commands/registry.h"
-#include "client/connection.h"
-#include "client/gains_file.h"
-#include "client/job_id.h"
-#include "client/text_table.h"
+#include "client/files/gains_file.h"
+#include "client/output/text_table.h"
+#include "client/rpc/best_gains.h"
+#include "client/rpc/connection.h"
 #include "pumatune/v1/coordinator.grpc.pb.h"
 
 namespace pumatune::cli {

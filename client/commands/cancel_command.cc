@@ -4,11 +4,11 @@
 #include <memory>
 #include <string>
 
+#include "client/args/job_id.h"
 #include "client/commands/registry.h"
-#include "client/connection.h"
-#include "client/job_id.h"
-#include "client/job_state.h"
-#include "client/proto_json.h"
+#include "client/output/job_state.h"
+#include "client/output/proto_json.h"
+#include "client/rpc/connection.h"
 #include "pumatune/v1/coordinator.grpc.pb.h"
 
 namespace pumatune::cli {

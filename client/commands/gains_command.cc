@@ -7,7 +7,7 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "client/commands/registry.h"
-#include "client/gains_file.h"
+#include "client/files/gains_file.h"
 #include "worker/robot/dynamics.h"
 #include "worker/robot/puma560.h"
 

@@ -7,7 +7,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "client/commands/registry.h"
-#include "client/connection.h"
+#include "client/rpc/connection.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "nlohmann/json.hpp"
 

@@ -1,17 +1,18 @@
 // `pumatune history JOB [--point K ...] [--csv | --json]`: the job's committed generations, one
-// row per generation and island (client/history_rows.h); for a path job its waypoints, or with
-// --point the generations of those points' GAs (client/path_history_rows.h).
+// row per generation and island (client/output/history_rows.h); for a path job its waypoints, or
+// with
+// --point the generations of those points' GAs (client/output/path_history_rows.h).
 #include <iostream>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "client/args/job_id.h"
 #include "client/commands/registry.h"
-#include "client/connection.h"
-#include "client/history_rows.h"
-#include "client/job_id.h"
-#include "client/path_history_rows.h"
+#include "client/output/history_rows.h"
+#include "client/output/path_history_rows.h"
+#include "client/rpc/connection.h"
 #include "pumatune/v1/coordinator.grpc.pb.h"
 
 namespace pumatune::cli {

@@ -7,11 +7,11 @@
 
 #include "absl/strings/str_cat.h"
 #include "client/commands/registry.h"
-#include "client/connection.h"
-#include "client/job_state.h"
-#include "client/job_summary.h"
-#include "client/proto_json.h"
-#include "client/text_table.h"
+#include "client/output/job_state.h"
+#include "client/output/job_summary.h"
+#include "client/output/proto_json.h"
+#include "client/output/text_table.h"
+#include "client/rpc/connection.h"
 #include "pumatune/v1/coordinator.grpc.pb.h"
 
 namespace pumatune::cli {

@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "absl/strings/str_join.h"
+#include "client/args/vector_arg.h"
 #include "client/commands/registry.h"
-#include "client/model_queries.h"
-#include "client/vector_arg.h"
+#include "client/model/model_queries.h"
 #include "nlohmann/json.hpp"
 #include "worker/robot/puma560.h"
 

@@ -21,7 +21,7 @@ Command AddModelCommand(CLI::App& app);
 // `pumatune gains hand-tuned`: writes a gains file.
 Command AddGainsCommand(CLI::App& app);
 
-// The job commands, talking to the coordinator (client/connection.h).
+// The job commands, talking to the coordinator (client/rpc/connection.h).
 // `pumatune submit`: submits a job file or a preset; --watch.
 Command AddSubmitCommand(CLI::App& app);
 // `pumatune watch JOB`: follows a job to its end.

@@ -7,10 +7,10 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "client/args/job_id.h"
 #include "client/commands/registry.h"
-#include "client/connection.h"
-#include "client/job_id.h"
 #include "client/report/report.h"
+#include "client/rpc/connection.h"
 
 namespace pumatune::cli {
 namespace {

@@ -5,12 +5,12 @@
 #include <string>
 
 #include "absl/strings/str_format.h"
+#include "client/args/job_id.h"
 #include "client/commands/registry.h"
-#include "client/connection.h"
-#include "client/job_id.h"
-#include "client/job_state.h"
-#include "client/job_summary.h"
-#include "client/proto_json.h"
+#include "client/output/job_state.h"
+#include "client/output/job_summary.h"
+#include "client/output/proto_json.h"
+#include "client/rpc/connection.h"
 #include "pumatune/v1/coordinator.grpc.pb.h"
 
 namespace pumatune::cli {

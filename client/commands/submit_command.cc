@@ -7,11 +7,11 @@
 
 #include "absl/strings/str_join.h"
 #include "client/commands/registry.h"
-#include "client/connection.h"
-#include "client/job_file.h"
-#include "client/job_submission.h"
-#include "client/job_watch.h"
-#include "client/presets.h"
+#include "client/files/job_file.h"
+#include "client/files/presets.h"
+#include "client/rpc/connection.h"
+#include "client/rpc/job_submission.h"
+#include "client/rpc/job_watch.h"
 #include "pumatune/v1/coordinator.grpc.pb.h"
 
 namespace pumatune::cli {

@@ -5,10 +5,10 @@
 #include <memory>
 #include <string>
 
+#include "client/args/job_id.h"
 #include "client/commands/registry.h"
-#include "client/connection.h"
-#include "client/job_id.h"
-#include "client/job_watch.h"
+#include "client/rpc/connection.h"
+#include "client/rpc/job_watch.h"
 
 namespace pumatune::cli {
 namespace {

@@ -6,8 +6,8 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
-#include "client/best_gains.h"
-#include "client/text_table.h"
+#include "client/output/text_table.h"
+#include "client/rpc/best_gains.h"
 #include "worker/problems/mrac_problem.h"
 
 namespace pumatune::cli::report {

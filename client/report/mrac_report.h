@@ -7,9 +7,9 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
-#include "client/connection.h"
 #include "client/report/mrac_figures.h"
 #include "client/report/section.h"
+#include "client/rpc/connection.h"
 #include "pumatune/v1/coordinator.pb.h"
 
 namespace pumatune::cli::report {

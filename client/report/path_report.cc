@@ -4,7 +4,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
-#include "client/text_table.h"
+#include "client/output/text_table.h"
 
 namespace pumatune::cli::report {
 namespace {

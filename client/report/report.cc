@@ -5,12 +5,12 @@
 #include <system_error>
 
 #include "absl/strings/str_cat.h"
-#include "client/job_state.h"
-#include "client/proto_json.h"
+#include "client/output/job_state.h"
+#include "client/output/proto_json.h"
+#include "client/output/text_table.h"
 #include "client/report/gnuplot.h"
 #include "client/report/mrac_report.h"
 #include "client/report/path_report.h"
-#include "client/text_table.h"
 #include "pumatune/v1/coordinator.grpc.pb.h"
 
 namespace pumatune::cli::report {

@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
-#include "client/connection.h"
 #include "client/report/html.h"
+#include "client/rpc/connection.h"
 
 namespace pumatune::cli::report {
 

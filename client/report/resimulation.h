@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
-#include "client/connection.h"
+#include "client/rpc/connection.h"
 #include "pumatune/v1/ga.pb.h"
 #include "worker/control/gains.h"
 #include "worker/robot/model.h"

@@ -1,8 +1,8 @@
-#include "client/best_gains.h"
+#include "client/rpc/best_gains.h"
 
 #include <gtest/gtest.h>
 
-#include "client/gains_file.h"
+#include "client/files/gains_file.h"
 
 namespace pumatune::cli {
 namespace {

@@ -1,4 +1,4 @@
-#include "client/gains_file.h"
+#include "client/files/gains_file.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "client/history_rows.h"
+#include "client/output/history_rows.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "client/job_file.h"
+#include "client/files/job_file.h"
 
 #include <gtest/gtest.h>
 

@@ -1,10 +1,10 @@
-#include "client/job_state.h"
+#include "client/output/job_state.h"
 
 #include <gtest/gtest.h>
 
-#include "client/job_id.h"
-#include "client/job_summary.h"
-#include "client/presets.h"
+#include "client/args/job_id.h"
+#include "client/files/presets.h"
+#include "client/output/job_summary.h"
 
 namespace pumatune::cli {
 namespace {

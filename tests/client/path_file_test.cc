@@ -1,4 +1,4 @@
-#include "client/path_file.h"
+#include "client/files/path_file.h"
 
 #include <gtest/gtest.h>
 

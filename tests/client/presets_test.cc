@@ -1,4 +1,4 @@
-#include "client/presets.h"
+#include "client/files/presets.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "client/trajectory_file.h"
+#include "client/files/trajectory_file.h"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,8 @@
-#include "client/vector_arg.h"
+#include "client/args/vector_arg.h"
+
+#include <gtest/gtest.h>
 
 #include <ostream>
-#include <gtest/gtest.h>
 
 namespace pumatune::cli {
 namespace {

@@ -1,4 +1,4 @@
-#include "client/watch_view.h"
+#include "client/output/watch_view.h"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 #include "tests/integration/job_specs.h"
 
-#include "client/presets.h"
+#include "client/files/presets.h"
 
 namespace pumatune::integration {
 namespace {

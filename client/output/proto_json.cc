@@ -1,4 +1,4 @@
-#include "client/proto_json.h"
+#include "client/output/proto_json.h"
 
 #include <google/protobuf/util/json_util.h>
 

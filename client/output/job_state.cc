@@ -1,4 +1,4 @@
-#include "client/job_state.h"
+#include "client/output/job_state.h"
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/match.h"

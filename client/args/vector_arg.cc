@@ -1,4 +1,4 @@
-#include "client/vector_arg.h"
+#include "client/args/vector_arg.h"
 
 #include <cmath>
 #include <vector>

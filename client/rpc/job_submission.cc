@@ -1,8 +1,8 @@
-#include "client/job_submission.h"
+#include "client/rpc/job_submission.h"
 
 #include <iostream>
 
-#include "client/proto_json.h"
+#include "client/output/proto_json.h"
 #include "pumatune/v1/coordinator.grpc.pb.h"
 
 namespace pumatune::cli {

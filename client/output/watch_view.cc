@@ -1,4 +1,4 @@
-#include "client/watch_view.h"
+#include "client/output/watch_view.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,8 +6,8 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
-#include "client/job_state.h"
-#include "client/text_table.h"
+#include "client/output/job_state.h"
+#include "client/output/text_table.h"
 
 namespace pumatune::cli {
 namespace {

@@ -1,4 +1,4 @@
-#include "client/job_summary.h"
+#include "client/output/job_summary.h"
 
 #include <google/protobuf/util/time_util.h>
 
@@ -10,8 +10,8 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_replace.h"
-#include "client/job_state.h"
-#include "client/text_table.h"
+#include "client/output/job_state.h"
+#include "client/output/text_table.h"
 
 namespace pumatune::cli {
 namespace {

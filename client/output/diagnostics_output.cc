@@ -1,8 +1,8 @@
-#include "client/diagnostics_output.h"
+#include "client/output/diagnostics_output.h"
 
 #include "absl/strings/str_format.h"
-#include "client/json_output.h"
-#include "client/text_table.h"
+#include "client/output/json_output.h"
+#include "client/output/text_table.h"
 
 namespace pumatune::cli {
 

@@ -1,4 +1,4 @@
-#include "client/json_output.h"
+#include "client/output/json_output.h"
 
 namespace pumatune::cli {
 

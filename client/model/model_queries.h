@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "client/quantity.h"
+#include "client/model/quantity.h"
 #include "worker/robot/model.h"
 
 namespace pumatune::cli {

@@ -1,4 +1,4 @@
-#include "client/job_watch.h"
+#include "client/rpc/job_watch.h"
 
 #include <unistd.h>
 
@@ -6,9 +6,9 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
-#include "client/job_state.h"
-#include "client/proto_json.h"
-#include "client/watch_view.h"
+#include "client/output/job_state.h"
+#include "client/output/proto_json.h"
+#include "client/output/watch_view.h"
 #include "pumatune/v1/coordinator.grpc.pb.h"
 
 namespace pumatune::cli {

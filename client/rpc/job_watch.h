@@ -6,7 +6,7 @@
 #include <ostream>
 
 #include "absl/status/status.h"
-#include "client/connection.h"
+#include "client/rpc/connection.h"
 
 namespace pumatune::cli {
 

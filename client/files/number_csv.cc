@@ -1,4 +1,4 @@
-#include "client/number_csv.h"
+#include "client/files/number_csv.h"
 
 #include <cerrno>
 #include <cmath>

@@ -2,7 +2,7 @@
 #pragma once
 
 #include "absl/status/statusor.h"
-#include "client/connection.h"
+#include "client/rpc/connection.h"
 #include "pumatune/v1/job.pb.h"
 
 namespace pumatune::cli {

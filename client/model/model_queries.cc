@@ -1,4 +1,4 @@
-#include "client/model_queries.h"
+#include "client/model/model_queries.h"
 
 #include <memory>
 

@@ -1,9 +1,9 @@
-#include "client/path_history_rows.h"
+#include "client/output/path_history_rows.h"
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
-#include "client/text_table.h"
+#include "client/output/text_table.h"
 
 namespace pumatune::cli {
 namespace {

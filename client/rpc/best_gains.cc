@@ -1,4 +1,4 @@
-#include "client/best_gains.h"
+#include "client/rpc/best_gains.h"
 
 #include <string>
 #include <vector>

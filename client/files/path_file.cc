@@ -1,7 +1,7 @@
-#include "client/path_file.h"
+#include "client/files/path_file.h"
 
 #include "absl/strings/str_format.h"
-#include "client/number_csv.h"
+#include "client/files/number_csv.h"
 
 namespace pumatune::cli {
 

@@ -1,5 +1,5 @@
-// The best genome of a job as a gains file (client/gains_file.h) that `pumatune simulate --gains`
-// reads, annotated with the job, its fitness and where it was found:
+// The best genome of a job as a gains file (client/files/gains_file.h) that `pumatune simulate
+// --gains` reads, annotated with the job, its fitness and where it was found:
 //   {"comment": "...", "job": 7, "fitness": 0.123, "generation": 20, "island": 1,
 //    "parameterization": "diagonal", "genes": {"Kp1": ..., "mu": ...}}
 #pragma once

@@ -1,4 +1,4 @@
-#include "client/presets.h"
+#include "client/files/presets.h"
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"

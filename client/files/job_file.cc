@@ -1,4 +1,4 @@
-#include "client/job_file.h"
+#include "client/files/job_file.h"
 
 #include <google/protobuf/util/json_util.h>
 

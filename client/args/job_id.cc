@@ -1,4 +1,4 @@
-#include "client/job_id.h"
+#include "client/args/job_id.h"
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"

@@ -1,8 +1,8 @@
-#include "client/trajectory_file.h"
+#include "client/files/trajectory_file.h"
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
-#include "client/number_csv.h"
+#include "client/files/number_csv.h"
 
 namespace pumatune::cli {
 

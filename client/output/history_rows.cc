@@ -1,11 +1,11 @@
-#include "client/history_rows.h"
+#include "client/output/history_rows.h"
 
 #include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
-#include "client/text_table.h"
+#include "client/output/text_table.h"
 
 namespace pumatune::cli {
 namespace {

@@ -1,7 +1,7 @@
-#include "client/quantity.h"
+#include "client/model/quantity.h"
 
-#include "client/json_output.h"
-#include "client/text_table.h"
+#include "client/output/json_output.h"
+#include "client/output/text_table.h"
 
 namespace pumatune::cli {
 
