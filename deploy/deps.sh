@@ -12,7 +12,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev
   python3  # tests/deploy picks free ports with it
   gnuplot-nox  # pumatune report draws its figures with it
-  chromium     # tests/client/report_test opens the report's index.html headless
+  chromium     # tests/client/report/report_test.cc opens the report's index.html headless
 )
 
 missing=()

@@ -13,7 +13,7 @@
 #include "absl/strings/str_format.h"
 #include "server/ga/engine.h"
 #include "server/ga/thread_pool_evaluator.h"
-#include "tests/server/ga_test_support.h"
+#include "tests/server/ga/test_support.h"
 
 namespace {
 

@@ -1,12 +1,13 @@
 # Unit tests of the client's parsers, and CLI tests that run the real pumatune binary.
 pumatune_add_test(client_test
-  SOURCES vector_arg_test.cc gains_file_test.cc trajectory_file_test.cc path_file_test.cc
-          text_table_test.cc
+  SOURCES args/vector_arg_test.cc files/gains_file_test.cc files/trajectory_file_test.cc
+          files/path_file_test.cc output/text_table_test.cc
   LIBS pumatune_cli)
 
 pumatune_add_test(client_jobs_test
-  SOURCES presets_test.cc job_file_test.cc connection_test.cc best_gains_test.cc
-          watch_view_test.cc history_rows_test.cc job_state_test.cc
+  SOURCES files/presets_test.cc files/job_file_test.cc rpc/connection_test.cc
+          rpc/best_gains_test.cc output/watch_view_test.cc output/history_rows_test.cc
+          output/job_state_test.cc
   LIBS pumatune_cli)
 
 pumatune_add_test(client_cli_test
@@ -32,7 +33,7 @@ gtest_discover_tests(client_jobs_cli_test PROPERTIES LABELS integration TIMEOUT 
 
 # `pumatune report` against the real coordinator and workers (as client_jobs_cli_test), gnuplot
 # and headless Chromium; the reports and screenshots are kept in report_test_artifacts/.
-add_executable(client_report_test report_test.cc)
+add_executable(client_report_test report/report_test.cc)
 target_link_libraries(client_report_test PRIVATE pumatune_integration_harness pumatune_cli
   GTest::gtest_main)
 target_compile_definitions(client_report_test PRIVATE

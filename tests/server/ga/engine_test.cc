@@ -11,7 +11,7 @@
 #include "server/ga/operators/ranking.h"
 #include "server/ga/population/ids.h"
 #include "server/ga/thread_pool_evaluator.h"
-#include "tests/server/ga_test_support.h"
+#include "tests/server/ga/test_support.h"
 
 namespace pumatune::ga {
 namespace {

@@ -4,7 +4,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "server/ga/options.h"
-#include "tests/server/ga_test_support.h"
+#include "tests/server/ga/test_support.h"
 
 namespace pumatune::ga {
 namespace {

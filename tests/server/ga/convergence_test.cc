@@ -3,7 +3,7 @@
 #include "gtest/gtest.h"
 #include "server/ga/engine.h"
 #include "server/ga/thread_pool_evaluator.h"
-#include "tests/server/ga_test_support.h"
+#include "tests/server/ga/test_support.h"
 
 namespace pumatune::ga {
 namespace {
