@@ -50,7 +50,7 @@ add_library(pumatune_problems
   problems/path_point_problem.cc
   problems/problem_registry.cc)
 target_include_directories(pumatune_problems PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(pumatune_problems PUBLIC pumatune_sim pumatune_path pumatune_proto)
+target_link_libraries(pumatune_problems PUBLIC pumatune_sim pumatune_path pumatune_proto absl::synchronization)
 
 # The worker service: the gRPC client of the coordinator's WorkerPool.
 add_library(pumatune_worker_service

@@ -1,11 +1,12 @@
 #include "worker/problems/problem_registry.h"
 
-#include <chrono>
 #include <cmath>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "absl/time/clock.h"
+#include "absl/time/time.h"
 #include "worker/problems/benchmark.h"
 #include "worker/problems/mrac_problem.h"
 #include "worker/problems/path_point_problem.h"
@@ -118,24 +119,24 @@ absl::StatusOr<std::shared_ptr<const Problem>> BuildProblem(const v1::ProblemSpe
 absl::Status ProblemRegistry::Add(const v1::ProblemSpec& spec) {
   absl::StatusOr<std::shared_ptr<const Problem>> problem = BuildProblem(spec);
   absl::Status status = problem.status();
-  std::lock_guard<std::mutex> lock(mutex_);
+  absl::MutexLock lock(&mutex_);
   problems_.insert_or_assign(spec.problem_id(), std::move(problem));
   return status;
 }
 
 void ProblemRegistry::Forget(const std::string& problem_id) {
-  std::lock_guard<std::mutex> lock(mutex_);
+  absl::MutexLock lock(&mutex_);
   problems_.erase(problem_id);
 }
 
 v1::Result ProblemRegistry::Evaluate(const v1::Task& task) const {
-  const auto start = std::chrono::steady_clock::now();
+  const absl::Time start = absl::Now();
   v1::Result result;
   result.set_task_id(task.task_id());
   result.set_attempt(task.attempt());
   std::shared_ptr<const Problem> problem;
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    absl::MutexLock lock(&mutex_);
     auto it = problems_.find(task.problem_id());
     if (it == problems_.end()) {
       result.set_error(
@@ -157,8 +158,7 @@ v1::Result ProblemRegistry::Evaluate(const v1::Task& task) const {
   } else {
     result.set_error(std::string(evaluation.status().message()));
   }
-  result.set_wall_time_s(
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  result.set_wall_time_s(absl::ToDoubleSeconds(absl::Now() - start));
   return result;
 }
 

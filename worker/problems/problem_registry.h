@@ -5,12 +5,12 @@
 
 #include <map>
 #include <memory>
-#include <mutex>
 #include <string>
 #include <vector>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "absl/synchronization/mutex.h"
 #include "absl/types/span.h"
 #include "pumatune/v1/worker.pb.h"
 
@@ -52,8 +52,9 @@ class ProblemRegistry {
   v1::Result Evaluate(const v1::Task& task) const;
 
  private:
-  mutable std::mutex mutex_;
-  std::map<std::string, absl::StatusOr<std::shared_ptr<const Problem>>> problems_;
+  mutable absl::Mutex mutex_;
+  std::map<std::string, absl::StatusOr<std::shared_ptr<const Problem>>> problems_
+      ABSL_GUARDED_BY(mutex_);
 };
 
 }  // namespace pumatune::problems

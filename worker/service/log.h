@@ -2,15 +2,16 @@
 #pragma once
 
 #include <iostream>
-#include <mutex>
 
+#include "absl/base/const_init.h"
 #include "absl/strings/string_view.h"
+#include "absl/synchronization/mutex.h"
 
 namespace pumatune::worker {
 
 inline void Log(absl::string_view line) {
-  static std::mutex mutex;
-  std::lock_guard<std::mutex> lock(mutex);
+  ABSL_CONST_INIT static absl::Mutex mutex(absl::kConstInit);
+  absl::MutexLock lock(&mutex);
   std::cerr << "pumatune-worker: " << line << std::endl;
 }
 

@@ -1,13 +1,13 @@
 #include "worker/service/session.h"
 
-#include <chrono>
-#include <condition_variable>
 #include <deque>
-#include <mutex>
 #include <thread>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "absl/synchronization/mutex.h"
+#include "absl/time/clock.h"
+#include "absl/time/time.h"
 #include "grpcpp/client_context.h"
 #include "worker/problems/problem_registry.h"
 #include "worker/service/log.h"
@@ -15,13 +15,10 @@
 namespace pumatune::worker {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-using Seconds = std::chrono::duration<double>;
-
 // Welcome.heartbeat_interval_s when the coordinator leaves it at 0.
-constexpr Seconds kDefaultHeartbeatInterval{5.0};
+constexpr absl::Duration kDefaultHeartbeatInterval = absl::Seconds(5);
 // How long the coordinator has to end the call after our WritesDone before we cancel it.
-constexpr Seconds kCloseGrace{2.0};
+constexpr absl::Duration kCloseGrace = absl::Seconds(2);
 
 }  // namespace
 
@@ -30,36 +27,40 @@ struct Session::State {
   std::unique_ptr<grpc::ClientReaderWriter<v1::WorkerMessage, v1::CoordinatorMessage>> stream;
   problems::ProblemRegistry registry;
 
-  std::mutex mutex;
-  std::condition_variable changed;
-  std::deque<v1::Result> outbox;  // results not yet written
-  uint32_t in_flight = 0;         // tasks received and not yet answered or dropped
-  bool welcomed = false;
-  bool draining = false;
-  bool read_done = false;  // the reader has seen the end of the stream
-  bool closed = false;     // nothing more is written: later results are discarded
-  Seconds heartbeat_interval = kDefaultHeartbeatInterval;
+  absl::Mutex mutex;
+  absl::CondVar changed;
+  std::deque<v1::Result> outbox ABSL_GUARDED_BY(mutex);  // results not yet written
+  // Tasks received and not yet answered or dropped.
+  uint32_t in_flight ABSL_GUARDED_BY(mutex) = 0;
+  bool welcomed ABSL_GUARDED_BY(mutex) = false;
+  bool draining ABSL_GUARDED_BY(mutex) = false;
+  // The reader has seen the end of the stream.
+  bool read_done ABSL_GUARDED_BY(mutex) = false;
+  // Nothing more is written: later results are discarded.
+  bool closed ABSL_GUARDED_BY(mutex) = false;
+  absl::Duration heartbeat_interval ABSL_GUARDED_BY(mutex) = kDefaultHeartbeatInterval;
 };
 
 // Evaluates one task on a pool thread. `received` is when its Batch arrived.
-void Session::RunTask(State& state, const v1::Task& task, Clock::time_point received) {
+void Session::RunTask(State& state, const v1::Task& task, absl::Time received) {
   {
-    std::lock_guard<std::mutex> lock(state.mutex);
+    absl::MutexLock lock(&state.mutex);
     if (state.closed) {
       --state.in_flight;
       return;
     }
   }
   // Task.deadline_s: past it the coordinator has given the task to another worker.
-  const bool late = task.deadline_s() > 0 && Clock::now() - received > Seconds(task.deadline_s());
+  const bool late =
+      task.deadline_s() > 0 && absl::Now() - received > absl::Seconds(task.deadline_s());
   v1::Result result;
   if (!late) result = state.registry.Evaluate(task);
   {
-    std::lock_guard<std::mutex> lock(state.mutex);
+    absl::MutexLock lock(&state.mutex);
     --state.in_flight;
     if (!late && !state.closed) state.outbox.push_back(std::move(result));
   }
-  state.changed.notify_all();
+  state.changed.SignalAll();
 }
 
 Session::Session(v1::WorkerPool::Stub& stub, const WorkerOptions& options, TaskPool& pool)
@@ -92,11 +93,11 @@ SessionEnd Session::Run(const std::function<void(const v1::Welcome&)>& on_welcom
       case v1::CoordinatorMessage::kWelcome: {
         const double interval = message.welcome().heartbeat_interval_s();
         {
-          std::lock_guard<std::mutex> lock(s.mutex);
+          absl::MutexLock lock(&s.mutex);
           s.welcomed = true;
-          if (interval > 0) s.heartbeat_interval = Seconds(interval);
+          if (interval > 0) s.heartbeat_interval = absl::Seconds(interval);
         }
-        s.changed.notify_all();
+        s.changed.SignalAll();
         end.welcomed = true;
         on_welcome(message.welcome());
         break;
@@ -111,9 +112,9 @@ SessionEnd Session::Run(const std::function<void(const v1::Welcome&)>& on_welcom
         s.registry.Forget(message.forget_problem_id());
         break;
       case v1::CoordinatorMessage::kBatch: {
-        const Clock::time_point received = Clock::now();
+        const absl::Time received = absl::Now();
         auto& tasks = *message.mutable_batch()->mutable_tasks();
-        std::lock_guard<std::mutex> lock(s.mutex);
+        absl::MutexLock lock(&s.mutex);
         if (s.draining) {
           ignored += tasks.size();  // re-dispatched by the coordinator when the stream closes
           break;
@@ -131,11 +132,11 @@ SessionEnd Session::Run(const std::function<void(const v1::Welcome&)>& on_welcom
     }
   }
   {
-    std::lock_guard<std::mutex> lock(s.mutex);
+    absl::MutexLock lock(&s.mutex);
     s.read_done = true;
     s.closed = true;
   }
-  s.changed.notify_all();
+  s.changed.SignalAll();
   // The call has ended, so a write in progress fails at once.
   writer.join();
   if (ignored > 0) Log(absl::StrCat("left ", ignored, " tasks received while draining"));
@@ -145,23 +146,24 @@ SessionEnd Session::Run(const std::function<void(const v1::Welcome&)>& on_welcom
 
 void Session::Drain() {
   {
-    std::lock_guard<std::mutex> lock(state_->mutex);
+    absl::MutexLock lock(&state_->mutex);
     state_->draining = true;
   }
-  state_->changed.notify_all();
+  state_->changed.SignalAll();
 }
 
 void Session::Cancel() { state_->context.TryCancel(); }
 
 void Session::WriteLoop() {
   State& s = *state_;
-  std::unique_lock<std::mutex> lock(s.mutex);
-  Clock::time_point last_write = Clock::now();
-  auto write = [&](const v1::WorkerMessage& message) {
-    lock.unlock();
+  absl::MutexLock lock(&s.mutex);
+  absl::Time last_write = absl::Now();
+  // Writes without holding the mutex: a write may block on flow control.
+  auto write = [&](const v1::WorkerMessage& message) ABSL_EXCLUSIVE_LOCKS_REQUIRED(s.mutex) {
+    s.mutex.Unlock();
     const bool ok = s.stream->Write(message);
-    lock.lock();
-    last_write = Clock::now();
+    s.mutex.Lock();
+    last_write = absl::Now();
     if (!ok) s.closed = true;  // the stream broke: the reader sees its end
   };
   while (!s.closed) {
@@ -174,23 +176,23 @@ void Session::WriteLoop() {
       continue;
     }
     if (s.draining && s.in_flight == 0) {
-      lock.unlock();
+      s.mutex.Unlock();
       s.stream->WritesDone();
-      lock.lock();
-      if (!s.changed.wait_for(lock, kCloseGrace, [&] { return s.read_done; })) {
-        s.context.TryCancel();
+      s.mutex.Lock();
+      const absl::Time grace = absl::Now() + kCloseGrace;
+      while (!s.read_done && !s.changed.WaitWithDeadline(&s.mutex, grace)) {
       }
+      if (!s.read_done) s.context.TryCancel();
       s.closed = true;
       return;
     }
     if (!s.welcomed) {
-      s.changed.wait(lock);
+      s.changed.Wait(&s.mutex);
       continue;
     }
-    const Clock::time_point due =
-        last_write + std::chrono::duration_cast<Clock::duration>(s.heartbeat_interval);
-    if (Clock::now() < due) {
-      s.changed.wait_until(lock, due);
+    const absl::Time due = last_write + s.heartbeat_interval;
+    if (absl::Now() < due) {
+      s.changed.WaitWithDeadline(&s.mutex, due);
       continue;
     }
     v1::WorkerMessage heartbeat;

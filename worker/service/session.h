@@ -4,11 +4,11 @@
 // and a Heartbeat whenever nothing has been sent for Welcome.heartbeat_interval_s.
 #pragma once
 
-#include <chrono>
 #include <functional>
 #include <memory>
 #include <string>
 
+#include "absl/time/time.h"
 #include "grpcpp/support/status.h"
 #include "pumatune/v1/worker.grpc.pb.h"
 #include "worker/service/task_pool.h"
@@ -39,8 +39,7 @@ class Session {
 
  private:
   struct State;
-  static void RunTask(State& state, const v1::Task& task,
-                      std::chrono::steady_clock::time_point received);
+  static void RunTask(State& state, const v1::Task& task, absl::Time received);
   void WriteLoop();
 
   v1::WorkerPool::Stub& stub_;

@@ -1,11 +1,12 @@
 #include "worker/service/worker_client.h"
 
-#include <chrono>
 #include <cstdint>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "absl/time/clock.h"
+#include "absl/time/time.h"
 #include "grpcpp/create_channel.h"
 #include "grpcpp/security/credentials.h"
 #include "grpcpp/support/channel_arguments.h"
@@ -61,7 +62,7 @@ void WorkerClient::Run() {
   while (true) {
     Session session(*stub_, options_, pool_);
     {
-      std::lock_guard<std::mutex> lock(mutex_);
+      absl::MutexLock lock(&mutex_);
       if (stop_requests_ > 0) return;
       session_ = &session;
     }
@@ -71,7 +72,7 @@ void WorkerClient::Run() {
       on_connected_(true);
     });
     {
-      std::lock_guard<std::mutex> lock(mutex_);
+      absl::MutexLock lock(&mutex_);
       session_ = nullptr;
     }
     if (end.welcomed) {
@@ -84,14 +85,17 @@ void WorkerClient::Run() {
                        " ", end.status.error_message(), "; retrying"));
     }
     last_failure = end.welcomed ? grpc::StatusCode::OK : end.status.error_code();
-    const auto delay = std::chrono::duration<double>(backoff.Next());
-    std::unique_lock<std::mutex> lock(mutex_);
-    if (stopped_.wait_for(lock, delay, [this] { return stop_requests_ > 0; })) return;
+    const absl::Time until = absl::Now() + absl::Seconds(backoff.Next());
+    absl::MutexLock lock(&mutex_);
+    while (stop_requests_ == 0) {
+      if (stopped_.WaitWithDeadline(&mutex_, until)) break;  // timed out: reconnect
+    }
+    if (stop_requests_ > 0) return;
   }
 }
 
 void WorkerClient::Stop() {
-  std::lock_guard<std::mutex> lock(mutex_);
+  absl::MutexLock lock(&mutex_);
   ++stop_requests_;
   if (session_ != nullptr) {
     if (stop_requests_ == 1) {
@@ -100,7 +104,7 @@ void WorkerClient::Stop() {
       session_->Cancel();
     }
   }
-  stopped_.notify_all();
+  stopped_.SignalAll();
 }
 
 }  // namespace pumatune::worker

@@ -3,11 +3,10 @@
 // asked to stop. Works when started before the coordinator and across coordinator restarts.
 #pragma once
 
-#include <condition_variable>
 #include <functional>
 #include <memory>
-#include <mutex>
 
+#include "absl/synchronization/mutex.h"
 #include "pumatune/v1/worker.grpc.pb.h"
 #include "worker/service/session.h"
 #include "worker/service/task_pool.h"
@@ -35,10 +34,10 @@ class WorkerClient {
   std::unique_ptr<v1::WorkerPool::Stub> stub_;
   TaskPool pool_;
 
-  std::mutex mutex_;
-  std::condition_variable stopped_;
-  int stop_requests_ = 0;
-  Session* session_ = nullptr;  // the current one, while Run holds it
+  absl::Mutex mutex_;
+  absl::CondVar stopped_;
+  int stop_requests_ ABSL_GUARDED_BY(mutex_) = 0;
+  Session* session_ ABSL_GUARDED_BY(mutex_) = nullptr;  // the current one, while Run holds it
 };
 
 }  // namespace pumatune::worker
