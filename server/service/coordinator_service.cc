@@ -18,57 +18,11 @@ namespace pumatune::server {
 namespace {
 
 constexpr uint32_t kMaxPageSize = 1000;
-constexpr size_t kMaxReplyBytes = 3 << 20;  // below gRPC's default 4 MiB receive limit
-// The bytes of one TraceRow and one SolverStep in a reply (packed doubles, tags, lengths).
-constexpr size_t kTraceRowBytes = sim::kTraceColumns * sizeof(double) + 6;
-constexpr size_t kSolverStepBytes = 3 * (sizeof(double) + 1) + 2 + 2;
-constexpr size_t kMaxTraceRows = kMaxReplyBytes / kTraceRowBytes;
 constexpr size_t kMaxHistoryPoints = 1000;  // GetPath: points whose GA history one reply holds
 
 grpc::Status Invalid(const std::string& message) {
   return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, message);
 }
-
-// Keeps every stride-th sample of a re-simulation, and its solver's steps when asked, within
-// one reply.
-class RowCollector final : public sim::TraceSink {
- public:
-  RowCollector(uint32_t stride, bool steps, v1::TraceGenomeResponse* response)
-      : stride_(stride), steps_(steps), response_(response) {
-    response_->set_stride(stride);
-  }
-  void Record(const sim::TraceRow& row) override {
-    if (count_++ % stride_ != 0 || response_->rows_size() >= static_cast<int>(kMaxTraceRows)) {
-      return;
-    }
-    const std::array<double, sim::kTraceColumns> values = sim::TraceValues(row);
-    response_->add_rows()->mutable_values()->Add(values.begin(), values.end());
-  }
-  void RecordStep(const sim::SolverStep& step) override {
-    if (!steps_) return;
-    if (response_->steps_size() >= static_cast<int>(max_steps_)) {
-      response_->set_steps_truncated(true);
-      return;
-    }
-    v1::SolverStep& out = *response_->add_steps();
-    out.set_t_s(step.t);
-    out.set_h_s(step.h);
-    out.set_error(step.error);
-    out.set_accepted(step.accepted);
-  }
-  // The rows take their share of the reply first; the steps get what is left.
-  void ReserveRows(size_t rows) {
-    const size_t used = std::min(rows, kMaxTraceRows) * kTraceRowBytes;
-    max_steps_ = (kMaxReplyBytes - used) / kSolverStepBytes;
-  }
-
- private:
-  uint32_t stride_;
-  bool steps_;
-  uint64_t count_ = 0;
-  size_t max_steps_ = 0;
-  v1::TraceGenomeResponse* response_;
-};
 
 }  // namespace
 
@@ -195,35 +149,9 @@ grpc::Status CoordinatorService::GetBest(grpc::ServerContext* context,
                                          const v1::GetBestRequest* request,
                                          v1::GetBestResponse* response) {
   if (grpc::Status s = token_.Check(*context); !s.ok()) return s;
-  absl::StatusOr<v1::Job> job = jobs_->store()->GetJob(request->job_id());
-  if (!job.ok()) return ToGrpc(job.status());
-  if (job->spec().has_path()) {
-    return Invalid(
-        absl::StrCat("job_id: job ", job->id(),
-                     " is a path job, which has waypoints (GetPath), not a best genome"));
-  }
-  absl::StatusOr<std::optional<v1::Individual>> best =
-      jobs_->store()->BestIndividual(request->job_id());
+  absl::StatusOr<v1::GetBestResponse> best = queries_.Best(request->job_id());
   if (!best.ok()) return ToGrpc(best.status());
-  if (!best->has_value()) {
-    return grpc::Status(
-        grpc::StatusCode::FAILED_PRECONDITION,
-        absl::StrCat("job ", request->job_id(), " has no committed generation yet"));
-  }
-  absl::StatusOr<CompiledJob> compiled = CompileJob(job->spec());
-  if (!compiled.ok()) return ToGrpc(compiled.status());
-  *response->mutable_best() = **best;
-  const ga::Problem& problem = compiled->problem;
-  response->mutable_gains()->Resize(problem.n_genes(), 0.0);
-  problem.DecodeRows(response->best().genome(),
-                     absl::MakeSpan(response->mutable_gains()->mutable_data(), problem.n_genes()));
-  for (const ga::Gene& gene : problem.genes()) response->add_gene_names(gene.name);
-  if (job->has_verification()) *response->mutable_verification() = job->verification();
-  if (job->spec().has_mrac()) {
-    response->set_parameterization(problems::ParameterizationToProto(
-        problems::ParameterizationFromProto(job->spec().mrac().parameterization())
-            .value_or(control::Parameterization::kDiagonal)));
-  }
+  *response = *std::move(best);
   return grpc::Status::OK;
 }
 
@@ -231,43 +159,9 @@ grpc::Status CoordinatorService::TraceGenome(grpc::ServerContext* context,
                                              const v1::TraceGenomeRequest* request,
                                              v1::TraceGenomeResponse* response) {
   if (grpc::Status s = token_.Check(*context); !s.ok()) return s;
-  absl::StatusOr<v1::Job> job = jobs_->store()->GetJob(request->job_id());
-  if (!job.ok()) return ToGrpc(job.status());
-  if (!job->spec().has_mrac()) return Invalid("job_id: TraceGenome needs an MRAC tuning job");
-  absl::StatusOr<problems::MracProblem> mrac = problems::MracProblemFromProto(job->spec().mrac());
-  if (!mrac.ok()) return ToGrpc(mrac.status());
-  std::vector<double> genome(request->genome().begin(), request->genome().end());
-  if (genome.empty()) {
-    v1::GetBestResponse best;
-    v1::GetBestRequest best_request;
-    best_request.set_job_id(request->job_id());
-    if (grpc::Status s = GetBest(context, &best_request, &best); !s.ok()) return s;
-    genome.assign(best.gains().begin(), best.gains().end());
-  }
-  absl::StatusOr<control::MracGains> gains =
-      control::GainsFromGenome(mrac->problem.parameterization, genome);
-  if (!gains.ok()) return Invalid(std::string(gains.status().message()));
-  const std::vector<sim::WeightedScenario>& scenarios = mrac->problem.scenarios;
-  size_t k = 0;
-  if (!request->scenario().empty()) {
-    while (k < scenarios.size() && scenarios[k].scenario.name != request->scenario()) ++k;
-    if (k == scenarios.size()) {
-      return Invalid(absl::StrCat("scenario: the job has no scenario '", request->scenario(), "'"));
-    }
-  }
-  for (absl::string_view column : absl::StrSplit(sim::CsvTraceWriter::Header(), ',')) {
-    response->add_columns(std::string(column));
-  }
-  const sim::Scenario& scenario = scenarios[k].scenario;
-  const double samples = std::ceil(scenario.duration / scenario.dt - 1e-9) + 1;
-  const uint32_t fit = static_cast<uint32_t>(std::ceil(samples / kMaxTraceRows));
-  const uint32_t stride = std::max({request->stride(), 1u, fit});
-  RowCollector rows(stride, request->solver_steps(), response);
-  rows.ReserveRows(static_cast<size_t>(std::ceil(samples / stride)));
-  absl::StatusOr<sim::SimResult> result =
-      sim::Simulate(mrac->model, scenario, *gains, mrac->problem.options, &rows);
-  if (!result.ok()) return ToGrpc(result.status());
-  response->set_fitness(result->J);
+  absl::StatusOr<v1::TraceGenomeResponse> trace = queries_.Trace(*request);
+  if (!trace.ok()) return ToGrpc(trace.status());
+  *response = *std::move(trace);
   return grpc::Status::OK;
 }
 

@@ -4,13 +4,15 @@
 
 #include "pumatune/v1/coordinator.grpc.pb.h"
 #include "server/jobs/job_manager.h"
+#include "server/jobs/job_queries.h"
 #include "server/service/auth.h"
 
 namespace pumatune::server {
 
 class CoordinatorService final : public v1::Coordinator::Service {
  public:
-  CoordinatorService(JobManager* jobs, TokenCheck token) : jobs_(jobs), token_(std::move(token)) {}
+  CoordinatorService(JobManager* jobs, TokenCheck token)
+      : jobs_(jobs), queries_(jobs->store()), token_(std::move(token)) {}
 
   grpc::Status SubmitJob(grpc::ServerContext* context, const v1::SubmitJobRequest* request,
                          v1::Job* response) override;
@@ -37,6 +39,7 @@ class CoordinatorService final : public v1::Coordinator::Service {
 
  private:
   JobManager* jobs_;
+  JobQueries queries_;
   TokenCheck token_;
 };
 
