@@ -7,12 +7,6 @@
 #include "worker/sim/tuning.h"
 
 namespace pumatune::server {
-namespace {
-
-// sim::ValidateSolverOptions' smallest rtol.
-constexpr double kMinRtol = 1e-14;
-
-}  // namespace
 
 v1::MracTuning TightenedTolerances(const v1::MracTuning& mrac) {
   v1::MracTuning tight = mrac;
@@ -22,7 +16,7 @@ v1::MracTuning TightenedTolerances(const v1::MracTuning& mrac) {
     const double rtol = ws.has_rtol() && !rk4 ? ws.rtol() : sim::kDefaultRtol;
     const double atol = ws.has_atol() && !rk4 ? ws.atol() : sim::kDefaultAtol;
     ws.set_solver(v1::SOLVER_DOPRI5);
-    ws.set_rtol(std::max(kMinRtol, rtol / kVerifyToleranceFactor));
+    ws.set_rtol(std::max(sim::kMinRtol, rtol / kVerifyToleranceFactor));
     ws.set_atol(atol / kVerifyToleranceFactor);
   }
   return tight;

@@ -1,18 +1,8 @@
 #include "server/service/coordinator_service.h"
 
-#include <algorithm>
-#include <cmath>
-
 #include "absl/strings/str_cat.h"
-#include "absl/strings/str_split.h"
 #include "pumatune/v1/job_states.h"
-#include "server/jobs/job_spec.h"
 #include "server/service/status.h"
-#include "worker/control/gains.h"
-#include "worker/problems/mrac_problem.h"
-#include "worker/problems/proto_mapping.h"
-#include "worker/sim/simulator.h"
-#include "worker/sim/trace.h"
 
 namespace pumatune::server {
 namespace {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 
 #include "worker/control/gains.h"
 #include "worker/control/reference_model.h"
@@ -64,7 +65,7 @@ class ClosedLoop {
  private:
   // The gain-integral derivatives r sᵀ go to `xdot` when it is not null.
   void Law(double t, const State& x, Signals& signals, State* xdot) const;
-  double Piece(double t) const { return t_piece_ == t_piece_ ? t_piece_ : t; }
+  double Piece(double t) const { return std::isnan(t_piece_) ? t : t_piece_; }
 
   const robot::Model& model_;
   const Scenario& scenario_;

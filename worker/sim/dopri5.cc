@@ -48,8 +48,7 @@ void Dopri5::Reset(double t, const State& x, const State& xdot) {
   k1_ = xdot;
   dense_ready_ = false;
   const Eigen::Index n = x.size();
-  for (State* s :
-       {&x0_, &x1_, &k2_, &k3_, &k4_, &k5_, &k6_, &k7_, &tmp_, &r1_, &r2_, &r3_, &r4_, &r5_}) {
+  for (State* s : {&x1_, &k2_, &k3_, &k4_, &k5_, &k6_, &k7_, &tmp_, &r1_, &r2_, &r3_, &r4_, &r5_}) {
     s->setZero(n);
   }
 }

@@ -45,7 +45,7 @@ class Dopri5 {
   double t_ = 0;
   double t0_ = 0, h_ = 0;  // the last trial's start and size
   bool dense_ready_ = false;
-  State x_, x0_, x1_, k1_, k2_, k3_, k4_, k5_, k6_, k7_, tmp_;
+  State x_, x1_, k1_, k2_, k3_, k4_, k5_, k6_, k7_, tmp_;
   // Dense output coefficients of the last trial (HNW's rcont1..5).
   State r1_, r2_, r3_, r4_, r5_;
 };

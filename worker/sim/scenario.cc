@@ -12,9 +12,8 @@ namespace {
 // Bounds on what one simulation may ask for: at most 60 s and 10⁷ steps.
 constexpr double kMaxDuration = 60.0;
 constexpr double kMinDt = 1e-5, kMaxDt = 1e-2;
-// Tolerances beyond these are absurd: below 1e-14 the error test asks for less than 50 units of
-// round-off in a state of order 1; above 0.1 nothing of the dynamics is left.
-constexpr double kMinRtol = 1e-14, kMaxRtol = 0.1, kMaxAtol = 1.0;
+// Tolerances above these are absurd: nothing of the dynamics is left (kMinRtol: scenario.h).
+constexpr double kMaxRtol = 0.1, kMaxAtol = 1.0;
 // Simulink's default maximum step: the duration over 50.
 constexpr double kMaxStepFraction = 1.0 / 50;
 

@@ -50,6 +50,9 @@ std::string SolverKindName(SolverKind kind);
 // cost (`bench_sim --genomes N` prints the spread; the README gives the figures). atol is in rad
 // and rad/s; simulator.h scales it for the other parts of the state.
 inline constexpr double kDefaultRtol = 1e-8;
+// The smallest rtol ValidateSolverOptions accepts: below it the error test asks for less than 50
+// units of round-off in a state of order 1.
+inline constexpr double kMinRtol = 1e-14;
 inline constexpr double kDefaultAtol = 1e-10;
 
 struct SolverOptions {

@@ -159,7 +159,7 @@ void Simulator::StartDopri5() {
   const auto rhs = [this](double t, const State& x, State& xdot) {
     loop_.Derivative(t, x, xdot, nullptr);
   };
-  loop_.Derivative(0.0, x_, k1_, &signals_);
+  loop_.Control(0.0, x_, signals_);
   modes_ = loop_.ClipModes(signals_.tau_cmd);
   loop_.SetSaturationModes(loop_.limited() ? &modes_ : nullptr);
   loop_.Derivative(0.0, x_, k1_, nullptr);
