@@ -108,11 +108,17 @@ std::string GaSummary(const v1::JobSpec& spec) {
   const uint32_t population = ga.population_size() != 0 ? ga.population_size()
                               : spec.has_path()         ? 40
                                                         : 70;
+  // Clip, the default, is not shown: "gaussian mutation, reflect at bounds".
+  std::string mutation =
+      absl::StrCat(Label(v1::MutationKind_Name(ga.mutation().kind()), "MUTATION_KIND_", "gaussian"),
+                   " mutation");
+  const std::string bounds =
+      Label(v1::BoundHandling_Name(ga.mutation().bounds()), "BOUND_HANDLING_", "clip");
+  if (bounds != "clip") absl::StrAppend(&mutation, ", ", bounds, " at bounds");
   return absl::StrFormat(
-      "%d %s × %d, %d elites, crossover %s, %s mutation, migration %s %s every %d", islands,
+      "%d %s × %d, %d elites, crossover %s, %s, migration %s %s every %d", islands,
       islands == 1 ? "island" : "islands", population, ga.has_elite_count() ? ga.elite_count() : 10,
-      FormatNumber(ga.has_crossover_fraction() ? ga.crossover_fraction() : 0.8),
-      Label(v1::MutationKind_Name(ga.mutation().kind()), "MUTATION_KIND_", "gaussian"),
+      FormatNumber(ga.has_crossover_fraction() ? ga.crossover_fraction() : 0.8), mutation,
       Label(v1::MigrationDirection_Name(migration.direction()), "MIGRATION_DIRECTION_", "forward"),
       FormatNumber(migration.has_fraction() ? migration.fraction() : 0.2),
       migration.interval() == 0 ? 5 : migration.interval());

@@ -68,6 +68,13 @@ absl::Status Options::Validate(const Options& o, const Problem& problem) {
   if (!InUnitInterval(o.mutation.shrink)) {
     return Invalid("%s must be in [0, 1], got %g", "mutation.shrink", o.mutation.shrink);
   }
+  if (o.mutation.kind == MutationKind::kAdaptiveFeasible &&
+      o.mutation.bounds != BoundHandling::kClip) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "mutation.bounds must be clip with mutation.kind adaptive-feasible, whose children never "
+        "leave the bounds, got %s",
+        o.mutation.bounds == BoundHandling::kReflect ? "reflect" : "resample"));
+  }
   if (o.migration.interval < 1) {
     return Invalid("%s must be >= 1, got %g", "migration.interval", o.migration.interval);
   }

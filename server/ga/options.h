@@ -11,8 +11,15 @@
 namespace pumatune::ga {
 
 enum class MutationKind {
-  kGaussian,          // MATLAB mutationgaussian, clipped to the bounds (SPEC 5.5).
+  kGaussian,          // MATLAB mutationgaussian (SPEC 5.5), kept in the bounds by `bounds`.
   kAdaptiveFeasible,  // MATLAB mutationadaptfeasible on genes normalised to [0, 1].
+};
+
+// Where a gaussian child gene that left [lb, ub] goes; the rules are in operators/mutation.h.
+enum class BoundHandling {
+  kClip,      // To the bound it crossed, as MATLAB mutationgaussian (SPEC 5.5).
+  kReflect,   // Mirrored at the bounds, as often as it overshoots.
+  kResample,  // Redrawn up to 10 times, then uniform in [lb, ub].
 };
 
 // SPEC 5.5: sigma = scale * (1 - shrink * gen / G) * (ub - lb), per gene, in search space.
@@ -20,6 +27,7 @@ struct MutationOptions {
   MutationKind kind = MutationKind::kGaussian;
   double scale = 1.0;
   double shrink = 1.0;
+  BoundHandling bounds = BoundHandling::kClip;  // For kGaussian only.
 };
 
 enum class MigrationDirection {

@@ -196,6 +196,28 @@ absl::StatusOr<ga::Options> GaOptions(const v1::JobSpec& spec, const GaDefaults&
     default:
       return Invalid("ga.mutation.kind", absl::StrCat("unknown value ", ga.mutation().kind()));
   }
+  switch (ga.mutation().bounds()) {
+    case v1::BOUND_HANDLING_UNSPECIFIED:
+    case v1::BOUND_HANDLING_CLIP:
+      o.mutation.bounds = ga::BoundHandling::kClip;
+      break;
+    case v1::BOUND_HANDLING_REFLECT:
+      o.mutation.bounds = ga::BoundHandling::kReflect;
+      break;
+    case v1::BOUND_HANDLING_RESAMPLE:
+      o.mutation.bounds = ga::BoundHandling::kResample;
+      break;
+    default:
+      return Invalid("ga.mutation.bounds", absl::StrCat("unknown value ", ga.mutation().bounds()));
+  }
+  if (o.mutation.kind == ga::MutationKind::kAdaptiveFeasible &&
+      o.mutation.bounds != ga::BoundHandling::kClip) {
+    return Invalid("ga.mutation.bounds",
+                   absl::StrCat("must be BOUND_HANDLING_CLIP or unset with "
+                                "MUTATION_KIND_ADAPTIVE_FEASIBLE, which never leaves the bounds, "
+                                "got ",
+                                v1::BoundHandling_Name(ga.mutation().bounds())));
+  }
   if (ga.mutation().has_scale()) {
     if (absl::Status s = CheckRange("ga.mutation.scale", ga.mutation().scale(), 0, 1e3); !s.ok()) {
       return s;

@@ -8,6 +8,35 @@
 #include <vector>
 
 namespace pumatune::ga {
+namespace {
+
+// BoundHandling::kResample for one gene.
+double ResampleGene(double parent, double sigma, double lb, double ub, Stream& stream) {
+  for (int draw = 0; draw < kMaxResampleDraws; ++draw) {
+    const double x = parent + sigma * stream.Normal();
+    if (x >= lb && x <= ub) return x;
+  }
+  // std::min guards against lb + u * (ub - lb) rounding above ub.
+  return std::min(lb + stream.Uniform() * (ub - lb), ub);
+}
+
+double MutateGene(double parent, double sigma, double lb, double ub, BoundHandling bounds,
+                  Stream& stream) {
+  if (bounds == BoundHandling::kResample) return ResampleGene(parent, sigma, lb, ub, stream);
+  const double x = parent + sigma * stream.Normal();
+  return bounds == BoundHandling::kReflect ? ReflectIntoBounds(x, lb, ub) : std::clamp(x, lb, ub);
+}
+
+}  // namespace
+
+double ReflectIntoBounds(double x, double lb, double ub) {
+  assert(lb <= ub);
+  if (lb == ub) return lb;
+  const double period = 2.0 * (ub - lb);
+  const double d = std::fmod(std::abs(x - lb), period);
+  // std::min guards against lb + d rounding above ub.
+  return std::min(lb + std::min(d, period - d), ub);
+}
 
 void GaussianMutation(absl::Span<const double> parent, absl::Span<const double> lb,
                       absl::Span<const double> ub, const MutationOptions& options, int generation,
@@ -16,8 +45,8 @@ void GaussianMutation(absl::Span<const double> parent, absl::Span<const double> 
   const double factor =
       options.scale * (1.0 - options.shrink * static_cast<double>(generation) / generations);
   for (size_t j = 0; j < child.size(); ++j) {
-    const double x = parent[j] + factor * (ub[j] - lb[j]) * stream.Normal();
-    child[j] = std::clamp(x, lb[j], ub[j]);
+    child[j] =
+        MutateGene(parent[j], factor * (ub[j] - lb[j]), lb[j], ub[j], options.bounds, stream);
   }
 }
 

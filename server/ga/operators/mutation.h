@@ -6,10 +6,23 @@
 
 namespace pumatune::ga {
 
-// SPEC 5.5, MATLAB mutationgaussian: child_j = parent_j + sigma_j * N(0, 1) clipped to
-// [lb_j, ub_j], sigma_j = scale * (1 - shrink * generation / generations) * (ub_j - lb_j).
-// `generation` is the one being produced (1..G), as MATLAB's state.Generation, so with
-// shrink = 1 the last generation's sigma is 0.
+// Maximum number of gaussian draws for one gene under BoundHandling::kResample.
+inline constexpr int kMaxResampleDraws = 10;
+
+// Mirror reflection of x into [lb, ub], repeated for any overshoot: with w = ub - lb and
+// d = |x - lb| mod 2w, the result is lb + min(d, 2w - d), a triangle wave of period 2w that is
+// x itself inside [lb, ub]. lb == ub gives lb.
+double ReflectIntoBounds(double x, double lb, double ub);
+
+// SPEC 5.5, MATLAB mutationgaussian: x_j = parent_j + sigma_j * N(0, 1),
+// sigma_j = scale * (1 - shrink * generation / generations) * (ub_j - lb_j). `generation` is
+// the one being produced (1..G), as MATLAB's state.Generation, so with shrink = 1 the last
+// generation's sigma is 0. A gene that leaves [lb_j, ub_j] is, by options.bounds:
+// - kClip: clipped to the bound it crossed, as MATLAB (so children pile up on the bounds);
+// - kReflect: ReflectIntoBounds(x_j, lb_j, ub_j);
+// - kResample: redrawn, x_j = parent_j + sigma_j * N(0, 1), until it lies in [lb_j, ub_j], at
+//   most kMaxResampleDraws draws in all; if none does, lb_j + U[0, 1) * (ub_j - lb_j).
+// Every draw comes from `stream` in order, so the same stream gives the same child bit for bit.
 void GaussianMutation(absl::Span<const double> parent, absl::Span<const double> lb,
                       absl::Span<const double> ub, const MutationOptions& options, int generation,
                       int generations, Stream& stream, absl::Span<double> child);

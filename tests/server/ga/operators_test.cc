@@ -1,5 +1,7 @@
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
 #include <vector>
 
@@ -130,6 +132,181 @@ TEST(GaGaussianMutation, SigmaIsScaleShrinkRange) {
     sum2 += child[0] * child[0];
   }
   EXPECT_NEAR(std::sqrt(sum2 / 20000), 1.5, 0.03);
+}
+
+// Reflects x at the bounds one fold at a time, the definition that ReflectIntoBounds computes
+// in closed form.
+double ReflectByFolds(double x, double lb, double ub) {
+  while (x < lb || x > ub) x = x < lb ? 2.0 * lb - x : 2.0 * ub - x;
+  return x;
+}
+
+TEST(GaReflectIntoBounds, HandComputedFolds) {
+  // [2, 6], width 4, period 8.
+  EXPECT_EQ(ReflectIntoBounds(4.5, 2.0, 6.0), 4.5);
+  EXPECT_EQ(ReflectIntoBounds(2.0, 2.0, 6.0), 2.0);
+  EXPECT_EQ(ReflectIntoBounds(6.0, 2.0, 6.0), 6.0);
+  EXPECT_EQ(ReflectIntoBounds(7.0, 2.0, 6.0), 5.0);    // At 6.
+  EXPECT_EQ(ReflectIntoBounds(1.0, 2.0, 6.0), 3.0);    // At 2.
+  EXPECT_EQ(ReflectIntoBounds(11.0, 2.0, 6.0), 3.0);   // At 6 to 1, at 2 to 3.
+  EXPECT_EQ(ReflectIntoBounds(-13.0, 2.0, 6.0), 3.0);  // 17, -5, 9, 3.
+  EXPECT_EQ(ReflectIntoBounds(14.0, 2.0, 6.0), 6.0);   // ub + period.
+  EXPECT_EQ(ReflectIntoBounds(10.0, 2.0, 6.0), 2.0);   // ub + width lands on lb.
+}
+
+TEST(GaReflectIntoBounds, EqualBoundsGiveLb) {
+  EXPECT_EQ(ReflectIntoBounds(7.0, 3.0, 3.0), 3.0);
+  EXPECT_EQ(ReflectIntoBounds(-1e300, 3.0, 3.0), 3.0);
+  EXPECT_EQ(ReflectIntoBounds(3.0, 3.0, 3.0), 3.0);
+}
+
+TEST(GaReflectIntoBounds, MatchesFoldByFold) {
+  Stream s(11, 0, 1, Purpose::kMutation);
+  for (int t = 0; t < 5000; ++t) {
+    const double lb = -3.0 + s.Uniform(), ub = lb + 0.1 + 2.0 * s.Uniform();
+    const double x = 40.0 * (s.Uniform() - 0.5);  // Up to about 20 folds.
+    const double r = ReflectIntoBounds(x, lb, ub);
+    ASSERT_GE(r, lb);
+    ASSERT_LE(r, ub);
+    ASSERT_NEAR(r, ReflectByFolds(x, lb, ub), 1e-12) << x << " in [" << lb << ", " << ub << "]";
+  }
+}
+
+// Children of a parent at ub = 1 in [0, 1] with sigma = 0.9: how many land exactly on a bound.
+int ChildrenOnBounds(BoundHandling bounds, int n_children) {
+  const std::vector<double> lb = {0.0}, ub = {1.0}, parent = {1.0};
+  MutationOptions o;
+  o.bounds = bounds;
+  std::vector<double> child(1);
+  Stream s(12, 0, 1, Purpose::kMutation);
+  int on_bounds = 0;
+  for (int t = 0; t < n_children; ++t) {
+    GaussianMutation(parent, lb, ub, o, 1, 10, s, absl::MakeSpan(child));
+    EXPECT_GE(child[0], 0.0);
+    EXPECT_LE(child[0], 1.0);
+    on_bounds += child[0] == 0.0 || child[0] == 1.0;
+  }
+  return on_bounds;
+}
+
+TEST(GaGaussianMutationBounds, OnlyClipPinsChildrenToTheBounds) {
+  // P(x > 1) = 1/2, P(x < 0) = P(N < -1.11) = 0.13.
+  EXPECT_GT(ChildrenOnBounds(BoundHandling::kClip, 2000), 0.55 * 2000);
+  EXPECT_EQ(ChildrenOnBounds(BoundHandling::kReflect, 2000), 0);
+  EXPECT_EQ(ChildrenOnBounds(BoundHandling::kResample, 2000), 0);
+}
+
+TEST(GaGaussianMutationBounds, EveryChildWithinBounds) {
+  const std::vector<double> lb = {-1.0, 0.0, 10.0, 5.0}, ub = {1.0, 0.0, 20.0, 5.5};
+  const std::vector<double> parent = {0.9, 0.0, 10.0, 5.5};
+  std::vector<double> child(4);
+  for (BoundHandling bounds : {BoundHandling::kReflect, BoundHandling::kResample}) {
+    MutationOptions o{MutationKind::kGaussian, 3.0, 0.0, bounds};
+    Stream s(13, 0, 1, Purpose::kMutation);
+    double moved = 0.0;
+    for (int t = 0; t < 2000; ++t) {
+      GaussianMutation(parent, lb, ub, o, 1, 10, s, absl::MakeSpan(child));
+      for (int j = 0; j < 4; ++j) {
+        ASSERT_GE(child[j], lb[j]) << j;
+        ASSERT_LE(child[j], ub[j]) << j;
+      }
+      EXPECT_EQ(child[1], 0.0);  // lb == ub.
+      moved += std::abs(child[2] - parent[2]);
+    }
+    EXPECT_GT(moved / 2000, 2.0);
+  }
+}
+
+TEST(GaGaussianMutationBounds, ClipIsMatlabBitForBit) {
+  const std::vector<double> lb = {-1.0, 0.0}, ub = {1.0, 4.0}, parent = {0.9, 0.5};
+  const MutationOptions o;  // Default: clip.
+  ASSERT_EQ(o.bounds, BoundHandling::kClip);
+  Stream s(14, 0, 3, Purpose::kMutation), replay = s;
+  std::vector<double> child(2);
+  const double factor = 1.0 * (1.0 - 1.0 * 3.0 / 10.0);
+  for (int t = 0; t < 500; ++t) {
+    GaussianMutation(parent, lb, ub, o, 3, 10, s, absl::MakeSpan(child));
+    for (int j = 0; j < 2; ++j) {
+      const double x = parent[j] + factor * (ub[j] - lb[j]) * replay.Normal();
+      ASSERT_EQ(child[j], std::clamp(x, lb[j], ub[j]));
+    }
+  }
+}
+
+TEST(GaGaussianMutationBounds, SameSeedSameChild) {
+  const std::vector<double> lb = {-1.0, 0.0, 10.0}, ub = {1.0, 1.0, 20.0};
+  const std::vector<double> parent = {0.9, 0.0, 19.0};
+  for (BoundHandling bounds :
+       {BoundHandling::kClip, BoundHandling::kReflect, BoundHandling::kResample}) {
+    MutationOptions o{MutationKind::kGaussian, 2.0, 0.5, bounds};
+    Stream a(15, 1, 2, Purpose::kMutation), b(15, 1, 2, Purpose::kMutation);
+    Stream other(16, 1, 2, Purpose::kMutation);
+    std::vector<double> ca(3), cb(3), cother(3);
+    int differs = 0;
+    for (int t = 0; t < 200; ++t) {
+      GaussianMutation(parent, lb, ub, o, 2, 10, a, absl::MakeSpan(ca));
+      GaussianMutation(parent, lb, ub, o, 2, 10, b, absl::MakeSpan(cb));
+      GaussianMutation(parent, lb, ub, o, 2, 10, other, absl::MakeSpan(cother));
+      for (int j = 0; j < 3; ++j)
+        ASSERT_EQ(std::bit_cast<uint64_t>(ca[j]), std::bit_cast<uint64_t>(cb[j]));
+      differs += ca != cother;
+    }
+    EXPECT_GT(differs, 190);
+  }
+}
+
+TEST(GaGaussianMutationBounds, ReflectFoldsTheGaussianDraw) {
+  const std::vector<double> lb = {0.0}, ub = {1.0}, parent = {0.8};
+  const MutationOptions o{MutationKind::kGaussian, 5.0, 0.0, BoundHandling::kReflect};
+  Stream s(17, 0, 1, Purpose::kMutation), replay = s;
+  std::vector<double> child(1);
+  int folded_twice = 0;
+  for (int t = 0; t < 500; ++t) {
+    GaussianMutation(parent, lb, ub, o, 1, 10, s, absl::MakeSpan(child));
+    const double x = 0.8 + 5.0 * replay.Normal();
+    ASSERT_EQ(child[0], ReflectIntoBounds(x, 0.0, 1.0));
+    folded_twice += x > 2.0 || x < -1.0;
+  }
+  EXPECT_GT(folded_twice, 100);  // sigma = 5 overshoots by more than a width most of the time.
+}
+
+TEST(GaGaussianMutationBounds, ResampleRedrawsThenFallsBackToUniform) {
+  // sigma = 1e3 * (1 - 0) * 1: a draw lands in [0, 1] with probability about 4e-4, so almost
+  // every gene takes the uniform fallback after kMaxResampleDraws normals.
+  const std::vector<double> lb = {0.0}, ub = {1.0}, parent = {0.5};
+  const MutationOptions o{MutationKind::kGaussian, 1e3, 0.0, BoundHandling::kResample};
+  Stream s(18, 0, 1, Purpose::kMutation), replay = s;
+  std::vector<double> child(1);
+  int fallbacks = 0;
+  double sum = 0.0;
+  for (int t = 0; t < 2000; ++t) {
+    GaussianMutation(parent, lb, ub, o, 1, 10, s, absl::MakeSpan(child));
+    double expected = -1.0;
+    for (int draw = 0; draw < kMaxResampleDraws && expected < 0.0; ++draw) {
+      const double x = 0.5 + 1e3 * replay.Normal();
+      if (x >= 0.0 && x <= 1.0) expected = x;
+    }
+    if (expected < 0.0) {
+      expected = replay.Uniform();
+      ++fallbacks;
+    }
+    ASSERT_EQ(child[0], expected) << t;
+    sum += child[0];
+  }
+  EXPECT_GT(fallbacks, 1950);
+  EXPECT_NEAR(sum / 2000, 0.5, 0.03);  // Uniform: mean 1/2, sample sd 0.0065.
+}
+
+TEST(GaGaussianMutationBounds, ResampleKeepsAnInsideDraw) {
+  // Small sigma: the first draw almost always lands inside and is kept as drawn.
+  const std::vector<double> lb = {0.0}, ub = {1.0}, parent = {0.5};
+  const MutationOptions o{MutationKind::kGaussian, 0.01, 0.0, BoundHandling::kResample};
+  Stream s(19, 0, 1, Purpose::kMutation), replay = s;
+  std::vector<double> child(1);
+  for (int t = 0; t < 500; ++t) {
+    GaussianMutation(parent, lb, ub, o, 1, 10, s, absl::MakeSpan(child));
+    ASSERT_EQ(child[0], 0.5 + 0.01 * replay.Normal());
+  }
 }
 
 TEST(GaAdaptiveFeasibleMutation, StepSizeRule) {
