@@ -1,6 +1,11 @@
 # Benchmarks: executables that print their figures; not tests.
 add_executable(bench_sim bench_sim.cc)
 target_link_libraries(bench_sim PRIVATE pumatune_sim pumatune_test_data)
+
+# ns per forward-dynamics call for the plant variants (worker/robot/variant.h).
+add_executable(bench_dynamics bench_dynamics.cc)
+target_link_libraries(bench_dynamics PRIVATE pumatune_sim)
+
 add_executable(bench_tune bench_tune.cc)
 target_link_libraries(bench_tune PRIVATE pumatune_sim pumatune_ga nlohmann_json::nlohmann_json)
 

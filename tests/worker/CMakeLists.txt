@@ -1,4 +1,5 @@
 pumatune_add_test(robot_test SOURCES robot/robot_test.cc LIBS pumatune_robot)
+pumatune_add_test(variant_test SOURCES robot/variant_test.cc LIBS pumatune_robot)
 pumatune_add_test(control_test SOURCES control/control_test.cc LIBS pumatune_sim)
 pumatune_add_test(sim_test SOURCES sim/sim_test.cc LIBS pumatune_sim)
 

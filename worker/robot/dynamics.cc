@@ -163,8 +163,13 @@ const Vector6& ForwardDynamics(const Model& model, Data& data, const Vector6& q,
                                const Vector6& tau, const Wrench& f_ext) {
   Vector6 rhs;
   if (model.closed_form != nullptr) {
-    // M and C qd + g in closed form; the armature on M's diagonal and + Jᵀ F_ext (SPEC 1.3).
+    // M and C qd + g in closed form, times rigid_body_scale (linear in the inertias); the
+    // armature on M's diagonal and + Jᵀ F_ext (SPEC 1.3).
     model.closed_form(q, qd, data.M, data.tau);
+    if (model.rigid_body_scale != 1) {
+      data.M *= model.rigid_body_scale;
+      data.tau *= model.rigid_body_scale;
+    }
     data.M.diagonal() += model.Im;
     rhs = tau - data.tau - Friction(model, qd);
     if (!f_ext.force.isZero() || !f_ext.moment.isZero()) {

@@ -77,8 +77,13 @@ struct Model {
   Vector6 q_min, q_max;          // joint limits, rad
   Features features;
   // Set by MakeModel for a known table; ForwardDynamics then uses it instead of RNEA and CRBA.
-  // Whoever changes the geometry or inertias above must reset it to nullptr.
+  // Whoever changes the geometry or inertias above must reset it to nullptr, or, when every
+  // body's mass, h and I_O are multiplied by the same s, multiply rigid_body_scale by s.
   RigidBodyTerms closed_form = nullptr;
+  // The closed form's M (without armature) and bias C qd + g are multiplied by it: both are linear
+  // in the inertial parameters (mass, h, I_O), so scaling all of them by s scales both by s. The
+  // armature and friction are not scaled. Read only with closed_form set.
+  double rigid_body_scale = 1;
 };
 
 // Compiles a parameter table into a Model, zeroing the effects that `features` switches off.
