@@ -4,11 +4,13 @@ set(PUMATUNE_ROBOT_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/robot/puma560.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/robot/kinematics.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/robot/dynamics.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/robot/variant.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/robot/closed_form/puma560_closed_form.cc
   CACHE INTERNAL "")
 set(PUMATUNE_CONTROL_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/control/reference_model.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/control/gains.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/control/adaptation.cc
   CACHE INTERNAL "")
 set(PUMATUNE_SIM_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/sim/trajectory.cc
@@ -17,6 +19,7 @@ set(PUMATUNE_SIM_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/sim/closed_loop.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/sim/simulator.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/sim/trace.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/sim/objective.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/sim/tuning.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/sim/portable_libm.cc
   CACHE INTERNAL "")
@@ -46,6 +49,7 @@ target_link_libraries(pumatune_path PUBLIC pumatune_sim)
 add_library(pumatune_problems
   problems/benchmark.cc
   problems/proto_mapping.cc
+  problems/tuning_mapping.cc
   problems/mrac_problem.cc
   problems/path_point_problem.cc
   problems/problem_registry.cc)

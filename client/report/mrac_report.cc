@@ -117,9 +117,11 @@ absl::StatusOr<MracReport> WriteMracData(const Connection& connection, const Mra
                                 sim::ActuatorModeName(ws.scenario.actuators.mode));
     const bool first_of_name = names.insert(ws.scenario.name).second;
     absl::StatusOr<Trace> trace =
-        local || !first_of_name ? SimulateLocally(mrac->model, ws.scenario, best->gains, options)
-                                : TraceOnCoordinator(connection, id, genome, ws.scenario.name,
-                                                     static_cast<int>(k), in.best.best());
+        local || !first_of_name
+            ? SimulateLocally(mrac->plants[0], ws.scenario, best->gains, options)
+            : TraceOnCoordinator(connection, id, genome, ws.scenario.name,
+                                 static_cast<int>(k) * sim::VariantCount(mrac->problem),
+                                 in.best.best());
     if (!trace.ok()) return trace.status();
     run.source = local ? kInProcess : first_of_name ? kCoordinator : kSameName;
     run.trace = *std::move(trace);

@@ -23,13 +23,13 @@ class RowCollector final : public sim::TraceSink {
   uint64_t count_ = 0;
 };
 
-// Scenario `index`'s part of a stored diagnostics vector (sim/tuning.h).
-absl::StatusOr<sim::Diagnostics> StoredDiagnostics(const v1::Individual& best, int index) {
-  const int start = index * sim::kDiagnosticsPerScenario;
-  if (best.diagnostics_size() < start + sim::kDiagnosticsPerScenario) {
-    return absl::FailedPreconditionError(
-        absl::StrCat("the best individual has ", best.diagnostics_size(),
-                     " diagnostics, too few for scenario ", index + 1));
+// Run `run`'s block of a stored diagnostics vector (sim/tuning.h).
+absl::StatusOr<sim::Diagnostics> StoredDiagnostics(const v1::Individual& best, int run) {
+  const int start = run * sim::kDiagnosticsPerRun;
+  if (best.diagnostics_size() < start + sim::kDiagnosticsPerRun) {
+    return absl::FailedPreconditionError(absl::StrCat("the best individual has ",
+                                                      best.diagnostics_size(),
+                                                      " diagnostics, too few for run ", run + 1));
   }
   const auto at = [&](int k) { return best.diagnostics(start + k); };
   sim::Diagnostics d;
@@ -39,8 +39,12 @@ absl::StatusOr<sim::Diagnostics> StoredDiagnostics(const v1::Individual& best, i
   d.solver.steps_accepted = static_cast<long>(at(4));
   d.solver.steps_rejected = static_cast<long>(at(5));
   d.solver.min_step = at(6);
-  sim::Vector6* fields[sim::kJointFields] = {&d.rms_error, &d.max_error, &d.settling_time,
-                                             &d.overshoot, &d.max_tau,   &d.saturation_fraction};
+  d.effort = at(7);
+  d.torque_rate = at(8);
+  d.saturation_time = at(9);
+  sim::Vector6* fields[sim::kJointFields] = {&d.rms_error,  &d.max_error, &d.settling_time,
+                                             &d.overshoot,  &d.max_tau,   &d.saturation_fraction,
+                                             &d.final_error};
   for (int f = 0; f < sim::kJointFields; ++f) {
     for (int i = 0; i < robot::kDof; ++i) {
       (*fields[f])[i] = at(sim::kScenarioFields + f * robot::kDof + i);
@@ -66,9 +70,9 @@ absl::StatusOr<Trace> SimulateLocally(const robot::Model& model, const sim::Scen
 
 absl::StatusOr<Trace> TraceOnCoordinator(const Connection& connection, int64_t job_id,
                                          const std::vector<double>& genome,
-                                         const std::string& scenario, int index,
+                                         const std::string& scenario, int run,
                                          const v1::Individual& best) {
-  absl::StatusOr<sim::Diagnostics> diagnostics = StoredDiagnostics(best, index);
+  absl::StatusOr<sim::Diagnostics> diagnostics = StoredDiagnostics(best, run);
   if (!diagnostics.ok()) return diagnostics.status();
   v1::TraceGenomeRequest request;
   request.set_job_id(job_id);

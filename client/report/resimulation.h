@@ -37,12 +37,12 @@ absl::StatusOr<Trace> SimulateLocally(const robot::Model& model, const sim::Scen
                                       const control::MracGains& gains,
                                       const sim::SimOptions& options);
 
-// On the coordinator: TraceGenome of `genome` (problem units) on the job's scenario `scenario`,
-// which is the job's `index`-th; its diagnostics are those the worker stored with `best` (the
-// layout of sim::DiagnosticNames), as TraceGenome returns none.
+// On the coordinator: TraceGenome of `genome` (problem units) on the job's scenario `scenario`
+// and its first plant; its diagnostics are those the worker stored with `best` for run `run`
+// (the layout of sim::DiagnosticNames), as TraceGenome returns none.
 absl::StatusOr<Trace> TraceOnCoordinator(const Connection& connection, int64_t job_id,
                                          const std::vector<double>& genome,
-                                         const std::string& scenario, int index,
+                                         const std::string& scenario, int run,
                                          const v1::Individual& best);
 
 }  // namespace pumatune::cli::report

@@ -135,7 +135,7 @@ absl::StatusOr<v1::TraceGenomeResponse> JobQueries::Trace(const v1::TraceGenomeR
   RowCollector rows(stride, request.solver_steps(),
                     static_cast<size_t>(std::ceil(samples / stride)), &response);
   absl::StatusOr<sim::SimResult> result =
-      sim::Simulate(mrac->model, scenario, *gains, mrac->problem.options, &rows);
+      sim::Simulate(mrac->plants[0], scenario, *gains, mrac->problem.options, &rows);
   if (!result.ok()) return result.status();
   response.set_fitness(result->J);
   return response;

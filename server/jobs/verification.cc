@@ -28,9 +28,9 @@ absl::StatusOr<double> VerifyFitness(const v1::MracTuning& mrac,
       problems::MracProblemFromProto(TightenedTolerances(mrac));
   if (!problem.ok()) return problem.status();
   absl::StatusOr<sim::TuningEvaluation> evaluation =
-      sim::Evaluate(problem->problem, problem->model, genome);
+      sim::Evaluate(problem->problem, problem->plants, genome);
   if (!evaluation.ok()) return evaluation.status();
-  return evaluation->J;
+  return evaluation->fitness;
 }
 
 }  // namespace pumatune::server

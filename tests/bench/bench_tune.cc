@@ -111,12 +111,13 @@ int Run(const Flags& flags) {
     return 1;
   }
   const robot::Model model = *robot::MakeModel(tuning.model, tuning.features);
+  const std::vector<robot::Model> plants = sim::PlantModels(tuning, model);
 
   absl::StatusOr<ga::ThreadPoolEvaluator> evaluator =
       ga::ThreadPoolEvaluator::Create(flags.threads, [&](absl::Span<const double> genome) {
-        absl::StatusOr<sim::TuningEvaluation> e = sim::Evaluate(tuning, model, genome);
+        absl::StatusOr<sim::TuningEvaluation> e = sim::Evaluate(tuning, plants, genome);
         if (!e.ok()) throw std::runtime_error(e.status().ToString());
-        return ga::Evaluation{e->J, std::move(e->diagnostics)};
+        return ga::Evaluation{e->fitness, std::move(e->diagnostics)};
       });
   absl::StatusOr<ga::Problem> problem = ga::Problem::Create(GaGenes(tuning.parameterization));
   const ga::Options options = PresetOptions(flags);

@@ -39,6 +39,11 @@ absl::Status FieldError(absl::string_view field, absl::string_view reason) {
   return absl::InvalidArgumentError(absl::StrCat("mrac.", field, ": ", reason));
 }
 
+// `status`'s message ("bound: ...") below "mrac." and `prefix`.
+absl::Status Prefixed(absl::string_view prefix, const absl::Status& status) {
+  return absl::InvalidArgumentError(absl::StrCat("mrac.", prefix, status.message()));
+}
+
 // sim::ValidateScenario's message with its field renamed to the proto's, below `prefix`.
 absl::Status ValidateScenarioAs(const sim::Scenario& scenario, const std::string& prefix) {
   absl::Status status = sim::ValidateScenario(scenario);
@@ -130,6 +135,19 @@ absl::StatusOr<sim::WeightedScenario> ScenarioFromProto(const v1::WeightedScenar
                       absl::StrFormat("must be finite and > 0, got %g", out.weight));
   }
   if (absl::Status status = ValidateScenarioAs(out.scenario, prefix); !status.ok()) return status;
+
+  out.terms = TermsFromProto(ws.terms());
+  if (absl::Status status = sim::ValidateObjectiveWeights(out.terms); !status.ok()) {
+    return Prefixed(prefix + "terms.", status);
+  }
+  for (int j = 0; j < ws.requirements_size(); ++j) {
+    const std::string field = absl::StrCat(prefix, "requirements[", j, "].");
+    absl::StatusOr<sim::Requirement> requirement = RequirementFromProto(ws.requirements(j));
+    absl::Status status =
+        requirement.ok() ? sim::ValidateRequirement(*requirement) : requirement.status();
+    if (!status.ok()) return Prefixed(field, status);
+    out.requirements.push_back(*requirement);
+  }
   return out;
 }
 
@@ -169,11 +187,36 @@ absl::StatusOr<MracProblem> MracProblemFromProto(const v1::MracTuning& mrac) {
     problem.scenarios.push_back(*std::move(scenario));
   }
 
+  for (int v = 0; v < mrac.variants_size(); ++v) {
+    robot::PlantVariant variant = PlantVariantFromProto(mrac.variants(v));
+    if (absl::Status status = robot::ValidatePlantVariant(variant); !status.ok()) {
+      return Prefixed(absl::StrCat("variants[", v, "]."), status);
+    }
+    problem.variants.push_back(variant);
+  }
+  const size_t runs = problem.scenarios.size() * sim::VariantCount(problem);
+  if (runs > sim::kMaxRuns) {
+    return FieldError(
+        "variants",
+        absl::StrFormat("%d scenarios x %d variants = %d runs, more than %d",
+                        problem.scenarios.size(), sim::VariantCount(problem), runs, sim::kMaxRuns));
+  }
+  absl::StatusOr<sim::Aggregation> aggregation = AggregationFromProto(mrac.aggregation());
+  if (!aggregation.ok()) return FieldError("aggregation", aggregation.status().message());
+  problem.aggregation = *aggregation;
+  absl::StatusOr<control::AdaptationOptions> adaptation = AdaptationFromProto(mrac.adaptation());
+  if (!adaptation.ok()) return Prefixed("adaptation.", adaptation.status());
+  if (absl::Status status = control::ValidateAdaptationOptions(*adaptation); !status.ok()) {
+    return Prefixed("adaptation.", status);
+  }
+  problem.options.adaptation = *adaptation;
+
   // Every field was checked above; this catches what sim adds later, under the same prefix.
   if (absl::Status status = sim::ValidateTuningProblem(problem); !status.ok()) {
     return absl::InvalidArgumentError(absl::StrCat("mrac.", status.message()));
   }
-  return MracProblem{std::move(problem), *std::move(model)};
+  std::vector<robot::Model> plants = sim::PlantModels(problem, *model);
+  return MracProblem{std::move(problem), *std::move(model), std::move(plants)};
 }
 
 }  // namespace pumatune::problems

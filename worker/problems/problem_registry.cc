@@ -21,9 +21,9 @@ class MracTuningProblem final : public Problem {
   explicit MracTuningProblem(MracProblem mrac) : mrac_(std::move(mrac)) {}
 
   absl::StatusOr<Evaluation> Evaluate(absl::Span<const double> genome) const override {
-    absl::StatusOr<sim::TuningEvaluation> e = sim::Evaluate(mrac_.problem, mrac_.model, genome);
+    absl::StatusOr<sim::TuningEvaluation> e = sim::Evaluate(mrac_.problem, mrac_.plants, genome);
     if (!e.ok()) return e.status();
-    return Evaluation{e->J, std::move(e->diagnostics)};
+    return Evaluation{e->fitness, std::move(e->diagnostics)};
   }
 
  private:

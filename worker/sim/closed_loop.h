@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 
+#include "worker/control/adaptation.h"
 #include "worker/control/gains.h"
 #include "worker/control/reference_model.h"
 #include "worker/robot/data.h"
@@ -17,6 +18,12 @@ namespace pumatune::sim {
 // What the fitness measures the joint error against (SPEC 4): the reference model xm (default)
 // or the desired trajectory θd.
 enum class FitnessReference { kReferenceModel, kDesired };
+
+struct SimOptions {
+  control::ReferenceModel reference;
+  FitnessReference fitness_reference = FitnessReference::kReferenceModel;
+  control::AdaptationOptions adaptation;
+};
 
 // The signals of the loop at one instant, for diagnostics and traces.
 struct Signals {
@@ -33,8 +40,9 @@ using SaturationModes = std::array<int, robot::kDof>;
 
 class ClosedLoop {
  public:
+  // Holds references to its arguments, which must outlive it.
   ClosedLoop(const robot::Model& model, const Scenario& scenario, const control::MracGains& gains,
-             const control::ReferenceModel& reference, FitnessReference fitness_reference);
+             const SimOptions& options);
 
   int size() const { return size_; }
 
@@ -59,22 +67,28 @@ class ClosedLoop {
   // The modes that clipping τ_cmd at the limits gives: sign(τ_cmd,i) where |τ_cmd,i| > τmax,i.
   SaturationModes ClipModes(const Vector6& tau_cmd) const;
 
+  // τmax, the effort's torque scale (Actuators::Scale).
+  const Vector6& tau_norm() const { return tau_norm_; }
+
   // Whether any joint has a finite torque limit.
   bool limited() const { return limited_; }
 
  private:
-  // The gain-integral derivatives r sᵀ go to `xdot` when it is not null.
+  // The gain-integral derivatives (eq. 26 and adaptation.h) go to `xdot` when it is not null.
   void Law(double t, const State& x, Signals& signals, State* xdot) const;
+  void GainDerivatives(const State& x, const Vector6& r,
+                       const std::array<const Vector6*, kGainCount>& signal, const Signals& s,
+                       State& xdot) const;
   double Piece(double t) const { return std::isnan(t_piece_) ? t : t_piece_; }
 
   const robot::Model& model_;
   const Scenario& scenario_;
   const control::MracGains& gains_;
-  const control::ReferenceModel& reference_;
-  const FitnessReference fitness_reference_;
+  const SimOptions& options_;
   const bool full_;
   const int size_;
   const Vector6 tau_limit_;
+  const Vector6 tau_norm_;
   const bool limited_;
   const Vector6 p12_, p22_;
   double t_piece_;

@@ -65,6 +65,10 @@ Vector6 Actuators::Limits(const robot::Model& model) const {
   return Vector6::Constant(std::numeric_limits<double>::infinity());
 }
 
+Vector6 Actuators::Scale(const robot::Model& model) const {
+  return mode == ActuatorMode::kPerJoint ? tau_limit : model.tau_max;
+}
+
 Vector6 StepTarget() { return (Vector6() << 0.8, -0.5, 0.6, 0.5, 0.5, 0.5).finished(); }
 
 absl::StatusOr<Scenario> BuiltinScenario(absl::string_view name, double g) {

@@ -28,6 +28,9 @@ struct Actuators {
 
   // The torque bound per joint for `model`, +∞ where unlimited.
   Vector6 Limits(const robot::Model& model) const;
+  // τmax, the scale of torques in the objective and the requirements: the per-joint limits, or
+  // the model's Table 4 tau_max (for unlimited actuators too), N·m.
+  Vector6 Scale(const robot::Model& model) const;
 };
 
 // A wrench on the flange during t_start ≤ t < t_end, in world coordinates.

@@ -41,7 +41,7 @@ Simulator::Simulator(const robot::Model& model, const Scenario& scenario,
       scenario_(scenario),
       gains_(gains),
       options_(options),
-      loop_(model_, scenario_, gains_, options_.reference, options_.fitness_reference),
+      loop_(model_, scenario_, gains_, options_),
       steps_(std::lround(std::ceil(scenario.duration / scenario.dt - 1e-9))),
       tau_limit_(scenario.actuators.Limits(model)),
       x_(loop_.Initial()) {
@@ -60,6 +60,7 @@ Simulator::Simulator(const robot::Model& model, const Scenario& scenario,
     const double atol = scenario_.solver.atol;
     atol_ = State::Constant(loop_.size(), atol);
     atol_[kCost] = atol * atol;
+    atol_[kEffort] = atol;
     const int per_gain =
         gains_.parameterization == control::Parameterization::kFull ? kDof * kDof : kDof;
     for (int k = 0; k < kGainCount; ++k) {
@@ -99,6 +100,12 @@ void Simulator::Sample(double t, const State& x, const Signals& s, TraceSink* tr
       overshoot_[i] = std::max(overshoot_[i], 100.0 * past / std::abs(delta_[i]));
     }
   }
+  const Vector6 tau_scaled = s.tau.cwiseQuotient(loop_.tau_norm());
+  if (samples_ > 0 && t > t_prev_)
+    torque_rate_ += (tau_scaled - tau_prev_).squaredNorm() / (t - t_prev_);
+  tau_prev_ = tau_scaled;
+  t_prev_ = t;
+  final_error_ = (s.desired.theta - q).cwiseAbs();
   ++samples_;
   if (trace != nullptr) {
     trace->Record({t, x.segment<kDof>(kXm), q, x.segment<kDof>(kQd), s});
@@ -306,6 +313,10 @@ SimResult Simulator::Result() const {
   d.max_tau = max_tau_;
   d.saturation_fraction = saturated_ / n;
   d.settling_time = settling_;
+  d.final_error = final_error_;
+  d.effort = state()[kEffort];
+  d.torque_rate = torque_rate_;
+  d.saturation_time = d.saturation_fraction.sum() * T;
   const bool stopped = diverged_ || stiff_;
   if (!stopped) {
     for (int i = 0; i < kDof; ++i) {

@@ -11,6 +11,7 @@
 // The absolute tolerance of each part of the state (state.h), from the scenario's atol:
 //   q, qd, xm, ẋm:       atol (rad, rad/s)
 //   ∫‖x_ref − q‖² dt:    atol² (rad²·s), so that J = √(∫…) gets about atol's relative accuracy
+//   ∫‖τ ⊘ τmax‖² dt:     atol (s), a dimensionless integrand
 //   gain integral of K:  kGainAtol · atol / rate_K (excluded when rate_K = 0), so that K(t) is
 //                        accurate to kGainAtol · atol in its own units.
 #pragma once
@@ -24,11 +25,6 @@
 #include "worker/sim/trace.h"
 
 namespace pumatune::sim {
-
-struct SimOptions {
-  control::ReferenceModel reference;
-  FitnessReference fitness_reference = FitnessReference::kReferenceModel;
-};
 
 // dopri5's guard against stiffness and cost (issue "A simulation the GA cannot fool"): a run
 // stops as `stiff` when the error control asks for a step below kMinStep, or when it has tried
@@ -58,9 +54,16 @@ struct Diagnostics {
   Vector6 overshoot = Vector6::Zero();
   Vector6 max_tau = Vector6::Zero();              // max |commanded tau|, N·m
   Vector6 saturation_fraction = Vector6::Zero();  // fraction of samples with |tau_cmd| > limit
-  bool diverged = false;  // non-finite, |q| > 4π or |qd| > 50 rad/s (SPEC 4)
-  bool stiff = false;     // stopped by the step floor or the step budget
-  double t_stop = 0;      // s: the duration, or where a diverging or stiff run was stopped
+  Vector6 final_error = Vector6::Zero();          // |θd − q| at t_stop, rad
+  // The objective's terms besides J (objective.h), with τmax the actuator limit where finite and
+  // the model's Table 4 tau_max elsewhere:
+  double effort = 0;  // ∫0^T ‖τ ⊘ τmax‖² dt of the applied τ, s
+  // Σ_k ‖(τ_k − τ_(k−1)) ⊘ τmax‖² / (t_k − t_(k−1)) over the samples, ≈ ∫‖τ̇ ⊘ τmax‖² dt, 1/s
+  double torque_rate = 0;
+  double saturation_time = 0;  // Σ_i saturation_fraction_i · T, s
+  bool diverged = false;       // non-finite, |q| > 4π or |qd| > 50 rad/s (SPEC 4)
+  bool stiff = false;          // stopped by the step floor or the step budget
+  double t_stop = 0;           // s: the duration, or where a diverging or stiff run was stopped
   SolverStats solver;
   double wall_time = 0;  // s
 };
@@ -137,6 +140,8 @@ class Simulator {
   Vector6 sum_sq_error_ = Vector6::Zero(), max_error_ = Vector6::Zero();
   Vector6 settling_ = Vector6::Zero(), overshoot_ = Vector6::Zero(), max_tau_ = Vector6::Zero();
   Vector6 saturated_ = Vector6::Zero();
+  Vector6 tau_prev_ = Vector6::Zero(), final_error_ = Vector6::Zero();
+  double torque_rate_ = 0, t_prev_ = 0;
   long samples_ = 0;
   bool diverged_ = false, stiff_ = false;
   double t_stop_ = 0;

@@ -11,26 +11,53 @@
 namespace pumatune::sim {
 namespace {
 
+constexpr std::array<const char*, kScenarioFields> kScenarioFieldNames = {
+    "J",        "diverged", "stiff",       "t_stop",          "steps_accepted", "steps_rejected",
+    "min_step", "effort",   "torque_rate", "saturation_time", "objective"};
 constexpr std::array<const char*, kJointFields> kJointFieldNames = {
-    "rms_error", "max_error", "settling_time", "overshoot", "max_tau", "saturation_fraction"};
+    "rms_error", "max_error",           "settling_time", "overshoot",
+    "max_tau",   "saturation_fraction", "final_error"};
 
-// Appends one scenario's block of the layout in tuning.h.
-void AppendDiagnostics(const SimResult& result, std::vector<double>& out) {
+// Appends one run's block of the layout in tuning.h.
+void AppendDiagnostics(const SimResult& result, double objective, std::vector<double>& out) {
   const Diagnostics& d = result.diagnostics;
-  out.push_back(result.J);
-  out.push_back(d.diverged ? 1.0 : 0.0);
-  out.push_back(d.stiff ? 1.0 : 0.0);
-  out.push_back(d.t_stop);
-  out.push_back(static_cast<double>(d.solver.steps_accepted));
-  out.push_back(static_cast<double>(d.solver.steps_rejected));
-  out.push_back(std::isfinite(d.solver.min_step) ? d.solver.min_step : 0.0);
+  for (double value :
+       {result.J, d.diverged ? 1.0 : 0.0, d.stiff ? 1.0 : 0.0, d.t_stop,
+        static_cast<double>(d.solver.steps_accepted), static_cast<double>(d.solver.steps_rejected),
+        std::isfinite(d.solver.min_step) ? d.solver.min_step : 0.0, d.effort, d.torque_rate,
+        d.saturation_time, objective}) {
+    out.push_back(value);
+  }
   for (const Vector6* field : {&d.rms_error, &d.max_error, &d.settling_time, &d.overshoot,
-                               &d.max_tau, &d.saturation_fraction}) {
+                               &d.max_tau, &d.saturation_fraction, &d.final_error}) {
     out.insert(out.end(), field->data(), field->data() + robot::kDof);
   }
 }
 
+// The prefix of run (k, v)'s names.
+std::string RunPrefix(const TuningProblem& problem, size_t k, int v) {
+  std::string prefix = absl::StrCat(problem.scenarios[k].scenario.name, "[", k, "].");
+  if (!problem.variants.empty()) absl::StrAppend(&prefix, "v", v, ".");
+  return prefix;
+}
+
+// A requirement's short name in diagnostics: "overshoot<=5".
+std::string RequirementKey(const Requirement& r) {
+  return absl::StrFormat("%s<=%g", RequirementKindName(r.kind), r.bound);
+}
+
 }  // namespace
+
+absl::StatusOr<Aggregation> ParseAggregation(absl::string_view name) {
+  if (name == "mean") return Aggregation::kMean;
+  if (name == "worst") return Aggregation::kWorst;
+  return absl::InvalidArgumentError(
+      absl::StrCat("unknown aggregation '", name, "'; expected mean or worst"));
+}
+
+std::string AggregationName(Aggregation aggregation) {
+  return aggregation == Aggregation::kMean ? "mean" : "worst";
+}
 
 absl::Status ValidateTuningProblem(const TuningProblem& problem) {
   const std::vector<absl::string_view> models = robot::ModelNames();
@@ -50,6 +77,31 @@ absl::Status ValidateTuningProblem(const TuningProblem& problem) {
     if (absl::Status status = ValidateScenario(ws.scenario); !status.ok()) {
       return absl::InvalidArgumentError(absl::StrCat("scenarios[", k, "].", status.message()));
     }
+    if (absl::Status status = ValidateObjectiveWeights(ws.terms); !status.ok()) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("scenarios[", k, "].terms.", status.message()));
+    }
+    for (size_t j = 0; j < ws.requirements.size(); ++j) {
+      if (absl::Status status = ValidateRequirement(ws.requirements[j]); !status.ok()) {
+        return absl::InvalidArgumentError(
+            absl::StrCat("scenarios[", k, "].requirements[", j, "].", status.message()));
+      }
+    }
+  }
+  for (size_t v = 0; v < problem.variants.size(); ++v) {
+    if (absl::Status status = robot::ValidatePlantVariant(problem.variants[v]); !status.ok()) {
+      return absl::InvalidArgumentError(absl::StrCat("variants[", v, "].", status.message()));
+    }
+  }
+  const size_t runs = problem.scenarios.size() * VariantCount(problem);
+  if (runs > kMaxRuns) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "variants: %d scenarios x %d variants = %d runs per evaluation, more than %d",
+        problem.scenarios.size(), VariantCount(problem), runs, kMaxRuns));
+  }
+  if (absl::Status status = control::ValidateAdaptationOptions(problem.options.adaptation);
+      !status.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat("adaptation.", status.message()));
   }
   const control::ReferenceModel& ref = problem.options.reference;
   if (!(ref.zeta.allFinite() && (ref.zeta.array() > 0).all())) {
@@ -62,36 +114,89 @@ absl::Status ValidateTuningProblem(const TuningProblem& problem) {
   return absl::OkStatus();
 }
 
+int VariantCount(const TuningProblem& problem) {
+  return std::max<int>(1, static_cast<int>(problem.variants.size()));
+}
+
+std::vector<robot::Model> PlantModels(const TuningProblem& problem, const robot::Model& nominal) {
+  if (problem.variants.empty()) return {nominal};
+  std::vector<robot::Model> plants;
+  plants.reserve(problem.variants.size());
+  for (const robot::PlantVariant& v : problem.variants) {
+    plants.push_back(robot::ApplyVariant(nominal, v));
+  }
+  return plants;
+}
+
+double Fitness(double objective, double hard_violation) {
+  return hard_violation > 0 ? kInfeasible * (1.0 + hard_violation)
+                            : std::min(objective, kInfeasible);
+}
+
 std::vector<std::string> DiagnosticNames(const TuningProblem& problem) {
+  const int variants = VariantCount(problem);
   std::vector<std::string> names;
-  names.reserve(problem.scenarios.size() * kDiagnosticsPerScenario);
   for (size_t k = 0; k < problem.scenarios.size(); ++k) {
-    const std::string prefix = absl::StrCat(problem.scenarios[k].scenario.name, "[", k, "].");
-    for (const char* field :
-         {"J", "diverged", "stiff", "t_stop", "steps_accepted", "steps_rejected", "min_step"}) {
-      names.push_back(prefix + field);
-    }
-    for (const char* field : kJointFieldNames) {
-      for (int i = 1; i <= robot::kDof; ++i) names.push_back(absl::StrCat(prefix, field, i));
+    for (int v = 0; v < variants; ++v) {
+      const std::string prefix = RunPrefix(problem, k, v);
+      for (const char* field : kScenarioFieldNames) names.push_back(prefix + field);
+      for (const char* field : kJointFieldNames) {
+        for (int i = 1; i <= robot::kDof; ++i) names.push_back(absl::StrCat(prefix, field, i));
+      }
     }
   }
+  for (size_t k = 0; k < problem.scenarios.size(); ++k) {
+    for (int v = 0; v < variants; ++v) {
+      for (const Requirement& r : problem.scenarios[k].requirements) {
+        names.push_back(RunPrefix(problem, k, v) + RequirementKey(r));
+      }
+    }
+  }
+  names.push_back("objective");
+  names.push_back("hard_violation");
   return names;
 }
 
-absl::StatusOr<TuningEvaluation> Evaluate(const TuningProblem& problem, const robot::Model& model,
+absl::StatusOr<TuningEvaluation> Evaluate(const TuningProblem& problem,
+                                          absl::Span<const robot::Model> plants,
                                           absl::Span<const double> genome) {
   absl::StatusOr<control::MracGains> gains =
       control::GainsFromGenome(problem.parameterization, genome);
   if (!gains.ok()) return gains.status();
-  TuningEvaluation evaluation;
-  evaluation.diagnostics.reserve(problem.scenarios.size() * kDiagnosticsPerScenario);
-  for (const WeightedScenario& ws : problem.scenarios) {
-    absl::StatusOr<SimResult> result = Simulate(model, ws.scenario, *gains, problem.options);
-    if (!result.ok()) return result.status();
-    evaluation.J += ws.weight * result->J;
-    evaluation.wall_time += result->diagnostics.wall_time;
-    AppendDiagnostics(*result, evaluation.diagnostics);
+  if (static_cast<int>(plants.size()) != VariantCount(problem)) {
+    return absl::InvalidArgumentError(
+        absl::StrFormat("plants: %d models for %d variants", plants.size(), VariantCount(problem)));
   }
+  TuningEvaluation evaluation;
+  std::vector<double> violations;
+  double objective = 0, hard_violation = 0;
+  for (const WeightedScenario& ws : problem.scenarios) {
+    double aggregate = 0;
+    for (const robot::Model& plant : plants) {
+      absl::StatusOr<SimResult> result = Simulate(plant, ws.scenario, *gains, problem.options);
+      if (!result.ok()) return result.status();
+      const Vector6 tau_norm = ws.scenario.actuators.Scale(plant);
+      double run = Objective(ws.terms, *result);
+      for (const Requirement& r : ws.requirements) {
+        const double violation = Violation(r, *result, tau_norm, ws.scenario.duration);
+        violations.push_back(violation);
+        if (r.hard) {
+          hard_violation += violation;
+        } else {
+          run += r.weight * violation;
+        }
+      }
+      aggregate = problem.aggregation == Aggregation::kWorst ? std::max(aggregate, run)
+                                                             : aggregate + run / plants.size();
+      evaluation.wall_time += result->diagnostics.wall_time;
+      AppendDiagnostics(*result, run, evaluation.diagnostics);
+    }
+    objective += ws.weight * aggregate;
+  }
+  evaluation.diagnostics.insert(evaluation.diagnostics.end(), violations.begin(), violations.end());
+  evaluation.diagnostics.push_back(objective);
+  evaluation.diagnostics.push_back(hard_violation);
+  evaluation.fitness = Fitness(objective, hard_violation);
   return evaluation;
 }
 

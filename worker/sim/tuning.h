@@ -1,5 +1,7 @@
-// A tuning job's fitness (SPEC 4): the weighted sum of J over several scenarios, with a flat
-// diagnostics vector per genome. No GA here: the caller hands Evaluate to whatever searches.
+// A tuning job's fitness (SPEC 4, and issue "Tuning a control engineer would deploy"): per
+// scenario an objective of weighted terms and requirements, evaluated on each plant variant and
+// aggregated, then summed with the scenario weights; a flat diagnostics vector per genome. No GA
+// here: the caller hands Evaluate to whatever searches.
 #pragma once
 
 #include <string>
@@ -11,6 +13,8 @@
 #include "worker/control/gains.h"
 #include "worker/robot/model.h"
 #include "worker/robot/puma560.h"
+#include "worker/robot/variant.h"
+#include "worker/sim/objective.h"
 #include "worker/sim/scenario.h"
 #include "worker/sim/simulator.h"
 
@@ -19,44 +23,84 @@ namespace pumatune::sim {
 struct WeightedScenario {
   Scenario scenario;
   double weight = 1.0;  // > 0, finite
+  ObjectiveWeights terms;
+  std::vector<Requirement> requirements;
 };
+
+// How a scenario's objective combines over the plant variants.
+enum class Aggregation { kMean, kWorst };
+
+absl::StatusOr<Aggregation> ParseAggregation(absl::string_view name);
+std::string AggregationName(Aggregation aggregation);
+
+// The most simulations one evaluation runs: scenarios × variants.
+inline constexpr int kMaxRuns = 16;
 
 struct TuningProblem {
   std::string model = std::string(robot::kPuma560Akb);  // a name robot::MakeModel accepts
   robot::Features features;
   control::Parameterization parameterization = control::Parameterization::kDiagonal;
   std::vector<WeightedScenario> scenarios;
+  // Every scenario runs on each; empty: the nominal plant alone.
+  std::vector<robot::PlantVariant> variants;
+  Aggregation aggregation = Aggregation::kMean;
   SimOptions options;
 };
 
 // INVALID_ARGUMENT naming the field: an unknown model, no scenarios, a weight that is not finite
-// or not > 0, a scenario that ValidateScenario rejects, or a reference model with ζ or ω not > 0.
+// or not > 0, a scenario that ValidateScenario rejects, bad objective weights or requirements, a
+// variant that robot::ValidatePlantVariant rejects, more than kMaxRuns scenarios × variants, bad
+// adaptation options, or a reference model with ζ or ω not > 0.
 absl::Status ValidateTuningProblem(const TuningProblem& problem);
 
-// Diagnostics layout, per scenario k in order, kScenarioFields + kJointFields · 6 values:
-//   J_k, diverged_k (0 or 1), stiff_k (0 or 1), t_stop_k (s), steps_accepted_k,
-//   steps_rejected_k, min_step_k (s; 0 when no step was accepted),
-//   then for each field, joints 1..6: rms_error (rad), max_error (rad), settling_time (s),
-//   overshoot (%), max_tau (N·m), saturation_fraction.
-inline constexpr int kScenarioFields = 7;
-inline constexpr int kJointFields = 6;
-inline constexpr int kDiagnosticsPerScenario = kScenarioFields + kJointFields * robot::kDof;
+// The plant of each variant (robot::ApplyVariant of `nominal`), or {nominal} without variants.
+std::vector<robot::Model> PlantModels(const TuningProblem& problem, const robot::Model& nominal);
 
-// Names of the diagnostics in layout order: "<scenario name>[k].J", "step[0].rms_error1", ...
+// Any feasible genome's fitness is below this and any infeasible one's above: the fitness of a
+// genome that violates hard requirements by H in total is kInfeasible · (1 + H), a feasible
+// one's is its objective capped at kInfeasible. Deb's feasibility-first rule (Deb 2000, "An
+// efficient constraint handling method for genetic algorithms") as one number, so that the GA's
+// rank-based selection and its stall test keep working unchanged.
+inline constexpr double kInfeasible = 1e9;
+
+// The fitness as above: Σ_k weight_k · aggregate_v(objective_kv + soft penalties_kv) when the
+// hard violation is 0.
+double Fitness(double objective, double hard_violation);
+
+// Diagnostics layout. One block per run (scenario k, variant v), k-major, of kScenarioFields +
+// kJointFields · 6 values:
+//   J, diverged (0 or 1), stiff (0 or 1), t_stop (s), steps_accepted, steps_rejected,
+//   min_step (s; 0 when no step was accepted), effort (s), torque_rate (1/s),
+//   saturation_time (s), objective (of this run, its soft penalties included),
+//   then for each field, joints 1..6: rms_error (rad), max_error (rad), settling_time (s),
+//   overshoot (%), max_tau (N·m), saturation_fraction, final_error (rad);
+// then each requirement's violation, per run in block order; then the totals: objective (the
+// fitness before the feasibility rule) and hard_violation.
+inline constexpr int kScenarioFields = 11;
+inline constexpr int kJointFields = 7;
+inline constexpr int kDiagnosticsPerRun = kScenarioFields + kJointFields * robot::kDof;
+
+// Variants in the problem: its variants' count, or 1.
+int VariantCount(const TuningProblem& problem);
+
+// Names of the diagnostics in layout order: "<scenario name>[k].J" ("<name>[k].v<v>.J" with
+// variants), "step[0].rms_error1", ..., "step[0].overshoot<=5%", "objective", "hard_violation".
 std::vector<std::string> DiagnosticNames(const TuningProblem& problem);
 
 struct TuningEvaluation {
-  double J = 0;                     // Σ_k weight_k · J_k
+  double fitness = 0;               // Fitness(objective, hard_violation)
   std::vector<double> diagnostics;  // DiagnosticNames(problem).size() values
-  double wall_time = 0;             // s, summed over the scenarios; kept out of diagnostics so
-                                    // that those are deterministic
+  double wall_time = 0;             // s, summed over the runs; kept out of diagnostics so that
+                                    // those are deterministic
 };
 
-// Simulates `genome` (problem.parameterization) in every scenario on `model`, which the caller
-// builds once with robot::MakeModel(problem.model, problem.features) and may share read-only
-// across threads. `problem` must have passed ValidateTuningProblem. INVALID_ARGUMENT for a genome
-// of the wrong size or with a non-finite gene.
-absl::StatusOr<TuningEvaluation> Evaluate(const TuningProblem& problem, const robot::Model& model,
+// Simulates `genome` (problem.parameterization) in every scenario on every plant of `plants`
+// (PlantModels of the problem and of robot::MakeModel(problem.model, problem.features)), which
+// the caller builds once and may share read-only across threads. `problem` must have passed
+// ValidateTuningProblem. INVALID_ARGUMENT for a genome of the wrong size or with a non-finite
+// gene, or a plant count that is not VariantCount(problem).
+absl::StatusOr<TuningEvaluation> Evaluate(const TuningProblem& problem,
+                                          absl::Span<const robot::Model> plants,
                                           absl::Span<const double> genome);
 
 }  // namespace pumatune::sim

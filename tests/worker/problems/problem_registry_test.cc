@@ -200,7 +200,7 @@ TEST(ProblemRegistryTest, MracEvaluationIsSimEvaluateBitForBit) {
   expected.scenarios[0].scenario.actuators.mode = sim::ActuatorMode::kTable4;
   const robot::Model model = *robot::MakeModel(expected.model);
   const std::vector<double> genome = HandTunedGenome();
-  const sim::TuningEvaluation direct = *sim::Evaluate(expected, model, genome);
+  const sim::TuningEvaluation direct = *sim::Evaluate(expected, {model}, genome);
 
   ProblemRegistry registry;
   ASSERT_TRUE(registry.Add(spec).ok());
@@ -208,7 +208,7 @@ TEST(ProblemRegistryTest, MracEvaluationIsSimEvaluateBitForBit) {
   EXPECT_EQ(result.error(), "");
   EXPECT_EQ(result.task_id(), 42u);
   EXPECT_EQ(result.attempt(), 3u);
-  EXPECT_EQ(std::bit_cast<uint64_t>(result.fitness()), std::bit_cast<uint64_t>(direct.J));
+  EXPECT_EQ(std::bit_cast<uint64_t>(result.fitness()), std::bit_cast<uint64_t>(direct.fitness));
   ASSERT_EQ(result.diagnostics_size(), static_cast<int>(direct.diagnostics.size()));
   for (int i = 0; i < result.diagnostics_size(); ++i) {
     EXPECT_EQ(std::bit_cast<uint64_t>(result.diagnostics(i)),
