@@ -10,6 +10,8 @@ add_library(pumatune_cli
   output/path_history_rows.cc
   output/json_output.cc
   output/text_table.cc
+  output/best_runs.cc
+  output/validation_table.cc
   model/quantity.cc
   model/model_queries.cc
   output/diagnostics_output.cc
@@ -36,6 +38,7 @@ add_library(pumatune_cli
   commands/show_command.cc
   commands/history_command.cc
   commands/best_command.cc
+  commands/validate_command.cc
   commands/cancel_command.cc
   commands/health_command.cc
   commands/report_command.cc

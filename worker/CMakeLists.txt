@@ -21,6 +21,7 @@ set(PUMATUNE_SIM_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/sim/trace.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/sim/objective.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/sim/tuning.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/sim/validation.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/sim/portable_libm.cc
   CACHE INTERNAL "")
 # GA path planning (SPEC 6): the built-in paths, the per-point fitness and the tracking loop.
@@ -51,6 +52,7 @@ add_library(pumatune_problems
   problems/proto_mapping.cc
   problems/tuning_mapping.cc
   problems/mrac_problem.cc
+  problems/validation_runs.cc
   problems/path_point_problem.cc
   problems/problem_registry.cc)
 target_include_directories(pumatune_problems PUBLIC ${PROJECT_SOURCE_DIR})

@@ -34,6 +34,8 @@ Command AddShowCommand(CLI::App& app);
 Command AddHistoryCommand(CLI::App& app);
 // `pumatune best JOB`: its best gains as a gains file.
 Command AddBestCommand(CLI::App& app);
+// `pumatune validate JOB | --gains FILE`: a controller on the validation set.
+Command AddValidateCommand(CLI::App& app);
 // `pumatune cancel JOB`.
 Command AddCancelCommand(CLI::App& app);
 // `pumatune health`: the coordinator's gRPC health status.

@@ -4,14 +4,17 @@
 #include <memory>
 #include <string>
 
+#include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "client/args/job_id.h"
 #include "client/commands/registry.h"
+#include "client/output/best_runs.h"
 #include "client/output/job_state.h"
 #include "client/output/job_summary.h"
 #include "client/output/proto_json.h"
 #include "client/rpc/connection.h"
 #include "pumatune/v1/coordinator.grpc.pb.h"
+#include "worker/sim/tuning.h"
 
 namespace pumatune::cli {
 namespace {
@@ -21,6 +24,21 @@ struct ShowOptions {
   bool json = false;
   ConnectionOptions connection;
 };
+
+// The best's runs (client/output/best_runs.h), or a line saying why not.
+std::string BestRuns(const v1::Job& job, const Connection& connection) {
+  v1::GetBestRequest request;
+  request.set_job_id(job.id());
+  v1::GetBestResponse best;
+  const grpc::Status status = v1::Coordinator::NewStub(connection.channel())
+                                  ->GetBest(connection.UnaryContext().get(), request, &best);
+  if (!status.ok())
+    return absl::StrCat("  (best runs unavailable: ", status.error_message(), ")\n");
+  absl::StatusOr<std::string> table = BestRunsTable(job.spec().mrac(), best.best());
+  if (!table.ok())
+    return absl::StrCat("  (best runs unavailable: ", table.status().message(), ")\n");
+  return *table;
+}
 
 void PrintJob(const v1::Job& job) {
   auto field = [](const std::string& name, const std::string& value) {
@@ -39,6 +57,9 @@ void PrintJob(const v1::Job& job) {
     field("points", PathResultSummary(job.path()));
   } else {
     field("best", BestFitness(job));
+    if (job.has_generation() && job.spec().has_mrac() && job.best_fitness() >= sim::kInfeasible) {
+      field("", Feasibility(job.best_fitness()));
+    }
   }
   if (job.has_verification()) field("verified", VerificationSummary(job.verification()));
 }
@@ -58,6 +79,9 @@ absl::Status RunShow(const ShowOptions& o) {
     std::cout << ProtoToJson(job).dump(2) << "\n";
   } else {
     PrintJob(job);
+    if (job.spec().has_mrac() && job.has_generation()) {
+      std::cout << "best, run by run:\n" << BestRuns(job, *connection);
+    }
   }
   return absl::OkStatus();
 }

@@ -2,23 +2,14 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "worker/control/gains.h"
+#include "worker/robot/puma560.h"
 
 namespace pumatune::cli {
 namespace {
 
-v1::JobSpec TableFive(const std::string& name, uint32_t islands) {
-  v1::JobSpec spec;
-  spec.set_name(name);
-  v1::MracTuning& mrac = *spec.mutable_mrac();
-  mrac.set_model("puma560-akb");
-  mrac.set_parameterization(v1::PARAMETERIZATION_DIAGONAL);
-  mrac.set_fitness_reference(v1::FITNESS_REFERENCE_MODEL);
-  v1::WeightedScenario& step = *mrac.add_scenarios();
-  step.set_name("step");
-  step.set_weight(1);
-  step.set_actuators(v1::ACTUATOR_MODE_UNLIMITED);
-
-  v1::GaOptions& ga = *spec.mutable_ga();
+// Table 5's GA, per island of 70.
+void TableFiveGa(uint32_t islands, v1::GaOptions& ga) {
   ga.set_islands(islands);
   ga.set_population_size(70);
   ga.set_elite_count(10);
@@ -28,9 +19,89 @@ v1::JobSpec TableFive(const std::string& name, uint32_t islands) {
   migration.set_direction(v1::MIGRATION_DIRECTION_FORWARD);
   migration.set_interval(5);
   migration.set_fraction(0.2);
+}
 
+v1::JobSpec Paper() {
+  v1::JobSpec spec;
+  spec.set_name("paper");
+  v1::MracTuning& mrac = *spec.mutable_mrac();
+  mrac.set_model("puma560-akb");
+  mrac.set_parameterization(v1::PARAMETERIZATION_DIAGONAL);
+  mrac.set_fitness_reference(v1::FITNESS_REFERENCE_MODEL);
+  v1::WeightedScenario& step = *mrac.add_scenarios();
+  step.set_name("step");
+  step.set_weight(1);
+  step.set_actuators(v1::ACTUATOR_MODE_UNLIMITED);
+  TableFiveGa(1, *spec.mutable_ga());
   spec.set_seed(1);
   spec.mutable_stopping()->set_generations(20);
+  return spec;
+}
+
+v1::Requirement HardRequirement(v1::RequirementKind kind, double bound) {
+  v1::Requirement requirement;
+  requirement.set_kind(kind);
+  requirement.set_bound(bound);
+  return requirement;
+}
+
+// Gene bounds from Table 4's tau_max, so that most of the box can meet "peak |tau| <= tau_max"
+// (SPEC 2's defaults reach 3000 N·m/rad): per joint Kp in [0, 4 tau_max] N·m/rad, Kv in
+// [0, tau_max] N·m·s/rad, Mp in ±2 tau_max N·m/rad, Mv in ±tau_max/2 N·m·s/rad; Ma as SPEC 2;
+// the rates log-scale in [1e-2, 1e5].
+void AddTorqueScaledBounds(v1::MracTuning& mrac) {
+  const robot::Model model = *robot::MakeModel(mrac.model());
+  const auto bound = [&](const std::string& name, double lo, double hi, bool log_scale) {
+    v1::GeneBound& b = *mrac.add_bounds();
+    b.set_name(name);
+    b.set_lo(lo);
+    b.set_hi(hi);
+    b.set_log_scale(log_scale);
+  };
+  for (int i = 0; i < robot::kDof; ++i) {
+    const double tau_max = model.tau_max[i];
+    const std::string joint = std::to_string(i + 1);
+    bound("Kp" + joint, 0, 4 * tau_max, false);
+    bound("Kv" + joint, 0, tau_max, false);
+    bound("Mp" + joint, -2 * tau_max, 2 * tau_max, false);
+    bound("Mv" + joint, -tau_max / 2, tau_max / 2, false);
+  }
+  for (const char* rate : control::kRateNames) bound(rate, kDefaultRateLo, kDefaultRateHi, true);
+}
+
+v1::JobSpec Default() {
+  v1::JobSpec spec;
+  spec.set_name("default");
+  v1::MracTuning& mrac = *spec.mutable_mrac();
+  mrac.set_model("puma560-akb");
+  mrac.set_parameterization(v1::PARAMETERIZATION_DIAGONAL);
+  mrac.set_fitness_reference(v1::FITNESS_REFERENCE_MODEL);
+  for (const char* name : {"step", "sinusoid", "disturbance"}) {
+    v1::WeightedScenario& scenario = *mrac.add_scenarios();
+    scenario.set_name(name);
+    scenario.set_weight(1);
+    scenario.set_actuators(v1::ACTUATOR_MODE_TABLE4);
+    scenario.mutable_terms()->set_tracking(1);
+    scenario.mutable_terms()->set_effort(kDefaultEffortWeight);
+    *scenario.add_requirements() = HardRequirement(v1::REQUIREMENT_KIND_PEAK_TORQUE, 1);
+    *scenario.add_requirements() = HardRequirement(v1::REQUIREMENT_KIND_OVERSHOOT, 5);
+  }
+  mrac.add_variants()->set_payload_kg(0);
+  v1::PlantVariant& payload = *mrac.add_variants();
+  payload.set_payload_kg(2.5);
+  payload.mutable_payload_offset_m()->set_z(kDefaultPayloadOffsetZ);
+  mrac.set_aggregation(v1::AGGREGATION_WORST);
+  AddTorqueScaledBounds(mrac);
+  v1::Adaptation& adaptation = *mrac.mutable_adaptation();
+  adaptation.set_project(true);
+  adaptation.set_freeze_on_saturation(true);
+  adaptation.set_sigma(kDefaultSigma);
+
+  TableFiveGa(kDefaultIslands, *spec.mutable_ga());
+  spec.mutable_ga()->set_population_size(kDefaultPopulation);
+  spec.mutable_ga()->mutable_mutation()->set_bounds(v1::BOUND_HANDLING_REFLECT);
+  spec.set_seed(1);
+  spec.mutable_stopping()->set_generations(kDefaultGenerations);
   return spec;
 }
 
@@ -39,8 +110,8 @@ v1::JobSpec TableFive(const std::string& name, uint32_t islands) {
 std::vector<std::string> PresetNames() { return {"paper", "default"}; }
 
 absl::StatusOr<v1::JobSpec> Preset(const std::string& name) {
-  if (name == "paper") return TableFive("paper", 1);
-  if (name == "default") return TableFive("default", 4);
+  if (name == "paper") return Paper();
+  if (name == "default") return Default();
   return absl::InvalidArgumentError(absl::StrCat("--preset: unknown preset '", name, "'; expected ",
                                                  absl::StrJoin(PresetNames(), ", ")));
 }

@@ -1,10 +1,15 @@
-// Job specs to submit without writing a job file (SPEC 5, paper Table 5): MRAC tuning of the step
-// scenario on puma560-akb, 35 diagonal genes with the default bounds, unlimited actuators; per
-// island 70 individuals, 10 elites, crossover fraction 0.8, rank scaling, stochastic uniform
-// selection, scattered crossover, Gaussian mutation; 20 generations; migration forward of 0.2 of
-// an island every 5 generations; seed 1.
-//   paper:   1 island of 70 (the paper's run);
-//   default: 4 islands of 70.
+// Job specs to submit without writing a job file. Both tune the 35 diagonal genes with the default
+// bounds on puma560-akb against the reference model, with Table 5's operators (10 elites per
+// island, crossover fraction 0.8, rank scaling, stochastic uniform selection, scattered
+// crossover, Gaussian mutation; migration forward of 0.2 of an island every 5 generations);
+// seed 1.
+//   paper:   the paper's run (SPEC 5, Table 5): the step scenario, unlimited actuators, 1 island
+//            of 70, 20 generations, mutation clipped to the bounds.
+//   default: a controller to deploy (issue "Tuning a control engineer would deploy"): step,
+//            sinusoid and disturbance with Table 4 actuators, each J + kDefaultEffortWeight ·
+//            effort under the hard requirements peak |τ_cmd| ≤ τmax and overshoot ≤ 5 %, on the
+//            nominal plant and with a 2.5 kg payload (worst case); projection (Kp, Kv ≥ 0),
+//            anti-windup and σ-modification; mutation reflected at the bounds; the budget below.
 #pragma once
 
 #include <string>
@@ -14,6 +19,15 @@
 #include "pumatune/v1/job.pb.h"
 
 namespace pumatune::cli {
+
+// The default preset's choices (README "The default preset" gives their measured effect).
+inline constexpr double kDefaultEffortWeight = 0.01;
+inline constexpr double kDefaultPayloadOffsetZ = 0.05;  // m, along the flange's z axis
+inline constexpr double kDefaultSigma = 0.1;            // 1/s
+inline constexpr double kDefaultRateLo = 1e-2, kDefaultRateHi = 1e5;
+inline constexpr uint32_t kDefaultIslands = 2;
+inline constexpr uint32_t kDefaultPopulation = 40;
+inline constexpr uint32_t kDefaultGenerations = 30;
 
 std::vector<std::string> PresetNames();
 

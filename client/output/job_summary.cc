@@ -2,6 +2,7 @@
 
 #include <google/protobuf/util/time_util.h>
 
+#include <utility>
 #include <vector>
 
 #include "absl/strings/ascii.h"
@@ -12,6 +13,7 @@
 #include "absl/strings/str_replace.h"
 #include "client/output/job_state.h"
 #include "client/output/text_table.h"
+#include "worker/problems/tuning_mapping.h"
 
 namespace pumatune::cli {
 namespace {
@@ -24,10 +26,51 @@ std::string Label(std::string name, absl::string_view prefix, absl::string_view 
   return absl::AsciiStrToLower(name);
 }
 
+// "J + 0.01 effort", the objective's terms with their weights; "J" alone by default.
+std::string TermsSummary(const v1::ObjectiveTerms& terms) {
+  const sim::ObjectiveWeights w = problems::TermsFromProto(terms);
+  std::vector<std::string> parts;
+  for (const auto& [weight, name] : {std::pair<double, const char*>{w.tracking, "J"},
+                                     {w.effort, "effort"},
+                                     {w.torque_rate, "torque rate"},
+                                     {w.saturation, "saturation time"}}) {
+    if (weight == 0) continue;
+    parts.push_back(weight == 1 ? name : absl::StrCat(FormatNumber(weight), " ", name));
+  }
+  return absl::StrJoin(parts, " + ");
+}
+
 std::string ScenarioSummary(const v1::WeightedScenario& s) {
-  return absl::StrCat(s.name(), " (weight ", FormatNumber(s.has_weight() ? s.weight() : 1), ", ",
-                      Label(v1::ActuatorMode_Name(s.actuators()), "ACTUATOR_MODE_", "unlimited"),
-                      ")");
+  std::string summary =
+      absl::StrCat(s.name(), " (weight ", FormatNumber(s.has_weight() ? s.weight() : 1), ", ",
+                   Label(v1::ActuatorMode_Name(s.actuators()), "ACTUATOR_MODE_", "unlimited"));
+  if (s.has_terms()) absl::StrAppend(&summary, ", ", TermsSummary(s.terms()));
+  for (const v1::Requirement& r : s.requirements()) {
+    absl::StatusOr<sim::Requirement> requirement = problems::RequirementFromProto(r);
+    if (requirement.ok()) absl::StrAppend(&summary, ", ", sim::RequirementName(*requirement));
+  }
+  return summary + ")";
+}
+
+// ", on nominal and payload 2.5 kg (worst case), adaptation sigma 0.1/s, projection", or "".
+std::string RobustnessSummary(const v1::MracTuning& m) {
+  std::string summary;
+  if (m.variants_size() > 0) {
+    std::vector<std::string> plants;
+    for (const v1::PlantVariant& v : m.variants()) {
+      plants.push_back(robot::PlantVariantName(problems::PlantVariantFromProto(v)));
+    }
+    absl::StatusOr<sim::Aggregation> aggregation = problems::AggregationFromProto(m.aggregation());
+    absl::StrAppend(
+        &summary, ", on ", absl::StrJoin(plants, " and "), " (",
+        aggregation.ok() && *aggregation == sim::Aggregation::kWorst ? "worst case" : "mean", ")");
+  }
+  absl::StatusOr<control::AdaptationOptions> adaptation =
+      problems::AdaptationFromProto(m.adaptation());
+  if (adaptation.ok() && control::AdaptationName(*adaptation) != control::AdaptationName({})) {
+    absl::StrAppend(&summary, ", adaptation ", control::AdaptationName(*adaptation));
+  }
+  return summary;
 }
 
 }  // namespace
@@ -98,7 +141,7 @@ std::string ProblemSummary(const v1::JobSpec& spec) {
       Label(v1::Parameterization_Name(m.parameterization()), "PARAMETERIZATION_", "diagonal"),
       ", scenarios ", absl::StrJoin(scenarios, ", "));
   if (m.bounds_size() > 0) absl::StrAppend(&summary, ", ", m.bounds_size(), " bounds overridden");
-  return summary;
+  return summary + RobustnessSummary(m);
 }
 
 std::string GaSummary(const v1::JobSpec& spec) {

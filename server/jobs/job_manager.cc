@@ -14,6 +14,7 @@
 #include "server/jobs/remote_evaluator.h"
 #include "server/jobs/verification.h"
 #include "worker/problems/proto_mapping.h"
+#include "worker/problems/validation_runs.h"
 
 namespace pumatune::server {
 namespace {}  // namespace
@@ -293,6 +294,13 @@ void JobManager::RunTuning(int64_t job_id, const CompiledJob& compiled) {
         return;
       }
       absl::StrAppend(&reason, "; ", *verified);
+      absl::StatusOr<std::string> validated = ValidateBest(job_id, compiled, *outcome);
+      if (!validated.ok()) {
+        Transition(job_id, v1::JOB_STATE_FAILED,
+                   absl::StrCat("validating the best failed: ", validated.status().message()));
+        return;
+      }
+      absl::StrAppend(&reason, "; ", *validated);
     }
     Transition(job_id, v1::JOB_STATE_SUCCEEDED, reason);
   }
@@ -309,6 +317,21 @@ absl::StatusOr<std::string> JobManager::VerifyBest(int64_t job_id, const Compile
   return absl::StrFormat("%s: J = %.6g at tolerances %g times tighter, %.3g %% from %.6g",
                          v.verified() ? "verified" : "unverified", *J_verify,
                          kVerifyToleranceFactor, 100 * v.rel_diff(), outcome.fitness);
+}
+
+absl::StatusOr<std::string> JobManager::ValidateBest(int64_t job_id, const CompiledJob& compiled,
+                                                     const ga::Outcome& outcome) {
+  absl::StatusOr<v1::Validation> validation =
+      problems::ValidateGenome(compiled.worker_problem.mrac(), outcome.genome);
+  if (!validation.ok()) return validation.status();
+  if (absl::Status s = store_->RecordValidation(job_id, *validation); !s.ok()) return s;
+  int stopped = 0, over_limit = 0;
+  for (const v1::ValidationRow& row : validation->rows()) {
+    if (row.diverged() || row.stiff()) ++stopped;
+    if (*std::max_element(row.peak_torque().begin(), row.peak_torque().end()) > 1) ++over_limit;
+  }
+  return absl::StrFormat("validated on %d runs: %d diverged or stiff, %d asking more than tau_max",
+                         validation->rows_size(), stopped, over_limit);
 }
 
 }  // namespace pumatune::server

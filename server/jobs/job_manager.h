@@ -65,6 +65,9 @@ class JobManager {
   // and returns the part of the job's reason that tells it.
   absl::StatusOr<std::string> VerifyBest(int64_t job_id, const CompiledJob& compiled,
                                          const ga::Outcome& outcome);
+  // The best on the validation set (problems::ValidateGenome), stored; a one-line summary.
+  absl::StatusOr<std::string> ValidateBest(int64_t job_id, const CompiledJob& compiled,
+                                           const ga::Outcome& outcome);
   void RunPath(int64_t job_id, const CompiledJob& compiled);
   // A path spec's gains_from_job: the best gains of that finished tuning job copied into gains,
   // so that the job stays the same whatever happens to the other one.

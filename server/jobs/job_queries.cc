@@ -141,4 +141,14 @@ absl::StatusOr<v1::TraceGenomeResponse> JobQueries::Trace(const v1::TraceGenomeR
   return response;
 }
 
+absl::StatusOr<v1::Validation> JobQueries::Validation(int64_t job_id) {
+  absl::StatusOr<std::optional<v1::Validation>> validation = store_->GetValidation(job_id);
+  if (!validation.ok()) return validation.status();
+  if (!validation->has_value()) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "job ", job_id, " has no validation: only a succeeded MRAC tuning job has one"));
+  }
+  return **std::move(validation);
+}
+
 }  // namespace pumatune::server

@@ -31,6 +31,10 @@ class JobQueries {
   // size and an unknown scenario.
   absl::StatusOr<v1::TraceGenomeResponse> Trace(const v1::TraceGenomeRequest& request);
 
+  // The job's best on the validation set. NOT_FOUND for an unknown job, FAILED_PRECONDITION
+  // before the job has succeeded (or for a job that is not MRAC tuning).
+  absl::StatusOr<v1::Validation> Validation(int64_t job_id);
+
  private:
   store::JobStore* store_;
 };

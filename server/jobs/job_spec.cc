@@ -1,5 +1,6 @@
 #include "server/jobs/job_spec.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -10,6 +11,7 @@
 #include "worker/problems/mrac_problem.h"
 #include "worker/problems/problem_registry.h"
 #include "worker/sim/simulator.h"
+#include "worker/sim/tuning.h"
 
 namespace pumatune::server {
 namespace {
@@ -35,8 +37,22 @@ absl::Status CheckMracSizes(const v1::MracTuning& mrac) {
     return Invalid("mrac.bounds",
                    absl::StrFormat("at most %d, got %d", kMaxGeneBounds, mrac.bounds_size()));
   }
+  if (mrac.variants_size() > sim::kMaxRuns) {
+    return Invalid("mrac.variants",
+                   absl::StrFormat("at most %d, got %d", sim::kMaxRuns, mrac.variants_size()));
+  }
+  if (mrac.adaptation().boxes_size() > control::kGainCount) {
+    return Invalid(
+        "mrac.adaptation.boxes",
+        absl::StrFormat("at most %d, got %d", control::kGainCount, mrac.adaptation().boxes_size()));
+  }
   for (int k = 0; k < mrac.scenarios_size(); ++k) {
     const v1::WeightedScenario& ws = mrac.scenarios(k);
+    if (ws.requirements_size() > kMaxRequirements) {
+      return Invalid(
+          absl::StrCat("mrac.scenarios[", k, "].requirements"),
+          absl::StrFormat("at most %d, got %d", kMaxRequirements, ws.requirements_size()));
+    }
     if (ws.samples_size() > kMaxTrajectorySamples) {
       return Invalid(
           absl::StrCat("mrac.scenarios[", k, "].samples"),
@@ -49,7 +65,7 @@ absl::Status CheckMracSizes(const v1::MracTuning& mrac) {
 // The work of one evaluation, once every scenario's fields are known to be in range, in RK4
 // steps (4 evaluations of the dynamics): duration_s / dt_s for RK4; for dopri5 its step budget
 // (sim::kMaxStepsPerSecond per simulated second, 6 evaluations each) plus its samples, one every
-// dt_s, counted as a step each.
+// dt_s, counted as a step each; times the plant variants.
 absl::Status CheckMracSteps(const v1::MracTuning& mrac) {
   constexpr double kDopri5StepsPerRk4Step = 6.0 / 4.0;
   double steps = 0;
@@ -60,11 +76,13 @@ absl::Status CheckMracSteps(const v1::MracTuning& mrac) {
                  ? samples
                  : samples + kDopri5StepsPerRk4Step * sim::kMaxStepsPerSecond * duration;
   }
+  steps *= std::max(1, mrac.variants_size());
   if (steps > kMaxStepsPerEvaluation) {
     return Invalid("mrac.scenarios",
                    absl::StrFormat("one evaluation may cost at most %g RK4 steps (RK4: duration_s "
                                    "/ dt_s; dopri5: as many samples plus its step budget, %g RK4 "
-                                   "steps per simulated second), summed over the scenarios, got %g",
+                                   "steps per simulated second), summed over the scenarios and "
+                                   "variants, got %g",
                                    kMaxStepsPerEvaluation,
                                    kDopri5StepsPerRk4Step * sim::kMaxStepsPerSecond, steps));
   }

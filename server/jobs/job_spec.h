@@ -26,6 +26,7 @@ inline constexpr double kMaxWallTime = 7 * 24 * 3600.0;  // s
 inline constexpr int kMaxScenarios = 16;
 inline constexpr int kMaxTrajectorySamples = 20000;  // per custom scenario
 inline constexpr int kMaxGeneBounds = 185;           // the full parameterization's genes
+inline constexpr int kMaxRequirements = 16;          // per scenario
 // Integration steps of one evaluation, summed over its scenarios: 2e6 is 400 s of simulated time
 // at the default 1 ms, about 2 s of CPU.
 inline constexpr double kMaxStepsPerEvaluation = 2e6;

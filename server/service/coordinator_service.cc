@@ -155,6 +155,16 @@ grpc::Status CoordinatorService::TraceGenome(grpc::ServerContext* context,
   return grpc::Status::OK;
 }
 
+grpc::Status CoordinatorService::GetValidation(grpc::ServerContext* context,
+                                               const v1::GetValidationRequest* request,
+                                               v1::Validation* response) {
+  if (grpc::Status s = token_.Check(*context); !s.ok()) return s;
+  absl::StatusOr<v1::Validation> validation = queries_.Validation(request->job_id());
+  if (!validation.ok()) return ToGrpc(validation.status());
+  *response = *std::move(validation);
+  return grpc::Status::OK;
+}
+
 grpc::Status CoordinatorService::GetPath(grpc::ServerContext* context,
                                          const v1::GetPathRequest* request,
                                          v1::GetPathResponse* response) {

@@ -8,7 +8,8 @@ add_library(pumatune_store
   doubles_blob.cc
   schema.cc
   job_store.cc
-  path_records.cc)
+  path_records.cc
+  validation_records.cc)
 target_include_directories(pumatune_store PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pumatune_store
   PUBLIC pumatune_proto absl::status absl::statusor absl::strings absl::span

@@ -121,6 +121,12 @@ class JobStore {
   // tolerances 100 times tighter. Job.verification reads it back through MakeVerification.
   absl::Status RecordVerification(int64_t job_id, double fitness, double fitness_verify);
 
+  // Stores (or replaces, in one transaction) the validation of a job's best, one row per run
+  // (validation_records.cc).
+  absl::Status RecordValidation(int64_t job_id, const v1::Validation& validation);
+  // Nullopt when none was recorded.
+  absl::StatusOr<std::optional<v1::Validation>> GetValidation(int64_t job_id);
+
   // Nullopt before generation 0 is committed.
   absl::StatusOr<std::optional<int>> LastCommittedGeneration(int64_t job_id);
 

@@ -175,6 +175,19 @@ CREATE TABLE job_verifications (
   fitness_verify REAL NOT NULL
 );
 )sql",
+    R"sql(
+CREATE TABLE job_validations (
+  job_id INTEGER NOT NULL REFERENCES jobs (id),
+  run INTEGER NOT NULL,
+  scenario TEXT NOT NULL,
+  actuators TEXT NOT NULL,
+  variant TEXT NOT NULL,
+  J REAL NOT NULL,
+  diverged INTEGER NOT NULL,
+  row BLOB NOT NULL,
+  PRIMARY KEY (job_id, run)
+) WITHOUT ROWID;
+)sql",
 };
 
 }  // namespace

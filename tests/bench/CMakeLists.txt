@@ -7,7 +7,7 @@ add_executable(bench_dynamics bench_dynamics.cc)
 target_link_libraries(bench_dynamics PRIVATE pumatune_sim)
 
 add_executable(bench_tune bench_tune.cc)
-target_link_libraries(bench_tune PRIVATE pumatune_sim pumatune_ga nlohmann_json::nlohmann_json)
+target_link_libraries(bench_tune PRIVATE pumatune_cli pumatune_jobs pumatune_ga nlohmann_json::nlohmann_json)
 
 add_executable(bench_store bench_store.cc)
 target_link_libraries(bench_store PRIVATE pumatune_store)

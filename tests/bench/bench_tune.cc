@@ -1,14 +1,14 @@
-// bench_tune: tunes the 35 diagonal MRAC genes (SPEC 2 default bounds) on the step scenario with
-// the island GA (SPEC 5, Table 5 operators), in process on a thread pool. Prints the best J per
-// generation, the final J, the best genome, the number of evaluations, the wall time and the
-// evaluations per second.
+// bench_tune: runs a preset's tuning job (client/files/presets.h) as the coordinator compiles it,
+// with the island GA in process on a thread pool instead of workers. Prints the best fitness per
+// generation, the final fitness, the best genome, the number of evaluations, the wall time and
+// the evaluations per second.
 //   bench_tune [--preset paper|default] [--seed N] [--actuators unlimited|table4]
-//              [--threads N] [--json]
-// paper: 1 island × 70, 20 generations; default: 4 islands × 70, 20 generations; both migrate
-// every 5 generations, fraction 0.2, forward.
+//              [--generations N] [--threads N] [--json]
+// --actuators overrides every scenario's actuators; --generations the preset's budget.
 #include <time.h>
 
 #include <cstdio>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -16,9 +16,12 @@
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "client/files/presets.h"
 #include "nlohmann/json.hpp"
 #include "server/ga/engine.h"
 #include "server/ga/thread_pool_evaluator.h"
+#include "server/jobs/job_spec.h"
+#include "worker/problems/mrac_problem.h"
 #include "worker/sim/portable_libm.h"
 #include "worker/sim/tuning.h"
 
@@ -29,14 +32,15 @@ using namespace pumatune;
 struct Flags {
   std::string preset = "paper";
   uint64_t seed = 1;
-  sim::ActuatorMode actuators = sim::ActuatorMode::kUnlimited;
+  std::optional<v1::ActuatorMode> actuators;
+  uint32_t generations = 0;  // 0: the preset's
   int threads = std::max(1u, std::thread::hardware_concurrency());
   bool json = false;
 };
 
 constexpr char kUsage[] =
     "usage: bench_tune [--preset paper|default] [--seed N] [--actuators unlimited|table4] "
-    "[--threads N] [--json]\n";
+    "[--generations N] [--threads N] [--json]\n";
 
 // Flags from argv; an error message for a bad one.
 absl::StatusOr<Flags> ParseFlags(int argc, char** argv) {
@@ -57,10 +61,14 @@ absl::StatusOr<Flags> ParseFlags(int argc, char** argv) {
       if (!absl::SimpleAtoi(value, &flags.seed)) return absl::InvalidArgumentError(bad);
     } else if (flag == "--actuators") {
       if (value == "unlimited") {
-        flags.actuators = sim::ActuatorMode::kUnlimited;
+        flags.actuators = v1::ACTUATOR_MODE_UNLIMITED;
       } else if (value == "table4") {
-        flags.actuators = sim::ActuatorMode::kTable4;
+        flags.actuators = v1::ACTUATOR_MODE_TABLE4;
       } else {
+        return absl::InvalidArgumentError(bad);
+      }
+    } else if (flag == "--generations") {
+      if (!absl::SimpleAtoi(value, &flags.generations) || flags.generations < 1) {
         return absl::InvalidArgumentError(bad);
       }
     } else if (flag == "--threads") {
@@ -80,54 +88,45 @@ double WallSeconds() {
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-// Table 5 operators for the preset; migration every 5 generations, fraction 0.2, forward.
-ga::Options PresetOptions(const Flags& flags) {
-  ga::Options options = ga::PaperPreset();
-  options.islands = flags.preset == "paper" ? 1 : 4;
-  options.seed = flags.seed;
-  options.population_size = 70;
-  options.elite_count = 10;
-  options.crossover_fraction = 0.8;
-  options.stopping.generations = 20;
-  options.migration = {ga::MigrationDirection::kForward, 5, 0.2};
-  return options;
-}
-
-std::vector<ga::Gene> GaGenes(control::Parameterization p) {
-  std::vector<ga::Gene> genes;
-  for (const control::Gene& g : control::DefaultGenes(p)) {
-    genes.push_back({g.name, g.lo, g.hi, g.log_scale});
+// The preset's spec with the flags' overrides.
+absl::StatusOr<v1::JobSpec> BenchSpec(const Flags& flags) {
+  absl::StatusOr<v1::JobSpec> spec = cli::Preset(flags.preset);
+  if (!spec.ok()) return spec.status();
+  spec->set_seed(flags.seed);
+  if (flags.generations > 0) spec->mutable_stopping()->set_generations(flags.generations);
+  if (flags.actuators.has_value()) {
+    for (v1::WeightedScenario& ws : *spec->mutable_mrac()->mutable_scenarios()) {
+      ws.set_actuators(*flags.actuators);
+    }
   }
-  return genes;
+  return spec;
 }
 
 int Run(const Flags& flags) {
-  sim::TuningProblem tuning;
-  sim::Scenario step = *sim::BuiltinScenario("step");
-  step.actuators.mode = flags.actuators;
-  tuning.scenarios = {{step, 1.0}};
-  if (absl::Status status = sim::ValidateTuningProblem(tuning); !status.ok()) {
-    std::fprintf(stderr, "bench_tune: %s\n", status.ToString().c_str());
+  const absl::StatusOr<v1::JobSpec> spec = BenchSpec(flags);
+  absl::StatusOr<server::CompiledJob> job =
+      spec.ok() ? server::CompileJob(*spec) : absl::StatusOr<server::CompiledJob>(spec.status());
+  absl::StatusOr<problems::MracProblem> mrac =
+      job.ok() ? problems::MracProblemFromProto(spec->mrac())
+               : absl::StatusOr<problems::MracProblem>(job.status());
+  if (!mrac.ok()) {
+    std::fprintf(stderr, "bench_tune: %s\n", mrac.status().ToString().c_str());
     return 1;
   }
-  const robot::Model model = *robot::MakeModel(tuning.model, tuning.features);
-  const std::vector<robot::Model> plants = sim::PlantModels(tuning, model);
-
+  const sim::TuningProblem& tuning = mrac->problem;
   absl::StatusOr<ga::ThreadPoolEvaluator> evaluator =
       ga::ThreadPoolEvaluator::Create(flags.threads, [&](absl::Span<const double> genome) {
-        absl::StatusOr<sim::TuningEvaluation> e = sim::Evaluate(tuning, plants, genome);
+        absl::StatusOr<sim::TuningEvaluation> e = sim::Evaluate(tuning, mrac->plants, genome);
         if (!e.ok()) throw std::runtime_error(e.status().ToString());
         return ga::Evaluation{e->fitness, std::move(e->diagnostics)};
       });
-  absl::StatusOr<ga::Problem> problem = ga::Problem::Create(GaGenes(tuning.parameterization));
-  const ga::Options options = PresetOptions(flags);
+  const ga::Problem& problem = job->problem;
+  const ga::Options& options = job->options;
   absl::StatusOr<ga::Engine> engine = absl::InvalidArgumentError("not created");
   if (!evaluator.ok()) {
     engine = evaluator.status();
-  } else if (!problem.ok()) {
-    engine = problem.status();
   } else {
-    engine = ga::Engine::Create(*problem, options, &*evaluator);
+    engine = ga::Engine::Create(problem, options, &*evaluator);
   }
   if (!engine.ok()) {
     std::fprintf(stderr, "bench_tune: %s\n", engine.status().ToString().c_str());
@@ -152,7 +151,7 @@ int Run(const Flags& flags) {
     std::fprintf(stderr, "bench_tune: %s\n", outcome.status().ToString().c_str());
     return 1;
   }
-  const std::vector<ga::Gene>& genes = problem->genes();
+  const std::vector<ga::Gene>& genes = problem.genes();
   const std::vector<std::string> diagnostic_names = sim::DiagnosticNames(tuning);
   const double rate = outcome->evaluations / wall;
 
@@ -160,7 +159,8 @@ int Run(const Flags& flags) {
     nlohmann::ordered_json j;
     j["preset"] = flags.preset;
     j["seed"] = flags.seed;
-    j["actuators"] = sim::ActuatorModeName(flags.actuators);
+    j["actuators"] =
+        flags.actuators.has_value() ? v1::ActuatorMode_Name(*flags.actuators) : "preset";
     j["threads"] = flags.threads;
     j["islands"] = options.islands;
     j["population_size"] = options.population_size;

@@ -1,0 +1,21 @@
+// The best individual of an MRAC tuning job run by run, from the diagnostics its worker stored
+// (the layout of sim::DiagnosticNames): each (scenario, plant) with J, the other objective terms,
+// its objective and each requirement's violation, then the totals and whether the best is
+// feasible. For `pumatune show`.
+#pragma once
+
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "pumatune/v1/ga.pb.h"
+#include "pumatune/v1/job.pb.h"
+
+namespace pumatune::cli {
+
+// FAILED_PRECONDITION when the diagnostics do not have the layout of `mrac`'s problem.
+absl::StatusOr<std::string> BestRunsTable(const v1::MracTuning& mrac, const v1::Individual& best);
+
+// "feasible", or "infeasible: hard violation 8.12", from a fitness (sim::kInfeasible).
+std::string Feasibility(double fitness);
+
+}  // namespace pumatune::cli

@@ -1,0 +1,54 @@
+#include "client/output/validation_table.h"
+
+#include <algorithm>
+
+#include "absl/strings/ascii.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/strip.h"
+#include "client/output/text_table.h"
+
+namespace pumatune::cli {
+namespace {
+
+double Worst(const google::protobuf::RepeatedField<double>& values) {
+  return values.empty() ? 0.0 : *std::max_element(values.begin(), values.end());
+}
+
+std::string Actuators(v1::ActuatorMode mode) {
+  return absl::AsciiStrToLower(absl::StripPrefix(v1::ActuatorMode_Name(mode), "ACTUATOR_MODE_"));
+}
+
+}  // namespace
+
+std::string ValidationTable(const v1::Validation& validation) {
+  TextTable table({"scenario", "actuators", "plant", "J vs xm", "RMS err (rad)", "max err (rad)",
+                   "peak tau/tau_max", "saturated (%)", "overshoot (%)", "settling (s)",
+                   "growth / recovery", "status"});
+  int stopped = 0, over_limit = 0;
+  for (const v1::ValidationRow& row : validation.rows()) {
+    const bool halted = row.diverged() || row.stiff();
+    stopped += halted ? 1 : 0;
+    over_limit += Worst(row.peak_torque()) > 1 ? 1 : 0;
+    std::string extra = "-";
+    if (row.growth() > 0) extra = absl::StrCat("growth x", FormatNumber(row.growth()));
+    if (row.scenario() == "disturbance") extra = absl::StrCat(FormatNumber(row.recovery_s()), " s");
+    table.AddRow({row.duration_s() == 5
+                      ? row.scenario()
+                      : absl::StrCat(row.scenario(), " ", FormatNumber(row.duration_s()), " s"),
+                  Actuators(row.actuators()), row.variant_name(), FormatNumber(row.j()),
+                  FormatNumber(Worst(row.rms_error())), FormatNumber(Worst(row.max_error())),
+                  FormatNumber(Worst(row.peak_torque())),
+                  FormatNumber(100 * Worst(row.saturation_fraction())),
+                  FormatNumber(row.overshoot()), FormatNumber(row.settling_s()), extra,
+                  row.diverged() ? "diverged"
+                  : row.stiff()  ? "stiff"
+                                 : "ok"});
+  }
+  return absl::StrCat(
+      table.Format(),
+      absl::StrFormat("%d runs: %d diverged or stiff, %d asking more than tau_max\n",
+                      validation.rows_size(), stopped, over_limit));
+}
+
+}  // namespace pumatune::cli

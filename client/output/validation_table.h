@@ -1,0 +1,16 @@
+// A Validation (job.proto) as the table `pumatune validate` prints: one row per run with the
+// worst joint's figures, and a last line of totals.
+#pragma once
+
+#include <string>
+
+#include "pumatune/v1/job.pb.h"
+
+namespace pumatune::cli {
+
+// Columns: scenario (its duration when not 5 s), actuators, plant, J vs xm, RMS and max of
+// |theta_d - q| (worst joint, rad), peak |tau|/tau_max (worst joint), saturated (worst joint, %),
+// overshoot (%), settling (s), growth or recovery (s), status (ok, diverged or stiff).
+std::string ValidationTable(const v1::Validation& validation);
+
+}  // namespace pumatune::cli

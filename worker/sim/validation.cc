@@ -1,0 +1,128 @@
+#include "worker/sim/validation.h"
+
+#include <cmath>
+#include <map>
+#include <tuple>
+#include <utility>
+
+#include "worker/sim/scenario.h"
+#include "worker/sim/trace.h"
+
+namespace pumatune::sim {
+namespace {
+
+constexpr double kLongRun = 20;      // s
+constexpr double kGrowthWindow = 5;  // s
+constexpr double kRecoveryBand = 0.02;
+
+// θd − q and q at every sample.
+class ErrorTrace final : public TraceSink {
+ public:
+  void Record(const TraceRow& row) override {
+    t.push_back(row.t);
+    q.push_back(row.q);
+    error.push_back(row.signals.desired.theta - row.q);
+  }
+  std::vector<double> t;
+  std::vector<Vector6> q, error;
+};
+
+// RMS of ‖e‖ over the samples with t in [t0, t1).
+double WindowRms(const ErrorTrace& trace, double t0, double t1) {
+  double sum = 0;
+  long n = 0;
+  for (size_t k = 0; k < trace.t.size(); ++k) {
+    if (trace.t[k] >= t0 && trace.t[k] < t1) {
+      sum += trace.error[k].squaredNorm();
+      ++n;
+    }
+  }
+  return n > 0 ? std::sqrt(sum / n) : 0.0;
+}
+
+double Recovery(const ErrorTrace& disturbed, const ErrorTrace& undisturbed, const Scenario& s) {
+  const double t_start = s.disturbances.front().t_start;
+  Vector6 band = (kRecoveryBand * (s.trajectory->At(s.duration).theta - s.q0).cwiseAbs())
+                     .unaryExpr([](double b) { return b > 0 ? b : 1e-3; });
+  if (disturbed.t.size() != undisturbed.t.size()) return s.duration - t_start;  // one stopped
+  double last_outside = t_start;
+  for (size_t k = 0; k < disturbed.t.size(); ++k) {
+    if (disturbed.t[k] < t_start) continue;
+    const Vector6 gap = (disturbed.q[k] - undisturbed.q[k]).cwiseAbs();
+    if ((gap.array() > band.array()).any()) last_outside = disturbed.t[k];
+  }
+  return last_outside - t_start;
+}
+
+}  // namespace
+
+std::vector<ValidationCase> ValidationSet() {
+  std::vector<ValidationCase> set;
+  for (const char* scenario : {"step", "sinusoid", "disturbance"}) {
+    for (ActuatorMode actuators : {ActuatorMode::kUnlimited, ActuatorMode::kTable4}) {
+      for (double payload : {0.0, 1.25, 2.5}) {
+        for (double friction : {0.8, 1.2}) {
+          ValidationCase c{scenario, 5.0, actuators, {}};
+          c.variant.payload_kg = payload;
+          if (payload > 0) c.variant.payload_offset.z() = kValidationPayloadOffsetZ;
+          c.variant.friction_scale = friction;
+          set.push_back(c);
+        }
+      }
+    }
+  }
+  for (ActuatorMode actuators : {ActuatorMode::kUnlimited, ActuatorMode::kTable4}) {
+    set.push_back({"sinusoid", kLongRun, actuators, {}});
+  }
+  return set;
+}
+
+absl::StatusOr<std::vector<ValidationRow>> Validate(const robot::Model& nominal,
+                                                    const control::MracGains& gains,
+                                                    const SimOptions& options) {
+  SimOptions against_xm = options;
+  against_xm.fitness_reference = FitnessReference::kReferenceModel;
+  const double g = nominal.gravity.norm();
+  // The step runs' traces, by actuators and plant, for the disturbance runs' recovery.
+  std::map<std::tuple<ActuatorMode, double, double>, ErrorTrace> steps;
+  std::vector<ValidationRow> rows;
+  for (const ValidationCase& c : ValidationSet()) {
+    absl::StatusOr<Scenario> scenario = BuiltinScenario(c.scenario, g);
+    if (!scenario.ok()) return scenario.status();
+    scenario->duration = c.duration;
+    scenario->actuators.mode = c.actuators;
+    const robot::Model plant = robot::ApplyVariant(nominal, c.variant);
+    ErrorTrace trace;
+    absl::StatusOr<SimResult> result = Simulate(plant, *scenario, gains, against_xm, &trace);
+    if (!result.ok()) return result.status();
+    const Diagnostics& d = result->diagnostics;
+    ValidationRow row;
+    row.run = c;
+    row.J = result->J;
+    for (const Vector6& e : trace.error) {
+      row.rms_error += e.cwiseAbs2();
+      row.max_error = row.max_error.cwiseMax(e.cwiseAbs());
+    }
+    row.rms_error = (row.rms_error / std::max<size_t>(1, trace.error.size())).cwiseSqrt();
+    row.peak_torque = d.max_tau.cwiseQuotient(scenario->actuators.Scale(plant));
+    row.saturation_fraction = d.saturation_fraction;
+    row.overshoot = d.overshoot.maxCoeff();
+    row.settling = d.settling_time.maxCoeff();
+    row.diverged = d.diverged;
+    row.stiff = d.stiff;
+    if (c.duration >= 3 * kGrowthWindow) {
+      const double early = WindowRms(trace, 0, kGrowthWindow);
+      row.growth =
+          early > 0 ? WindowRms(trace, c.duration - kGrowthWindow, c.duration + 1) / early : 0.0;
+    }
+    const auto key = std::make_tuple(c.actuators, c.variant.payload_kg, c.variant.friction_scale);
+    if (c.scenario == "step") steps[key] = std::move(trace);
+    if (c.scenario == "disturbance" && steps.contains(key)) {
+      row.recovery = Recovery(trace, steps[key], *scenario);
+    }
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+}  // namespace pumatune::sim
