@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # The main job: installs what is missing, builds, starts a coordinator (SQLite file under data/)
-# and two local workers, tunes the paper's job (preset `paper`: 1 island x 70, 20 generations,
-# step scenario) while watching it, prints the best gains and their fitness, and stops what it
-# started.
-#   bash deploy/main-job.sh [--seed N]
+# and two local workers, tunes the default job (preset `default`: step, sinusoid and disturbance
+# under Table 4 with and without a 2.5 kg payload, the torque and overshoot requirements; 2 islands
+# x 40, 50 generations) while watching it, prints the best run by run, its validation and its
+# gains, and stops what it started. `--preset paper` runs the paper's job instead.
+#   bash deploy/main-job.sh [--seed N] [--preset paper]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
@@ -43,6 +44,10 @@ for i in 1 2; do
 done
 
 export PUMATUNE_ADDR=$clients
-job=$("$bin/client/pumatune" submit --preset paper "$@")
+preset=(--preset default)
+for arg in "$@"; do [[ $arg == --preset* ]] && preset=(); done
+job=$("$bin/client/pumatune" submit "${preset[@]}" "$@")
 "$bin/client/pumatune" watch "$job"
+"$bin/client/pumatune" show "$job"
+"$bin/client/pumatune" validate "$job"
 "$bin/client/pumatune" best "$job"

@@ -65,7 +65,9 @@ Command AddSubmitCommand(CLI::App& app) {
   CLI::Option* file = submit->add_option(
       "FILE", o->file, "Job spec in the protobuf JSON mapping (pumatune.v1.JobSpec)");
   CLI::Option* preset = submit->add_option(
-      "--preset", o->preset, "Table 5 preset: paper (1 island × 70) or default (4 islands × 70)");
+      "--preset", o->preset,
+      "paper (Table 5: step, unlimited, 1 island × 70) or default (step, sinusoid and "
+      "disturbance under Table 4 with a 2.5 kg payload, torque and overshoot requirements)");
   file->excludes(preset);
   o->seed_flag = submit->add_option("--seed", o->seed, "Seed, overriding the file's or preset's");
   o->generations_flag = submit->add_option("--generations", o->generations,

@@ -32,8 +32,6 @@ struct ValidateOptions {
 };
 
 absl::StatusOr<v1::Validation> InProcess(const ValidateOptions& o) {
-  absl::StatusOr<control::MracGains> gains = ReadGainsFile(o.gains);
-  if (!gains.ok()) return gains.status();
   absl::StatusOr<robot::Model> model = robot::MakeModel(o.model);
   if (!model.ok())
     return absl::InvalidArgumentError(absl::StrCat("--model: ", model.status().message()));
@@ -48,6 +46,8 @@ absl::StatusOr<v1::Validation> InProcess(const ValidateOptions& o) {
   if (absl::Status status = control::ValidateAdaptationOptions(options.adaptation); !status.ok()) {
     return absl::InvalidArgumentError(absl::StrCat("--", status.message()));
   }
+  absl::StatusOr<control::MracGains> gains = ReadGainsFile(o.gains);
+  if (!gains.ok()) return gains.status();
   return problems::ValidateGains(*model, *gains, options);
 }
 

@@ -84,7 +84,11 @@ v1::JobSpec Default() {
     scenario.mutable_terms()->set_tracking(1);
     scenario.mutable_terms()->set_effort(kDefaultEffortWeight);
     *scenario.add_requirements() = HardRequirement(v1::REQUIREMENT_KIND_PEAK_TORQUE, 1);
-    *scenario.add_requirements() = HardRequirement(v1::REQUIREMENT_KIND_OVERSHOOT, 5);
+    if (std::string(name) != "sinusoid") {
+      *scenario.add_requirements() = HardRequirement(v1::REQUIREMENT_KIND_OVERSHOOT, 5);
+      *scenario.add_requirements() =
+          HardRequirement(v1::REQUIREMENT_KIND_FINAL_ERROR, kDefaultFinalError);
+    }
   }
   mrac.add_variants()->set_payload_kg(0);
   v1::PlantVariant& payload = *mrac.add_variants();

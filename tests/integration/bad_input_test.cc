@@ -50,6 +50,56 @@ std::vector<BadSpec> BadSpecs() {
          for (int k = 0; k < 20001; ++k) Scenario(s).add_samples()->set_t(k);
        }},
       {"spec.problem", [](v1::JobSpec& s) { s.clear_mrac(); }},
+      {"spec.mrac.scenarios[0].terms.effort",
+       [](v1::JobSpec& s) { Scenario(s).mutable_terms()->set_effort(-1); }},
+      {"spec.mrac.scenarios[0].terms.tracking",
+       [](v1::JobSpec& s) { Scenario(s).mutable_terms()->set_tracking(kNan); }},
+      {"spec.mrac.scenarios[0].requirements[0].bound",
+       [](v1::JobSpec& s) {
+         v1::Requirement& r = *Scenario(s).add_requirements();
+         r.set_kind(v1::REQUIREMENT_KIND_OVERSHOOT);
+         r.set_bound(kInfinity);
+       }},
+      {"spec.mrac.scenarios[0].requirements[0].kind",
+       [](v1::JobSpec& s) { Scenario(s).add_requirements()->set_bound(1); }},
+      {"spec.mrac.scenarios[0].requirements[0].weight",
+       [](v1::JobSpec& s) {
+         v1::Requirement& r = *Scenario(s).add_requirements();
+         r.set_kind(v1::REQUIREMENT_KIND_PEAK_TORQUE);
+         r.set_bound(1);
+         r.set_soft(true);
+         r.set_weight(-3);
+       }},
+      {"spec.mrac.variants[0].payload_kg",
+       [](v1::JobSpec& s) { s.mutable_mrac()->add_variants()->set_payload_kg(-0.5); }},
+      {"spec.mrac.variants[1].payload_kg",
+       [](v1::JobSpec& s) {
+         s.mutable_mrac()->add_variants();
+         s.mutable_mrac()->add_variants()->set_payload_kg(51);
+       }},
+      {"spec.mrac.variants[0].friction_scale",
+       [](v1::JobSpec& s) { s.mutable_mrac()->add_variants()->set_friction_scale(0); }},
+      {"spec.mrac.variants[0].inertia_scale",
+       [](v1::JobSpec& s) { s.mutable_mrac()->add_variants()->set_inertia_scale(-2); }},
+      {"spec.mrac.variants",
+       [](v1::JobSpec& s) {
+         *s.mutable_mrac()->add_scenarios() = Scenario(s);
+         for (int v = 0; v < 9; ++v) s.mutable_mrac()->add_variants();  // 2 x 9 = 18 runs
+       }},
+      {"spec.mrac.variants",
+       [](v1::JobSpec& s) {
+         for (int v = 0; v < 1000; ++v) s.mutable_mrac()->add_variants();
+       }},
+      {"spec.mrac.aggregation",
+       [](v1::JobSpec& s) { s.mutable_mrac()->set_aggregation(static_cast<v1::Aggregation>(5)); }},
+      {"spec.mrac.adaptation.sigma",
+       [](v1::JobSpec& s) { s.mutable_mrac()->mutable_adaptation()->set_sigma(-1); }},
+      {"spec.mrac.adaptation.boxes[0].gain",
+       [](v1::JobSpec& s) { s.mutable_mrac()->mutable_adaptation()->add_boxes()->set_gain("Kx"); }},
+      {"spec.ga.mutation.bounds",
+       [](v1::JobSpec& s) {
+         s.mutable_ga()->mutable_mutation()->set_bounds(static_cast<v1::BoundHandling>(9));
+       }},
       {"spec.ga.islands", [](v1::JobSpec& s) { s.mutable_ga()->set_islands(65); }},
       {"spec.ga.population_size", [](v1::JobSpec& s) { s.mutable_ga()->set_population_size(1); }},
       {"spec.ga.population_size",

@@ -34,11 +34,33 @@ TEST(Presets, PaperIsOneIslandOfSeventy) {
   EXPECT_EQ(spec->name(), "paper");
 }
 
-TEST(Presets, DefaultIsFourIslandsOfSeventy) {
+TEST(Presets, DefaultTunesForDeploymentAndCompiles) {
   const absl::StatusOr<v1::JobSpec> spec = Preset("default");
   ASSERT_TRUE(spec.ok()) << spec.status();
-  ExpectTableFive(*spec);
-  EXPECT_EQ(spec->ga().islands(), 4u);
+  const v1::MracTuning& mrac = spec->mrac();
+  ASSERT_EQ(mrac.scenarios_size(), 3);
+  for (const v1::WeightedScenario& s : mrac.scenarios()) {
+    EXPECT_EQ(s.actuators(), v1::ACTUATOR_MODE_TABLE4) << s.name();
+    EXPECT_EQ(s.terms().effort(), kDefaultEffortWeight) << s.name();
+    ASSERT_GE(s.requirements_size(), 1) << s.name();
+    EXPECT_EQ(s.requirements(0).kind(), v1::REQUIREMENT_KIND_PEAK_TORQUE);
+    EXPECT_EQ(s.requirements(0).bound(), 1);
+    EXPECT_FALSE(s.requirements(0).soft());
+  }
+  EXPECT_EQ(mrac.scenarios(0).requirements(1).kind(), v1::REQUIREMENT_KIND_OVERSHOOT);
+  EXPECT_EQ(mrac.scenarios(0).requirements(1).bound(), 5);
+  ASSERT_EQ(mrac.variants_size(), 2);
+  EXPECT_EQ(mrac.variants(0).payload_kg(), 0);
+  EXPECT_EQ(mrac.variants(1).payload_kg(), 2.5);
+  EXPECT_EQ(mrac.aggregation(), v1::AGGREGATION_WORST);
+  EXPECT_TRUE(mrac.adaptation().project());
+  EXPECT_TRUE(mrac.adaptation().freeze_on_saturation());
+  EXPECT_EQ(spec->ga().mutation().bounds(), v1::BOUND_HANDLING_REFLECT);
+  EXPECT_EQ(spec->ga().islands(), kDefaultIslands);
+  EXPECT_EQ(spec->stopping().generations(), kDefaultGenerations);
+  // Every gene's bounds are overridden, inside SPEC 2's defaults.
+  EXPECT_EQ(mrac.bounds_size(), 4 * 6 + 5);
+  for (const v1::GeneBound& b : mrac.bounds()) EXPECT_LT(b.lo(), b.hi()) << b.name();
 }
 
 TEST(Presets, UnknownNameIsBadInputNamingTheFlag) {

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "absl/strings/str_cat.h"
 #include "gtest/gtest.h"
 #include "server/store/job_store.h"
 #include "server/store/schema.h"
@@ -526,7 +527,8 @@ TEST_F(StoreTest, AFileOfSchemaOneGainsThePathTablesAndKeepsItsEvents) {
     // Back to version 1: no path tables.
     absl::StatusOr<sqlite::Database> db = sqlite::Database::Open(path_);
     ASSERT_TRUE(db.ok());
-    ASSERT_TRUE(db->Exec("DROP TABLE job_verifications; DROP TABLE path_track; "
+    ASSERT_TRUE(db->Exec("DROP TABLE job_validations; DROP TABLE job_verifications; "
+                         "DROP TABLE path_track; "
                          "DROP TABLE path_tracking; DROP TABLE path_generations; "
                          "DROP TABLE path_waypoints; PRAGMA user_version = 1")
                     .ok());
@@ -567,7 +569,9 @@ TEST_F(StoreTest, AVerificationIsStoredWithItsJobAndSurvivesAnUpgradeFromSchemaT
     // Back to version 2: no verification table.
     absl::StatusOr<sqlite::Database> db = sqlite::Database::Open(path_);
     ASSERT_TRUE(db.ok());
-    ASSERT_TRUE(db->Exec("DROP TABLE job_verifications; PRAGMA user_version = 2").ok());
+    ASSERT_TRUE(db->Exec("DROP TABLE job_validations; DROP TABLE job_verifications; "
+                         "PRAGMA user_version = 2")
+                    .ok());
   }
   std::unique_ptr<JobStore> store = OpenStore();
   ASSERT_NE(store, nullptr);
@@ -575,6 +579,65 @@ TEST_F(StoreTest, AVerificationIsStoredWithItsJobAndSurvivesAnUpgradeFromSchemaT
   EXPECT_FALSE(store->GetJob(id)->has_verification());
   ASSERT_TRUE(store->RecordVerification(id, 1.0, 1.0).ok());
   EXPECT_EQ(store->GetJob(id)->verification().rel_diff(), 0.0);
+}
+
+TEST_F(StoreTest, AValidationIsStoredRowByRowReplacedWholeAndSurvivesAnUpgradeFromSchemaThree) {
+  v1::Validation validation;
+  for (int run = 0; run < 3; ++run) {
+    v1::ValidationRow& row = *validation.add_rows();
+    row.set_scenario(run == 2 ? "disturbance" : "step");
+    row.set_actuators(v1::ACTUATOR_MODE_TABLE4);
+    row.set_variant_name(absl::StrCat("payload ", run, " kg"));
+    row.mutable_variant()->set_payload_kg(run);
+    row.set_j(0.1 * (run + 1));
+    for (int i = 0; i < 6; ++i) row.add_peak_torque(0.5 + 0.1 * i + run);
+    row.set_diverged(run == 1);
+    row.set_recovery_s(run == 2 ? 0.4 : 0);
+  }
+  int64_t id = 0;
+  {
+    std::unique_ptr<JobStore> store = OpenStore();
+    ASSERT_NE(store, nullptr);
+    id = *store->CreateJob(Spec("validated", 1));
+    ASSERT_TRUE(store->GetValidation(id).ok());
+    EXPECT_FALSE(store->GetValidation(id)->has_value());
+    ASSERT_TRUE(store->RecordValidation(id, validation).ok());
+    absl::StatusOr<std::optional<v1::Validation>> read = store->GetValidation(id);
+    ASSERT_TRUE(read.ok() && read->has_value());
+    EXPECT_EQ((*read)->SerializeAsString(), validation.SerializeAsString());
+    // Replaced whole: a shorter validation leaves no rows of the longer one.
+    v1::Validation shorter;
+    *shorter.add_rows() = validation.rows(2);
+    ASSERT_TRUE(store->RecordValidation(id, shorter).ok());
+    ASSERT_EQ((*store->GetValidation(id))->rows_size(), 1);
+    EXPECT_EQ((*store->GetValidation(id))->rows(0).scenario(), "disturbance");
+    EXPECT_EQ(store->RecordValidation(id + 1, validation).code(), absl::StatusCode::kNotFound);
+    EXPECT_EQ(store->GetValidation(id + 1).status().code(), absl::StatusCode::kNotFound);
+    ASSERT_TRUE(store->RecordValidation(id, validation).ok());
+  }
+  {
+    // The queryable columns hold what the rows say.
+    absl::StatusOr<sqlite::Database> db = sqlite::Database::Open(path_);
+    ASSERT_TRUE(db.ok());
+    EXPECT_EQ(*db->QueryInt64("SELECT COUNT(*) FROM job_validations WHERE diverged = 1"), 1);
+    EXPECT_EQ(*db->QueryInt64("SELECT COUNT(*) FROM job_validations WHERE actuators = "
+                              "'ACTUATOR_MODE_TABLE4' AND J > 0.25"),
+              1);
+    // Back to version 3: no validation table; opening migrates again.
+    ASSERT_TRUE(db->Exec("DROP TABLE job_validations; PRAGMA user_version = 3").ok());
+  }
+  std::unique_ptr<JobStore> store = OpenStore();
+  ASSERT_NE(store, nullptr);
+  EXPECT_EQ(store->Settings()->user_version, kSchemaVersion);
+  EXPECT_FALSE(store->GetValidation(id)->has_value());
+  // A row that does not parse is data loss, not a crash.
+  {
+    absl::StatusOr<sqlite::Database> db = sqlite::Database::Open(path_);
+    ASSERT_TRUE(db->Exec(absl::StrCat("INSERT INTO job_validations VALUES (", id,
+                                      ", 0, 'step', 'x', 'nominal', 0, 0, x'ffff')"))
+                    .ok());
+  }
+  EXPECT_EQ(store->GetValidation(id).status().code(), absl::StatusCode::kDataLoss);
 }
 
 TEST(MakeVerificationTest, VerifiedMeansWithinOnePercent) {
