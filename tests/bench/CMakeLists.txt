@@ -6,8 +6,17 @@ target_link_libraries(bench_sim PRIVATE pumatune_sim pumatune_test_data)
 add_executable(bench_dynamics bench_dynamics.cc)
 target_link_libraries(bench_dynamics PRIVATE pumatune_sim)
 
+# A preset's job run in process as the coordinator compiles it (preset_run.h).
+add_library(pumatune_bench_preset_run STATIC preset_run.cc)
+target_link_libraries(pumatune_bench_preset_run PUBLIC pumatune_cli pumatune_jobs pumatune_ga)
+
 add_executable(bench_tune bench_tune.cc)
-target_link_libraries(bench_tune PRIVATE pumatune_cli pumatune_jobs pumatune_ga nlohmann_json::nlohmann_json)
+target_link_libraries(bench_tune PRIVATE pumatune_bench_preset_run nlohmann_json::nlohmann_json)
+
+# The paper and default presets over seeds on the validation set (issue "Tuning a control
+# engineer would deploy").
+add_executable(bench_presets bench_presets.cc)
+target_link_libraries(bench_presets PRIVATE pumatune_bench_preset_run)
 
 add_executable(bench_store bench_store.cc)
 target_link_libraries(bench_store PRIVATE pumatune_store)

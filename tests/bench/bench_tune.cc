@@ -5,8 +5,6 @@
 //   bench_tune [--preset paper|default] [--seed N] [--actuators unlimited|table4]
 //              [--generations N] [--threads N] [--json]
 // --actuators overrides every scenario's actuators; --generations the preset's budget.
-#include <time.h>
-
 #include <cstdio>
 #include <optional>
 #include <stdexcept>
@@ -16,12 +14,8 @@
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
-#include "client/files/presets.h"
 #include "nlohmann/json.hpp"
-#include "server/ga/engine.h"
-#include "server/ga/thread_pool_evaluator.h"
-#include "server/jobs/job_spec.h"
-#include "worker/problems/mrac_problem.h"
+#include "tests/bench/preset_run.h"
 #include "worker/sim/portable_libm.h"
 #include "worker/sim/tuning.h"
 
@@ -82,77 +76,26 @@ absl::StatusOr<Flags> ParseFlags(int argc, char** argv) {
   return flags;
 }
 
-double WallSeconds() {
-  timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
-// The preset's spec with the flags' overrides.
-absl::StatusOr<v1::JobSpec> BenchSpec(const Flags& flags) {
-  absl::StatusOr<v1::JobSpec> spec = cli::Preset(flags.preset);
-  if (!spec.ok()) return spec.status();
-  spec->set_seed(flags.seed);
-  if (flags.generations > 0) spec->mutable_stopping()->set_generations(flags.generations);
-  if (flags.actuators.has_value()) {
-    for (v1::WeightedScenario& ws : *spec->mutable_mrac()->mutable_scenarios()) {
-      ws.set_actuators(*flags.actuators);
-    }
-  }
-  return spec;
-}
-
 int Run(const Flags& flags) {
-  const absl::StatusOr<v1::JobSpec> spec = BenchSpec(flags);
-  absl::StatusOr<server::CompiledJob> job =
-      spec.ok() ? server::CompileJob(*spec) : absl::StatusOr<server::CompiledJob>(spec.status());
-  absl::StatusOr<problems::MracProblem> mrac =
-      job.ok() ? problems::MracProblemFromProto(spec->mrac())
-               : absl::StatusOr<problems::MracProblem>(job.status());
-  if (!mrac.ok()) {
-    std::fprintf(stderr, "bench_tune: %s\n", mrac.status().ToString().c_str());
-    return 1;
-  }
-  const sim::TuningProblem& tuning = mrac->problem;
-  absl::StatusOr<ga::ThreadPoolEvaluator> evaluator =
-      ga::ThreadPoolEvaluator::Create(flags.threads, [&](absl::Span<const double> genome) {
-        absl::StatusOr<sim::TuningEvaluation> e = sim::Evaluate(tuning, mrac->plants, genome);
-        if (!e.ok()) throw std::runtime_error(e.status().ToString());
-        return ga::Evaluation{e->fitness, std::move(e->diagnostics)};
+  const absl::StatusOr<bench::PresetRun> run = bench::RunPreset(
+      {flags.preset, flags.seed, flags.actuators, flags.generations, flags.threads},
+      [&](int generation, double best, int64_t evaluations) {
+        if (!flags.json) {
+          std::printf("generation %2d  best %.9g  evaluations %lld\n", generation, best,
+                      static_cast<long long>(evaluations));
+        }
       });
-  const ga::Problem& problem = job->problem;
-  const ga::Options& options = job->options;
-  absl::StatusOr<ga::Engine> engine = absl::InvalidArgumentError("not created");
-  if (!evaluator.ok()) {
-    engine = evaluator.status();
-  } else {
-    engine = ga::Engine::Create(problem, options, &*evaluator);
-  }
-  if (!engine.ok()) {
-    std::fprintf(stderr, "bench_tune: %s\n", engine.status().ToString().c_str());
+  if (!run.ok()) {
+    std::fprintf(stderr, "bench_tune: %s\n", run.status().ToString().c_str());
     return 1;
   }
-
-  // Best J over all islands after each generation (generation 0: the initial population).
-  std::vector<double> best_per_generation;
-  std::vector<int64_t> evaluations_per_generation;
-  engine->set_observer([&](const ga::GenerationEvent& event, const ga::State& state) {
-    best_per_generation.push_back(state.best_history.back());
-    evaluations_per_generation.push_back(event.evaluations);
-    if (!flags.json) {
-      std::printf("generation %2d  best J %.9g  evaluations %lld\n", event.generation,
-                  state.best_history.back(), static_cast<long long>(event.evaluations));
-    }
-  });
-  const double start = WallSeconds();
-  absl::StatusOr<ga::Outcome> outcome = engine->Run();
-  const double wall = WallSeconds() - start;
-  if (!outcome.ok()) {
-    std::fprintf(stderr, "bench_tune: %s\n", outcome.status().ToString().c_str());
-    return 1;
-  }
+  const ga::Problem& problem = run->problem;
+  const ga::Outcome* outcome = &run->outcome;
+  const double wall = run->wall_time;
+  const std::vector<double>& best_per_generation = run->best_per_generation;
+  const std::vector<int64_t>& evaluations_per_generation = run->evaluations_per_generation;
   const std::vector<ga::Gene>& genes = problem.genes();
-  const std::vector<std::string> diagnostic_names = sim::DiagnosticNames(tuning);
+  const std::vector<std::string> diagnostic_names = sim::DiagnosticNames(run->mrac.problem);
   const double rate = outcome->evaluations / wall;
 
   if (flags.json) {
@@ -162,9 +105,9 @@ int Run(const Flags& flags) {
     j["actuators"] =
         flags.actuators.has_value() ? v1::ActuatorMode_Name(*flags.actuators) : "preset";
     j["threads"] = flags.threads;
-    j["islands"] = options.islands;
-    j["population_size"] = options.population_size;
-    j["generations"] = options.stopping.generations;
+    j["islands"] = run->spec.ga().islands();
+    j["population_size"] = run->spec.ga().population_size();
+    j["generations"] = run->spec.stopping().generations();
     j["best_J_per_generation"] = best_per_generation;
     j["evaluations_per_generation"] = evaluations_per_generation;
     j["final_J"] = outcome->fitness;

@@ -1,0 +1,42 @@
+// One preset's tuning job run in process, as the coordinator compiles it, with the island GA on
+// a thread pool instead of workers: shared by bench_tune and bench_presets.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "pumatune/v1/job.pb.h"
+#include "server/ga/engine.h"
+#include "server/ga/problem.h"
+#include "worker/problems/mrac_problem.h"
+
+namespace pumatune::bench {
+
+struct PresetRunOptions {
+  std::string preset = "paper";
+  uint64_t seed = 1;
+  std::optional<v1::ActuatorMode> actuators;  // overrides every scenario's
+  uint32_t generations = 0;                   // 0: the preset's
+  int threads = 1;
+};
+
+struct PresetRun {
+  v1::JobSpec spec;
+  ga::Problem problem;
+  problems::MracProblem mrac;
+  ga::Outcome outcome;  // its genome in problem units
+  std::vector<double> best_per_generation;
+  std::vector<int64_t> evaluations_per_generation;
+  double wall_time = 0;  // s
+};
+
+// Runs the job; `on_generation` (may be empty) sees each committed generation's best.
+absl::StatusOr<PresetRun> RunPreset(
+    const PresetRunOptions& options,
+    const std::function<void(int generation, double best, int64_t evaluations)>& on_generation);
+
+}  // namespace pumatune::bench
