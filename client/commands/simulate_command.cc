@@ -141,12 +141,15 @@ class StepCsvWriter final : public sim::TraceSink {
 absl::Status RunSimulate(const SimulateOptions& o, const CLI::App& app) {
   const absl::StatusOr<control::MracGains> gains = ReadGainsFile(o.gains);
   if (!gains.ok()) return gains.status();
+  const absl::StatusOr<control::AdaptationOptions> adaptation = ReadGainsAdaptation(o.gains);
+  if (!adaptation.ok()) return adaptation.status();
   const absl::StatusOr<robot::Model> model = robot::MakeModel(o.model);
   if (!model.ok()) return model.status();
   const absl::StatusOr<sim::Scenario> scenario = MakeScenario(o, app, *model);
   if (!scenario.ok()) return scenario.status();
 
   sim::SimOptions options;
+  options.adaptation = *adaptation;
   options.fitness_reference = o.fitness_reference == "desired"
                                   ? sim::FitnessReference::kDesired
                                   : sim::FitnessReference::kReferenceModel;

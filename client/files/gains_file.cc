@@ -11,12 +11,27 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "google/protobuf/util/json_util.h"
+#include "worker/problems/tuning_mapping.h"
 
 namespace pumatune::cli {
 namespace {
 
 absl::Status FileError(const std::string& path, absl::string_view problem) {
   return absl::InvalidArgumentError(absl::StrCat("gains file '", path, "': ", problem));
+}
+
+absl::StatusOr<nlohmann::json> ReadJson(const std::string& path) {
+  if (std::filesystem::is_directory(path)) return FileError(path, "cannot read (a directory)");
+  std::ifstream in(path);
+  if (!in) return FileError(path, absl::StrCat("cannot read (", std::strerror(errno), ")"));
+  std::stringstream text;
+  text << in.rdbuf();
+  try {
+    return nlohmann::json::parse(text.str());
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e999
+    return FileError(path, absl::StrCat("malformed JSON: ", e.what()));
+  }
 }
 
 }  // namespace
@@ -93,21 +108,29 @@ nlohmann::ordered_json GainsToJson(const control::MracGains& gains,
 }
 
 absl::StatusOr<control::MracGains> ReadGainsFile(const std::string& path) {
-  if (std::filesystem::is_directory(path)) return FileError(path, "cannot read (a directory)");
-  std::ifstream in(path);
-  if (!in) return FileError(path, absl::StrCat("cannot read (", std::strerror(errno), ")"));
-  std::stringstream text;
-  text << in.rdbuf();
-
-  nlohmann::json document;
-  try {
-    document = nlohmann::json::parse(text.str());
-  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e999
-    return FileError(path, absl::StrCat("malformed JSON: ", e.what()));
-  }
-  absl::StatusOr<control::MracGains> gains = GainsFromJson(document);
+  absl::StatusOr<nlohmann::json> document = ReadJson(path);
+  if (!document.ok()) return document.status();
+  absl::StatusOr<control::MracGains> gains = GainsFromJson(*document);
   if (!gains.ok()) return FileError(path, gains.status().message());
   return gains;
+}
+
+absl::StatusOr<control::AdaptationOptions> ReadGainsAdaptation(const std::string& path) {
+  absl::StatusOr<nlohmann::json> document = ReadJson(path);
+  if (!document.ok()) return document.status();
+  v1::Adaptation adaptation;
+  if (document->is_object() && document->contains("adaptation")) {
+    const auto parsed =
+        google::protobuf::util::JsonStringToMessage((*document)["adaptation"].dump(), &adaptation);
+    if (!parsed.ok()) {
+      return FileError(path, absl::StrCat("adaptation: ", std::string(parsed.message())));
+    }
+  }
+  absl::StatusOr<control::AdaptationOptions> options = problems::AdaptationFromProto(adaptation);
+  absl::Status status =
+      options.ok() ? control::ValidateAdaptationOptions(*options) : options.status();
+  if (!status.ok()) return FileError(path, absl::StrCat("adaptation.", status.message()));
+  return options;
 }
 
 absl::Status WriteGainsFile(const std::string& path, const control::MracGains& gains,

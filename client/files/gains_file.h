@@ -1,7 +1,10 @@
 // The gains file: MRAC gains as JSON with named genes (SPEC 2),
 //   {"parameterization": "diagonal" | "full", "genes": {"Kp1": 123.0, ..., "mu": 0}}
-// with every gene of the parameterization, named as control::DefaultGenes names them. Other
-// top-level keys ("fitness", "job", "model", "comment", ...) are annotations, ignored on reading.
+// with every gene of the parameterization, named as control::DefaultGenes names them, and
+// optionally "adaptation": the adaptation law the gains were tuned with (job.proto Adaptation in
+// its JSON mapping, e.g. {"sigma": 0.1, "project": true, "freeze_on_saturation": true}); absent,
+// SPEC eq. 26. Other top-level keys ("fitness", "job", "model", "comment", ...) are annotations,
+// ignored on reading.
 #pragma once
 
 #include <string>
@@ -9,6 +12,7 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "nlohmann/json.hpp"
+#include "worker/control/adaptation.h"
 #include "worker/control/gains.h"
 
 namespace pumatune::cli {
@@ -25,6 +29,10 @@ nlohmann::ordered_json GainsToJson(const control::MracGains& gains,
 // Reads and checks the gains file at `path`. INVALID_ARGUMENT names the file and the problem:
 // unreadable, malformed JSON (with the parser's position), or a field as in GainsFromJson.
 absl::StatusOr<control::MracGains> ReadGainsFile(const std::string& path);
+
+// The gains file's adaptation law (eq. 26 when it has none); INVALID_ARGUMENT names the file
+// and "adaptation..." for one that does not parse or is out of range.
+absl::StatusOr<control::AdaptationOptions> ReadGainsAdaptation(const std::string& path);
 
 // Writes GainsToJson(gains, annotations) to `path`, indented, with a final newline.
 absl::Status WriteGainsFile(const std::string& path, const control::MracGains& gains,

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "client/output/proto_json.h"
 #include "worker/problems/proto_mapping.h"
 
 namespace pumatune::cli {
@@ -42,6 +43,7 @@ absl::StatusOr<BestGains> BestGainsOf(int64_t job_id, const v1::GetBestResponse&
       {"fitness", best.best().fitness()},
       {"generation", best.best().generation()},
       {"island", best.best().island()}};
+  if (best.has_adaptation()) annotations["adaptation"] = ProtoToJson(best.adaptation());
   if (best.has_verification()) {
     const v1::Verification& v = best.verification();
     annotations["verification"] = {{"fitness_verify", v.fitness_verify()},

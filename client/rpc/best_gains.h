@@ -1,7 +1,8 @@
 // The best genome of a job as a gains file (client/files/gains_file.h) that `pumatune simulate
 // --gains` reads, annotated with the job, its fitness and where it was found:
 //   {"comment": "...", "job": 7, "fitness": 0.123, "generation": 20, "island": 1,
-//    "parameterization": "diagonal", "genes": {"Kp1": ..., "mu": ...}}
+//    "adaptation": {...}, "parameterization": "diagonal", "genes": {"Kp1": ..., "mu": ...}}
+// with the job's adaptation law when it has one (job.proto Adaptation, in its JSON mapping).
 #pragma once
 
 #include <cstdint>

@@ -91,6 +91,7 @@ absl::StatusOr<v1::GetBestResponse> JobQueries::Best(int64_t job_id) {
   for (const ga::Gene& gene : problem.genes()) response.add_gene_names(gene.name);
   if (job->has_verification()) *response.mutable_verification() = job->verification();
   if (job->spec().has_mrac()) {
+    *response.mutable_adaptation() = job->spec().mrac().adaptation();
     response.set_parameterization(problems::ParameterizationToProto(
         problems::ParameterizationFromProto(job->spec().mrac().parameterization())
             .value_or(control::Parameterization::kDiagonal)));

@@ -3,6 +3,8 @@
 // `pumatune validate --gains` computes in process from the job's best gains file.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "absl/strings/match.h"
@@ -16,13 +18,28 @@
 namespace pumatune::integration {
 namespace {
 
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void WriteFile(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
 using ValidationTest = ClusterTest;
 
 TEST_F(ValidationTest, AFinishedJobsBestIsValidatedStoredAndPrinted) {
   ASSERT_OK(StartCoordinator());
   ASSERT_OK(StartWorker().status());
   CoordinatorClient client = Client();
-  ASSERT_OK_AND_ASSIGN(const v1::Job job, client.Submit(MracJob(3, 2, 1, 8)));
+  // With a robust adaptation law, which the best's gains file must carry for the rows to agree.
+  v1::JobSpec spec = MracJob(3, 2, 1, 8);
+  v1::Adaptation& adaptation = *spec.mutable_mrac()->mutable_adaptation();
+  adaptation.set_sigma(0.5);
+  adaptation.set_project(true);
+  adaptation.set_freeze_on_saturation(true);
+  ASSERT_OK_AND_ASSIGN(const v1::Job job, client.Submit(spec));
   const std::string id = absl::StrCat(job.id());
 
   ASSERT_OK_AND_ASSIGN(const v1::Job end, client.WaitForEnd(job.id(), kJobTimeout));
@@ -43,6 +60,15 @@ TEST_F(ValidationTest, AFinishedJobsBestIsValidatedStoredAndPrinted) {
   ASSERT_OK_AND_ASSIGN(const CliRun local, RunCli({"validate", "--gains", gains, "--json"}));
   ASSERT_EQ(local.exit_code, 0) << local.err;
   EXPECT_EQ(nlohmann::json::parse(local.out)["rows"], rows);
+  // Without the adaptation law the same genes are another controller.
+  nlohmann::json file = nlohmann::json::parse(ReadFile(gains));
+  ASSERT_EQ(file["adaptation"]["sigma"], 0.5);
+  file.erase("adaptation");
+  WriteFile(dir() + "/eq26.json", file.dump());
+  ASSERT_OK_AND_ASSIGN(const CliRun eq26,
+                       RunCli({"validate", "--gains", dir() + "/eq26.json", "--json"}));
+  ASSERT_EQ(eq26.exit_code, 0) << eq26.err;
+  EXPECT_NE(nlohmann::json::parse(eq26.out)["rows"], rows);
 
   ASSERT_OK_AND_ASSIGN(const CliRun table, RunCli({"validate", id}));
   ASSERT_EQ(table.exit_code, 0) << table.err;
@@ -72,15 +98,10 @@ TEST_F(ValidationTest, BadRequestsExitWithTheirCodes) {
   EXPECT_TRUE(absl::StrContains(none.err, "--gains")) << none.err;
   ASSERT_OK_AND_ASSIGN(const CliRun both, RunCli({"validate", "1", "--gains", "x.json"}));
   EXPECT_EQ(both.exit_code, 2);
-  ASSERT_OK_AND_ASSIGN(const CliRun flags, RunCli({"validate", "1", "--sigma", "1"}));
-  EXPECT_EQ(flags.exit_code, 2);
   ASSERT_OK_AND_ASSIGN(const CliRun missing,
                        RunCli({"validate", "--gains", dir() + "/missing.json"}));
   EXPECT_EQ(missing.exit_code, 2) << missing.err;
-  ASSERT_OK_AND_ASSIGN(const CliRun sigma,
-                       RunCli({"validate", "--gains", dir() + "/x.json", "--sigma", "-1"}));
-  EXPECT_EQ(sigma.exit_code, 2) << sigma.err;
-  EXPECT_TRUE(absl::StrContains(sigma.err, "--sigma:")) << sigma.err;
+  EXPECT_TRUE(absl::StrContains(missing.err, "missing.json")) << missing.err;
 
   // A job that is still queued (no worker) has no validation yet: FAILED_PRECONDITION, exit 1.
   CoordinatorClient client = Client();

@@ -207,5 +207,49 @@ TEST(ReadGainsFile, ContentErrorsNameTheFile) {
                                    "all 35 genes");
 }
 
+TEST(ReadGainsAdaptation, AbsentIsEquationTwentySix) {
+  const std::string path = TempPath("eq26.json");
+  WriteText(path, DiagonalDocument().dump());
+  const absl::StatusOr<control::AdaptationOptions> a = ReadGainsAdaptation(path);
+  ASSERT_TRUE(a.ok()) << a.status();
+  EXPECT_EQ(control::AdaptationName(*a), "eq. 26");
+}
+
+TEST(ReadGainsAdaptation, ReadsTheJobsLawWithItsDefaults) {
+  const std::string path = TempPath("robust.json");
+  nlohmann::json document = DiagonalDocument();
+  document["adaptation"] = {{"sigma", 0.25}, {"project", true}, {"freeze_on_saturation", true}};
+  WriteText(path, document.dump());
+  const absl::StatusOr<control::AdaptationOptions> a = ReadGainsAdaptation(path);
+  ASSERT_TRUE(a.ok()) << a.status();
+  EXPECT_EQ(a->sigma, 0.25);
+  EXPECT_TRUE(a->project);
+  EXPECT_EQ(a->lo[control::kKp], 0);  // the box of `project` without boxes: Kp, Kv >= 0
+  EXPECT_EQ(a->lo[control::kKv], 0);
+  EXPECT_TRUE(a->freeze_on_saturation);
+}
+
+TEST(ReadGainsAdaptation, BadLawsNameTheFileAndTheField) {
+  const std::string path = TempPath("bad_adaptation.json");
+  nlohmann::json document = DiagonalDocument();
+  document["adaptation"] = {{"sigma", -1}};
+  WriteText(path, document.dump());
+  absl::StatusOr<control::AdaptationOptions> a = ReadGainsAdaptation(path);
+  EXPECT_EQ(a.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(a.status().message().find("gains file '" + path + "': adaptation.sigma: "),
+            std::string::npos)
+      << a.status();
+  document["adaptation"] = {{"sigma", "fast"}};
+  WriteText(path, document.dump());
+  a = ReadGainsAdaptation(path);
+  EXPECT_NE(a.status().message().find("': adaptation: "), std::string::npos) << a.status();
+  document["adaptation"] = {{"boxes", {{{"gain", "Kq"}}}}};
+  WriteText(path, document.dump());
+  a = ReadGainsAdaptation(path);
+  EXPECT_NE(a.status().message().find("adaptation.boxes[0].gain: unknown gain 'Kq'"),
+            std::string::npos)
+      << a.status();
+}
+
 }  // namespace
 }  // namespace pumatune::cli
