@@ -61,10 +61,10 @@ void AddTorqueScaledBounds(v1::MracTuning& mrac) {
   for (int i = 0; i < robot::kDof; ++i) {
     const double tau_max = model.tau_max[i];
     const std::string joint = std::to_string(i + 1);
-    bound("Kp" + joint, 0, 4 * tau_max, false);
-    bound("Kv" + joint, 0, tau_max, false);
-    bound("Mp" + joint, -2 * tau_max, 2 * tau_max, false);
-    bound("Mv" + joint, -tau_max / 2, tau_max / 2, false);
+    bound("Kp" + joint, 0, 2 * tau_max, false);
+    bound("Kv" + joint, 0, tau_max / 2, false);
+    bound("Mp" + joint, -tau_max, tau_max, false);
+    bound("Mv" + joint, -tau_max / 4, tau_max / 4, false);
   }
   for (const char* rate : control::kRateNames) bound(rate, kDefaultRateLo, kDefaultRateHi, true);
 }

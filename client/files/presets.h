@@ -25,9 +25,9 @@ namespace pumatune::cli {
 inline constexpr double kDefaultEffortWeight = 0.01;
 inline constexpr double kDefaultPayloadOffsetZ = 0.05;  // m, along the flange's z axis
 inline constexpr double kDefaultSigma = 0.1;            // 1/s
-inline constexpr double kDefaultFinalError = 0.01;      // rad, of the step and the disturbance
+inline constexpr double kDefaultFinalError = 0.02;      // rad, of the step and the disturbance
 inline constexpr double kDefaultRateLo = 1e-2, kDefaultRateHi = 1e5;
-inline constexpr uint32_t kDefaultIslands = 2;
+inline constexpr uint32_t kDefaultIslands = 3;
 inline constexpr uint32_t kDefaultPopulation = 40;
 inline constexpr uint32_t kDefaultGenerations = 50;
 

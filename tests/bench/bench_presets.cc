@@ -6,7 +6,7 @@
 //   went stiff; the 20 s sinusoids' growth (unlimited, Table 4); the largest recovery with the
 //   2.5 kg payload; the median J vs xm over the Table 4 rows; the wall time.
 // Then the medians over the seeds.
-//   bench_presets [--seeds N] [--threads N]
+//   bench_presets [--seeds N] [--threads N] [--preset paper|default]   (both by default)
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -97,13 +97,23 @@ int main(int argc, char** argv) {
   pumatune::sim::UsePortableLibm(argv);  // libm as on every other machine (portable_libm.h)
   int seeds = 5;
   int threads = std::max(1u, std::thread::hardware_concurrency());
+  std::vector<std::string> presets = {"paper", "default"};
   for (int i = 1; i < argc; ++i) {
     const std::string flag = argv[i];
-    const bool ok = i + 1 < argc && (flag == "--seeds"     ? absl::SimpleAtoi(argv[i + 1], &seeds)
-                                     : flag == "--threads" ? absl::SimpleAtoi(argv[i + 1], &threads)
-                                                           : false);
-    if (!ok || seeds < 1 || threads < 1) {
-      std::fprintf(stderr, "usage: bench_presets [--seeds N] [--threads N]\n");
+    bool ok = i + 1 < argc;
+    if (ok && flag == "--seeds") {
+      ok = absl::SimpleAtoi(argv[i + 1], &seeds) && seeds >= 1;
+    } else if (ok && flag == "--threads") {
+      ok = absl::SimpleAtoi(argv[i + 1], &threads) && threads >= 1;
+    } else if (ok && flag == "--preset") {
+      presets = {argv[i + 1]};
+      ok = presets[0] == "paper" || presets[0] == "default";
+    } else {
+      ok = false;
+    }
+    if (!ok) {
+      std::fprintf(stderr,
+                   "usage: bench_presets [--seeds N] [--threads N] [--preset paper|default]\n");
       return 2;
     }
     ++i;
@@ -111,7 +121,7 @@ int main(int argc, char** argv) {
   std::printf("%-16s %12s %8s %6s %10s %8s %9s %9s %11s %12s %8s\n", "preset/seed", "fitness",
               "feasible", "bound", ">tau_max", "stopped", "growth_u", "growth_t4", "recovery_s",
               "J_t4_median", "wall_s");
-  for (const std::string preset : {"paper", "default"}) {
+  for (const std::string& preset : presets) {
     std::vector<Figures> all;
     for (int seed = 1; seed <= seeds; ++seed) {
       absl::StatusOr<Figures> f = Measure(preset, seed, threads);

@@ -257,7 +257,7 @@ TEST_F(JobCommands, SubmitJsonIsTheStoredJobWithOverrides) {
   EXPECT_EQ(job["id"], "1");  // int64 as a string, as the protobuf JSON mapping has it
   EXPECT_EQ(job["spec"]["name"], "n");
   EXPECT_EQ(job["spec"]["seed"], "9");
-  EXPECT_EQ(job["spec"]["ga"]["islands"], 2);
+  EXPECT_EQ(job["spec"]["ga"]["islands"], 3);
   EXPECT_EQ(job["spec"]["ga"]["population_size"], 40);
   EXPECT_EQ(job["spec"]["stopping"]["generations"], 3);
   EXPECT_EQ(job["spec"]["mrac"]["model"], "puma560-akb");
@@ -488,7 +488,7 @@ TEST_F(JobCommands, ShowAndUnknownJobs) {
   const CliRun c = Run({"show", "1"});
   EXPECT_EQ(c.exit_code, 0) << c.err;
   EXPECT_NE(c.out.find("job 1 \"default\""), std::string::npos) << c.out;
-  EXPECT_NE(c.out.find("2 islands × 40, 10 elites"), std::string::npos) << c.out;
+  EXPECT_NE(c.out.find("3 islands × 40, 10 elites"), std::string::npos) << c.out;
   EXPECT_NE(c.out.find("gaussian mutation, reflect at bounds"), std::string::npos) << c.out;
   EXPECT_NE(c.out.find("peak |tau| <= 1 tau_max, overshoot <= 5 %"), std::string::npos) << c.out;
   EXPECT_NE(c.out.find("on nominal and payload 2.5 kg at (0, 0, 0.05) m (worst case)"),
@@ -499,7 +499,7 @@ TEST_F(JobCommands, ShowAndUnknownJobs) {
   EXPECT_NE(c.out.find("generation  -/50"), std::string::npos) << c.out;
   const nlohmann::json shown = RunJson({"show", "1", "--json"});
   EXPECT_EQ(shown["id"], "1");
-  EXPECT_EQ(shown["spec"]["ga"]["islands"], 2);
+  EXPECT_EQ(shown["spec"]["ga"]["islands"], 3);
   ASSERT_OK_AND_ASSIGN(const v1::Job stored, Client().GetJob(1));
   EXPECT_EQ(shown["state"], v1::JobState_Name(stored.state()));
 
