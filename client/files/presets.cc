@@ -21,19 +21,26 @@ void TableFiveGa(uint32_t islands, v1::GaOptions& ga) {
   migration.set_fraction(0.2);
 }
 
-v1::JobSpec Paper() {
+// A spec of that name tuning the diagonal genes on puma560-akb against the reference model, seed 1.
+v1::JobSpec DiagonalMrac(const std::string& name) {
   v1::JobSpec spec;
-  spec.set_name("paper");
+  spec.set_name(name);
   v1::MracTuning& mrac = *spec.mutable_mrac();
   mrac.set_model("puma560-akb");
   mrac.set_parameterization(v1::PARAMETERIZATION_DIAGONAL);
   mrac.set_fitness_reference(v1::FITNESS_REFERENCE_MODEL);
+  spec.set_seed(1);
+  return spec;
+}
+
+v1::JobSpec Paper() {
+  v1::JobSpec spec = DiagonalMrac("paper");
+  v1::MracTuning& mrac = *spec.mutable_mrac();
   v1::WeightedScenario& step = *mrac.add_scenarios();
   step.set_name("step");
   step.set_weight(1);
   step.set_actuators(v1::ACTUATOR_MODE_UNLIMITED);
   TableFiveGa(1, *spec.mutable_ga());
-  spec.set_seed(1);
   spec.mutable_stopping()->set_generations(20);
   return spec;
 }
@@ -70,12 +77,8 @@ void AddTorqueScaledBounds(v1::MracTuning& mrac) {
 }
 
 v1::JobSpec Default() {
-  v1::JobSpec spec;
-  spec.set_name("default");
+  v1::JobSpec spec = DiagonalMrac("default");
   v1::MracTuning& mrac = *spec.mutable_mrac();
-  mrac.set_model("puma560-akb");
-  mrac.set_parameterization(v1::PARAMETERIZATION_DIAGONAL);
-  mrac.set_fitness_reference(v1::FITNESS_REFERENCE_MODEL);
   for (const char* name : {"step", "sinusoid", "disturbance"}) {
     v1::WeightedScenario& scenario = *mrac.add_scenarios();
     scenario.set_name(name);
@@ -104,7 +107,6 @@ v1::JobSpec Default() {
   TableFiveGa(kDefaultIslands, *spec.mutable_ga());
   spec.mutable_ga()->set_population_size(kDefaultPopulation);
   spec.mutable_ga()->mutable_mutation()->set_bounds(v1::BOUND_HANDLING_REFLECT);
-  spec.set_seed(1);
   spec.mutable_stopping()->set_generations(kDefaultGenerations);
   return spec;
 }

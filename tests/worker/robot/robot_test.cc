@@ -9,6 +9,7 @@
 #include <random>
 #include <string>
 
+#include "tests/worker/robot/energy_drift.h"
 #include "tests/worker/test_support.h"
 #include "worker/robot/dynamics.h"
 #include "worker/robot/kinematics.h"
@@ -222,27 +223,8 @@ TEST_P(ModelIdentities, EnergyIsConservedWithoutFrictionOrTorque) {
   for (int n = 0; n < 3; ++n) {
     Vector6 q = RandomVector(rng_, 1.5);
     Vector6 qd = RandomVector(rng_, 1.0);
-    const auto energy = [&](const Vector6& q_, const Vector6& qd_) {
-      return KineticEnergy(model, data_, q_, qd_) + PotentialEnergy(model, data_, q_);
-    };
-    const double E0 = energy(q, qd);
-    const auto f = [&](const Vector6& q_, const Vector6& qd_) {
-      return ForwardDynamics(model, data_, q_, qd_, Vector6::Zero());
-    };
-    double drift = 0;
-    for (int k = 0; k < steps; ++k) {
-      const Vector6 a1 = f(q, qd);
-      const Vector6 v1 = qd;
-      const Vector6 v2 = qd + 0.5 * dt * a1;
-      const Vector6 a2 = f(q + 0.5 * dt * v1, v2);
-      const Vector6 v3 = qd + 0.5 * dt * a2;
-      const Vector6 a3 = f(q + 0.5 * dt * v2, v3);
-      const Vector6 v4 = qd + dt * a3;
-      const Vector6 a4 = f(q + dt * v3, v4);
-      q += dt / 6 * (v1 + 2 * v2 + 2 * v3 + v4);
-      qd += dt / 6 * (a1 + 2 * a2 + 2 * a3 + a4);
-      if (k % 1000 == 999) drift = std::max(drift, std::abs(energy(q, qd) - E0));
-    }
+    const double E0 = KineticEnergy(model, data_, q, qd) + PotentialEnergy(model, data_, q);
+    const double drift = test_support::MaxEnergyDrift(model, data_, q, qd, dt, steps);
     EXPECT_LT(drift / std::abs(E0), 1e-6) << "E0 = " << E0;
     EXPECT_GT(KineticEnergy(model, data_, q, qd), 0.0);
   }
