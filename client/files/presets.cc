@@ -86,7 +86,8 @@ v1::JobSpec Default() {
     scenario.set_actuators(v1::ACTUATOR_MODE_TABLE4);
     scenario.mutable_terms()->set_tracking(1);
     scenario.mutable_terms()->set_effort(kDefaultEffortWeight);
-    *scenario.add_requirements() = HardRequirement(v1::REQUIREMENT_KIND_PEAK_TORQUE, 1);
+    *scenario.add_requirements() =
+        HardRequirement(v1::REQUIREMENT_KIND_PEAK_TORQUE, kDefaultPeakTorque);
     if (std::string(name) != "sinusoid") {
       *scenario.add_requirements() = HardRequirement(v1::REQUIREMENT_KIND_OVERSHOOT, 5);
       *scenario.add_requirements() =

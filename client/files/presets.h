@@ -7,7 +7,7 @@
 //            of 70, 20 generations, mutation clipped to the bounds.
 //   default: a controller to deploy (issue "Tuning a control engineer would deploy"): step,
 //            sinusoid and disturbance with Table 4 actuators, each J + kDefaultEffortWeight ·
-//            effort under the hard requirements peak |τ_cmd| ≤ τmax and, for the step and the
+//            effort under the hard requirements peak |τ_cmd| ≤ 0.95 τmax and, for the step and the
 //            disturbance, overshoot ≤ 5 % and final error ≤ kDefaultFinalError, on the
 //            nominal plant and with a 2.5 kg payload (worst case); projection (Kp, Kv ≥ 0),
 //            anti-windup and σ-modification; mutation reflected at the bounds; the budget below.
@@ -25,7 +25,9 @@ namespace pumatune::cli {
 inline constexpr double kDefaultEffortWeight = 0.01;
 inline constexpr double kDefaultPayloadOffsetZ = 0.05;  // m, along the flange's z axis
 inline constexpr double kDefaultSigma = 0.1;            // 1/s
-inline constexpr double kDefaultFinalError = 0.02;      // rad, of the step and the disturbance
+// Of tau_max: a margin for the plants the preset does not tune on.
+inline constexpr double kDefaultPeakTorque = 0.95;
+inline constexpr double kDefaultFinalError = 0.02;  // rad, of the step and the disturbance
 inline constexpr double kDefaultRateLo = 1e-2, kDefaultRateHi = 1e5;
 inline constexpr uint32_t kDefaultIslands = 3;
 inline constexpr uint32_t kDefaultPopulation = 40;

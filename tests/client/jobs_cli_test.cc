@@ -490,7 +490,7 @@ TEST_F(JobCommands, ShowAndUnknownJobs) {
   EXPECT_NE(c.out.find("job 1 \"default\""), std::string::npos) << c.out;
   EXPECT_NE(c.out.find("3 islands × 40, 10 elites"), std::string::npos) << c.out;
   EXPECT_NE(c.out.find("gaussian mutation, reflect at bounds"), std::string::npos) << c.out;
-  EXPECT_NE(c.out.find("peak |tau| <= 1 tau_max, overshoot <= 5 %"), std::string::npos) << c.out;
+  EXPECT_NE(c.out.find("peak |tau| <= 0.95 tau_max, overshoot <= 5 %"), std::string::npos) << c.out;
   EXPECT_NE(c.out.find("on nominal and payload 2.5 kg at (0, 0, 0.05) m (worst case)"),
             std::string::npos)
       << c.out;

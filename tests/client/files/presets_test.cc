@@ -44,7 +44,7 @@ TEST(Presets, DefaultTunesForDeploymentAndCompiles) {
     EXPECT_EQ(s.terms().effort(), kDefaultEffortWeight) << s.name();
     ASSERT_GE(s.requirements_size(), 1) << s.name();
     EXPECT_EQ(s.requirements(0).kind(), v1::REQUIREMENT_KIND_PEAK_TORQUE);
-    EXPECT_EQ(s.requirements(0).bound(), 1);
+    EXPECT_EQ(s.requirements(0).bound(), kDefaultPeakTorque);
     EXPECT_FALSE(s.requirements(0).soft());
   }
   EXPECT_EQ(mrac.scenarios(0).requirements(1).kind(), v1::REQUIREMENT_KIND_OVERSHOOT);
