@@ -1,11 +1,13 @@
 #include "client/output/history_rows.h"
 
+#include <utility>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "client/output/text_table.h"
+#include "worker/sim/tuning.h"
 
 namespace pumatune::cli {
 namespace {
@@ -36,11 +38,25 @@ std::string HistoryCsv(const v1::GetGenerationsResponse& history) {
 }
 
 std::string HistoryTable(const v1::GetGenerationsResponse& history) {
-  TextTable table(kColumns);
-  ForEachRow(history, [&table](const v1::GenerationRecord& g, const v1::IslandStats& i) {
-    table.AddRow({absl::StrCat(g.generation()), absl::StrCat(i.island()), FormatNumber(i.best()),
-                  FormatNumber(i.mean()), FormatNumber(i.worst()), FormatNumber(i.std()),
-                  absl::StrCat(i.evaluations()), FormatNumber(i.wall_time_s())});
+  // A job whose best was infeasible at some point gets the best's hard violation
+  // (sim::kInfeasible) as a last column, 0 where it is feasible.
+  bool infeasible = false;
+  ForEachRow(history, [&infeasible](const v1::GenerationRecord&, const v1::IslandStats& i) {
+    infeasible = infeasible || i.best() >= sim::kInfeasible;
+  });
+  std::vector<std::string> columns = kColumns;
+  if (infeasible) columns.push_back("hard_violation");
+  TextTable table(columns);
+  ForEachRow(history, [&](const v1::GenerationRecord& g, const v1::IslandStats& i) {
+    std::vector<std::string> row = {absl::StrCat(g.generation()),  absl::StrCat(i.island()),
+                                    FormatNumber(i.best()),        FormatNumber(i.mean()),
+                                    FormatNumber(i.worst()),       FormatNumber(i.std()),
+                                    absl::StrCat(i.evaluations()), FormatNumber(i.wall_time_s())};
+    if (infeasible) {
+      row.push_back(
+          FormatNumber(i.best() >= sim::kInfeasible ? i.best() / sim::kInfeasible - 1 : 0.0));
+    }
+    table.AddRow(std::move(row));
   });
   return table.Format();
 }

@@ -13,7 +13,8 @@ namespace pumatune::cli {
 // CSV with that header; numbers with round-trip precision (%.17g).
 std::string HistoryCsv(const v1::GetGenerationsResponse& history);
 
-// An aligned table with the same columns, numbers to 6 significant digits.
+// An aligned table with the same columns, numbers to 6 significant digits, and for a job whose
+// best broke hard requirements in some generation, the best's total violation (0 once feasible).
 std::string HistoryTable(const v1::GetGenerationsResponse& history);
 
 // {"job": ID, "rows": [{"generation": 0, "island": 0, "best": ..., "wall_time_s": ...}, ...]}.

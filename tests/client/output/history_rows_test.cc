@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "worker/sim/tuning.h"
+
 namespace pumatune::cli {
 namespace {
 
@@ -47,6 +49,19 @@ TEST(History, TableHasTheSameColumns) {
   EXPECT_EQ(table.substr(0, table.find('\n')),
             "generation  island  best      mean  worst   std  evaluations  wall_time_s");
   EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 5);
+}
+
+TEST(History, TableShowsTheBestsHardViolationWhileInfeasible) {
+  v1::GetGenerationsResponse history = TwoGenerationsOfTwoIslands();
+  history.mutable_generations(0)->mutable_islands(1)->set_best(sim::kInfeasible * (1 + 2.5));
+  const std::string table = HistoryTable(history);
+  EXPECT_NE(table.find("wall_time_s  hard_violation\n"), std::string::npos) << table;
+  EXPECT_NE(table.find("  2.5\n"), std::string::npos) << table;
+  EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 5);
+  // The feasible rows say 0; the CSV keeps its columns.
+  EXPECT_NE(table.find("1.5               0\n"), std::string::npos) << table;
+  EXPECT_EQ(HistoryCsv(history).substr(0, HistoryCsv(history).find('\n')),
+            "generation,island,best,mean,worst,std,evaluations,wall_time_s");
 }
 
 TEST(History, EmptyHistoryIsTheHeaderAlone) {
