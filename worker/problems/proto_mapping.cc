@@ -107,4 +107,16 @@ absl::Status ValidateSolverAs(const sim::SolverOptions& solver, double duration,
   return absl::InvalidArgumentError(absl::StrCat(prefix, message));
 }
 
+v1::ActuatorMode ActuatorModeToProto(sim::ActuatorMode mode) {
+  switch (mode) {
+    case sim::ActuatorMode::kTable4:
+      return v1::ACTUATOR_MODE_TABLE4;
+    case sim::ActuatorMode::kPerJoint:
+      return v1::ACTUATOR_MODE_PER_JOINT;
+    case sim::ActuatorMode::kUnlimited:
+      break;
+  }
+  return v1::ACTUATOR_MODE_UNLIMITED;
+}
+
 }  // namespace pumatune::problems

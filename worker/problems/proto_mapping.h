@@ -19,6 +19,7 @@ v1::Parameterization ParameterizationToProto(control::Parameterization p);
 
 // UNSPECIFIED is unlimited.
 absl::StatusOr<sim::ActuatorMode> ActuatorModeFromProto(v1::ActuatorMode mode);
+v1::ActuatorMode ActuatorModeToProto(sim::ActuatorMode mode);
 
 // UNSPECIFIED is the reference model.
 absl::StatusOr<sim::FitnessReference> FitnessReferenceFromProto(v1::FitnessReference reference);

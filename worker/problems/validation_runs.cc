@@ -11,18 +11,6 @@ void Assign(const robot::Vector6& v, google::protobuf::RepeatedField<double>* ou
   out->Assign(v.data(), v.data() + robot::kDof);
 }
 
-v1::ActuatorMode ActuatorModeToProto(sim::ActuatorMode mode) {
-  switch (mode) {
-    case sim::ActuatorMode::kTable4:
-      return v1::ACTUATOR_MODE_TABLE4;
-    case sim::ActuatorMode::kPerJoint:
-      return v1::ACTUATOR_MODE_PER_JOINT;
-    case sim::ActuatorMode::kUnlimited:
-      break;
-  }
-  return v1::ACTUATOR_MODE_UNLIMITED;
-}
-
 }  // namespace
 
 v1::Validation ValidationToProto(const std::vector<sim::ValidationRow>& rows) {
