@@ -24,6 +24,7 @@ add_library(pumatune_ga
   polish/pattern_search.cc
   ga_island.cc
   cmaes_island.cc
+  nsga2_island.cc
   stop_reason.cc
   hybrid_polish.cc
   engine.cc)

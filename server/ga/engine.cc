@@ -12,6 +12,7 @@
 #include "server/ga/ga_island.h"
 #include "server/ga/hybrid_polish.h"
 #include "server/ga/migration.h"
+#include "server/ga/nsga2_island.h"
 #include "server/ga/operators/creation.h"
 #include "server/ga/operators/ranking.h"
 #include "server/ga/population/ids.h"
@@ -129,6 +130,11 @@ std::vector<Engine::Offspring> Engine::NextIslands(int generation) const {
       next.push_back({GaOffspring(problem_, options_, cur, k, generation),
                       options_.elite_count,
                       options_.population_size,
+                      {}});
+    } else if (options_.algorithm(k) == Algorithm::kNsga2) {
+      next.push_back({Nsga2Offspring(problem_, options_, cur, k, generation),
+                      cur.size(),
+                      2 * cur.size(),
                       {}});
     } else {
       CmaesOffspring o = CmaesIslandOffspring(problem_, options_, cur, k, generation);
@@ -264,8 +270,12 @@ absl::Status Engine::Step() {
   for (IslandState& island : islands) {
     island.best_history.push_back(*std::min_element(island.scores.begin(), island.scores.end()));
   }
+  const bool ranked = options_.multi_objective_islands();
+  if (ranked) {
+    for (IslandState& island : islands) TellNsga2Island(options_, island);
+  }
   std::vector<Migration> migrations =
-      Migrate(options_.migration, generation, problem_.n_genes(), islands);
+      Migrate(options_.migration, generation, problem_.n_genes(), islands, ranked);
   for (int k = 0; k < options_.islands; ++k) {
     if (options_.algorithm(k) != Algorithm::kCmaes) continue;
     if (generation == 0) {

@@ -31,7 +31,8 @@ struct Outcome {
 };
 
 // Island model with MATLAB ga semantics (SPEC 5), and MATLAB's HybridFcn after it. Each island is
-// evolved by its algorithm: the GA (ga_island.h) or CMA-ES (cmaes_island.h). Each generation steps
+// evolved by its algorithm: the GA (ga_island.h), CMA-ES (cmaes_island.h) or, for a
+// multi-objective archipelago, NSGA-II (nsga2_island.h). Each generation steps
 // all K islands synchronously: their new candidates go to the evaluator as one batch, then
 // migration, then the CMA-ES islands update their distributions. A generation is a pure function of
 // the seed and the previous State, so Resume(state) and continuing gives the same populations as an

@@ -2,19 +2,27 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 
 #include "server/ga/operators/ranking.h"
 
 namespace pumatune::ga {
 
 std::vector<Migration> Migrate(const MigrationOptions& options, int generation, int n_genes,
-                               std::vector<IslandState>& islands) {
+                               std::vector<IslandState>& islands, bool ranked) {
   const int k_islands = static_cast<int>(islands.size());
   std::vector<Migration> records;
   if (k_islands < 2 || generation < 1 || generation % options.interval != 0) return records;
   const std::vector<IslandState> before = islands;
   std::vector<std::vector<int>> order(k_islands);
-  for (int k = 0; k < k_islands; ++k) order[k] = SortByScore(before[k].scores);
+  for (int k = 0; k < k_islands; ++k) {
+    if (ranked) {
+      order[k].resize(before[k].size());
+      std::iota(order[k].begin(), order[k].end(), 0);
+    } else {
+      order[k] = SortByScore(before[k].scores);
+    }
+  }
 
   for (int to = 0; to < k_islands; ++to) {
     std::vector<int> sources = {(to - 1 + k_islands) % k_islands};

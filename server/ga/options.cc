@@ -1,5 +1,6 @@
 #include "server/ga/options.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "absl/strings/str_format.h"
@@ -44,6 +45,29 @@ absl::Status ValidateInitialPopulation(const Options& o, const Problem& problem)
     }
   }
   return absl::OkStatus();
+}
+
+// NSGA-II islands rank by objective vectors, the others by the scalar fitness: migrants chosen by
+// one order would be arbitrary in the other, so an archipelago does not mix them. The polish
+// improves one scalar best, which is not what a Pareto front asks for.
+absl::Status ValidateMultiObjective(const Options& o) {
+  const size_t nsga2 = std::count(o.algorithms.begin(), o.algorithms.end(), Algorithm::kNsga2);
+  if (nsga2 == 0) return absl::OkStatus();
+  if (nsga2 != o.algorithms.size()) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "algorithms must be all nsga2 or have none, got %d nsga2 of %d", nsga2,
+        o.algorithms.size()));
+  }
+  if (o.multi_objective.count < 2 || !o.multi_objective.objectives) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "multi_objective must have at least 2 objectives with nsga2 islands, got %d",
+        o.multi_objective.count));
+  }
+  if (o.polish.budget_fraction > 0.0) {
+    return Invalid("%s must be 0 with nsga2 islands, got %g", "polish.budget_fraction",
+                   o.polish.budget_fraction);
+  }
+  return Validate(o.multi_objective.nsga2);
 }
 
 }  // namespace
@@ -117,6 +141,7 @@ absl::Status Options::Validate(const Options& o, const Problem& problem) {
     if (absl::Status s = cmaes::Validate(o.cmaes, problem.n_genes()); !s.ok()) return s;
     break;
   }
+  if (absl::Status s = ValidateMultiObjective(o); !s.ok()) return s;
   if (absl::Status s = ValidatePolish(o.polish); !s.ok()) return s;
   return ValidateInitialPopulation(o, problem);
 }

@@ -1,12 +1,15 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <vector>
 
 #include "absl/status/status.h"
 #include "absl/time/time.h"
+#include "absl/types/span.h"
 #include "server/ga/cmaes/cmaes.h"
+#include "server/ga/nsga2/nsga2.h"
 #include "server/ga/problem.h"
 
 namespace pumatune::ga {
@@ -71,6 +74,21 @@ struct PolishOptions {
 enum class Algorithm {
   kGa,     // MATLAB ga (SPEC 5): elites, crossover and mutation over N individuals.
   kCmaes,  // CMA-ES with IPOP restarts (cmaes/cmaes.h), sampling lambda points per generation.
+  kNsga2,  // NSGA-II (nsga2_island.h) on the objective vectors of MultiObjective.
+};
+
+// An individual's objective vector (`f`, MultiObjective::count values, each minimised) and its
+// constraint violation (>= 0; 0: feasible), computed from its diagnostics. Must be a pure
+// function; a diagnostics vector it cannot read (too short, say) gives the worst values.
+using ObjectiveFn = std::function<void(absl::Span<const double> diagnostics, absl::Span<double> f,
+                                       double& violation)>;
+
+// What the NSGA-II islands minimise. The scalar fitness still gives the job's best and its
+// stopping tests; the Pareto front is the non-dominated set of these vectors.
+struct MultiObjective {
+  int count = 0;  // >= 2 with NSGA-II islands.
+  ObjectiveFn objectives;
+  Nsga2Options nsga2;
 };
 
 // Paper Table 5 defaults per island; the default preset is 4 islands of 70 (SPEC 5).
@@ -86,6 +104,7 @@ struct Options {
   // One per island, or empty for GA islands only.
   std::vector<Algorithm> algorithms;
   cmaes::Options cmaes;  // Of the CMA-ES islands.
+  MultiObjective multi_objective;  // Of the NSGA-II islands.
   PolishOptions polish;
   // Initial rows in problem units, row-major, n_genes wide, at most islands * population_size
   // rows. As MATLAB's InitialPopulationMatrix: row r seeds island r / N, slot r % N; the
@@ -98,6 +117,11 @@ struct Options {
 
   // Every violation names the option and its value.
   static absl::Status Validate(const Options& options, const Problem& problem);
+
+  // Whether every island runs NSGA-II (an archipelago is all NSGA-II or has none).
+  bool multi_objective_islands() const {
+    return !algorithms.empty() && algorithms[0] == Algorithm::kNsga2;
+  }
 };
 
 // Preset `paper`: one island of 70 for 20 generations (SPEC 5).

@@ -14,6 +14,7 @@ pumatune_add_test(ga_test
     ga/hybrid_polish_test.cc
     ga/pattern_search_test.cc
     ga/nsga2_test.cc
+    ga/nsga2_engine_test.cc
     ga/convergence_test.cc
     ga/cmaes_test.cc
   LIBS pumatune_ga GTest::gmock)

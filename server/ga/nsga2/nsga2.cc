@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
-#include <numeric>
 
 #include "absl/strings/str_format.h"
 #include "server/ga/nsga2/variation.h"
@@ -74,8 +73,9 @@ std::vector<double> Offspring(absl::Span<const double> parents, const Ranking& r
   return children;
 }
 
-std::vector<int> Survivors(absl::Span<const double> objectives, int n_objectives, int n) {
-  const Fronts sorted = NonDominatedSort(objectives, n_objectives);
+std::vector<int> Survivors(absl::Span<const double> objectives, int n_objectives, int n,
+                           absl::Span<const double> violations) {
+  const Fronts sorted = NonDominatedSort(objectives, n_objectives, violations);
   assert(n >= 0 && static_cast<size_t>(n) <= sorted.rank.size());
   std::vector<int> survivors;
   survivors.reserve(n);
@@ -86,13 +86,14 @@ std::vector<int> Survivors(absl::Span<const double> objectives, int n_objectives
       survivors.insert(survivors.end(), front.begin(), front.end());
       continue;
     }
-    const std::vector<double> distance = CrowdingDistance(objectives, n_objectives, front);
-    // Positions in `front`, which is in increasing index, so a stable sort ties by index.
-    std::vector<int> order(front.size());
-    std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(),
-                     [&](int p, int q) { return distance[p] > distance[q]; });
-    for (size_t i = 0; i < room; ++i) survivors.push_back(front[order[i]]);
+    std::vector<int> rest = front;
+    while (rest.size() > room) {
+      const std::vector<double> distance = CrowdingDistance(objectives, n_objectives, rest);
+      // The last of the least distances: ties keep the lower index.
+      const auto least = std::min_element(distance.rbegin(), distance.rend());
+      rest.erase(rest.begin() + (distance.rend() - least - 1));
+    }
+    survivors.insert(survivors.end(), rest.begin(), rest.end());
   }
   return survivors;
 }

@@ -36,10 +36,15 @@ std::vector<double> Offspring(absl::Span<const double> parents, const Ranking& r
                               int generation);
 
 // Elitist replacement (sec. III-C): of the k points of the k x m `objectives` (parents and
-// children together, k = 2N in NSGA-II), keep `n` <= k: whole fronts in rank order, then the
-// first front that does not fit by CrowdingDistance within that front, largest first, ties to
-// the lower index. Returns the survivors' indices, front by front, each whole front in
-// increasing index, the cut front in the order it was taken.
-std::vector<int> Survivors(absl::Span<const double> objectives, int n_objectives, int n);
+// children together, k = 2N in NSGA-II), keep `n` <= k: whole fronts in rank order, then from
+// the first front that does not fit, the point of least CrowdingDistance within what is left of
+// that front is dropped (ties: the higher index) and the distances recomputed, until it fits
+// (Kukkonen, Deb 2006, "Improved pruning of non-dominated solutions based on crowding distance
+// for bi-objective optimization problems", CEC: a one-shot cut leaves gaps where neighbours go
+// together). Fronts by constrained domination when `violations` are given (sorting.h). Returns
+// the survivors' indices, front by front, each front in increasing index. O((l - room) m l log l)
+// for a cut front of l points.
+std::vector<int> Survivors(absl::Span<const double> objectives, int n_objectives, int n,
+                           absl::Span<const double> violations = {});
 
 }  // namespace pumatune::ga

@@ -18,21 +18,30 @@ bool Dominates(absl::Span<const double> p, absl::Span<const double> q) {
 
 }  // namespace
 
-Fronts NonDominatedSort(absl::Span<const double> objectives, int n_objectives) {
+Fronts NonDominatedSort(absl::Span<const double> objectives, int n_objectives,
+                        absl::Span<const double> violations) {
   assert(n_objectives >= 1 && objectives.size() % n_objectives == 0);
   const size_t m = static_cast<size_t>(n_objectives);
   const int k = static_cast<int>(objectives.size() / m);
+  assert(violations.empty() || violations.size() == static_cast<size_t>(k));
   auto row = [&](int i) { return objectives.subspan(i * m, m); };
+  auto violation = [&](int i) { return violations.empty() ? 0.0 : violations[i]; };
+  // Constrained domination (NSGA-II sec. V).
+  auto dominates = [&](int p, int q) {
+    const double vp = violation(p), vq = violation(q);
+    if (vp > 0.0 || vq > 0.0) return vp < vq;
+    return Dominates(row(p), row(q));
+  };
 
   // dominated[p] = S_p, the points p dominates; count[q] = n_q, how many points dominate q.
   std::vector<std::vector<int>> dominated(k);
   std::vector<int> count(k, 0);
   for (int p = 0; p < k; ++p) {
     for (int q = p + 1; q < k; ++q) {
-      if (Dominates(row(p), row(q))) {
+      if (dominates(p, q)) {
         dominated[p].push_back(q);
         ++count[q];
-      } else if (Dominates(row(q), row(p))) {
+      } else if (dominates(q, p)) {
         dominated[q].push_back(p);
         ++count[p];
       }
@@ -90,8 +99,9 @@ std::vector<double> CrowdingDistance(absl::Span<const double> objectives, int n_
   return distance;
 }
 
-Ranking RankAndCrowd(absl::Span<const double> objectives, int n_objectives) {
-  Fronts sorted = NonDominatedSort(objectives, n_objectives);
+Ranking RankAndCrowd(absl::Span<const double> objectives, int n_objectives,
+                     absl::Span<const double> violations) {
+  Fronts sorted = NonDominatedSort(objectives, n_objectives, violations);
   Ranking out;
   out.rank = std::move(sorted.rank);
   out.crowding.assign(out.rank.size(), 0.0);

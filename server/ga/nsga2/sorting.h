@@ -24,8 +24,11 @@ struct Ranking {
 };
 
 // Fast non-dominated sort (NSGA-II sec. III-A, O(m k^2)). `objectives` is k x m row-major,
-// finite, m = n_objectives >= 1.
-Fronts NonDominatedSort(absl::Span<const double> objectives, int n_objectives);
+// finite, m = n_objectives >= 1. With `violations` (k values >= 0; empty: all 0), domination is
+// constrained (NSGA-II sec. V): p dominates q iff p is feasible (violation 0) and q is not, or
+// both are infeasible and p violates less, or both are feasible and p dominates q as above.
+Fronts NonDominatedSort(absl::Span<const double> objectives, int n_objectives,
+                        absl::Span<const double> violations = {});
 
 // Crowding distance (NSGA-II sec. III-B) of the points `front` (indices into the k x m
 // `objectives`), returned in the order of `front`. For each objective j the front is sorted by
@@ -36,6 +39,7 @@ std::vector<double> CrowdingDistance(absl::Span<const double> objectives, int n_
                                      absl::Span<const int> front);
 
 // NonDominatedSort, then CrowdingDistance within each front, per point.
-Ranking RankAndCrowd(absl::Span<const double> objectives, int n_objectives);
+Ranking RankAndCrowd(absl::Span<const double> objectives, int n_objectives,
+                     absl::Span<const double> violations = {});
 
 }  // namespace pumatune::ga

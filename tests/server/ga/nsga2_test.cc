@@ -70,13 +70,13 @@ TEST(NsgaSorting, DuplicatesShareAFrontAndTieByIndex) {
   // Zero range: only the first and last in index order are boundary points.
   EXPECT_EQ(CrowdingDistance(same, 2, f.fronts[0]), (std::vector<double>{kInf, 0, 0, kInf}));
   EXPECT_EQ(Survivors(same, 2, 2), (std::vector<int>{0, 3}));
-  EXPECT_EQ(Survivors(same, 2, 3), (std::vector<int>{0, 3, 1}));
+  EXPECT_EQ(Survivors(same, 2, 3), (std::vector<int>{0, 1, 3}));
 }
 
 TEST(NsgaSurvivors, WholeFrontsThenCrowding) {
   // Front 0 fits; of front 1 = {3, 6}, both infinite, the lower index survives.
   EXPECT_EQ(Survivors(kPoints, 2, 5), (std::vector<int>{0, 1, 2, 5, 3}));
-  // Front 0 cut: infinite 0 and 2, then 5 (7/6) before 1 (5/6).
+  // Front 0 cut: 1 (5/6) goes before 5 (7/6); 0 and 2 are infinite.
   EXPECT_EQ(Survivors(kPoints, 2, 3), (std::vector<int>{0, 2, 5}));
   EXPECT_EQ(Survivors(kPoints, 2, 7), (std::vector<int>{0, 1, 2, 5, 3, 6, 4}));
   EXPECT_TRUE(Survivors(kPoints, 2, 0).empty());
@@ -257,8 +257,9 @@ Zdt1Run RunZdt1(uint64_t seed, int size, int generations) {
   return run;
 }
 
-// 100 genomes; the optimum is 2/3. Seeds 1-5 reach 0.633-0.643 after 100 generations (10,000
-// evaluations) and 0.657-0.658 after 200 (20,000). For scale, Deb et al. 2002 report a mean
+// 100 genomes; the optimum is 2/3. Seeds 1-5 reach 0.632-0.643 after 100 generations (10,000
+// evaluations) and 0.658-0.660 after 200 (20,000); nsga2_engine_test.cc reaches 0.65 at 10,000
+// with 50 genomes. For scale, Deb et al. 2002 report a mean
 // distance to the ZDT1 front of 0.033 after 25,000 evaluations.
 TEST(NsgaZdt1, ReachesTheParetoFront) {
   const std::vector<double> ref = {1, 1};
