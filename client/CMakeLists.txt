@@ -27,8 +27,11 @@ add_library(pumatune_cli
   rpc/job_watch.cc
   output/history_rows.cc
   output/search_label.cc
+  output/pareto_rows.cc
+  args/pick_arg.cc
   rpc/best_gains.cc
   commands/registry.cc
+  commands/pareto_command.cc
   commands/model_command.cc
   commands/simulate_command.cc
   commands/gains_command.cc

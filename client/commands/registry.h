@@ -32,8 +32,10 @@ Command AddJobsCommand(CLI::App& app);
 Command AddShowCommand(CLI::App& app);
 // `pumatune history JOB`: its generations.
 Command AddHistoryCommand(CLI::App& app);
-// `pumatune best JOB`: its best gains as a gains file.
+// `pumatune best JOB [--pick ...]`: its best gains (or a Pareto point's) as a gains file.
 Command AddBestCommand(CLI::App& app);
+// `pumatune pareto JOB`: a multi-objective job's Pareto front.
+Command AddParetoCommand(CLI::App& app);
 // `pumatune validate JOB | --gains FILE`: a controller on the validation set.
 Command AddValidateCommand(CLI::App& app);
 // `pumatune cancel JOB`.

@@ -158,14 +158,26 @@ std::string GaSummary(const v1::JobSpec& spec) {
   const std::string bounds =
       Label(v1::BoundHandling_Name(ga.mutation().bounds()), "BOUND_HANDLING_", "clip");
   if (bounds != "clip") absl::StrAppend(&mutation, ", ", bounds, " at bounds");
+  const bool nsga2 = ga.algorithms_size() > 0 && ga.algorithms(0) == v1::ISLAND_ALGORITHM_NSGA2;
+  // NSGA-II has no elites, crossover fraction or gaussian mutation of its own.
+  const std::string operators =
+      nsga2 ? ""
+            : absl::StrFormat(
+                  ", %d elites, crossover %s, %s", ga.has_elite_count() ? ga.elite_count() : 10,
+                  FormatNumber(ga.has_crossover_fraction() ? ga.crossover_fraction() : 0.8),
+                  mutation);
   std::string summary = absl::StrFormat(
-      "%d %s × %d, %d elites, crossover %s, %s, migration %s %s every %d", islands,
-      islands == 1 ? "island" : "islands", population, ga.has_elite_count() ? ga.elite_count() : 10,
-      FormatNumber(ga.has_crossover_fraction() ? ga.crossover_fraction() : 0.8), mutation,
+      "%d %s × %d%s, migration %s %s every %d", islands, islands == 1 ? "island" : "islands",
+      population, operators,
       Label(v1::MigrationDirection_Name(migration.direction()), "MIGRATION_DIRECTION_", "forward"),
       FormatNumber(migration.has_fraction() ? migration.fraction() : 0.2),
       migration.interval() == 0 ? 5 : migration.interval());
-  if (ga.algorithms_size() > 0) {
+  if (nsga2) {
+    const v1::Nsga2Options& n = ga.nsga2();
+    absl::StrAppend(&summary, "; NSGA-II islands on ", absl::StrJoin(ga.objectives(), ", "),
+                    " (SBX eta ", FormatNumber(n.has_eta_c() ? n.eta_c() : 15), ", mutation eta ",
+                    FormatNumber(n.has_eta_m() ? n.eta_m() : 20), ")");
+  } else if (ga.algorithms_size() > 0) {
     std::vector<std::string> algorithms;
     for (int a : ga.algorithms()) {
       algorithms.push_back(Label(v1::IslandAlgorithm_Name(static_cast<v1::IslandAlgorithm>(a)),

@@ -35,6 +35,12 @@ class JobQueries {
   // before the job has succeeded (or for a job that is not MRAC tuning).
   absl::StatusOr<v1::Validation> Validation(int64_t job_id);
 
+  // The Pareto front of a multi-objective job's generation (pareto_query.cc). NOT_FOUND for an
+  // unknown job or generation, INVALID_ARGUMENT naming job_id for a job without NSGA-II islands
+  // and pick_weights for weights that do not fit, FAILED_PRECONDITION before the first
+  // generation, RESOURCE_EXHAUSTED for a front larger than one reply.
+  absl::StatusOr<v1::GetParetoFrontResponse> ParetoFront(const v1::GetParetoFrontRequest& request);
+
  private:
   store::JobStore* store_;
 };

@@ -6,6 +6,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "server/jobs/objectives_spec.h"
 #include "server/jobs/search_spec.h"
 #include "server/jobs/spec_errors.h"
 #include "server/path/point_planner.h"
@@ -120,13 +121,20 @@ absl::StatusOr<std::vector<ga::Gene>> BenchmarkGenes(const v1::BenchmarkProblem&
     return Invalid("benchmark.dimension",
                    absl::StrFormat("must be at most %d, got %d", kMaxBenchmarkDimension, n));
   }
+  const bool zdt1 = benchmark.function() == v1::BENCHMARK_FUNCTION_ZDT1;
   double lo = benchmark.lo(), hi = benchmark.hi();
   if (lo == 0 && hi == 0) {
-    lo = -5.12;
-    hi = 5.12;
+    lo = zdt1 ? 0.0 : -5.12;
+    hi = zdt1 ? 1.0 : 5.12;
   }
   if (!std::isfinite(lo) || !std::isfinite(hi) || lo > hi) {
     return Invalid("benchmark", absl::StrFormat("needs finite lo <= hi, got [%g, %g]", lo, hi));
+  }
+  if (zdt1 && (lo < 0 || hi > 1)) {
+    return Invalid("benchmark",
+                   absl::StrFormat("ZDT1 is defined on [0, 1]; lo and hi must lie within it, got "
+                                   "[%g, %g]",
+                                   lo, hi));
   }
   std::vector<ga::Gene> genes;
   for (int i = 0; i < n; ++i) genes.push_back({absl::StrCat("x", i + 1), lo, hi, false});
@@ -366,6 +374,16 @@ absl::StatusOr<CompiledJob> CompileJob(const v1::JobSpec& spec) {
   if (!options.ok()) return options.status();
   if (absl::Status s = SearchOptionsFromProto(spec.ga(), problem->n_genes(), *options); !s.ok()) {
     return s;
+  }
+  if (options->multi_objective_islands()) {
+    absl::StatusOr<JobObjectives> objectives = ObjectivesFromSpec(spec);
+    if (!objectives.ok()) return objectives.status();
+    const ga::Nsga2Options nsga2 = options->multi_objective.nsga2;
+    options->multi_objective = std::move(objectives->multi_objective);
+    options->multi_objective.nsga2 = nsga2;
+  } else if (spec.ga().objectives_size() > 0) {
+    return Invalid("ga.objectives",
+                   "only nsga2 islands have objectives; set ga.algorithms to nsga2");
   }
   if (absl::Status s = ga::Options::Validate(*options, *problem); !s.ok()) {
     return Invalid("ga", s.message());

@@ -21,6 +21,37 @@ int LargestCmaesIsland(const ga::Options& o, int n_genes) {
   return static_cast<int>(std::min<double>(lambda, kMaxPopulation + 1.0)) + 1;
 }
 
+absl::Status Nsga2FromProto(const v1::Nsga2Options& p, ga::Nsga2Options& o) {
+  if (p.has_eta_c()) {
+    if (!(std::isfinite(p.eta_c()) && p.eta_c() > 0.0)) {
+      return Invalid("ga.nsga2.eta_c",
+                     absl::StrFormat("must be finite and > 0, got %g", p.eta_c()));
+    }
+    o.eta_c = p.eta_c();
+  }
+  if (p.has_eta_m()) {
+    if (!(std::isfinite(p.eta_m()) && p.eta_m() > 0.0)) {
+      return Invalid("ga.nsga2.eta_m",
+                     absl::StrFormat("must be finite and > 0, got %g", p.eta_m()));
+    }
+    o.eta_m = p.eta_m();
+  }
+  if (p.has_crossover_probability()) {
+    if (absl::Status s =
+            CheckRange("ga.nsga2.crossover_probability", p.crossover_probability(), 0, 1);
+        !s.ok()) {
+      return s;
+    }
+    o.crossover_probability = p.crossover_probability();
+  }
+  if (absl::Status s = CheckRange("ga.nsga2.mutation_probability", p.mutation_probability(), 0, 1);
+      !s.ok()) {
+    return s;
+  }
+  o.mutation_probability = p.mutation_probability();
+  return absl::OkStatus();
+}
+
 }  // namespace
 
 absl::Status SearchOptionsFromProto(const v1::GaOptions& ga, int n_genes, ga::Options& o) {
@@ -40,6 +71,15 @@ absl::Status SearchOptionsFromProto(const v1::GaOptions& ga, int n_genes, ga::Op
       case v1::ISLAND_ALGORITHM_CMAES:
         o.algorithms.push_back(ga::Algorithm::kCmaes);
         any_cmaes = true;
+        break;
+      case v1::ISLAND_ALGORITHM_NSGA2:
+        o.algorithms.push_back(ga::Algorithm::kNsga2);
+        if (o.population_size > kMaxNsga2Population) {
+          return Invalid("ga.population_size",
+                         absl::StrFormat("must be at most %d with nsga2 islands (survival is "
+                                         "quadratic in it), got %d",
+                                         kMaxNsga2Population, o.population_size));
+        }
         break;
       default:
         return Invalid(absl::StrCat("ga.algorithms[", k, "]"),
@@ -73,6 +113,7 @@ absl::Status SearchOptionsFromProto(const v1::GaOptions& ga, int n_genes, ga::Op
     }
     o.cmaes.population_growth = c.population_growth();
   }
+  if (absl::Status s = Nsga2FromProto(ga.nsga2(), o.multi_objective.nsga2); !s.ok()) return s;
   const v1::PolishOptions& polish = ga.polish();
   if (absl::Status s = CheckRange("ga.polish.budget_fraction", polish.budget_fraction(), 0, 1);
       !s.ok()) {

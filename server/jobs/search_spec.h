@@ -1,5 +1,5 @@
-// The search algorithms of a JobSpec's GaOptions (islands' algorithms, CMA-ES options and the
-// hybrid polish), checked and mapped onto ga::Options.
+// The search algorithms of a JobSpec's GaOptions (islands' algorithms, CMA-ES and NSGA-II options
+// and the hybrid polish), checked and mapped onto ga::Options.
 #pragma once
 
 #include "absl/status/status.h"
@@ -8,8 +8,12 @@
 
 namespace pumatune::server {
 
-// Sets options.algorithms, options.cmaes and options.polish from `ga`; options.islands and population_size are
-// already set. INVALID_ARGUMENT naming the field ("spec.ga.cmaes.lambda: ...").
+// The largest NSGA-II island: its survival's pruning is quadratic in the population.
+inline constexpr int kMaxNsga2Population = 1000;
+
+// Sets options.algorithms, options.cmaes, options.multi_objective.nsga2 and options.polish from
+// `ga`; options.islands and population_size are already set. INVALID_ARGUMENT naming the field
+// ("spec.ga.cmaes.lambda: ...").
 absl::Status SearchOptionsFromProto(const v1::GaOptions& ga, int n_genes, ga::Options& options);
 
 }  // namespace pumatune::server

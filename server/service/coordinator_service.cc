@@ -176,6 +176,16 @@ grpc::Status CoordinatorService::GetValidation(grpc::ServerContext* context,
   return grpc::Status::OK;
 }
 
+grpc::Status CoordinatorService::GetParetoFront(grpc::ServerContext* context,
+                                                const v1::GetParetoFrontRequest* request,
+                                                v1::GetParetoFrontResponse* response) {
+  if (grpc::Status s = token_.Check(*context); !s.ok()) return s;
+  absl::StatusOr<v1::GetParetoFrontResponse> front = queries_.ParetoFront(*request);
+  if (!front.ok()) return ToGrpc(front.status());
+  *response = *std::move(front);
+  return grpc::Status::OK;
+}
+
 grpc::Status CoordinatorService::GetPath(grpc::ServerContext* context,
                                          const v1::GetPathRequest* request,
                                          v1::GetPathResponse* response) {

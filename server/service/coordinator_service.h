@@ -34,6 +34,9 @@ class CoordinatorService final : public v1::Coordinator::Service {
                        v1::GetBestResponse* response) override;
   grpc::Status GetValidation(grpc::ServerContext* context, const v1::GetValidationRequest* request,
                              v1::Validation* response) override;
+  grpc::Status GetParetoFront(grpc::ServerContext* context,
+                              const v1::GetParetoFrontRequest* request,
+                              v1::GetParetoFrontResponse* response) override;
   grpc::Status TraceGenome(grpc::ServerContext* context, const v1::TraceGenomeRequest* request,
                            v1::TraceGenomeResponse* response) override;
   grpc::Status GetPath(grpc::ServerContext* context, const v1::GetPathRequest* request,

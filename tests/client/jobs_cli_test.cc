@@ -47,6 +47,13 @@ std::vector<std::string> Words(const std::string& line) {
   return absl::StrSplit(line, ' ', absl::SkipEmpty());
 }
 
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
 std::vector<std::string> Ids(const nlohmann::json& list) {
   std::vector<std::string> ids;
   for (const nlohmann::json& job : list["jobs"]) ids.push_back(job["id"].get<std::string>());
@@ -408,6 +415,82 @@ TEST_F(JobCommands, SubmitAndWatchToTheEnd) {
   ExpectSixDigits(row[2], island.mean());
   ExpectSixDigits(row[3], island.worst());
   ExpectSixDigits(row[4], island.std());
+}
+
+// A multi-objective MRAC job: its front as a table, CSV and JSON that agree with the RPC, and
+// `best --pick` writing the picked point's gains as a gains file that `simulate` reads back to
+// the same J.
+TEST_F(JobCommands, ParetoAndBestPickOfAMultiObjectiveJob) {
+  ASSERT_OK(StartCluster(2));
+  const std::string spec = Write("nsga2_job.json", R"({"name": "j-vs-effort", "mrac": {},
+      "ga": {"islands": 1, "populationSize": 8, "algorithms": ["ISLAND_ALGORITHM_NSGA2"],
+             "objectives": ["J", "effort"]},
+      "stopping": {"generations": 3}, "seed": 4})");
+  ASSERT_EQ(Run({"submit", spec, "--watch"}).exit_code, 0);
+  v1::GetParetoFrontRequest request;
+  request.set_job_id(1);
+  ASSERT_OK_AND_ASSIGN(const v1::GetParetoFrontResponse front, Client().GetParetoFront(request));
+  ASSERT_GE(front.points_size(), 1);
+
+  const CliRun table = Run({"pareto", "1"});
+  ASSERT_EQ(table.exit_code, 0) << table.err;
+  const std::vector<std::string> lines = Lines(table.out);
+  ASSERT_EQ(lines.size(), 2u + front.points_size()) << table.out;
+  EXPECT_EQ(lines[0], absl::StrCat("job 1, generation 3: ", front.points_size(),
+                                   " points on the Pareto front of J, effort; * marks the knee "
+                                   "pick"));
+  EXPECT_EQ(Words(lines[1]),
+            (std::vector<std::string>{"island", "born", "J", "effort", "fitness"}));
+  const std::vector<std::string> picked = Words(lines[2 + front.picked()]);
+  ASSERT_EQ(picked.size(), 6u) << lines[2 + front.picked()];
+  EXPECT_EQ(picked[0], "*");
+  ExpectSixDigits(picked[3], front.points(front.picked()).objectives(0));
+
+  const CliRun csv = Run({"pareto", "1", "--csv"});
+  ASSERT_EQ(csv.exit_code, 0) << csv.err;
+  const std::vector<std::string> rows = Lines(csv.out);
+  ASSERT_EQ(rows.size(), 1u + front.points_size());
+  EXPECT_TRUE(absl::StartsWith(rows[0], "picked,id,island,fitness,violation,J,effort,Kp1,"))
+      << rows[0];
+  const std::vector<std::string> first = absl::StrSplit(rows[1], ',');
+  ASSERT_EQ(first.size(), 5u + 2 + 35);
+  EXPECT_EQ(std::stod(first[5]), front.points(0).objectives(0));  // round-trip precision
+  EXPECT_EQ(std::stod(first[7]), front.points(0).gains(0));
+
+  const nlohmann::json json = RunJson({"pareto", "1", "--json", "--pick", "0,1"});
+  EXPECT_EQ(json["pick"], "weights 0, 1");
+  EXPECT_EQ(json["points"].size(), static_cast<size_t>(front.points_size()));
+  EXPECT_EQ(json["picked"], front.points_size() - 1);  // the least effort
+  EXPECT_EQ(json["points"][0]["objectives"]["J"].get<double>(), front.points(0).objectives(0));
+
+  const std::string gains = absl::StrCat(dir(), "/knee.json");
+  const CliRun best = Run({"best", "1", "--pick", "knee", "-o", gains});
+  ASSERT_EQ(best.exit_code, 0) << best.err;
+  EXPECT_TRUE(absl::StartsWith(best.out, "job 1: the knee pick of the Pareto front, fitness "))
+      << best.out;
+  const nlohmann::json file = nlohmann::json::parse(ReadFile(gains));
+  EXPECT_EQ(file["pick"], "knee");
+  const v1::ParetoPoint& knee = front.points(front.picked());
+  EXPECT_EQ(file["objectives"]["J"].get<double>(), knee.objectives(0));
+  EXPECT_EQ(file["genes"]["Kp1"].get<double>(), knee.gains(0));
+  // simulate runs in process and takes no --addr.
+  const CliRun simulated =
+      Finish(StartCliWithEnv({}, {"simulate", "--gains", gains, "--scenario", "step", "--json"}),
+             kCliTimeout);
+  ASSERT_EQ(simulated.exit_code, 0) << simulated.err;
+  EXPECT_NEAR(nlohmann::json::parse(simulated.out)["J"].get<double>(), knee.objectives(0),
+              1e-9 * knee.objectives(0));
+
+  const CliRun bad = Run({"best", "1", "--pick", "1,x"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--pick: expected knee or comma-separated weights >= 0, got '1,x'"),
+            std::string::npos)
+      << bad.err;
+  const CliRun count = Run({"pareto", "1", "--pick", "1,1,1"});
+  EXPECT_EQ(count.exit_code, 2);
+  EXPECT_NE(count.err.find("pick_weights: one weight per objective (2) or none, got 3"),
+            std::string::npos)
+      << count.err;
 }
 
 TEST_F(JobCommands, WatchOfACancelledJobExitsOne) {

@@ -31,7 +31,8 @@ add_executable(integration_test
   tls_test.cc
   verification_test.cc
   validation_test.cc
-  seed_from_test.cc)
+  seed_from_test.cc
+  nsga2_job_test.cc)
 target_link_libraries(integration_test PRIVATE pumatune_integration_harness pumatune_sim
   pumatune_test_data nlohmann_json::nlohmann_json GTest::gtest_main)
 # One at a time: each test runs several processes on the machine's cores, and some wait on

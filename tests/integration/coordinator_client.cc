@@ -79,6 +79,14 @@ absl::StatusOr<v1::GetBestResponse> CoordinatorClient::GetBest(int64_t job_id) {
   return response;
 }
 
+absl::StatusOr<v1::GetParetoFrontResponse> CoordinatorClient::GetParetoFront(
+    const v1::GetParetoFrontRequest& request) {
+  v1::GetParetoFrontResponse response;
+  grpc::Status status = stub_->GetParetoFront(Context().get(), request, &response);
+  if (!status.ok()) return ToAbsl(status);
+  return response;
+}
+
 absl::StatusOr<std::vector<v1::Job>> CoordinatorClient::ListAllJobs() {
   std::vector<v1::Job> jobs;
   v1::ListJobsRequest request;

@@ -42,6 +42,8 @@ class CoordinatorClient {
   absl::StatusOr<v1::GetIndividualsResponse> GetIndividuals(
       int64_t job_id, std::optional<uint32_t> generation = std::nullopt);
   absl::StatusOr<v1::GetBestResponse> GetBest(int64_t job_id);
+  absl::StatusOr<v1::GetParetoFrontResponse> GetParetoFront(
+      const v1::GetParetoFrontRequest& request);
   // Every job, following the pages.
   absl::StatusOr<std::vector<v1::Job>> ListAllJobs();
 

@@ -92,5 +92,14 @@ TEST_F(CoordinatorRestartTest, AKilledCoordinatorResumesTheHybridPolishBitForBit
       PolishedMracJob(/*seed=*/23, kGenerations), /*stop_at=*/kGenerations + 1);
 }
 
+TEST_F(CoordinatorRestartTest, AKilledCoordinatorResumesNsga2IslandsBitForBit) {
+  ExpectResumeAfter(
+      [this] {
+        KillCoordinator();
+        return absl::OkStatus();
+      },
+      Nsga2MracJob(/*seed=*/24, kGenerations, /*islands=*/2, /*population=*/20));
+}
+
 }  // namespace
 }  // namespace pumatune::integration

@@ -32,6 +32,34 @@ v1::JobSpec MracJob(uint64_t seed, uint32_t generations, uint32_t islands, uint3
   return spec;
 }
 
+namespace {
+
+void SetNsga2(v1::JobSpec& spec, const char* f1, const char* f2) {
+  v1::GaOptions& ga = *spec.mutable_ga();
+  for (uint32_t k = 0; k < ga.islands(); ++k) ga.add_algorithms(v1::ISLAND_ALGORITHM_NSGA2);
+  ga.add_objectives(f1);
+  ga.add_objectives(f2);
+}
+
+}  // namespace
+
+v1::JobSpec Zdt1Job(uint64_t seed, uint32_t generations, uint32_t islands, uint32_t population) {
+  v1::JobSpec spec;
+  spec.set_name("zdt1");
+  spec.mutable_benchmark()->set_function(v1::BENCHMARK_FUNCTION_ZDT1);
+  SetGa(spec, seed, generations, islands, population);
+  SetNsga2(spec, "f1", "f2");
+  return spec;
+}
+
+v1::JobSpec Nsga2MracJob(uint64_t seed, uint32_t generations, uint32_t islands,
+                         uint32_t population) {
+  v1::JobSpec spec = MracJob(seed, generations, islands, population);
+  spec.set_name("mrac-nsga2");
+  SetNsga2(spec, "J", "effort");
+  return spec;
+}
+
 v1::JobSpec MixedMracJob(uint64_t seed, uint32_t generations) {
   v1::JobSpec spec = MracJob(seed, generations, /*islands=*/2, /*population=*/20);
   spec.set_name("mrac-ga-cmaes");

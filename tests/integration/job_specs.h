@@ -18,6 +18,13 @@ v1::JobSpec MixedMracJob(uint64_t seed, uint32_t generations);
 // MracJob with 2 islands of 20 and a hybrid polish of 50 % of their evaluations (4 polls of 70).
 v1::JobSpec PolishedMracJob(uint64_t seed, uint32_t generations);
 
+// ZDT1 in 10 dimensions on NSGA-II islands minimising f1 and f2, migrating every 2 generations.
+v1::JobSpec Zdt1Job(uint64_t seed, uint32_t generations, uint32_t islands, uint32_t population);
+
+// MracJob on NSGA-II islands minimising J and effort (int |tau / tau_max|^2 dt).
+v1::JobSpec Nsga2MracJob(uint64_t seed, uint32_t generations, uint32_t islands,
+                         uint32_t population);
+
 // Rastrigin in 10 dimensions, with the same GA options as MracJob.
 v1::JobSpec BenchmarkJob(uint64_t seed, uint32_t generations, uint32_t islands,
                          uint32_t population);

@@ -17,4 +17,11 @@ double Sphere(absl::Span<const double> x) {
   return f;
 }
 
+std::array<double, 2> Zdt1(absl::Span<const double> x) {
+  double sum = 0;
+  for (size_t i = 1; i < x.size(); ++i) sum += x[i];
+  const double g = 1.0 + 9.0 * sum / static_cast<double>(x.size() - 1);
+  return {x[0], g * (1.0 - std::sqrt(x[0] / g))};
+}
+
 }  // namespace pumatune::problems

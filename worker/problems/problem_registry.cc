@@ -1,6 +1,8 @@
 #include "worker/problems/problem_registry.h"
 
+#include <array>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
@@ -52,10 +54,20 @@ class PathPointEvaluation final : public Problem {
   const PathPoint point_;
 };
 
+Evaluation RastriginEvaluation(absl::Span<const double> x) { return {Rastrigin(x), {}}; }
+Evaluation SphereEvaluation(absl::Span<const double> x) { return {Sphere(x), {}}; }
+// The scalar fitness is f1 + f2; the diagnostics are the objectives {f1, f2}.
+Evaluation Zdt1Evaluation(absl::Span<const double> x) {
+  const std::array<double, 2> f = Zdt1(x);
+  return {f[0] + f[1], {f[0], f[1]}};
+}
+
 class BenchmarkFunctionProblem final : public Problem {
  public:
-  using Function = double (*)(absl::Span<const double>);
-  BenchmarkFunctionProblem(Function f, uint32_t dimension) : f_(f), dimension_(dimension) {}
+  using Function = Evaluation (*)(absl::Span<const double>);
+  // Genes outside [lo, hi] are an error (ZDT1 is undefined outside [0, 1]).
+  BenchmarkFunctionProblem(Function f, uint32_t dimension, double lo, double hi)
+      : f_(f), dimension_(dimension), lo_(lo), hi_(hi) {}
 
   absl::StatusOr<Evaluation> Evaluate(absl::Span<const double> genome) const override {
     if (genome.size() != dimension_) {
@@ -66,32 +78,48 @@ class BenchmarkFunctionProblem final : public Problem {
       if (!std::isfinite(genome[i])) {
         return absl::InvalidArgumentError(absl::StrCat("genome[", i, "]: not finite"));
       }
+      if (genome[i] < lo_ || genome[i] > hi_) {
+        return absl::InvalidArgumentError(absl::StrFormat(
+            "genome[%d]: the benchmark is defined on [%g, %g], got %g", i, lo_, hi_, genome[i]));
+      }
     }
-    return Evaluation{f_(genome), {}};
+    return f_(genome);
   }
 
  private:
   const Function f_;
   const uint32_t dimension_;
+  const double lo_, hi_;
 };
 
 absl::StatusOr<std::shared_ptr<const Problem>> BuildBenchmark(const v1::BenchmarkProblem& b) {
   BenchmarkFunctionProblem::Function f = nullptr;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  double lo = -kInf, hi = kInf;
   switch (b.function()) {
     case v1::BENCHMARK_FUNCTION_UNSPECIFIED:
     case v1::BENCHMARK_FUNCTION_RASTRIGIN:
-      f = Rastrigin;
+      f = RastriginEvaluation;
       break;
     case v1::BENCHMARK_FUNCTION_SPHERE:
-      f = Sphere;
+      f = SphereEvaluation;
+      break;
+    case v1::BENCHMARK_FUNCTION_ZDT1:
+      f = Zdt1Evaluation;
+      lo = 0;
+      hi = 1;
       break;
     default:
       return absl::InvalidArgumentError(
           absl::StrCat("benchmark.function: unknown value ", b.function()));
   }
-  // Bounds (lo, hi) are the GA's business: the worker evaluates given genomes.
+  // The job's bounds (lo, hi) are the GA's business: the worker evaluates given genomes.
   const uint32_t dimension = b.dimension() == 0 ? kDefaultDimension : b.dimension();
-  return std::make_shared<const BenchmarkFunctionProblem>(f, dimension);
+  if (b.function() == v1::BENCHMARK_FUNCTION_ZDT1 && dimension < 2) {
+    return absl::InvalidArgumentError(
+        absl::StrFormat("benchmark.dimension: ZDT1 needs at least 2 genes, got %d", dimension));
+  }
+  return std::make_shared<const BenchmarkFunctionProblem>(f, dimension, lo, hi);
 }
 
 }  // namespace
