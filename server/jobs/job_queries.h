@@ -38,7 +38,8 @@ class JobQueries {
   // The Pareto front of a multi-objective job's generation (pareto_query.cc). NOT_FOUND for an
   // unknown job or generation, INVALID_ARGUMENT naming job_id for a job without NSGA-II islands
   // and pick_weights for weights that do not fit, FAILED_PRECONDITION before the first
-  // generation, RESOURCE_EXHAUSTED for a front larger than one reply.
+  // generation, RESOURCE_EXHAUSTED for a front larger than one reply, DATA_LOSS for a generation
+  // stored without individuals.
   absl::StatusOr<v1::GetParetoFrontResponse> ParetoFront(const v1::GetParetoFrontRequest& request);
 
  private:

@@ -78,6 +78,10 @@ absl::StatusOr<v1::GetParetoFrontResponse> JobQueries::ParetoFront(
     if (seen.insert(ind.id()).second) individuals.push_back(&ind);
   }
   const int k = static_cast<int>(individuals.size());
+  if (k == 0) {
+    return absl::DataLossError(
+        absl::StrFormat("job %d generation %d has no stored individuals", job->id(), generation));
+  }
   std::vector<double> f(static_cast<size_t>(k) * m), violation(k);
   for (int i = 0; i < k; ++i) {
     ga::ObjectiveVector(mo, individuals[i]->diagnostics(),
