@@ -25,3 +25,4 @@ pumatune_add_test(point_planner_test SOURCES path/point_planner_test.cc
                   LIBS pumatune_path_planner pumatune_path)
 pumatune_add_test(job_queries_test SOURCES jobs/job_queries_test.cc LIBS pumatune_jobs)
 pumatune_add_test(seed_from_test SOURCES jobs/seed_from_test.cc LIBS pumatune_jobs)
+pumatune_add_test(objectives_spec_test SOURCES jobs/objectives_spec_test.cc LIBS pumatune_jobs)
