@@ -8,6 +8,7 @@
 #include "pumatune/v1/job_states.h"
 #include "server/ga/engine.h"
 #include "server/ga/stopping.h"
+#include "server/jobs/attempt_records.h"
 #include "server/jobs/engine_state.h"
 #include "server/jobs/job_spec.h"
 #include "server/jobs/path_job.h"
@@ -268,11 +269,9 @@ void JobManager::RunTuning(int64_t job_id, const CompiledJob& compiled) {
   engine->set_cancel([&] { return stop() || !commit_error.ok(); });
   engine->set_observer([&](const ga::GenerationEvent& event, const ga::State& state) {
     GenerationRows rows = ToRows(job_id, event, state, n_genes);
-    std::vector<store::AttemptRow> attempts;
-    for (const Attempt& a : pool_->TakeAttempts(job_id)) {
-      attempts.push_back({a.job_id, a.task_id, a.attempt, a.worker_id, a.started, a.finished,
-                          AttemptOutcomeName(a.outcome)});
-    }
+    const std::vector<Attempt> taken = pool_->TakeAttempts(job_id);
+    const std::vector<store::AttemptRow> attempts = AttemptRows(taken);
+    for (v1::JobEvent& e : AttemptEvents(taken)) pending.push_back(std::move(e));
     v1::JobEvent& generation_event = pending.emplace_back();
     generation_event.set_kind(v1::JOB_EVENT_KIND_GENERATION);
     generation_event.set_message(absl::StrCat("generation ", event.generation, " committed"));

@@ -8,6 +8,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
+#include "server/jobs/attempt_records.h"
 #include "server/jobs/remote_evaluator.h"
 #include "server/path/point_planner.h"
 #include "worker/path/point_fitness.h"
@@ -88,15 +89,6 @@ v1::Waypoint StartWaypoint(const CompiledPath& path) {
   return w;
 }
 
-std::vector<store::AttemptRow> AttemptRows(WorkerPool* pool, int64_t job_id) {
-  std::vector<store::AttemptRow> rows;
-  for (const Attempt& a : pool->TakeAttempts(job_id)) {
-    rows.push_back({a.job_id, a.task_id, a.attempt, a.worker_id, a.started, a.finished,
-                    AttemptOutcomeName(a.outcome)});
-  }
-  return rows;
-}
-
 absl::Status Recording(const absl::Status& status) {
   return absl::Status(status.code(), absl::StrCat("recording failed: ", status.message()));
 }
@@ -107,12 +99,14 @@ absl::Status CommitAndPublish(int64_t job_id, const v1::Waypoint& waypoint,
                               absl::Span<const v1::PathPointGeneration> history,
                               const std::string& message, std::vector<v1::JobEvent>& pending,
                               const PathJobContext& context) {
+  const std::vector<Attempt> attempts = context.pool->TakeAttempts(job_id);
+  for (v1::JobEvent& e : AttemptEvents(attempts)) pending.push_back(std::move(e));
   v1::JobEvent& event = pending.emplace_back();
   event.set_kind(v1::JOB_EVENT_KIND_WAYPOINT);
   event.set_message(message);
   *event.mutable_waypoint() = waypoint;
   if (absl::Status s = context.store->CommitWaypoint(
-          job_id, waypoint, history, absl::MakeSpan(pending), AttemptRows(context.pool, job_id));
+          job_id, waypoint, history, absl::MakeSpan(pending), AttemptRows(attempts));
       !s.ok()) {
     return Recording(s);
   }

@@ -7,6 +7,7 @@
 #include "pumatune/v1/worker.pb.h"
 #include "server/ga/evaluator.h"
 #include "server/pool/worker_pool.h"
+#include "worker/problems/problem_registry.h"
 
 namespace pumatune::server {
 
@@ -20,12 +21,19 @@ class RemoteEvaluator final : public ga::BatchEvaluator {
         problem_(std::move(problem)),
         cancelled_(std::move(cancelled)) {}
 
+  // Each result must have the problem's diagnostics and a fitness of at least kLeastFitness.
   absl::Status Evaluate(absl::Span<const double> genomes, int n_genes,
                         absl::Span<ga::Evaluation> out) override {
-    return pool_->Evaluate(job_id_, problem_, genomes, n_genes, out, cancelled_);
+    if (check_.diagnostics < 0) {
+      absl::StatusOr<int> diagnostics = problems::DiagnosticsSize(problem_);
+      if (!diagnostics.ok()) return diagnostics.status();
+      check_ = {*diagnostics, problems::kLeastFitness};
+    }
+    return pool_->Evaluate(job_id_, problem_, genomes, n_genes, out, cancelled_, check_);
   }
 
  private:
+  ResultCheck check_;  // Set on the first batch.
   WorkerPool* pool_;
   int64_t job_id_;
   v1::ProblemSpec problem_;

@@ -14,6 +14,8 @@ const char* AttemptOutcomeName(AttemptOutcome outcome) {
       return "LATE";
     case AttemptOutcome::kError:
       return "ERROR";
+    case AttemptOutcome::kRejected:
+      return "REJECTED";
   }
   return "OK";
 }

@@ -13,10 +13,12 @@ enum class AttemptOutcome {
   kDeadline,      // not answered in time; the task went to another worker
   kDisconnected,  // the worker's stream broke first; the task went back in the queue
   kLate,          // answered after the task had been given to another attempt; ignored
-  kError,         // the worker could not evaluate the genome; the job fails
+  kError,         // the worker could not evaluate the genome; the task went to another worker
+  kRejected,      // its result failed the problem's check (worker_pool.h ResultCheck); the task
+                  // went to another worker and the worker was quarantined
 };
 
-// As the evaluation_attempts table spells it: OK, DEADLINE, DISCONNECTED, LATE, ERROR.
+// As the evaluation_attempts table spells it: OK, DEADLINE, DISCONNECTED, LATE, ERROR, REJECTED.
 const char* AttemptOutcomeName(AttemptOutcome outcome);
 
 struct Attempt {
@@ -27,6 +29,7 @@ struct Attempt {
   absl::Time started;
   absl::Time finished;
   AttemptOutcome outcome = AttemptOutcome::kOk;
+  std::string note;  // For ERROR and REJECTED: what was wrong, for the job's events.
 };
 
 }  // namespace pumatune::server

@@ -11,6 +11,8 @@ class WorkerLink {
   virtual ~WorkerLink() = default;
   // Queues `message` for the worker without blocking; false once the stream is gone.
   virtual bool Send(const v1::CoordinatorMessage& message) = 0;
+  // Ends the stream from the coordinator's side (a quarantined worker); Disconnect follows.
+  virtual void Close() = 0;
 };
 
 }  // namespace pumatune::server

@@ -1,8 +1,10 @@
 #include "server/pool/worker_pool.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 #include "absl/time/clock.h"
 
 namespace pumatune::server {
@@ -10,13 +12,41 @@ namespace {
 
 constexpr absl::Duration kCancelPoll = absl::Milliseconds(100);
 
+// Why `result` fails `check`; empty if it passes.
+std::string CheckResult(const v1::Result& result, const ResultCheck& check) {
+  if (!std::isfinite(result.fitness())) {
+    return absl::StrFormat("fitness %g is not finite", result.fitness());
+  }
+  if (result.fitness() < check.min_fitness) {
+    return absl::StrFormat("fitness %g is below the problem's least, %g", result.fitness(),
+                           check.min_fitness);
+  }
+  if (check.diagnostics >= 0 && result.diagnostics_size() != check.diagnostics) {
+    return absl::StrFormat("%d diagnostics, where the problem has %d", result.diagnostics_size(),
+                           check.diagnostics);
+  }
+  return "";
+}
+
 }  // namespace
 
 WorkerPool::WorkerPool(WorkerPoolOptions options) : options_(options) {}
 
-void WorkerPool::Connect(const std::string& worker_id, int threads, WorkerLink* link) {
+absl::Status WorkerPool::Admit(const std::string& name, absl::Time now) const {
+  absl::MutexLock lock(&mu_);
+  auto it = quarantined_.find(name);
+  if (it == quarantined_.end() || it->second.until <= now) return absl::OkStatus();
+  return absl::PermissionDeniedError(
+      absl::StrCat("worker '", name, "' is quarantined for ",
+                   absl::FormatDuration(absl::Ceil(it->second.until - now, absl::Seconds(1))),
+                   " more: ", it->second.reason));
+}
+
+void WorkerPool::Connect(const std::string& worker_id, int threads, WorkerLink* link,
+                         const std::string& name) {
   absl::MutexLock lock(&mu_);
   Worker& worker = workers_[worker_id];
+  worker.name = name.empty() ? worker_id : name;
   worker.threads = std::max(1, threads);
   worker.capacity = worker.threads * options_.tasks_per_thread;
   worker.link = link;
@@ -46,32 +76,76 @@ void WorkerPool::OnResults(const std::string& worker_id, const v1::Results& resu
     if (sent == worker.outstanding.end()) continue;  // never sent here, or answered already
     const int64_t job_id = sent->second;
     worker.outstanding.erase(sent);
+    if (worker.quarantined) continue;  // its tasks went to other workers
     UpdateWindow(worker, result.wall_time_s());
     auto t = tasks_.find(result.task_id());
     if (t == tasks_.end() || t->second.attempt != result.attempt() ||
         t->second.worker_id != worker_id) {
       // A superseded attempt, or a batch that ended without it: the result is not used.
-      Attempt late{job_id, result.task_id(),     result.attempt(), worker_id, now,
-                   now,    AttemptOutcome::kLate};
+      Attempt late{
+          job_id, result.task_id(), result.attempt(), worker_id, now, now, AttemptOutcome::kLate,
+          ""};
       attempts_[job_id].push_back(late);
       continue;
     }
     TaskState& task = t->second;
-    Batch& batch = *task.batch;
-    if (!result.error().empty()) {
-      RecordLocked(result.task_id(), task, AttemptOutcome::kError, now);
-      if (batch.error.empty()) batch.error = result.error();
-    } else {
-      RecordLocked(result.task_id(), task, AttemptOutcome::kOk, now);
-      ga::Evaluation& out = batch.out[task.index];
-      out.fitness = result.fitness();
-      out.diagnostics.assign(result.diagnostics().begin(), result.diagnostics().end());
-    }
-    --batch.remaining;
     worker.in_flight.erase(result.task_id());
-    tasks_.erase(t);
+    if (!result.error().empty()) {
+      if (!task.error.empty() && task.error == result.error() && task.error_worker != worker_id) {
+        // Two distinct workers agree: the genome cannot be evaluated.
+        RecordLocked(
+            result.task_id(), task, AttemptOutcome::kError, now,
+            absl::StrCat("deterministic error, fitness ", kErrorFitness, ": ", result.error()));
+        task.batch->out[task.index] = {kErrorFitness, {}};
+        FinishLocked(t);
+        continue;
+      }
+      if (task.error.empty()) {
+        task.error = result.error();
+        task.error_worker = worker_id;
+      }
+      FailLocked(result.task_id(), AttemptOutcome::kError, now, result.error());
+      continue;
+    }
+    if (const std::string why = CheckResult(result, task.batch->check); !why.empty()) {
+      const std::string note = absl::StrCat("worker ", worker_id, " quarantined for ",
+                                            absl::FormatDuration(options_.quarantine), ": task ",
+                                            result.task_id(), ": ", why);
+      quarantined_[worker.name] = {now + options_.quarantine, why};
+      worker.quarantined = true;
+      FailLocked(result.task_id(), AttemptOutcome::kRejected, now, note);
+      // Its other tasks go to other workers now; its stream ends.
+      const std::set<uint64_t> in_flight = std::move(worker.in_flight);
+      worker.in_flight.clear();
+      for (uint64_t id : in_flight) RequeueLocked(id, AttemptOutcome::kDisconnected, now);
+      worker.link->Close();
+      continue;
+    }
+    RecordLocked(result.task_id(), task, AttemptOutcome::kOk, now);
+    ga::Evaluation& out = task.batch->out[task.index];
+    out.fitness = result.fitness();
+    out.diagnostics.assign(result.diagnostics().begin(), result.diagnostics().end());
+    FinishLocked(t);
   }
   DispatchLocked();
+}
+
+void WorkerPool::FinishLocked(std::map<uint64_t, TaskState>::iterator task) {
+  --task->second.batch->remaining;
+  tasks_.erase(task);
+}
+
+void WorkerPool::FailLocked(uint64_t task_id, AttemptOutcome outcome, absl::Time now,
+                            const std::string& note) {
+  TaskState& task = tasks_[task_id];
+  if (++task.failures < kMaxFailures) {
+    RequeueLocked(task_id, outcome, now, note);
+    return;
+  }
+  RecordLocked(task_id, task, outcome, now, note);
+  Batch& batch = *task.batch;
+  if (batch.error.empty()) batch.error = task.error.empty() ? note : task.error;
+  FinishLocked(tasks_.find(task_id));
 }
 
 void WorkerPool::UpdateWindow(Worker& worker, double evaluation_s) const {
@@ -101,32 +175,56 @@ void WorkerPool::CheckDeadlines(absl::Time now) {
 }
 
 void WorkerPool::RecordLocked(uint64_t task_id, const TaskState& task, AttemptOutcome outcome,
-                              absl::Time finished) {
+                              absl::Time finished, const std::string& note) {
   attempts_[task.job_id].push_back(
-      {task.job_id, task_id, task.attempt, task.worker_id, task.started, finished, outcome});
+      {task.job_id, task_id, task.attempt, task.worker_id, task.started, finished, outcome, note});
 }
 
-void WorkerPool::RequeueLocked(uint64_t task_id, AttemptOutcome outcome, absl::Time now) {
+void WorkerPool::RequeueLocked(uint64_t task_id, AttemptOutcome outcome, absl::Time now,
+                               const std::string& note) {
   TaskState& task = tasks_[task_id];
-  RecordLocked(task_id, task, outcome, now);
+  RecordLocked(task_id, task, outcome, now, note);
+  task.failed_on.insert(task.worker_id);
   task.worker_id.clear();
   // Retries go first, so that a generation is not held up behind fresh work.
   queued_[task.job_id].push_front(task_id);
 }
 
+uint64_t WorkerPool::NextTaskLocked(const std::string& worker_id) {
+  // A worker may take a task it failed only when every connected worker has failed it.
+  const auto may_take = [&](const TaskState& task) {
+    if (!task.failed_on.contains(worker_id)) return true;
+    for (const auto& [id, worker] : workers_) {
+      if (!worker.quarantined && !task.failed_on.contains(id)) return false;
+    }
+    return true;
+  };
+  auto job = queued_.upper_bound(last_job_);
+  for (size_t n = 0; n < queued_.size(); ++n, ++job) {
+    if (job == queued_.end()) job = queued_.begin();
+    std::deque<uint64_t>& queue = job->second;
+    for (auto it = queue.begin(); it != queue.end(); ++it) {
+      if (!may_take(tasks_[*it])) continue;
+      const uint64_t task_id = *it;
+      queue.erase(it);
+      last_job_ = job->first;
+      if (queue.empty()) queued_.erase(job);
+      return task_id;
+    }
+  }
+  return 0;
+}
+
 void WorkerPool::DispatchLocked() {
   const absl::Time now = absl::Now();
   for (auto& [worker_id, worker] : workers_) {
+    if (worker.quarantined) continue;
     v1::CoordinatorMessage message;
     v1::Batch* batch = message.mutable_batch();
-    while (static_cast<int>(worker.outstanding.size()) < worker.capacity && !queued_.empty()) {
+    while (static_cast<int>(worker.outstanding.size()) < worker.capacity) {
       // The next job after the one served last, round-robin.
-      auto job = queued_.upper_bound(last_job_);
-      if (job == queued_.end()) job = queued_.begin();
-      last_job_ = job->first;
-      const uint64_t task_id = job->second.front();
-      job->second.pop_front();
-      if (job->second.empty()) queued_.erase(job);
+      const uint64_t task_id = NextTaskLocked(worker_id);
+      if (task_id == 0) break;
 
       TaskState& task = tasks_[task_id];
       if (worker.problems.insert(task.problem_id).second) {
@@ -171,9 +269,11 @@ void WorkerPool::Forget(const std::string& problem_id) {
 absl::Status WorkerPool::Evaluate(int64_t job_id, const v1::ProblemSpec& problem,
                                   absl::Span<const double> genomes, int n_genes,
                                   absl::Span<ga::Evaluation> out,
-                                  const std::function<bool()>& cancelled) {
+                                  const std::function<bool()>& cancelled,
+                                  const ResultCheck& check) {
   Batch batch;
   batch.out = out;
+  batch.check = check;
   batch.remaining = static_cast<int>(out.size());
   {
     absl::MutexLock lock(&mu_);

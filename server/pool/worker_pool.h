@@ -5,6 +5,14 @@
 // attempts are ignored. Every attempt is recorded. It works with no workers (batches wait) and
 // with workers joining and leaving at any time.
 //
+// Workers are not trusted. A result that fails its batch's ResultCheck (not finite, below the
+// problem's least fitness, diagnostics of the wrong count) is rejected: the task goes to another
+// worker, and the worker is quarantined (its stream closed, Admit refusing its name for
+// `quarantine`). A worker's error sends the task to another worker too; the same error from two
+// distinct workers is deterministic and gives the genome kErrorFitness; a task that fails
+// kMaxFailures times otherwise fails its batch. A task goes back to a worker it failed on (by
+// error, rejection, deadline or broken stream) only when every connected worker has failed it.
+//
 // Thread-safe: the service layer calls Connect/Disconnect/OnResults from stream threads, jobs call
 // Evaluate from their own threads, a timer calls CheckDeadlines.
 #pragma once
@@ -12,6 +20,7 @@
 #include <cstdint>
 #include <deque>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <set>
@@ -39,15 +48,31 @@ struct WorkerPoolOptions {
   int tasks_per_thread = 2;                          // the window at first, and its minimum
   int max_tasks_per_thread = 64;
   absl::Duration queue_time = absl::Milliseconds(5);
+  absl::Duration quarantine = absl::Minutes(10);  // how long Admit refuses a liar's name
 };
+
+// What a result must be to be used: the problem's shape (problems::ResultShapeOf).
+struct ResultCheck {
+  int diagnostics = -1;  // Their count; -1: any.
+  double min_fitness = -std::numeric_limits<double>::infinity();
+};
+
+// The fitness of a genome that two distinct workers fail to evaluate with the same error: worse
+// than any a problem gives, so that the GA ranks it last.
+inline constexpr double kErrorFitness = 1e30;
+// Errors and rejections a task may have before it fails its batch.
+inline constexpr int kMaxFailures = 5;
 
 class WorkerPool {
  public:
   explicit WorkerPool(WorkerPoolOptions options = {});
 
-  // A worker's stream opened with Hello{threads}, under an id unique among the connected workers.
-  // `link` must stay valid until Disconnect.
-  void Connect(const std::string& worker_id, int threads, WorkerLink* link);
+  // PERMISSION_DENIED naming the reason while the worker `name` is quarantined.
+  absl::Status Admit(const std::string& name, absl::Time now) const;
+  // A worker's stream opened with Hello{threads}, under an id unique among the connected workers;
+  // `name` is what quarantine refuses (empty: the id). `link` must stay valid until Disconnect.
+  void Connect(const std::string& worker_id, int threads, WorkerLink* link,
+               const std::string& name = "");
   // Its stream closed: its tasks in flight go back in the queue.
   void Disconnect(const std::string& worker_id);
   void OnResults(const std::string& worker_id, const v1::Results& results);
@@ -55,12 +80,13 @@ class WorkerPool {
   void CheckDeadlines(absl::Time now);
 
   // Evaluates `genomes` (n × n_genes, row-major, problem units) of `problem` for `job_id` and
-  // writes out[i] for genome i. Blocks until every genome has its result, a worker reports an
-  // evaluation error (INVALID_ARGUMENT with its message), or `cancelled()` turns true (CANCELLED);
-  // it checks `cancelled` at least every 100 ms.
+  // writes out[i] for genome i, each result passing `check`. Blocks until every genome has its
+  // result, a task fails kMaxFailures times (INVALID_ARGUMENT with its last error), or
+  // `cancelled()` turns true (CANCELLED); it checks `cancelled` at least every 100 ms.
   absl::Status Evaluate(int64_t job_id, const v1::ProblemSpec& problem,
                         absl::Span<const double> genomes, int n_genes,
-                        absl::Span<ga::Evaluation> out, const std::function<bool()>& cancelled);
+                        absl::Span<ga::Evaluation> out, const std::function<bool()>& cancelled,
+                        const ResultCheck& check = {});
 
   // `problem_id` will be named by no more tasks: the pool drops its spec, and tells the workers
   // that have it so that they can drop theirs (a path job has one problem per point).
@@ -85,14 +111,21 @@ class WorkerPool {
     std::string worker_id;  // of the current attempt; empty while queued
     absl::Time started;
     absl::Time deadline;
+    std::set<std::string> failed_on;  // workers whose attempt failed: error, rejected, lost
+    std::string error;                // the first error, from error_worker
+    std::string error_worker;
+    int failures = 0;  // errors and rejections
   };
   struct Batch {
     absl::Span<ga::Evaluation> out;
+    ResultCheck check;
     int remaining = 0;
     std::string error;
     std::vector<uint64_t> task_ids;
   };
   struct Worker {
+    std::string name;
+    bool quarantined = false;  // closed; its results are ignored until it disconnects
     int threads = 1;
     int capacity = 1;
     double mean_evaluation_s = 0;  // 0 until the first result
@@ -104,12 +137,27 @@ class WorkerPool {
     std::set<std::string> problems;  // ids of the ProblemSpecs sent on this stream
   };
 
+  struct Quarantine {
+    absl::Time until;
+    std::string reason;
+  };
+
   void DispatchLocked() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  // The next queued task `worker_id` may take, round-robin across jobs; 0 for none.
+  uint64_t NextTaskLocked(const std::string& worker_id) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   void UpdateWindow(Worker& worker, double evaluation_s) const;
-  void RequeueLocked(uint64_t task_id, AttemptOutcome outcome, absl::Time now)
-      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  void RequeueLocked(uint64_t task_id, AttemptOutcome outcome, absl::Time now,
+                     const std::string& note = "") ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   void RecordLocked(uint64_t task_id, const TaskState& task, AttemptOutcome outcome,
-                    absl::Time finished) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+                    absl::Time finished, const std::string& note = "")
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  // A failed attempt (error or rejection) of the task: requeued, or its batch failed once it has
+  // failed kMaxFailures times.
+  void FailLocked(uint64_t task_id, AttemptOutcome outcome, absl::Time now, const std::string& note)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  // The task is done: its result is in its batch.
+  void FinishLocked(std::map<uint64_t, TaskState>::iterator task)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
 
   const WorkerPoolOptions options_;
   mutable absl::Mutex mu_;
@@ -122,6 +170,7 @@ class WorkerPool {
   std::map<std::string, v1::ProblemSpec> problems_ ABSL_GUARDED_BY(mu_);
   std::map<int64_t, std::vector<Attempt>> attempts_ ABSL_GUARDED_BY(mu_);
   std::map<int64_t, std::set<std::string>> job_workers_ ABSL_GUARDED_BY(mu_);
+  std::map<std::string, Quarantine> quarantined_ ABSL_GUARDED_BY(mu_);  // by worker name
 };
 
 }  // namespace pumatune::server

@@ -14,8 +14,9 @@ namespace {
 // WorkerLink over one stream: Send queues, a writer thread writes.
 class StreamLink final : public WorkerLink {
  public:
-  explicit StreamLink(grpc::ServerReaderWriter<v1::CoordinatorMessage, v1::WorkerMessage>* stream)
-      : stream_(stream), writer_([this] { WriteLoop(); }) {}
+  StreamLink(grpc::ServerContext* context,
+             grpc::ServerReaderWriter<v1::CoordinatorMessage, v1::WorkerMessage>* stream)
+      : context_(context), stream_(stream), writer_([this] { WriteLoop(); }) {}
 
   ~StreamLink() override {
     {
@@ -31,6 +32,9 @@ class StreamLink final : public WorkerLink {
     queue_.push_back(message);
     return true;
   }
+
+  // Cancelling the call ends the reader loop of Connect, which then disconnects the worker.
+  void Close() override { context_->TryCancel(); }
 
  private:
   void WriteLoop() {
@@ -52,6 +56,7 @@ class StreamLink final : public WorkerLink {
     }
   }
 
+  grpc::ServerContext* context_;
   grpc::ServerReaderWriter<v1::CoordinatorMessage, v1::WorkerMessage>* stream_;
   absl::Mutex mu_;
   std::deque<v1::CoordinatorMessage> queue_ ABSL_GUARDED_BY(mu_);
@@ -77,13 +82,16 @@ grpc::Status WorkerPoolService::Connect(
   if (threads > 4096) {
     return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "hello.threads: must be at most 4096");
   }
-  StreamLink link(stream);
   // The worker's own name (metadata pumatune-worker-name) when it gives one, else its address.
   std::string name = context->peer();
   const auto& metadata = context->client_metadata();
   if (auto it = metadata.find("pumatune-worker-name"); it != metadata.end()) {
     name = std::string(it->second.data(), std::min<size_t>(it->second.size(), 200));
   }
+  if (absl::Status admitted = pool_->Admit(name, absl::Now()); !admitted.ok()) {
+    return grpc::Status(grpc::StatusCode::PERMISSION_DENIED, std::string(admitted.message()));
+  }
+  StreamLink link(context, stream);
   const std::string worker_id = absl::StrCat("w", next_worker_.fetch_add(1), "-", name);
   if (store_ != nullptr) {
     if (absl::Status s = store_->RecordWorker(worker_id, context->peer(), threads, absl::Now());
@@ -95,7 +103,7 @@ grpc::Status WorkerPoolService::Connect(
   welcome.mutable_welcome()->set_worker_id(worker_id);
   welcome.mutable_welcome()->set_heartbeat_interval_s(absl::ToDoubleSeconds(heartbeat_interval_));
   link.Send(welcome);
-  pool_->Connect(worker_id, threads, &link);
+  pool_->Connect(worker_id, threads, &link, name);
   while (stream->Read(&message)) {
     if (message.has_results()) pool_->OnResults(worker_id, message.results());
   }

@@ -192,6 +192,24 @@ CREATE TABLE job_validations (
 ALTER TABLE generations ADD COLUMN cmaes_state BLOB;
 ALTER TABLE generations ADD COLUMN polish_state BLOB;
 )sql",
+    // 6: REJECTED attempts, whose result failed its problem's check (server/pool/worker_pool.h);
+    // SQLite cannot alter a CHECK, so evaluation_attempts is rebuilt.
+    R"sql(
+CREATE TABLE evaluation_attempts_6 (
+  job_id INTEGER NOT NULL REFERENCES jobs (id),
+  task_id INTEGER NOT NULL,
+  attempt INTEGER NOT NULL,
+  worker_id TEXT NOT NULL REFERENCES workers (id),
+  started_at INTEGER NOT NULL,
+  finished_at INTEGER,
+  outcome TEXT NOT NULL CHECK (outcome IN ('PENDING', 'OK', 'ERROR', 'DEADLINE', 'DISCONNECTED',
+                                           'LATE', 'REJECTED')),
+  PRIMARY KEY (job_id, task_id, attempt)
+);
+INSERT INTO evaluation_attempts_6 SELECT * FROM evaluation_attempts;
+DROP TABLE evaluation_attempts;
+ALTER TABLE evaluation_attempts_6 RENAME TO evaluation_attempts;
+)sql",
 };
 
 }  // namespace

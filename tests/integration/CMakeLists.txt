@@ -32,9 +32,16 @@ add_executable(integration_test
   verification_test.cc
   validation_test.cc
   seed_from_test.cc
-  nsga2_job_test.cc)
+  nsga2_job_test.cc
+  rogue_worker_test.cc)
 target_link_libraries(integration_test PRIVATE pumatune_integration_harness pumatune_sim
   pumatune_test_data nlohmann_json::nlohmann_json GTest::gtest_main)
+# A worker that lies, speaking the real protocol (issue 15).
+add_executable(rogue_worker rogue_worker.cc)
+target_link_libraries(rogue_worker PRIVATE pumatune_problems pumatune_proto gRPC::grpc++)
+add_dependencies(integration_test rogue_worker)
+target_compile_definitions(integration_test PRIVATE
+  ROGUE_WORKER_BINARY="$<TARGET_FILE:rogue_worker>")
 # One at a time: each test runs several processes on the machine's cores, and some wait on
 # deadlines.
 gtest_discover_tests(integration_test PROPERTIES LABELS integration TIMEOUT 120

@@ -20,7 +20,10 @@ constexpr uint32_t kDefaultDimension = 10;  // BenchmarkProblem.dimension 0 (job
 
 class MracTuningProblem final : public Problem {
  public:
-  explicit MracTuningProblem(MracProblem mrac) : mrac_(std::move(mrac)) {}
+  explicit MracTuningProblem(MracProblem mrac)
+      : mrac_(std::move(mrac)),
+        diagnostics_size_(static_cast<int>(sim::DiagnosticNames(mrac_.problem).size())) {}
+  int diagnostics_size() const override { return diagnostics_size_; }
 
   absl::StatusOr<Evaluation> Evaluate(absl::Span<const double> genome) const override {
     absl::StatusOr<sim::TuningEvaluation> e = sim::Evaluate(mrac_.problem, mrac_.plants, genome);
@@ -30,6 +33,7 @@ class MracTuningProblem final : public Problem {
 
  private:
   const MracProblem mrac_;
+  const int diagnostics_size_;
 };
 
 // Genome θ (6 joint angles, rad); diagnostics position_error, kinetic_energy, max_torque_ratio,
@@ -37,6 +41,7 @@ class MracTuningProblem final : public Problem {
 class PathPointEvaluation final : public Problem {
  public:
   explicit PathPointEvaluation(PathPoint point) : point_(std::move(point)) {}
+  int diagnostics_size() const override { return path::kPointDiagnostics; }
 
   absl::StatusOr<Evaluation> Evaluate(absl::Span<const double> genome) const override {
     if (genome.size() != robot::kDof) {
@@ -66,8 +71,10 @@ class BenchmarkFunctionProblem final : public Problem {
  public:
   using Function = Evaluation (*)(absl::Span<const double>);
   // Genes outside [lo, hi] are an error (ZDT1 is undefined outside [0, 1]).
-  BenchmarkFunctionProblem(Function f, uint32_t dimension, double lo, double hi)
-      : f_(f), dimension_(dimension), lo_(lo), hi_(hi) {}
+  BenchmarkFunctionProblem(Function f, uint32_t dimension, double lo, double hi,
+                           int diagnostics_size)
+      : f_(f), dimension_(dimension), lo_(lo), hi_(hi), diagnostics_size_(diagnostics_size) {}
+  int diagnostics_size() const override { return diagnostics_size_; }
 
   absl::StatusOr<Evaluation> Evaluate(absl::Span<const double> genome) const override {
     if (genome.size() != dimension_) {
@@ -90,6 +97,7 @@ class BenchmarkFunctionProblem final : public Problem {
   const Function f_;
   const uint32_t dimension_;
   const double lo_, hi_;
+  const int diagnostics_size_;
 };
 
 absl::StatusOr<std::shared_ptr<const Problem>> BuildBenchmark(const v1::BenchmarkProblem& b) {
@@ -119,7 +127,9 @@ absl::StatusOr<std::shared_ptr<const Problem>> BuildBenchmark(const v1::Benchmar
     return absl::InvalidArgumentError(
         absl::StrFormat("benchmark.dimension: ZDT1 needs at least 2 genes, got %d", dimension));
   }
-  return std::make_shared<const BenchmarkFunctionProblem>(f, dimension, lo, hi);
+  const int diagnostics =
+      b.function() == v1::BENCHMARK_FUNCTION_ZDT1 ? static_cast<int>(kZdt1Objectives.size()) : 0;
+  return std::make_shared<const BenchmarkFunctionProblem>(f, dimension, lo, hi, diagnostics);
 }
 
 }  // namespace
@@ -142,6 +152,12 @@ absl::StatusOr<std::shared_ptr<const Problem>> BuildProblem(const v1::ProblemSpe
       break;
   }
   return absl::InvalidArgumentError("problem: one of mrac, benchmark or path_point is required");
+}
+
+absl::StatusOr<int> DiagnosticsSize(const v1::ProblemSpec& spec) {
+  absl::StatusOr<std::shared_ptr<const Problem>> problem = BuildProblem(spec);
+  if (!problem.ok()) return problem.status();
+  return (*problem)->diagnostics_size();
 }
 
 absl::Status ProblemRegistry::Add(const v1::ProblemSpec& spec) {

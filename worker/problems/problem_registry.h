@@ -21,12 +21,18 @@ struct Evaluation {
   std::vector<double> diagnostics;  // for MRAC tuning, the layout of sim::DiagnosticNames
 };
 
+// Every problem's fitness is at least this (J, penalties, ZDT1, eq. 28 and the benchmarks are
+// sums of non-negative terms): a result below it is a lie (server/pool/worker_pool.h).
+inline constexpr double kLeastFitness = 0;
+
 // A problem built from its spec: immutable, shared read-only by every evaluating thread.
 class Problem {
  public:
   virtual ~Problem() = default;
   // INVALID_ARGUMENT for a genome of the wrong size or with a non-finite gene.
   virtual absl::StatusOr<Evaluation> Evaluate(absl::Span<const double> genome) const = 0;
+  // How many diagnostics every evaluation returns.
+  virtual int diagnostics_size() const = 0;
 };
 
 // The problem of `spec`. Defaults: benchmark function UNSPECIFIED is Rastrigin, dimension 0 is
@@ -34,6 +40,9 @@ class Problem {
 // INVALID_ARGUMENT names the field, e.g. "benchmark.function: unknown value 7" or
 // "mrac.scenarios[0].weight: ...".
 absl::StatusOr<std::shared_ptr<const Problem>> BuildProblem(const v1::ProblemSpec& spec);
+
+// BuildProblem(spec)'s diagnostics_size(): what the coordinator checks each result against.
+absl::StatusOr<int> DiagnosticsSize(const v1::ProblemSpec& spec);
 
 // Thread-safe: Add from the stream's reader, Evaluate from any number of threads.
 class ProblemRegistry {

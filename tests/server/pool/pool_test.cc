@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <thread>
 
 #include "absl/synchronization/mutex.h"
@@ -21,6 +22,19 @@ class RecordingLink : public WorkerLink {
     if (message.has_problem()) problems_.push_back(message.problem().problem_id());
     for (const v1::Task& task : message.batch().tasks()) tasks_.push_back(task);
     return true;
+  }
+  void Close() override {
+    absl::MutexLock lock(&mu_);
+    closed_ = true;
+  }
+  bool closed() {
+    absl::MutexLock lock(&mu_);
+    return closed_;
+  }
+  // The tasks that have arrived, without waiting.
+  size_t pending() {
+    absl::MutexLock lock(&mu_);
+    return tasks_.size();
   }
   // Waits until at least n tasks have arrived, then takes them all.
   std::vector<v1::Task> Take(size_t n) {
@@ -43,6 +57,7 @@ class RecordingLink : public WorkerLink {
   absl::Mutex mu_;
   std::vector<v1::Task> tasks_;
   std::vector<std::string> problems_;
+  bool closed_ = false;
 };
 
 // fitness = sum of the genome, diagnostics = {task id}.
@@ -69,15 +84,17 @@ v1::ProblemSpec Problem(const std::string& id) {
 // Runs Evaluate of n genomes (genome i = {i, 0.5}) on a thread.
 class PendingBatch {
  public:
-  PendingBatch(WorkerPool& pool, int64_t job_id, int n, const std::string& problem = "p1")
+  PendingBatch(WorkerPool& pool, int64_t job_id, int n, const std::string& problem = "p1",
+               ResultCheck check = {})
       : genomes_(2 * n), out_(n) {
     for (int i = 0; i < n; ++i) {
       genomes_[2 * i] = i;
       genomes_[2 * i + 1] = 0.5;
     }
-    thread_ = std::thread([&pool, this, job_id, problem] {
-      status_ = pool.Evaluate(job_id, Problem(problem), genomes_, 2, absl::MakeSpan(out_),
-                              [this] { return cancel_.load(); });
+    thread_ = std::thread([&pool, this, job_id, problem, check] {
+      status_ = pool.Evaluate(
+          job_id, Problem(problem), genomes_, 2, absl::MakeSpan(out_),
+          [this] { return cancel_.load(); }, check);
       done_ = true;
     });
   }
@@ -226,18 +243,110 @@ TEST(WorkerPool, JobsShareAWorkerRoundRobin) {
   EXPECT_TRUE(second.Wait().ok());
 }
 
-TEST(WorkerPool, EvaluationErrorFailsTheBatch) {
+TEST(WorkerPool, AnErrorGoesToAnotherWorkerAndTwoAgreeingGiveTheErrorFitness) {
+  WorkerPool pool;
+  RecordingLink a, b;
+  pool.Connect("a", 4, &a);
+  PendingBatch batch(pool, 1, 3);
+  v1::Results results = Answer(a.Take(3));
+  results.mutable_results(1)->set_error("genome has 3 genes, expected 2");
+  results.mutable_results(2)->set_error("out of memory");
+  pool.Connect("b", 4, &b);
+  pool.OnResults("a", results);
+  // Both failed tasks go to "b" although "a" has room.
+  std::vector<v1::Task> retried = b.Take(2);
+  EXPECT_EQ(a.pending(), 0u);
+  ASSERT_EQ(retried.size(), 2u);
+  v1::Results second = Answer(retried);
+  for (int i = 0; i < 2; ++i) {
+    // The same error as "a"'s for genome 1: determined.
+    if (retried[i].genome(0) == 1) second.mutable_results(i)->set_error(results.results(1).error());
+  }
+  pool.OnResults("b", second);
+  ASSERT_TRUE(batch.Wait().ok());
+  EXPECT_EQ(batch.out()[0].fitness, 0.5);
+  EXPECT_EQ(batch.out()[1].fitness, kErrorFitness);
+  EXPECT_EQ(batch.out()[2].fitness, 2.5);  // "b" evaluated what "a" could not
+  int errors = 0;
+  for (const Attempt& at : pool.TakeAttempts(1)) {
+    if (at.outcome != AttemptOutcome::kError) continue;
+    ++errors;
+    EXPECT_NE(at.note.find(at.worker_id == "a" ? "" : "deterministic error"), std::string::npos);
+  }
+  EXPECT_EQ(errors, 3);
+  EXPECT_FALSE(a.closed());  // an error is not a lie
+}
+
+TEST(WorkerPool, ATaskFailingFiveTimesFailsTheBatch) {
   WorkerPool pool;
   RecordingLink link;
-  const std::string w = "a";
-  pool.Connect(w, 4, &link);
+  pool.Connect("a", 4, &link);
   PendingBatch batch(pool, 1, 2);
-  v1::Results results = Answer(link.Take(2));
-  results.mutable_results(1)->set_error("genome has 3 genes, expected 2");
-  pool.OnResults(w, results);
+  for (int attempt = 1; attempt <= kMaxFailures; ++attempt) {
+    std::vector<v1::Task> tasks = link.Take(attempt == 1 ? 2 : 1);
+    v1::Results results = Answer(tasks);
+    for (v1::Result& r : *results.mutable_results()) {
+      if (r.task_id() == tasks.back().task_id() && tasks.back().genome(0) == 1) {
+        r.set_error("genome has 3 genes, expected 2");
+      }
+    }
+    // The only worker gets the task back: every connected worker has failed it.
+    pool.OnResults("a", results);
+  }
   const absl::Status status = batch.Wait();
   EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_NE(status.message().find("expected 2"), absl::string_view::npos);
+  EXPECT_NE(status.message().find("expected 2"), absl::string_view::npos) << status;
+}
+
+TEST(WorkerPool, AResultFailingTheCheckQuarantinesItsWorker) {
+  const ResultCheck check{/*diagnostics=*/0, /*min_fitness=*/0};
+  const struct {
+    double fitness;
+    int diagnostics;
+    const char* why;
+  } lies[] = {{std::nan(""), 0, "fitness nan is not finite"},
+              {-5, 0, "fitness -5 is below the problem's least, 0"},
+              {HUGE_VAL, 0, "fitness inf is not finite"},
+              {1, 3, "3 diagnostics, where the problem has 0"}};
+  for (const auto& lie : lies) {
+    WorkerPoolOptions options;
+    options.quarantine = absl::Minutes(5);
+    WorkerPool pool(options);
+    RecordingLink rogue, honest;
+    pool.Connect("w1-rogue", 4, &rogue, "rogue");
+    PendingBatch batch(pool, 3, 3, "p1", check);
+    std::vector<v1::Task> tasks = rogue.Take(3);
+    v1::Results results;
+    v1::Result* r = results.add_results();
+    r->set_task_id(tasks[0].task_id());
+    r->set_attempt(tasks[0].attempt());
+    r->set_fitness(lie.fitness);
+    for (int d = 0; d < lie.diagnostics; ++d) r->add_diagnostics(d);
+    pool.OnResults("w1-rogue", results);
+    EXPECT_TRUE(rogue.closed()) << lie.why;
+    const absl::Status refused = pool.Admit("rogue", absl::Now());
+    EXPECT_EQ(refused.code(), absl::StatusCode::kPermissionDenied);
+    EXPECT_NE(refused.message().find(lie.why), absl::string_view::npos) << refused;
+    EXPECT_TRUE(pool.Admit("rogue", absl::Now() + absl::Minutes(6)).ok());
+    // Its honest-looking answers to the rest come too late: the tasks are elsewhere already.
+    pool.OnResults("w1-rogue", Answer({tasks[1], tasks[2]}));
+    pool.Connect("w2-honest", 4, &honest, "honest");
+    const std::vector<v1::Task> retried = honest.Take(3);
+    ASSERT_EQ(retried.size(), 3u);
+    pool.OnResults("w2-honest", Answer(retried));
+    ASSERT_TRUE(batch.Wait().ok());
+    EXPECT_EQ(batch.out()[0].fitness, 0.5);
+    int rejected = 0;
+    for (const Attempt& at : pool.TakeAttempts(3)) {
+      if (at.outcome != AttemptOutcome::kRejected) continue;
+      ++rejected;
+      EXPECT_EQ(at.worker_id, "w1-rogue");
+      EXPECT_NE(at.note.find("worker w1-rogue quarantined for 5m: task"), std::string::npos)
+          << at.note;
+    }
+    EXPECT_EQ(rejected, 1);
+    pool.Disconnect("w1-rogue");
+  }
 }
 
 TEST(WorkerPool, CancellationEndsTheWait) {

@@ -427,10 +427,11 @@ TEST_F(StoreTest, AttemptsGoInWithTheirGenerationAndLateAnswersReplaceTheirRow) 
       {id, 2, 1, "w1@ipv4:127.0.0.1:1", t, t, "DEADLINE"},
       {id, 2, 2, "w1@ipv4:127.0.0.1:1", t, t, "OK"},
       {id, 2, 1, "w1@ipv4:127.0.0.1:1", t, t + absl::Seconds(1), "LATE"},
+      {id, 4, 1, "w1@ipv4:127.0.0.1:1", t, t, "REJECTED"},  // schema 6
   };
   ASSERT_TRUE(store->CommitGeneration(g0.record, g0.individuals, {}, attempts).ok());
   EXPECT_EQ(Count(path_, "workers"), 1);
-  EXPECT_EQ(Count(path_, "evaluation_attempts"), 3);
+  EXPECT_EQ(Count(path_, "evaluation_attempts"), 4);
   // An attempt by an unknown worker fails the whole commit.
   const Generation g1 = MakeGeneration(id, 1);
   const std::vector<AttemptRow> orphan = {{id, 3, 1, "nobody", t, t, "OK"}};

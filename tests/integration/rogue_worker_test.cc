@@ -1,0 +1,148 @@
+// Workers that lie (issue 15), as real processes speaking the worker protocol
+// (tests/integration/rogue_worker.cc) beside honest pumatune-workers: whatever the rogue sends,
+// the job ends with the same result as an undisturbed run of the same seed; a rogue whose result
+// fails the problem's check is quarantined (its stream closed, its name refused), recorded in the
+// job's attempts and events; a rogue that answers errors or duplicates is worked around.
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "absl/time/clock.h"
+#include "tests/integration/cluster.h"
+#include "tests/integration/database.h"
+#include "tests/integration/job_result.h"
+#include "tests/integration/job_specs.h"
+#include "tests/integration/process.h"
+#include "tests/integration/status_macros.h"
+
+namespace pumatune::integration {
+namespace {
+
+constexpr absl::Duration kRogueTimeout = absl::Seconds(30);
+
+class RogueWorkerTest : public ClusterTest {
+ protected:
+  // The rogue_worker binary under `name`, lying as `mode`.
+  absl::StatusOr<std::unique_ptr<Process>> StartRogue(const std::string& mode, int n) {
+    return Process::Start(ROGUE_WORKER_BINARY,
+                          {"--coordinator=" + worker_address(), "--name=rogue", "--mode=" + mode},
+                          absl::StrCat(dir(), "/rogue-", mode, "-", n));
+  }
+
+  // Every MESSAGE event of job 1 and the worker of every REJECTED attempt, from the file.
+  void Records(const std::string& db, std::vector<std::string>& messages,
+               std::vector<std::string>& rejected) {
+    ASSERT_OK_AND_ASSIGN(const Database file, Database::OpenReadOnly(absl::StrCat(dir(), "/", db)));
+    ASSERT_OK_AND_ASSIGN(const std::vector<Row> events,
+                         file.Query("SELECT message FROM job_events WHERE kind = 'MESSAGE'"));
+    for (const Row& row : events) messages.push_back(std::get<std::string>(row[0]));
+    ASSERT_OK_AND_ASSIGN(
+        const std::vector<Row> attempts,
+        file.Query("SELECT worker_id FROM evaluation_attempts WHERE outcome = 'REJECTED'"));
+    for (const Row& row : attempts) rejected.push_back(std::get<std::string>(row[0]));
+  }
+
+  // Waits until `n` workers have connected to the coordinator of file `db` (its workers table).
+  absl::Status WaitForWorkers(const std::string& db, int n) {
+    const absl::Time deadline = absl::Now() + kRogueTimeout;
+    while (absl::Now() < deadline) {
+      absl::StatusOr<Database> file = Database::OpenReadOnly(absl::StrCat(dir(), "/", db));
+      if (file.ok()) {
+        absl::StatusOr<int64_t> count = file->QueryInt("SELECT COUNT(*) FROM workers");
+        if (count.ok() && *count >= n) return absl::OkStatus();
+      }
+      absl::SleepFor(absl::Milliseconds(20));
+    }
+    return absl::DeadlineExceededError(absl::StrCat(n, " workers did not connect"));
+  }
+
+  static bool Mentions(const std::vector<std::string>& messages, const std::string& text) {
+    for (const std::string& m : messages) {
+      if (absl::StrContains(m, text)) return true;
+    }
+    return false;
+  }
+};
+
+// Rastrigin-10 on 2 islands of 10 for 6 generations.
+v1::JobSpec Job() { return BenchmarkJob(/*seed=*/41, /*generations=*/6, 2, 10); }
+
+TEST_F(RogueWorkerTest, ALiarIsQuarantinedAndTheJobEndsAsIfItHadNeverBeenThere) {
+  ASSERT_OK_AND_ASSIGN(const JobResult undisturbed, RunUndisturbed(Job(), 1, "undisturbed.db"));
+  for (const std::string mode : {"poison", "negative", "nan", "inf", "diagnostics", "oversized"}) {
+    SCOPED_TRACE(mode);
+    CoordinatorConfig config;
+    config.db = mode + ".db";
+    ASSERT_OK(StartCoordinator(config));
+    // The rogue alone first, so that it is given work.
+    ASSERT_OK_AND_ASSIGN(std::unique_ptr<Process> rogue, StartRogue(mode, 1));
+    ASSERT_OK(rogue->WaitForLine("connected", kRogueTimeout).status());
+    CoordinatorClient client = Client();
+    ASSERT_OK_AND_ASSIGN(const v1::Job job, client.Submit(Job()));
+    // Its first answer gets it quarantined: the coordinator ends its stream...
+    const std::optional<int> ended = rogue->WaitExit(kRogueTimeout);
+    ASSERT_TRUE(ended.has_value()) << "the rogue was not disconnected";
+    // ...and refuses it when it comes back.
+    ASSERT_OK_AND_ASSIGN(std::unique_ptr<Process> again, StartRogue(mode, 2));
+    ASSERT_OK_AND_ASSIGN(const std::string refused, again->WaitForLine("refused: ", kRogueTimeout));
+    EXPECT_TRUE(absl::StrContains(refused, "worker 'rogue' is quarantined for ")) << refused;
+    // An honest worker does the job.
+    ASSERT_OK(StartWorker().status());
+    ASSERT_OK_AND_ASSIGN(const v1::Job end, client.WaitForEnd(job.id(), kJobTimeout));
+    ASSERT_EQ(end.state(), v1::JOB_STATE_SUCCEEDED) << end.reason();
+    ASSERT_OK_AND_ASSIGN(const JobResult result, FetchResult(client, job.id()));
+    ExpectSameResult(undisturbed, result);
+
+    std::vector<std::string> messages, rejected;
+    Records(config.db, messages, rejected);
+    ASSERT_EQ(rejected.size(), 1u);
+    EXPECT_TRUE(absl::EndsWith(rejected[0], "-rogue")) << rejected[0];
+    EXPECT_TRUE(Mentions(messages, absl::StrCat("worker ", rejected[0],
+                                                ": 1 result rejected: "
+                                                "worker ",
+                                                rejected[0], " quarantined for 10m: ")))
+        << absl::StrJoin(messages, "\n");
+    KillAll();
+  }
+}
+
+TEST_F(RogueWorkerTest, ErrorsAndDuplicatesAreWorkedAroundWithoutQuarantine) {
+  ASSERT_OK_AND_ASSIGN(const JobResult undisturbed, RunUndisturbed(Job(), 1, "undisturbed.db"));
+  for (const std::string mode : {"error", "duplicate"}) {
+    SCOPED_TRACE(mode);
+    CoordinatorConfig config;
+    config.db = mode + ".db";
+    ASSERT_OK(StartCoordinator(config));
+    ASSERT_OK_AND_ASSIGN(std::unique_ptr<Process> rogue, StartRogue(mode, 1));
+    ASSERT_OK(rogue->WaitForLine("connected", kRogueTimeout).status());
+    // Both connected before the job, or the rogue, alone, would fail it with its errors.
+    ASSERT_OK(StartWorker().status());
+    ASSERT_OK(WaitForWorkers(config.db, 2));
+    CoordinatorClient client = Client();
+    ASSERT_OK_AND_ASSIGN(const v1::Job job, client.Submit(Job()));
+    ASSERT_OK_AND_ASSIGN(const v1::Job end, client.WaitForEnd(job.id(), kJobTimeout));
+    ASSERT_EQ(end.state(), v1::JOB_STATE_SUCCEEDED) << end.reason();
+    ASSERT_OK_AND_ASSIGN(const JobResult result, FetchResult(client, job.id()));
+    ExpectSameResult(undisturbed, result);
+    EXPECT_TRUE(rogue->running()) << "an error or a duplicate is no lie";
+
+    std::vector<std::string> messages, rejected;
+    Records(config.db, messages, rejected);
+    EXPECT_TRUE(rejected.empty());
+    if (std::string(mode) == "error") {
+      EXPECT_TRUE(Mentions(messages, "-rogue: ")) << absl::StrJoin(messages, "\n");
+      EXPECT_TRUE(Mentions(messages, "rogue error")) << absl::StrJoin(messages, "\n");
+    }
+    rogue->Kill();
+    KillAll();
+  }
+}
+
+}  // namespace
+}  // namespace pumatune::integration
