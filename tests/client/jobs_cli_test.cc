@@ -388,13 +388,12 @@ TEST_F(JobCommands, SubmitAndWatchToTheEnd) {
   const std::vector<std::string> lines = Lines(c.out);
   ASSERT_GE(lines.size(), 4u) << c.out;
   EXPECT_EQ(lines[0], "1");
-  // The snapshot, taken when the job had been queued or had just started.
-  EXPECT_TRUE(lines[1] == "job 1 QUEUED  [------------------------------]  -/2  ETA -" ||
-              lines[1] == "job 1 RUNNING  [------------------------------]  -/2  ETA -")
+  // The snapshot, taken when the job had been queued or had just started; a queued job's start
+  // is a line of its own.
+  const bool queued = lines[1] == "job 1 QUEUED  [------------------------------]  -/2  ETA -";
+  EXPECT_TRUE(queued || lines[1] == "job 1 RUNNING  [------------------------------]  -/2  ETA -")
       << lines[1];
-  EXPECT_NE(c.out.find("job 1 RUNNING  [------------------------------]  -/2  ETA -"),
-            std::string::npos)
-      << c.out;
+  if (queued) EXPECT_NE(c.out.find("\njob 1 RUNNING: started\n"), std::string::npos) << c.out;
   EXPECT_NE(c.out.find("[##############################]  2/2  ETA 0:00"), std::string::npos)
       << c.out;
   ASSERT_OK_AND_ASSIGN(const v1::Job end, Client().GetJob(1));
