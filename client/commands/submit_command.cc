@@ -1,10 +1,12 @@
 // `pumatune submit [FILE.json | --preset paper|default] [--seed N] [--generations N] [--name S]
-// [--seed-from JOB [--seed-best N]] [--watch]`: submits a job and prints its id, or with --json
-// the Job as stored; --watch then watches it to its end (exit code 0 only if it SUCCEEDED).
+// [--seed-from JOB [--seed-best N]] [--verify none|elites|all] [--watch]`: submits a job and prints
+// its id, or with --json the Job as stored; --watch then watches it to its end (exit code 0 only if
+// it SUCCEEDED).
 #include <iostream>
 #include <memory>
 #include <string>
 
+#include "absl/strings/ascii.h"
 #include "absl/strings/str_join.h"
 #include "client/args/job_id.h"
 #include "client/commands/registry.h"
@@ -26,6 +28,7 @@ struct SubmitOptions {
   std::string name;
   std::string seed_from;
   uint32_t seed_best = 0;
+  std::string verify;
   bool watch = false;
   bool json = false;
   ConnectionOptions connection;
@@ -64,6 +67,11 @@ absl::StatusOr<v1::JobSpec> Spec(const SubmitOptions& o) {
   if (o.name_flag->count() > 0) spec->set_name(o.name);
   if (o.seed_from_flag->count() > 0) {
     if (absl::Status s = SetSeedFrom(o, *spec); !s.ok()) return s;
+  }
+  if (!o.verify.empty()) {
+    v1::VerifyPolicy policy = v1::VERIFY_POLICY_UNSPECIFIED;
+    v1::VerifyPolicy_Parse("VERIFY_POLICY_" + absl::AsciiStrToUpper(o.verify), &policy);
+    spec->mutable_ga()->set_verify(policy);
   }
   return spec;
 }
@@ -107,6 +115,11 @@ Command AddSubmitCommand(CLI::App& app) {
           ->add_option("--seed-best", o->seed_best,
                        "With --seed-from: its N best individuals only (0: all, best first)")
           ->needs(seed_from);
+  submit
+      ->add_option("--verify", o->verify,
+                   "Which results a second worker must confirm: elites (the default: elites, "
+                   "migrants and the best), all (twice the evaluations) or none")
+      ->check(CLI::IsMember({"none", "elites", "all"}));
   submit->add_flag("--watch", o->watch, "Then watch the job to its end");
   submit->add_flag("--json", o->json,
                    "Print the Job as JSON (with --watch: JSON lines, the Job then the stream)");

@@ -192,6 +192,10 @@ std::string GaSummary(const v1::JobSpec& spec) {
     absl::StrAppend(&summary, "; then a pattern-search polish with ",
                     FormatNumber(100 * ga.polish().budget_fraction()), " % of the evaluations");
   }
+  if (ga.verify() == v1::VERIFY_POLICY_NONE) absl::StrAppend(&summary, "; results unverified");
+  if (ga.verify() == v1::VERIFY_POLICY_ALL) {
+    absl::StrAppend(&summary, "; every result verified by a second worker");
+  }
   return summary;
 }
 

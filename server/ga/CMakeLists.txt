@@ -25,6 +25,7 @@ add_library(pumatune_ga
   ga_island.cc
   cmaes_island.cc
   nsga2_island.cc
+  trusted_slots.cc
   stop_reason.cc
   hybrid_polish.cc
   engine.cc)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <numeric>
 #include <string>
 #include <utility>
 
@@ -18,6 +19,7 @@
 #include "server/ga/population/ids.h"
 #include "server/ga/population/rows.h"
 #include "server/ga/random.h"
+#include "server/ga/trusted_slots.h"
 
 namespace pumatune::ga {
 namespace {
@@ -132,10 +134,8 @@ std::vector<Engine::Offspring> Engine::NextIslands(int generation) const {
                       options_.population_size,
                       {}});
     } else if (options_.algorithm(k) == Algorithm::kNsga2) {
-      next.push_back({Nsga2Offspring(problem_, options_, cur, k, generation),
-                      cur.size(),
-                      2 * cur.size(),
-                      {}});
+      next.push_back(
+          {Nsga2Offspring(problem_, options_, cur, k, generation), cur.size(), 2 * cur.size(), {}});
     } else {
       CmaesOffspring o = CmaesIslandOffspring(problem_, options_, cur, k, generation);
       const int lambda = o.island.size() - 1;
@@ -146,7 +146,8 @@ std::vector<Engine::Offspring> Engine::NextIslands(int generation) const {
 }
 
 absl::Status Engine::Score(const std::vector<Candidate>& candidates,
-                           std::vector<IslandState>& islands, GenerationEvent& event) {
+                           std::vector<IslandState>& islands, GenerationEvent& event,
+                           const TrustedFn& trusted) {
   const int n = problem_.n_genes();
   std::vector<double> batch;
   std::vector<int> batch_of(candidates.size(), -1);
@@ -185,18 +186,49 @@ absl::Status Engine::Score(const std::vector<Candidate>& candidates,
                           absl::StrFormat("generation %d: %s", event.generation, status.message()));
     }
   }
-  for (int b = 0; b < n_batch; ++b) {
-    if (!std::isfinite(results[b].fitness)) {
-      return absl::InternalError(
-          absl::StrFormat("generation %d: fitness must be finite, got %g for batch candidate %d",
-                          event.generation, results[b].fitness, b));
+  const auto check_and_apply = [&]() -> absl::Status {
+    for (int b = 0; b < n_batch; ++b) {
+      if (!std::isfinite(results[b].fitness)) {
+        return absl::InternalError(
+            absl::StrFormat("generation %d: fitness must be finite, got %g for batch candidate %d",
+                            event.generation, results[b].fitness, b));
+      }
     }
-  }
-  for (size_t c = 0; c < candidates.size(); ++c) {
-    if (batch_of[c] < 0) continue;
-    IslandState& island = islands[candidates[c].island];
-    island.scores[candidates[c].slot] = results[batch_of[c]].fitness;
-    island.diagnostics[candidates[c].slot] = results[batch_of[c]].diagnostics;
+    for (size_t c = 0; c < candidates.size(); ++c) {
+      if (batch_of[c] < 0) continue;
+      IslandState& island = islands[candidates[c].island];
+      island.scores[candidates[c].slot] = results[batch_of[c]].fitness;
+      island.diagnostics[candidates[c].slot] = results[batch_of[c]].diagnostics;
+    }
+    return absl::OkStatus();
+  };
+  if (absl::Status s = check_and_apply(); !s.ok()) return s;
+
+  // Result verification: a corrected result can move other candidates into the trusted ranks,
+  // so the trusted set is recomputed until every candidate in it has been confirmed.
+  std::vector<bool> confirmed(n_batch, false);
+  while (options_.verify != VerifyPolicy::kNone && n_batch > 0) {
+    std::vector<int> must;
+    if (options_.verify == VerifyPolicy::kAll) {
+      must.resize(candidates.size());
+      std::iota(must.begin(), must.end(), 0);
+    } else {
+      must = trusted(islands);
+    }
+    std::vector<int> which;
+    for (int c : must) {
+      const int b = batch_of[c];
+      if (b < 0 || confirmed[b]) continue;
+      confirmed[b] = true;
+      which.push_back(b);
+    }
+    if (which.empty()) break;
+    std::sort(which.begin(), which.end());
+    if (absl::Status s = evaluator_->Verify(which, absl::MakeSpan(results)); !s.ok()) {
+      return absl::Status(
+          s.code(), absl::StrFormat("generation %d: verifying: %s", event.generation, s.message()));
+    }
+    if (absl::Status s = check_and_apply(); !s.ok()) return s;
   }
   for (int b = 0; b < n_batch; ++b) {
     cache_.Insert(absl::MakeConstSpan(batch).subspan(static_cast<size_t>(b) * n, n),
@@ -265,7 +297,21 @@ absl::Status Engine::Step() {
     for (int i = next[k].first_new; i < next[k].end_new; ++i) candidates.push_back({k, i});
     islands.push_back(std::move(next[k].island));
   }
-  if (absl::Status s = Score(candidates, islands, event); !s.ok()) return s;
+  const auto trusted = [&](const std::vector<IslandState>& scored) {
+    std::vector<int> must;
+    size_t first = 0;  // candidates are in island order
+    for (int k = 0; k < options_.islands; ++k) {
+      const size_t end = first + (next[k].end_new - next[k].first_new);
+      for (int slot : TrustedSlots(options_, k, generation, scored[k])) {
+        if (slot >= next[k].first_new && slot < next[k].end_new) {
+          must.push_back(static_cast<int>(first) + slot - next[k].first_new);
+        }
+      }
+      first = end;
+    }
+    return must;
+  };
+  if (absl::Status s = Score(candidates, islands, event, trusted); !s.ok()) return s;
 
   for (IslandState& island : islands) {
     island.best_history.push_back(*std::min_element(island.scores.begin(), island.scores.end()));
@@ -307,7 +353,12 @@ absl::Status Engine::PolishStep(int generation, PolishState polish, absl::Time s
   islands.push_back(std::move(polled));
   std::vector<Candidate> candidates;
   for (int i = 0; i < k; ++i) candidates.push_back({k_islands, i});
-  if (absl::Status s = Score(candidates, islands, event); !s.ok()) return s;
+  // The point the pattern search accepts may become the job's best.
+  const auto trusted = [&](const std::vector<IslandState>& scored) {
+    const int accepted = polish::Advance(search, polish.search, u, scored.back().scores).accepted;
+    return accepted >= 0 ? std::vector<int>{accepted} : std::vector<int>{};
+  };
+  if (absl::Status s = Score(candidates, islands, event, trusted); !s.ok()) return s;
   polled = std::move(islands.back());
   islands.pop_back();
   event.islands[polish.island].evaluations = event.islands[k_islands].evaluations;

@@ -93,10 +93,14 @@ class Engine {
   // Makes `islands` the state of `generation` and tells the observer.
   void Commit(int generation, std::vector<IslandState> islands, std::vector<Migration> migrations,
               std::optional<PolishState> polish, GenerationEvent& event, absl::Time start);
+  // Which of the candidates (indices) the next generation trusts, given the islands as scored.
+  using TrustedFn = std::function<std::vector<int>(const std::vector<IslandState>& islands)>;
   // Scores the candidates (slots with no score yet) through the cache and one batch call;
-  // fills per-island evaluation counts and cache hits.
+  // fills per-island evaluation counts and cache hits. Then, as options.verify says, has the
+  // evaluator confirm the new results of the `trusted` candidates (or all), again as long as
+  // corrected results change which candidates those are.
   absl::Status Score(const std::vector<Candidate>& candidates, std::vector<IslandState>& islands,
-                     GenerationEvent& event);
+                     GenerationEvent& event, const TrustedFn& trusted);
 
   Problem problem_;
   Options options_;

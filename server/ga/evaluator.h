@@ -25,6 +25,17 @@ class BatchEvaluator {
   // status fails the whole batch.
   virtual absl::Status Evaluate(absl::Span<const double> genomes, int n_genes,
                                 absl::Span<Evaluation> out) = 0;
+
+  // Confirms results of the last Evaluate call (result verification, Options::verify): `which`
+  // are indices into its batch and `out` holds that batch's results. An evaluator whose results
+  // may be false (remote workers) has out[i], i in `which`, computed again elsewhere, and may
+  // overwrite any entry of `out` it finds false. A non-OK status fails the whole batch. Local
+  // evaluators are trusted: the default confirms everything as it is.
+  virtual absl::Status Verify(absl::Span<const int> which, absl::Span<Evaluation> out) {
+    (void)which;
+    (void)out;
+    return absl::OkStatus();
+  }
 };
 
 }  // namespace pumatune::ga

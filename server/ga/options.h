@@ -91,6 +91,11 @@ struct MultiObjective {
   Nsga2Options nsga2;
 };
 
+// Which new results the evaluator must confirm (BatchEvaluator::Verify) before a generation is
+// committed: none; those that the next generation trusts (trusted_slots.h: elites, migrants, the
+// best, NSGA-II survivors, the polish's accepted point); or all.
+enum class VerifyPolicy { kNone, kElites, kAll };
+
 // Paper Table 5 defaults per island; the default preset is 4 islands of 70 (SPEC 5).
 struct Options {
   uint64_t seed = 0;
@@ -103,9 +108,10 @@ struct Options {
   StoppingOptions stopping;
   // One per island, or empty for GA islands only.
   std::vector<Algorithm> algorithms;
-  cmaes::Options cmaes;  // Of the CMA-ES islands.
+  cmaes::Options cmaes;            // Of the CMA-ES islands.
   MultiObjective multi_objective;  // Of the NSGA-II islands.
   PolishOptions polish;
+  VerifyPolicy verify = VerifyPolicy::kElites;
   // Initial rows in problem units, row-major, n_genes wide, at most islands * population_size
   // rows. As MATLAB's InitialPopulationMatrix: row r seeds island r / N, slot r % N; the
   // remaining slots are created uniformly within the bounds.

@@ -48,4 +48,14 @@ std::vector<v1::JobEvent> AttemptEvents(const std::vector<Attempt>& attempts) {
   return events;
 }
 
+std::vector<v1::JobEvent> MessageEvents(const std::vector<std::string>& notes) {
+  std::vector<v1::JobEvent> events;
+  for (const std::string& note : notes) {
+    v1::JobEvent& event = events.emplace_back();
+    event.set_kind(v1::JOB_EVENT_KIND_MESSAGE);
+    event.set_message(note);
+  }
+  return events;
+}
+
 }  // namespace pumatune::server

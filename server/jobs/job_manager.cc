@@ -272,6 +272,7 @@ void JobManager::RunTuning(int64_t job_id, const CompiledJob& compiled) {
     const std::vector<Attempt> taken = pool_->TakeAttempts(job_id);
     const std::vector<store::AttemptRow> attempts = AttemptRows(taken);
     for (v1::JobEvent& e : AttemptEvents(taken)) pending.push_back(std::move(e));
+    for (v1::JobEvent& e : MessageEvents(evaluator.TakeNotes())) pending.push_back(std::move(e));
     v1::JobEvent& generation_event = pending.emplace_back();
     generation_event.set_kind(v1::JOB_EVENT_KIND_GENERATION);
     generation_event.set_message(absl::StrCat("generation ", event.generation, " committed"));

@@ -7,6 +7,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "server/jobs/objectives_spec.h"
+#include "server/jobs/printable_text.h"
 #include "server/jobs/search_spec.h"
 #include "server/jobs/spec_errors.h"
 #include "server/path/point_planner.h"
@@ -325,9 +326,12 @@ absl::StatusOr<ga::Options> GaOptions(const v1::JobSpec& spec, const GaDefaults&
 }  // namespace
 
 absl::StatusOr<CompiledJob> CompileJob(const v1::JobSpec& spec) {
-  if (spec.name().size() > kMaxNameLength) {
-    return Invalid("name", absl::StrFormat("must be at most %d characters, got %d", kMaxNameLength,
-                                           spec.name().size()));
+  if (const size_t bytes = spec.ByteSizeLong(); bytes > kMaxSpecBytes) {
+    return absl::InvalidArgumentError(
+        absl::StrFormat("spec: must be at most %d bytes encoded, got %d", kMaxSpecBytes, bytes));
+  }
+  if (const std::string why = WhyNotPrintable(spec.name(), kMaxNameLength); !why.empty()) {
+    return Invalid("name", why);
   }
   absl::StatusOr<std::vector<ga::Gene>> genes;
   v1::ProblemSpec worker_problem;

@@ -16,7 +16,12 @@
 namespace pumatune::server {
 
 // Bounds on what one job may ask for (SPEC 7 Limits).
-inline constexpr size_t kMaxNameLength = 200;
+inline constexpr size_t kMaxNameLength = 200;  // bytes of UTF-8
+// The largest spec, protobuf-encoded: above the largest custom scenario (kMaxTrajectorySamples
+// samples, ~1.3 MB), below the replies' limit (job_queries.h kMaxReplyBytes, 3 MiB).
+inline constexpr size_t kMaxSpecBytes = 2 << 20;
+// The longest cancel reason, bytes of UTF-8.
+inline constexpr size_t kMaxReasonLength = 1000;
 inline constexpr int kMaxIslands = 64;
 inline constexpr int kMaxPopulation = 10000;
 inline constexpr int kMaxCandidatesPerGeneration = 100000;  // islands × population

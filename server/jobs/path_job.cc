@@ -137,6 +137,7 @@ absl::StatusOr<v1::Waypoint> PlanAndCommit(int64_t job_id, const CompiledJob& co
   RemoteEvaluator evaluator(context.pool, job_id, problem, context.stop);
   absl::StatusOr<path::PointResult> result = path::PlanPoint(search, &evaluator, context.stop);
   context.pool->Forget(problem.problem_id());
+  for (v1::JobEvent& e : MessageEvents(evaluator.TakeNotes())) pending.push_back(std::move(e));
   if (!result.ok()) return result.status();
 
   robot::Vector6 theta;

@@ -1,43 +1,75 @@
 // ga::BatchEvaluator over the coordinator's worker pool: one job's batches go to whichever
 // workers are connected, and come back by index.
+//
+// Workers are not trusted (issue 15). Besides the pool's checks on arrival (worker_pool.h),
+// Verify confirms results by replication, as BOINC does but exactly: an evaluation is a pure
+// function of the genome and the problem, bit-identical on every worker of one build (SPEC 7),
+// so two honest workers agree bit for bit, fitness and diagnostics. Each result to confirm is
+// evaluated again by a worker other than the one that produced it; if the two differ, by further
+// distinct workers until two agree (at most kMaxVoters in all, else the batch fails). The agreed
+// result is kept and every worker that gave another is quarantined; every other result of the
+// batch that a quarantined worker produced, and no vote confirmed, is evaluated again by the
+// others. With only the producer connected there is no one to ask: the result stays as it is,
+// unconfirmed, and a note says so once per job.
 #pragma once
 
 #include <functional>
+#include <string>
+#include <vector>
 
 #include "pumatune/v1/worker.pb.h"
 #include "server/ga/evaluator.h"
 #include "server/pool/worker_pool.h"
-#include "worker/problems/problem_registry.h"
 
 namespace pumatune::server {
+
+// Workers asked about one result, the producer included, before the batch fails.
+inline constexpr int kMaxVoters = 5;
+
+// What verification did over a job (for its events and the cost of verification).
+struct VerifyTally {
+  int64_t evaluations = 0;  // results of Evaluate batches
+  int64_t replicas = 0;     // results asked again of a second or later worker
+  int64_t unconfirmed = 0;  // results no other worker could be asked about
+  int64_t mismatches = 0;   // results on which workers disagreed
+};
 
 class RemoteEvaluator final : public ga::BatchEvaluator {
  public:
   // `pool` must outlive the evaluator; `cancelled` is polled while a batch waits.
   RemoteEvaluator(WorkerPool* pool, int64_t job_id, v1::ProblemSpec problem,
-                  std::function<bool()> cancelled)
-      : pool_(pool),
-        job_id_(job_id),
-        problem_(std::move(problem)),
-        cancelled_(std::move(cancelled)) {}
+                  std::function<bool()> cancelled);
 
   // Each result must have the problem's diagnostics and a fitness of at least kLeastFitness.
   absl::Status Evaluate(absl::Span<const double> genomes, int n_genes,
-                        absl::Span<ga::Evaluation> out) override {
-    if (check_.diagnostics < 0) {
-      absl::StatusOr<int> diagnostics = problems::DiagnosticsSize(problem_);
-      if (!diagnostics.ok()) return diagnostics.status();
-      check_ = {*diagnostics, problems::kLeastFitness};
-    }
-    return pool_->Evaluate(job_id_, problem_, genomes, n_genes, out, cancelled_, check_);
-  }
+                        absl::Span<ga::Evaluation> out) override;
+  absl::Status Verify(absl::Span<const int> which, absl::Span<ga::Evaluation> out) override;
+
+  // What happened since the last call that the job's events should say (mismatches,
+  // quarantines, the first unconfirmed result).
+  std::vector<std::string> TakeNotes();
+  const VerifyTally& tally() const { return tally_; }
 
  private:
+  absl::Span<const double> Genome(int i) const;
+  // Evaluates the batch's genomes `which` again, each barred from `barred[j]`; out[j] and
+  // producers[j] for which[j].
+  absl::Status Replicate(absl::Span<const int> which,
+                         const std::vector<std::set<std::string>>& barred,
+                         std::vector<ga::Evaluation>& out, std::vector<std::string>& producers);
+
   ResultCheck check_;  // Set on the first batch.
   WorkerPool* pool_;
   int64_t job_id_;
   v1::ProblemSpec problem_;
   std::function<bool()> cancelled_;
+  // The last batch: its genomes (row-major), who produced each result, which a vote confirmed.
+  std::vector<double> genomes_;
+  int n_genes_ = 0;
+  std::vector<std::string> producers_;
+  std::vector<bool> confirmed_;
+  VerifyTally tally_;
+  std::vector<std::string> notes_;
 };
 
 }  // namespace pumatune::server

@@ -86,6 +86,20 @@ absl::Status SearchOptionsFromProto(const v1::GaOptions& ga, int n_genes, ga::Op
                        absl::StrCat("unknown algorithm ", ga.algorithms(k)));
     }
   }
+  switch (ga.verify()) {
+    case v1::VERIFY_POLICY_UNSPECIFIED:
+    case v1::VERIFY_POLICY_ELITES:
+      o.verify = ga::VerifyPolicy::kElites;
+      break;
+    case v1::VERIFY_POLICY_NONE:
+      o.verify = ga::VerifyPolicy::kNone;
+      break;
+    case v1::VERIFY_POLICY_ALL:
+      o.verify = ga::VerifyPolicy::kAll;
+      break;
+    default:
+      return Invalid("ga.verify", absl::StrCat("unknown policy ", ga.verify()));
+  }
   const v1::CmaesOptions& c = ga.cmaes();
   if (c.lambda() == 1 || c.lambda() > static_cast<uint32_t>(kMaxPopulation)) {
     return Invalid("ga.cmaes.lambda",

@@ -48,7 +48,9 @@ void WorkerPool::Connect(const std::string& worker_id, int threads, WorkerLink* 
   Worker& worker = workers_[worker_id];
   worker.name = name.empty() ? worker_id : name;
   worker.threads = std::max(1, threads);
-  worker.capacity = worker.threads * options_.tasks_per_thread;
+  worker.window = options_.tasks_per_thread;
+  worker.earned = int64_t{options_.tasks_per_thread} * std::min(worker.threads, kUnprovenThreads);
+  UpdateCapacity(worker);
   worker.link = link;
   DispatchLocked();
 }
@@ -74,7 +76,7 @@ void WorkerPool::OnResults(const std::string& worker_id, const v1::Results& resu
     const auto key = std::make_pair(result.task_id(), result.attempt());
     auto sent = worker.outstanding.find(key);
     if (sent == worker.outstanding.end()) continue;  // never sent here, or answered already
-    const int64_t job_id = sent->second;
+    const int64_t job_id = sent->second.job_id;
     worker.outstanding.erase(sent);
     if (worker.quarantined) continue;  // its tasks went to other workers
     UpdateWindow(worker, result.wall_time_s());
@@ -111,27 +113,43 @@ void WorkerPool::OnResults(const std::string& worker_id, const v1::Results& resu
       const std::string note = absl::StrCat("worker ", worker_id, " quarantined for ",
                                             absl::FormatDuration(options_.quarantine), ": task ",
                                             result.task_id(), ": ", why);
-      quarantined_[worker.name] = {now + options_.quarantine, why};
-      worker.quarantined = true;
       FailLocked(result.task_id(), AttemptOutcome::kRejected, now, note);
-      // Its other tasks go to other workers now; its stream ends.
-      const std::set<uint64_t> in_flight = std::move(worker.in_flight);
-      worker.in_flight.clear();
-      for (uint64_t id : in_flight) RequeueLocked(id, AttemptOutcome::kDisconnected, now);
-      worker.link->Close();
+      QuarantineLocked(worker, why, now);
       continue;
     }
     RecordLocked(result.task_id(), task, AttemptOutcome::kOk, now);
+    ++worker.earned;
+    UpdateCapacity(worker);
     ga::Evaluation& out = task.batch->out[task.index];
     out.fitness = result.fitness();
     out.diagnostics.assign(result.diagnostics().begin(), result.diagnostics().end());
+    if (task.batch->producers != nullptr) (*task.batch->producers)[task.index] = worker_id;
     FinishLocked(t);
   }
   DispatchLocked();
 }
 
+void WorkerPool::Quarantine(const std::string& worker_id, const std::string& reason) {
+  absl::MutexLock lock(&mu_);
+  auto w = workers_.find(worker_id);
+  if (w == workers_.end() || w->second.quarantined) return;
+  QuarantineLocked(w->second, reason, absl::Now());
+  DispatchLocked();
+}
+
+void WorkerPool::QuarantineLocked(Worker& worker, const std::string& reason, absl::Time now) {
+  quarantined_[worker.name] = {now + options_.quarantine, reason};
+  worker.quarantined = true;
+  // Its other tasks go to other workers now; its stream ends.
+  const std::set<uint64_t> in_flight = std::move(worker.in_flight);
+  worker.in_flight.clear();
+  for (uint64_t id : in_flight) RequeueLocked(id, AttemptOutcome::kDisconnected, now);
+  worker.link->Close();
+}
+
 void WorkerPool::FinishLocked(std::map<uint64_t, TaskState>::iterator task) {
   --task->second.batch->remaining;
+  barred_tasks_.erase(task->first);
   tasks_.erase(task);
 }
 
@@ -156,9 +174,21 @@ void WorkerPool::UpdateWindow(Worker& worker, double evaluation_s) const {
           : worker.mean_evaluation_s + (evaluation_s - worker.mean_evaluation_s) / 8;
   const double wanted =
       absl::ToDoubleSeconds(options_.queue_time) / std::max(worker.mean_evaluation_s, 1e-9);
-  const int window = static_cast<int>(
+  worker.window = static_cast<int>(
       std::clamp(wanted, double(options_.tasks_per_thread), double(options_.max_tasks_per_thread)));
-  worker.capacity = worker.threads * window;
+  UpdateCapacity(worker);
+}
+
+bool WorkerPool::Worker::Owes(absl::Time sent_by) const {
+  for (const auto& [key, sent] : outstanding) {
+    if (sent.at <= sent_by) return true;
+  }
+  return false;
+}
+
+void WorkerPool::UpdateCapacity(Worker& worker) {
+  worker.capacity =
+      static_cast<int>(std::min<int64_t>(int64_t{worker.threads} * worker.window, worker.earned));
 }
 
 void WorkerPool::CheckDeadlines(absl::Time now) {
@@ -167,9 +197,22 @@ void WorkerPool::CheckDeadlines(absl::Time now) {
   for (const auto& [task_id, task] : tasks_) {
     if (!task.worker_id.empty() && task.deadline <= now) expired.push_back(task_id);
   }
+  std::set<std::string> late_workers;
   for (uint64_t task_id : expired) {
-    workers_[tasks_[task_id].worker_id].in_flight.erase(task_id);
+    const std::string worker_id = tasks_[task_id].worker_id;
+    workers_[worker_id].in_flight.erase(task_id);
+    late_workers.insert(worker_id);
     RequeueLocked(task_id, AttemptOutcome::kDeadline, now);
+  }
+  for (const std::string& worker_id : late_workers) {
+    Worker& worker = workers_[worker_id];
+    worker.earned = std::max<int64_t>(options_.tasks_per_thread, worker.earned / 2);
+    UpdateCapacity(worker);
+  }
+  for (auto& [worker_id, worker] : workers_) {
+    if (!worker.quarantined && worker.Owes(now - kMaxMissedDeadlines * options_.task_deadline)) {
+      worker.link->Close();  // Disconnect follows, from its stream's thread
+    }
   }
   if (!expired.empty()) DispatchLocked();
 }
@@ -193,6 +236,7 @@ void WorkerPool::RequeueLocked(uint64_t task_id, AttemptOutcome outcome, absl::T
 uint64_t WorkerPool::NextTaskLocked(const std::string& worker_id) {
   // A worker may take a task it failed only when every connected worker has failed it.
   const auto may_take = [&](const TaskState& task) {
+    if (task.barred.contains(worker_id)) return false;
     if (!task.failed_on.contains(worker_id)) return true;
     for (const auto& [id, worker] : workers_) {
       if (!worker.quarantined && !task.failed_on.contains(id)) return false;
@@ -242,8 +286,7 @@ void WorkerPool::DispatchLocked() {
       task.started = now;
       task.deadline = now + options_.task_deadline;
       worker.in_flight.insert(task_id);
-      worker.outstanding[{task_id, task.attempt}] = task.job_id;
-      job_workers_[task.job_id].insert(worker_id);
+      worker.outstanding[{task_id, task.attempt}] = {task.job_id, now};
 
       v1::Task* t = batch->add_tasks();
       t->set_task_id(task_id);
@@ -253,6 +296,33 @@ void WorkerPool::DispatchLocked() {
       t->set_deadline_s(absl::ToDoubleSeconds(options_.task_deadline));
     }
     if (batch->tasks_size() > 0) worker.link->Send(message);
+  }
+  DropUnplaceableLocked(now);
+}
+
+void WorkerPool::DropUnplaceableLocked(absl::Time now) {
+  if (barred_tasks_.empty()) return;
+  std::set<std::string> available;  // not quarantined, owing no answer past its deadline
+  for (const auto& [id, worker] : workers_) {
+    if (!worker.quarantined && !worker.Owes(now - options_.task_deadline)) available.insert(id);
+  }
+  if (available.empty()) return;  // the task waits for a worker, as every task does
+  std::vector<uint64_t> dropped;
+  for (uint64_t task_id : barred_tasks_) {
+    const TaskState& task = tasks_[task_id];
+    if (!task.worker_id.empty()) continue;  // in flight
+    bool placeable = false;
+    for (auto w = available.begin(); !placeable && w != available.end(); ++w) {
+      placeable = !task.barred.contains(*w) && !task.failed_on.contains(*w);
+    }
+    if (!placeable) dropped.push_back(task_id);
+  }
+  for (uint64_t task_id : dropped) {
+    auto t = tasks_.find(task_id);
+    std::deque<uint64_t>& queue = queued_[t->second.job_id];
+    queue.erase(std::find(queue.begin(), queue.end(), task_id));
+    if (queue.empty()) queued_.erase(t->second.job_id);
+    FinishLocked(t);
   }
 }
 
@@ -269,12 +339,14 @@ void WorkerPool::Forget(const std::string& problem_id) {
 absl::Status WorkerPool::Evaluate(int64_t job_id, const v1::ProblemSpec& problem,
                                   absl::Span<const double> genomes, int n_genes,
                                   absl::Span<ga::Evaluation> out,
-                                  const std::function<bool()>& cancelled,
-                                  const ResultCheck& check) {
+                                  const std::function<bool()>& cancelled, const ResultCheck& check,
+                                  const Placement& placement) {
   Batch batch;
   batch.out = out;
   batch.check = check;
   batch.remaining = static_cast<int>(out.size());
+  batch.producers = placement.producers;
+  if (batch.producers != nullptr) batch.producers->assign(out.size(), "");
   {
     absl::MutexLock lock(&mu_);
     problems_[problem.problem_id()] = problem;
@@ -286,6 +358,10 @@ absl::Status WorkerPool::Evaluate(int64_t job_id, const v1::ProblemSpec& problem
       task.genome.assign(genomes.begin() + i * n_genes, genomes.begin() + (i + 1) * n_genes);
       task.batch = &batch;
       task.index = static_cast<int>(i);
+      if (!placement.barred.empty() && !placement.barred[i].empty()) {
+        task.barred = placement.barred[i];
+        barred_tasks_.insert(task_id);
+      }
       queued_[job_id].push_back(task_id);
       batch.task_ids.push_back(task_id);
     }
@@ -315,6 +391,7 @@ absl::Status WorkerPool::Evaluate(int64_t job_id, const v1::ProblemSpec& problem
       q->second.erase(std::remove(q->second.begin(), q->second.end(), task_id), q->second.end());
       if (q->second.empty()) queued_.erase(q);
     }
+    barred_tasks_.erase(task_id);
     tasks_.erase(t);
   }
   return status;
@@ -329,17 +406,6 @@ std::vector<Attempt> WorkerPool::TakeAttempts(int64_t job_id) {
     attempts_.erase(it);
   }
   return taken;
-}
-
-int WorkerPool::ConnectedWorkers() const {
-  absl::MutexLock lock(&mu_);
-  return static_cast<int>(workers_.size());
-}
-
-std::set<std::string> WorkerPool::WorkersOfJob(int64_t job_id) const {
-  absl::MutexLock lock(&mu_);
-  auto it = job_workers_.find(job_id);
-  return it == job_workers_.end() ? std::set<std::string>{} : it->second;
 }
 
 }  // namespace pumatune::server

@@ -39,10 +39,15 @@
 
 namespace pumatune::server {
 
-// How many tasks a worker holds: threads × a window per thread that grows as evaluations get
-// cheaper, so that a worker is never idle for a round trip: window = clamp(queue_time /
-// mean evaluation time, tasks_per_thread, max_tasks_per_thread), the mean over the worker's
-// recent results (exponentially weighted, weight 1/8).
+// How many tasks a worker holds: the least of what it can use, threads × a window per thread that
+// grows as evaluations get cheaper (window = clamp(queue_time / mean evaluation time,
+// tasks_per_thread, max_tasks_per_thread), the mean over the worker's recent results,
+// exponentially weighted, weight 1/8), and what it has earned, since a claim costs a liar
+// nothing: tasks_per_thread per thread for at most kUnprovenThreads threads at first, one more
+// per result it delivers (doubling per round trip,
+// as TCP's slow start), halved when it misses a deadline. A worker that has left a task
+// unanswered for kMaxMissedDeadlines deadlines is disconnected; while it owes an answer past a
+// deadline, no barred task (a verification replica) waits for it.
 struct WorkerPoolOptions {
   absl::Duration task_deadline = absl::Seconds(30);  // from dispatch to result
   int tasks_per_thread = 2;                          // the window at first, and its minimum
@@ -60,8 +65,24 @@ struct ResultCheck {
 // The fitness of a genome that two distinct workers fail to evaluate with the same error: worse
 // than any a problem gives, so that the GA ranks it last.
 inline constexpr double kErrorFitness = 1e30;
+// Threads a worker's claim counts for until its results have earned it more.
+inline constexpr int kUnprovenThreads = 4;
+// Deadlines a worker may leave a task unanswered for before it is disconnected.
+inline constexpr int kMaxMissedDeadlines = 3;
 // Errors and rejections a task may have before it fails its batch.
 inline constexpr int kMaxFailures = 5;
+
+// Where a batch's genomes may go, and who answered them (the replicas of result verification,
+// server/jobs/result_vote.h).
+struct Placement {
+  // Per genome, or empty for none: the workers (ids) that must not evaluate it. Such a genome
+  // never goes back to a worker that failed it either; once every connected worker is barred or
+  // has failed it, it is not evaluated: its out entry is left as it was.
+  std::vector<std::set<std::string>> barred;
+  // If set, resized to the batch: per genome the id of the worker whose result was used, or ""
+  // for a barred genome that no connected worker could take.
+  std::vector<std::string>* producers = nullptr;
+};
 
 class WorkerPool {
  public:
@@ -76,17 +97,21 @@ class WorkerPool {
   // Its stream closed: its tasks in flight go back in the queue.
   void Disconnect(const std::string& worker_id);
   void OnResults(const std::string& worker_id, const v1::Results& results);
+  // The worker lied (a result that other workers contradict): its stream is closed, its tasks go
+  // to other workers and Admit refuses its name for `quarantine`. `reason` says why.
+  void Quarantine(const std::string& worker_id, const std::string& reason);
   // Re-dispatches every task whose deadline has passed by `now`.
   void CheckDeadlines(absl::Time now);
 
   // Evaluates `genomes` (n × n_genes, row-major, problem units) of `problem` for `job_id` and
   // writes out[i] for genome i, each result passing `check`. Blocks until every genome has its
   // result, a task fails kMaxFailures times (INVALID_ARGUMENT with its last error), or
-  // `cancelled()` turns true (CANCELLED); it checks `cancelled` at least every 100 ms.
+  // `cancelled()` turns true (CANCELLED); it checks `cancelled` at least every 100 ms. A genome
+  // goes only to workers that `placement` does not bar.
   absl::Status Evaluate(int64_t job_id, const v1::ProblemSpec& problem,
                         absl::Span<const double> genomes, int n_genes,
                         absl::Span<ga::Evaluation> out, const std::function<bool()>& cancelled,
-                        const ResultCheck& check = {});
+                        const ResultCheck& check = {}, const Placement& placement = {});
 
   // `problem_id` will be named by no more tasks: the pool drops its spec, and tells the workers
   // that have it so that they can drop theirs (a path job has one problem per point).
@@ -94,10 +119,6 @@ class WorkerPool {
 
   // The attempts recorded for `job_id` since the last call, in order.
   std::vector<Attempt> TakeAttempts(int64_t job_id);
-
-  int ConnectedWorkers() const;
-  // The ids of the workers that have been given tasks of `job_id` (for the job's records).
-  std::set<std::string> WorkersOfJob(int64_t job_id) const;
 
  private:
   struct Batch;
@@ -112,6 +133,7 @@ class WorkerPool {
     absl::Time started;
     absl::Time deadline;
     std::set<std::string> failed_on;  // workers whose attempt failed: error, rejected, lost
+    std::set<std::string> barred;     // workers that must never take it (Placement)
     std::string error;                // the first error, from error_worker
     std::string error_worker;
     int failures = 0;  // errors and rejections
@@ -122,22 +144,32 @@ class WorkerPool {
     int remaining = 0;
     std::string error;
     std::vector<uint64_t> task_ids;
+    std::vector<std::string>* producers = nullptr;
   };
   struct Worker {
     std::string name;
     bool quarantined = false;  // closed; its results are ignored until it disconnects
     int threads = 1;
     int capacity = 1;
+    int64_t earned = 1;            // the most tasks its delivered results justify
+    int window = 1;                // per thread
     double mean_evaluation_s = 0;  // 0 until the first result
     WorkerLink* link = nullptr;
     std::set<uint64_t> in_flight;  // task ids whose current attempt is here
-    // (task id, attempt) → job id of every task sent and not answered, superseded ones included:
-    // a worker that stopped answering keeps its slots full and is given nothing more.
-    std::map<std::pair<uint64_t, uint32_t>, int64_t> outstanding;
+    // (task id, attempt) → job id and dispatch time of every task sent and not answered,
+    // superseded ones included: a worker that stopped answering keeps its slots full and is given
+    // nothing more.
+    struct Sent {
+      int64_t job_id;
+      absl::Time at;
+    };
+    std::map<std::pair<uint64_t, uint32_t>, Sent> outstanding;
+    // Whether it has let a task sent at or before `sent_by` go unanswered.
+    bool Owes(absl::Time sent_by) const;
     std::set<std::string> problems;  // ids of the ProblemSpecs sent on this stream
   };
 
-  struct Quarantine {
+  struct Refusal {
     absl::Time until;
     std::string reason;
   };
@@ -146,6 +178,8 @@ class WorkerPool {
   // The next queued task `worker_id` may take, round-robin across jobs; 0 for none.
   uint64_t NextTaskLocked(const std::string& worker_id) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   void UpdateWindow(Worker& worker, double evaluation_s) const;
+  // capacity = min(threads × window, earned).
+  static void UpdateCapacity(Worker& worker);
   void RequeueLocked(uint64_t task_id, AttemptOutcome outcome, absl::Time now,
                      const std::string& note = "") ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   void RecordLocked(uint64_t task_id, const TaskState& task, AttemptOutcome outcome,
@@ -155,6 +189,12 @@ class WorkerPool {
   // failed kMaxFailures times.
   void FailLocked(uint64_t task_id, AttemptOutcome outcome, absl::Time now, const std::string& note)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  // Closes the worker's stream and sends its tasks elsewhere; its name is refused until `now` +
+  // quarantine.
+  void QuarantineLocked(Worker& worker, const std::string& reason, absl::Time now)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  // Finishes, unevaluated, the queued barred tasks that no connected worker may take.
+  void DropUnplaceableLocked(absl::Time now) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   // The task is done: its result is in its batch.
   void FinishLocked(std::map<uint64_t, TaskState>::iterator task)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
@@ -164,13 +204,13 @@ class WorkerPool {
   uint64_t next_task_id_ ABSL_GUARDED_BY(mu_) = 1;
   std::map<std::string, Worker> workers_ ABSL_GUARDED_BY(mu_);
   std::map<uint64_t, TaskState> tasks_ ABSL_GUARDED_BY(mu_);
+  std::set<uint64_t> barred_tasks_ ABSL_GUARDED_BY(mu_);  // live tasks with a Placement bar
   // Queued task ids per job; dispatch takes one from each job in turn, starting after last_job_.
   std::map<int64_t, std::deque<uint64_t>> queued_ ABSL_GUARDED_BY(mu_);
   int64_t last_job_ ABSL_GUARDED_BY(mu_) = 0;
   std::map<std::string, v1::ProblemSpec> problems_ ABSL_GUARDED_BY(mu_);
   std::map<int64_t, std::vector<Attempt>> attempts_ ABSL_GUARDED_BY(mu_);
-  std::map<int64_t, std::set<std::string>> job_workers_ ABSL_GUARDED_BY(mu_);
-  std::map<std::string, Quarantine> quarantined_ ABSL_GUARDED_BY(mu_);  // by worker name
+  std::map<std::string, Refusal> quarantined_ ABSL_GUARDED_BY(mu_);  // by worker name
 };
 
 }  // namespace pumatune::server

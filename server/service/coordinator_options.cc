@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <fstream>
 #include <vector>
 
 #include "absl/flags/flag.h"
@@ -22,6 +23,10 @@ ABSL_FLAG(std::string, tls_key, "", "PEM private key for TLS; env PUMATUNE_TLS_K
 ABSL_FLAG(absl::Duration, task_deadline, absl::Seconds(30),
           "time a worker has for a task before it goes to another; env PUMATUNE_TASK_DEADLINE");
 ABSL_FLAG(int, max_running_jobs, 4, "jobs run at once; env PUMATUNE_MAX_RUNNING_JOBS");
+ABSL_FLAG(int, max_worker_streams, 1024,
+          "worker streams served at once; env PUMATUNE_MAX_WORKER_STREAMS");
+ABSL_FLAG(std::string, token_file, "",
+          "file whose first line is the shared token, kept out of ps; env PUMATUNE_TOKEN_FILE");
 
 namespace pumatune::server {
 namespace {
@@ -47,7 +52,7 @@ absl::StatusOr<CoordinatorOptions> ParseCoordinatorOptions(int argc, char** argv
   absl::SetProgramUsageMessage(
       "pumatune-coordinator: runs MRAC tuning jobs on connected workers and records them in "
       "SQLite.\nUsage: pumatune-coordinator [--listen HOST:PORT] [--worker-listen HOST:PORT] "
-      "[--db PATH] [--token TOKEN] [--tls-cert FILE --tls-key FILE]");
+      "[--db PATH] [--token TOKEN | --token-file FILE] [--tls-cert FILE --tls-key FILE]");
   for (absl::Status s :
        {FromEnvironment(FLAGS_listen, "PUMATUNE_LISTEN", "listen"),
         FromEnvironment(FLAGS_worker_listen, "PUMATUNE_WORKER_LISTEN", "worker-listen"),
@@ -56,7 +61,10 @@ absl::StatusOr<CoordinatorOptions> ParseCoordinatorOptions(int argc, char** argv
         FromEnvironment(FLAGS_tls_cert, "PUMATUNE_TLS_CERT", "tls-cert"),
         FromEnvironment(FLAGS_tls_key, "PUMATUNE_TLS_KEY", "tls-key"),
         FromEnvironment(FLAGS_task_deadline, "PUMATUNE_TASK_DEADLINE", "task-deadline"),
-        FromEnvironment(FLAGS_max_running_jobs, "PUMATUNE_MAX_RUNNING_JOBS", "max-running-jobs")}) {
+        FromEnvironment(FLAGS_max_running_jobs, "PUMATUNE_MAX_RUNNING_JOBS", "max-running-jobs"),
+        FromEnvironment(FLAGS_max_worker_streams, "PUMATUNE_MAX_WORKER_STREAMS",
+                        "max-worker-streams"),
+        FromEnvironment(FLAGS_token_file, "PUMATUNE_TOKEN_FILE", "token-file")}) {
     if (!s.ok()) return s;
   }
   // Abseil flag names are identifiers; the documented spellings use dashes (--worker-listen).
@@ -79,6 +87,17 @@ absl::StatusOr<CoordinatorOptions> ParseCoordinatorOptions(int argc, char** argv
   o.tls_key = absl::GetFlag(FLAGS_tls_key);
   o.task_deadline = absl::GetFlag(FLAGS_task_deadline);
   o.max_running_jobs = absl::GetFlag(FLAGS_max_running_jobs);
+  o.max_worker_streams = absl::GetFlag(FLAGS_max_worker_streams);
+  if (const std::string file = absl::GetFlag(FLAGS_token_file); !file.empty()) {
+    if (!o.token.empty()) {
+      return absl::InvalidArgumentError("--token and --token-file: give one or neither");
+    }
+    std::ifstream in(file);
+    if (!in || !std::getline(in, o.token) || o.token.empty()) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("--token-file: cannot read a token from the first line of '", file, "'"));
+    }
+  }
   if (o.listen.empty()) return absl::InvalidArgumentError("--listen: must not be empty");
   if (o.worker_listen.empty()) {
     return absl::InvalidArgumentError("--worker-listen: must not be empty");
@@ -89,6 +108,10 @@ absl::StatusOr<CoordinatorOptions> ParseCoordinatorOptions(int argc, char** argv
   }
   if (o.task_deadline <= absl::ZeroDuration() || o.task_deadline > absl::Hours(24)) {
     return absl::InvalidArgumentError("--task-deadline: must be in (0, 24h]");
+  }
+  if (o.max_worker_streams < 1 || o.max_worker_streams > 65536) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--max-worker-streams: must be in [1, 65536], got ", o.max_worker_streams));
   }
   if (o.max_running_jobs < 1 || o.max_running_jobs > 256) {
     return absl::InvalidArgumentError(

@@ -17,6 +17,7 @@
 #include "server/pool/worker_pool.h"
 #include "server/service/coordinator_service.h"
 #include "server/service/worker_pool_service.h"
+#include "server/store/db_lock.h"
 #include "server/store/job_store.h"
 
 namespace pumatune::server {
@@ -69,6 +70,12 @@ void SetServing(grpc::Server* server, bool serving) {
 }  // namespace
 
 absl::Status RunCoordinator(const CoordinatorOptions& options) {
+  // Taken before the store opens (and migrates) the file, released after it closes.
+  absl::StatusOr<store::DbLock> lock = store::DbLock::Acquire(options.db);
+  if (!lock.ok()) {
+    return absl::Status(lock.status().code(),
+                        absl::StrCat("--db '", options.db, "': ", lock.status().message()));
+  }
   absl::StatusOr<std::unique_ptr<store::JobStore>> store = store::JobStore::Open(options.db);
   if (!store.ok()) {
     return absl::Status(store.status().code(),
@@ -80,7 +87,8 @@ absl::Status RunCoordinator(const CoordinatorOptions& options) {
   WorkerPool pool({.task_deadline = options.task_deadline, .tasks_per_thread = 2});
   JobManager jobs(store->get(), &pool, {.max_running_jobs = options.max_running_jobs});
   CoordinatorService coordinator_service(&jobs, TokenCheck(options.token));
-  WorkerPoolService worker_service(&pool, store->get(), TokenCheck(options.token), kHeartbeat);
+  WorkerPoolService worker_service(&pool, store->get(), TokenCheck(options.token), kHeartbeat,
+                                   {.max_streams = options.max_worker_streams});
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
@@ -108,6 +116,7 @@ absl::Status RunCoordinator(const CoordinatorOptions& options) {
     while (!stopping.load()) {
       absl::SleepFor(kDeadlineCheck);
       pool.CheckDeadlines(absl::Now());
+      worker_service.CloseSilentStreams(absl::Now());
     }
   });
   SetServing(clients.get(), true);
@@ -120,8 +129,12 @@ absl::Status RunCoordinator(const CoordinatorOptions& options) {
   sigemptyset(&signals);
   sigaddset(&signals, SIGTERM);
   sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGHUP);
   int signal = 0;
-  sigwait(&signals, &signal);
+  // SIGHUP (a closed terminal, a reload by habit) does not stop the jobs: it is logged.
+  while (sigwait(&signals, &signal) == 0 && signal == SIGHUP) {
+    std::fprintf(stderr, "pumatune-coordinator: SIGHUP ignored, still serving (SIGTERM stops)\n");
+  }
   std::fprintf(stderr, "pumatune-coordinator: signal %d, shutting down\n", signal);
 
   SetServing(clients.get(), false);

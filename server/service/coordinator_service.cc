@@ -2,6 +2,8 @@
 
 #include "absl/strings/str_cat.h"
 #include "pumatune/v1/job_states.h"
+#include "server/jobs/job_spec.h"
+#include "server/jobs/printable_text.h"
 #include "server/service/status.h"
 
 namespace pumatune::server {
@@ -105,6 +107,9 @@ grpc::Status CoordinatorService::WatchJob(grpc::ServerContext* context,
 grpc::Status CoordinatorService::CancelJob(grpc::ServerContext* context,
                                            const v1::CancelJobRequest* request, v1::Job* response) {
   if (grpc::Status s = token_.Check(*context); !s.ok()) return s;
+  if (const std::string why = WhyNotPrintable(request->reason(), kMaxReasonLength); !why.empty()) {
+    return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "reason: " + why);
+  }
   absl::StatusOr<v1::Job> job = jobs_->Cancel(request->job_id(), request->reason());
   if (!job.ok()) return ToGrpc(job.status());
   *response = *std::move(job);

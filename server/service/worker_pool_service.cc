@@ -4,6 +4,7 @@
 #include <deque>
 #include <thread>
 
+#include "absl/cleanup/cleanup.h"
 #include "absl/strings/str_cat.h"
 #include "absl/synchronization/mutex.h"
 #include "absl/time/clock.h"
@@ -67,12 +68,38 @@ class StreamLink final : public WorkerLink {
 
 }  // namespace
 
+void WorkerPoolService::CloseSilentStreams(absl::Time now) {
+  absl::MutexLock lock(&mu_);
+  for (const auto& [context, opened] : awaiting_hello_) {
+    if (opened + limits_.hello_timeout <= now) context->TryCancel();
+  }
+}
+
 grpc::Status WorkerPoolService::Connect(
     grpc::ServerContext* context,
     grpc::ServerReaderWriter<v1::CoordinatorMessage, v1::WorkerMessage>* stream) {
   if (grpc::Status s = token_.Check(*context); !s.ok()) return s;
+  {
+    absl::MutexLock lock(&mu_);
+    if (open_streams_ >= limits_.max_streams) {
+      return grpc::Status(
+          grpc::StatusCode::RESOURCE_EXHAUSTED,
+          absl::StrCat("the coordinator serves at most ", limits_.max_streams, " worker streams"));
+    }
+    ++open_streams_;
+    awaiting_hello_[context] = absl::Now();
+  }
+  absl::Cleanup closed = [this, context] {
+    absl::MutexLock lock(&mu_);
+    --open_streams_;
+    awaiting_hello_.erase(context);
+  };
   v1::WorkerMessage message;
-  if (!stream->Read(&message)) return grpc::Status::OK;
+  if (!stream->Read(&message)) return grpc::Status::OK;  // closed, or silent for hello_timeout
+  {
+    absl::MutexLock lock(&mu_);
+    awaiting_hello_.erase(context);
+  }
   if (!message.has_hello()) {
     return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
                         "hello: the first message on a stream must be Hello");
@@ -91,6 +118,17 @@ grpc::Status WorkerPoolService::Connect(
   if (absl::Status admitted = pool_->Admit(name, absl::Now()); !admitted.ok()) {
     return grpc::Status(grpc::StatusCode::PERMISSION_DENIED, std::string(admitted.message()));
   }
+  {
+    absl::MutexLock lock(&mu_);
+    if (!connected_names_.insert(name).second) {
+      return grpc::Status(grpc::StatusCode::ALREADY_EXISTS,
+                          absl::StrCat("a worker named '", name, "' is connected already"));
+    }
+  }
+  absl::Cleanup unnamed = [this, &name] {
+    absl::MutexLock lock(&mu_);
+    connected_names_.erase(name);
+  };
   StreamLink link(context, stream);
   const std::string worker_id = absl::StrCat("w", next_worker_.fetch_add(1), "-", name);
   if (store_ != nullptr) {

@@ -5,6 +5,7 @@ add_library(pumatune_store
   sqlite/database.cc
   sqlite/statement.cc
   sqlite/transaction.cc
+  db_lock.cc
   doubles_blob.cc
   schema.cc
   job_store.cc

@@ -243,6 +243,14 @@ absl::StatusOr<std::unique_ptr<JobStore>> JobStore::Open(const std::string& path
       !status.ok()) {
     return status;
   }
+  // A file with damaged pages is refused before anything reads or writes it.
+  absl::StatusOr<std::string> check = db->QueryText("PRAGMA quick_check");
+  if (!check.ok() || *check != "ok") {
+    return absl::DataLossError(
+        absl::StrCat(path, " is corrupted (PRAGMA quick_check: ",
+                     check.ok() ? *check : std::string(check.status().message()),
+                     "); move it aside and restore a copy, or start a new file"));
+  }
   if (absl::Status status = Migrate(*db); !status.ok()) return status;
   absl::StatusOr<std::unique_ptr<Statements>> statements = Statements::Prepare(*db);
   if (!statements.ok()) return statements.status();
@@ -342,7 +350,7 @@ absl::Status JobStore::CommitGeneration(const v1::GenerationRecord& record,
   absl::MutexLock lock(&mu_);
   absl::StatusOr<sqlite::Transaction> transaction = sqlite::Transaction::Begin(db_);
   if (!transaction.ok()) return transaction.status();
-  if (absl::StatusOr<v1::JobState> state = StateOf(job_id); !state.ok()) return state.status();
+  if (absl::Status s = CheckRunning(job_id); !s.ok()) return s;
 
   {
     Statement& select = (*statements_)[kSelectJob];
@@ -634,6 +642,14 @@ absl::StatusOr<std::vector<v1::Job>> JobStore::ReadJobs(Statement& rows, int lim
     jobs.push_back(*std::move(job));
   }
   return jobs;
+}
+
+absl::Status JobStore::CheckRunning(int64_t job_id) {
+  absl::StatusOr<v1::JobState> state = StateOf(job_id);
+  if (!state.ok()) return state.status();
+  if (*state == v1::JOB_STATE_RUNNING) return absl::OkStatus();
+  return absl::FailedPreconditionError(absl::StrCat(
+      "job ", job_id, " is ", v1::JobState_Name(*state), ", not RUNNING: nothing is committed"));
 }
 
 absl::StatusOr<v1::JobState> JobStore::StateOf(int64_t job_id) {

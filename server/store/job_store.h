@@ -80,7 +80,8 @@ struct StoreSettings {
 // nothing.
 class JobStore {
  public:
-  // Opens or creates `path` and applies the migrations it lacks (schema.h).
+  // Opens or creates `path` and applies the migrations it lacks (schema.h). DATA_LOSS for a file
+  // that fails PRAGMA quick_check.
   static absl::StatusOr<std::unique_ptr<JobStore>> Open(const std::string& path);
 
   JobStore(const JobStore&) = delete;
@@ -103,7 +104,8 @@ class JobStore {
   // message and state; the store numbers and stamps them). The generation must be the job's next:
   // 0, then the last committed + 1. ALREADY_EXISTS, changing nothing, for one committed before.
   // The evaluation attempts that led to it go into the same transaction. `events` come back
-  // numbered (seq) and stamped (time) as stored.
+  // numbered (seq) and stamped (time) as stored. FAILED_PRECONDITION, changing nothing, unless
+  // the job is RUNNING.
   absl::Status CommitGeneration(const v1::GenerationRecord& record,
                                 absl::Span<const v1::Individual> individuals,
                                 absl::Span<v1::JobEvent> events,
@@ -147,7 +149,7 @@ class JobStore {
   // In one transaction: `waypoint` (its index must be the job's next: 0 for the start
   // configuration, then the last committed + 1; ALREADY_EXISTS, changing nothing, for one
   // committed before), the generations of its GA, `events` (numbered and stamped as stored) and
-  // the evaluation attempts that served it.
+  // the evaluation attempts that served it. FAILED_PRECONDITION unless the job is RUNNING.
   absl::Status CommitWaypoint(int64_t job_id, const v1::Waypoint& waypoint,
                               absl::Span<const v1::PathPointGeneration> history,
                               absl::Span<v1::JobEvent> events,
@@ -174,6 +176,9 @@ class JobStore {
   absl::StatusOr<std::vector<v1::Job>> ReadJobs(sqlite::Statement& rows, int limit)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   absl::StatusOr<v1::JobState> StateOf(int64_t job_id) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  // FAILED_PRECONDITION unless the job is RUNNING: a commit into a job that another coordinator
+  // or a cancellation ended changes nothing.
+  absl::Status CheckRunning(int64_t job_id) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   absl::Status AppendEvent(int64_t job_id, int64_t time_ms, v1::JobEvent& event)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   // As AppendEvent for each, all stamped `time_ms`.

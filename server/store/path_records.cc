@@ -95,7 +95,7 @@ absl::Status JobStore::CommitWaypoint(int64_t job_id, const v1::Waypoint& waypoi
   absl::MutexLock lock(&mu_);
   absl::StatusOr<sqlite::Transaction> transaction = sqlite::Transaction::Begin(db_);
   if (!transaction.ok()) return transaction.status();
-  if (absl::StatusOr<v1::JobState> state = StateOf(job_id); !state.ok()) return state.status();
+  if (absl::Status s = CheckRunning(job_id); !s.ok()) return s;
   {
     Statement& last = (*path_statements_)[kLastWaypoint];
     Statement::Scope scope(last);

@@ -393,7 +393,9 @@ TEST_F(JobCommands, SubmitAndWatchToTheEnd) {
   const bool queued = lines[1] == "job 1 QUEUED  [------------------------------]  -/2  ETA -";
   EXPECT_TRUE(queued || lines[1] == "job 1 RUNNING  [------------------------------]  -/2  ETA -")
       << lines[1];
-  if (queued) EXPECT_NE(c.out.find("\njob 1 RUNNING: started\n"), std::string::npos) << c.out;
+  if (queued) {
+    EXPECT_NE(c.out.find("\njob 1 RUNNING: started\n"), std::string::npos) << c.out;
+  }
   EXPECT_NE(c.out.find("[##############################]  2/2  ETA 0:00"), std::string::npos)
       << c.out;
   ASSERT_OK_AND_ASSIGN(const v1::Job end, Client().GetJob(1));

@@ -31,6 +31,16 @@ v1::WeightedScenario& Scenario(v1::JobSpec& s) { return *s.mutable_mrac()->mutab
 std::vector<BadSpec> BadSpecs() {
   return {
       {"spec.name", [](v1::JobSpec& s) { s.set_name(std::string(201, 'n')); }},
+      {"spec.name", [](v1::JobSpec& s) { s.set_name("clear\x1b[2J"); }},
+      {"spec.name", [](v1::JobSpec& s) { s.set_name("job 7 SUCCEEDED\njob 8"); }},
+      {"spec.name", [](v1::JobSpec& s) { s.set_name(std::string("nul\0", 4)); }},
+      {"spec",  // 2.2 MB encoded, over the 2 MiB limit
+       [](v1::JobSpec& s) {
+         for (int k = 0; k < 11; ++k)
+           s.mutable_mrac()->add_bounds()->set_name(std::string(200000, 'g'));
+       }},
+      {"spec.ga.verify",
+       [](v1::JobSpec& s) { s.mutable_ga()->set_verify(static_cast<v1::VerifyPolicy>(9)); }},
       {"spec.mrac.scenarios",
        [](v1::JobSpec& s) {
          for (int k = 0; k < 16; ++k) *s.mutable_mrac()->add_scenarios() = Scenario(s);
@@ -283,6 +293,25 @@ TEST_F(BadInputTest, EachBadSpecIsRejectedNamingItsFieldAndLeavesNoTrace) {
   EXPECT_EQ(
       *db.QueryInt("SELECT COUNT(*) FROM job_events WHERE job_id <> " + std::to_string(good.id())),
       0);
+}
+
+TEST_F(BadInputTest, ACancelReasonThatIsNotShortPrintableTextIsRejected) {
+  ASSERT_OK(StartCoordinator());
+  CoordinatorClient client = Client();
+  ASSERT_OK_AND_ASSIGN(const v1::Job job, client.Submit(BenchmarkJob(1, 2, 1, 10)));
+  // (Invalid UTF-8 cannot be sent: proto3 strings are UTF-8, and the client refuses to encode it.)
+  for (const std::string& reason :
+       {std::string(1001, 'r'), std::string("line\nfake row"), std::string("bell\a")}) {
+    const absl::StatusOr<v1::Job> cancelled = client.Cancel(job.id(), reason);
+    ASSERT_FALSE(cancelled.ok());
+    EXPECT_EQ(cancelled.status().code(), absl::StatusCode::kInvalidArgument) << cancelled.status();
+    EXPECT_TRUE(absl::StartsWith(cancelled.status().message(), "reason: must be"))
+        << cancelled.status();
+  }
+  ASSERT_OK_AND_ASSIGN(const v1::Job cancelled, client.Cancel(job.id(), "done with it, ünïcode"));
+  ASSERT_OK_AND_ASSIGN(const v1::Job end, client.WaitForEnd(job.id(), kJobTimeout));
+  EXPECT_EQ(end.state(), v1::JOB_STATE_CANCELLED);
+  EXPECT_EQ(end.reason(), "done with it, ünïcode");
 }
 
 }  // namespace

@@ -73,6 +73,7 @@ absl::Status ClusterTest::StartCoordinator(const CoordinatorConfig& config) {
   if (config.max_running_jobs > 0) {
     args.push_back(absl::StrCat("--max-running-jobs=", config.max_running_jobs));
   }
+  args.insert(args.end(), config.extra_args.begin(), config.extra_args.end());
   absl::StatusOr<std::unique_ptr<Process>> process =
       Process::Start(PUMATUNE_COORDINATOR_BINARY, args, NextLogPath("coordinator"));
   if (!process.ok()) return process.status();
@@ -87,6 +88,12 @@ absl::Status ClusterTest::StartCoordinator(const CoordinatorConfig& config) {
     return absl::InternalError(absl::StrCat("unexpected listening line: ", *line));
   }
   return absl::OkStatus();
+}
+
+absl::StatusOr<std::unique_ptr<Process>> ClusterTest::StartCoordinatorOn(const std::string& db) {
+  return Process::Start(PUMATUNE_COORDINATOR_BINARY,
+                        {"--listen=127.0.0.1:0", "--worker-listen=127.0.0.1:0", "--db=" + db},
+                        NextLogPath("coordinator"));
 }
 
 void ClusterTest::KillCoordinator() { coordinator_->Kill(); }

@@ -22,11 +22,12 @@ inline constexpr absl::Duration kJobTimeout = absl::Seconds(90);
 struct CoordinatorConfig {
   int client_port = 0;  // 0: a free one, chosen by the coordinator.
   int worker_port = 0;
-  std::string token;               // Empty: none.
-  std::string task_deadline;       // e.g. "2s"; empty: the coordinator's default.
-  int max_running_jobs = 0;        // 0: the coordinator's default.
-  std::string db = "pumatune.db";  // In the test's directory.
-  std::string tls_cert, tls_key;   // PEM files; empty: plaintext.
+  std::string token;                    // Empty: none.
+  std::string task_deadline;            // e.g. "2s"; empty: the coordinator's default.
+  int max_running_jobs = 0;             // 0: the coordinator's default.
+  std::string db = "pumatune.db";       // In the test's directory.
+  std::string tls_cert, tls_key;        // PEM files; empty: plaintext.
+  std::vector<std::string> extra_args;  // e.g. {"--max-worker-streams=1"}
 };
 
 // What one run of the pumatune CLI did.
@@ -67,6 +68,10 @@ class ClusterTest : public ::testing::Test {
   // another with.
   absl::StatusOr<JobResult> RunUndisturbed(const v1::JobSpec& spec, int workers,
                                            const std::string& db);
+
+  // A coordinator on the database `db` (a path) on free ports, not waited for: one that should
+  // refuse to start. The caller owns the process.
+  absl::StatusOr<std::unique_ptr<Process>> StartCoordinatorOn(const std::string& db);
 
   // A client of the current coordinator.
   CoordinatorClient Client(const std::string& token = "") const;

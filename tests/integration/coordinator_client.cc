@@ -41,9 +41,10 @@ absl::StatusOr<v1::Job> CoordinatorClient::GetJob(int64_t job_id) {
   return job;
 }
 
-absl::StatusOr<v1::Job> CoordinatorClient::Cancel(int64_t job_id) {
+absl::StatusOr<v1::Job> CoordinatorClient::Cancel(int64_t job_id, const std::string& reason) {
   v1::CancelJobRequest request;
   request.set_job_id(job_id);
+  request.set_reason(reason);
   v1::Job job;
   grpc::Status status = stub_->CancelJob(Context().get(), request, &job);
   if (!status.ok()) return ToAbsl(status);

@@ -3,10 +3,14 @@
 // every task honestly with the worker's own problem library, then answers as --mode says:
 //   nan, inf, negative   every fitness NaN, +infinity or -1;
 //   poison               the first result -5, the others honest;
+//   zero, halve          every fitness 0, or half the true one: plausible, caught only by
+//                        verification;
 //   error                every result an error, "rogue error";
 //   diagnostics          honest, with one diagnostic too many;
 //   oversized            honest, with 100,000 diagnostics more (800 kB a result);
-//   duplicate            honest, each result sent twice, and one for a task never sent.
+//   duplicate            honest, each result sent twice, and one for a task never sent;
+//   silent               sends no Hello, and waits for the coordinator to end the stream;
+//   hang                 claims 4096 threads and answers nothing.
 // Usage: rogue_worker --coordinator=HOST:PORT --name=NAME --mode=MODE [--token=TOKEN]
 // Prints (on stdout) "connected" once welcomed and "refused: <message>" when the coordinator ends
 // the stream with an error; exits 0 when the stream ends, 1 when it was refused, 2 on bad
@@ -34,6 +38,8 @@ void Lie(const std::string& mode, bool first, Result& r) {
   if (mode == "inf") r.set_fitness(std::numeric_limits<double>::infinity());
   if (mode == "negative") r.set_fitness(-1);
   if (mode == "poison" && first) r.set_fitness(-5);
+  if (mode == "zero") r.set_fitness(0);
+  if (mode == "halve") r.set_fitness(r.fitness() / 2);
   if (mode == "error") r.set_error("rogue error");
   if (mode == "diagnostics") r.add_diagnostics(0);
   if (mode == "oversized") {
@@ -61,10 +67,12 @@ int main(int argc, char** argv) {
   if (!flags["token"].empty()) context.AddMetadata("authorization", "Bearer " + flags["token"]);
   context.AddMetadata("pumatune-worker-name", flags["name"]);
   auto stream = stub->Connect(&context);
-  WorkerMessage hello;
-  hello.mutable_hello()->set_threads(1);
-  hello.mutable_hello()->set_version("rogue");
-  stream->Write(hello);
+  if (mode != "silent") {
+    WorkerMessage hello;
+    hello.mutable_hello()->set_threads(mode == "hang" ? 4096 : 1);
+    hello.mutable_hello()->set_version("rogue");
+    stream->Write(hello);
+  }
 
   pumatune::problems::ProblemRegistry registry;
   bool first = true;
@@ -75,7 +83,7 @@ int main(int argc, char** argv) {
       std::fflush(stdout);
     }
     if (message.has_problem()) (void)registry.Add(message.problem());
-    if (!message.has_batch()) continue;
+    if (!message.has_batch() || mode == "hang") continue;
     WorkerMessage results;
     for (const pumatune::v1::Task& task : message.batch().tasks()) {
       Result r = registry.Evaluate(task);

@@ -28,10 +28,11 @@ constexpr absl::Duration kRogueTimeout = absl::Seconds(30);
 
 class RogueWorkerTest : public ClusterTest {
  protected:
-  // The rogue_worker binary under `name`, lying as `mode`.
-  absl::StatusOr<std::unique_ptr<Process>> StartRogue(const std::string& mode, int n) {
+  // The rogue_worker binary under the name `rogue`, lying as `mode`.
+  absl::StatusOr<std::unique_ptr<Process>> StartRogue(const std::string& mode, int n,
+                                                      const std::string& name = "rogue") {
     return Process::Start(ROGUE_WORKER_BINARY,
-                          {"--coordinator=" + worker_address(), "--name=rogue", "--mode=" + mode},
+                          {"--coordinator=" + worker_address(), "--name=" + name, "--mode=" + mode},
                           absl::StrCat(dir(), "/rogue-", mode, "-", n));
   }
 
@@ -142,6 +143,99 @@ TEST_F(RogueWorkerTest, ErrorsAndDuplicatesAreWorkedAroundWithoutQuarantine) {
     rogue->Kill();
     KillAll();
   }
+}
+
+// Plausible lies pass every check on arrival; verification catches them: a second worker
+// contradicts the rogue, a third decides, the rogue is quarantined and everything it produced
+// that no vote confirmed is evaluated again. A fitness of 0 beats every honest one, so it is
+// always among the elites that `elites` verifies; halving may not be, so `all` verifies it.
+TEST_F(RogueWorkerTest, PlausibleLiesAreOutvotedAndTheJobEndsAsIfTheLiarHadNeverBeenThere) {
+  struct Case {
+    std::string mode;
+    v1::VerifyPolicy verify;
+  };
+  for (const Case& c :
+       {Case{"zero", v1::VERIFY_POLICY_UNSPECIFIED}, Case{"halve", v1::VERIFY_POLICY_ALL}}) {
+    SCOPED_TRACE(c.mode);
+    v1::JobSpec spec = Job();
+    spec.mutable_ga()->set_verify(c.verify);
+    ASSERT_OK_AND_ASSIGN(const JobResult undisturbed,
+                         RunUndisturbed(spec, 1, c.mode + "-undisturbed.db"));
+    CoordinatorConfig config;
+    config.db = c.mode + ".db";
+    ASSERT_OK(StartCoordinator(config));
+    ASSERT_OK_AND_ASSIGN(std::unique_ptr<Process> rogue, StartRogue(c.mode, 1));
+    ASSERT_OK(rogue->WaitForLine("connected", kRogueTimeout).status());
+    ASSERT_OK(StartWorker().status());
+    ASSERT_OK(StartWorker().status());
+    ASSERT_OK(WaitForWorkers(config.db, 3));
+    CoordinatorClient client = Client();
+    ASSERT_OK_AND_ASSIGN(const v1::Job job, client.Submit(spec));
+    ASSERT_OK_AND_ASSIGN(const v1::Job end, client.WaitForEnd(job.id(), kJobTimeout));
+    ASSERT_EQ(end.state(), v1::JOB_STATE_SUCCEEDED) << end.reason();
+    ASSERT_OK_AND_ASSIGN(const JobResult result, FetchResult(client, job.id()));
+    ExpectSameResult(undisturbed, result);
+    // The rogue had work (3 workers, 20 tasks a generation), lied, and was disconnected.
+    ASSERT_TRUE(rogue->WaitExit(kRogueTimeout).has_value()) << "the rogue was not disconnected";
+
+    std::vector<std::string> messages, rejected;
+    Records(config.db, messages, rejected);
+    EXPECT_TRUE(Mentions(messages,
+                         "-rogue quarantined by verification: its result for batch "
+                         "candidate "))
+        << absl::StrJoin(messages, "\n");
+    KillAll();
+  }
+}
+
+// A rogue that claims 4096 threads and answers nothing holds 8 tasks (its claim counts for 4
+// threads until results prove more) for one deadline, then nothing, and is disconnected after 3
+// deadlines; the honest worker does the job.
+TEST_F(RogueWorkerTest, AHangingWorkerClaimingManyThreadsDelaysTheJobOneDeadlineAndIsDropped) {
+  ASSERT_OK_AND_ASSIGN(const JobResult undisturbed, RunUndisturbed(Job(), 1, "undisturbed.db"));
+  CoordinatorConfig config;
+  config.db = "hang.db";
+  config.task_deadline = "1s";
+  ASSERT_OK(StartCoordinator(config));
+  ASSERT_OK_AND_ASSIGN(std::unique_ptr<Process> rogue, StartRogue("hang", 1));
+  ASSERT_OK(rogue->WaitForLine("connected", kRogueTimeout).status());
+  ASSERT_OK(StartWorker().status());
+  ASSERT_OK(WaitForWorkers(config.db, 2));
+  CoordinatorClient client = Client();
+  ASSERT_OK_AND_ASSIGN(const v1::Job job, client.Submit(Job()));
+  ASSERT_OK_AND_ASSIGN(const v1::Job end, client.WaitForEnd(job.id(), kJobTimeout));
+  ASSERT_EQ(end.state(), v1::JOB_STATE_SUCCEEDED) << end.reason();
+  ASSERT_OK_AND_ASSIGN(const JobResult result, FetchResult(client, job.id()));
+  ExpectSameResult(undisturbed, result);
+  ASSERT_TRUE(rogue->WaitExit(kRogueTimeout).has_value()) << "the hanging worker stayed connected";
+  ASSERT_OK_AND_ASSIGN(const Database file, Database::OpenReadOnly(db_path()));
+  ASSERT_OK_AND_ASSIGN(const int64_t expired,
+                       file.QueryInt("SELECT COUNT(*) FROM evaluation_attempts WHERE outcome = "
+                                     "'DEADLINE' AND worker_id LIKE '%-rogue'"));
+  EXPECT_GE(expired, 1);
+  EXPECT_LE(expired, 8);
+}
+
+TEST_F(RogueWorkerTest, StreamsAreBoundedSilentOnesClosedNamesUnique) {
+  CoordinatorConfig config;
+  config.extra_args = {"--max-worker-streams=2"};
+  ASSERT_OK(StartCoordinator(config));
+  // A stream that never says Hello is closed after 5 s.
+  ASSERT_OK_AND_ASSIGN(std::unique_ptr<Process> silent, StartRogue("silent", 1, "silent"));
+  ASSERT_TRUE(silent->WaitExit(kRogueTimeout).has_value()) << "the silent stream was kept";
+  EXPECT_TRUE(absl::StrContains(silent->Stdout(), "stream ended")) << silent->Stdout();
+  // One stream per name.
+  ASSERT_OK_AND_ASSIGN(std::unique_ptr<Process> first, StartRogue("hang", 2));
+  ASSERT_OK(first->WaitForLine("connected", kRogueTimeout).status());
+  ASSERT_OK_AND_ASSIGN(std::unique_ptr<Process> twin, StartRogue("hang", 3));
+  ASSERT_OK_AND_ASSIGN(const std::string named, twin->WaitForLine("refused: ", kRogueTimeout));
+  EXPECT_TRUE(absl::StrContains(named, "a worker named 'rogue' is connected already")) << named;
+  // At most 2 streams.
+  ASSERT_OK(StartWorker().status());
+  ASSERT_OK(WaitForWorkers(config.db, 2));
+  ASSERT_OK_AND_ASSIGN(std::unique_ptr<Process> third, StartRogue("hang", 4, "third"));
+  ASSERT_OK_AND_ASSIGN(const std::string full, third->WaitForLine("refused: ", kRogueTimeout));
+  EXPECT_TRUE(absl::StrContains(full, "serves at most 2 worker streams")) << full;
 }
 
 }  // namespace

@@ -17,6 +17,7 @@ pumatune_add_test(ga_test
     ga/nsga2_engine_test.cc
     ga/convergence_test.cc
     ga/cmaes_test.cc
+    ga/verify_test.cc
   LIBS pumatune_ga GTest::gmock)
 
 pumatune_add_test(store_test SOURCES store/store_test.cc LIBS pumatune_store)
@@ -26,3 +27,4 @@ pumatune_add_test(point_planner_test SOURCES path/point_planner_test.cc
 pumatune_add_test(job_queries_test SOURCES jobs/job_queries_test.cc LIBS pumatune_jobs)
 pumatune_add_test(seed_from_test SOURCES jobs/seed_from_test.cc LIBS pumatune_jobs)
 pumatune_add_test(objectives_spec_test SOURCES jobs/objectives_spec_test.cc LIBS pumatune_jobs)
+pumatune_add_test(printable_text_test SOURCES jobs/printable_text_test.cc LIBS pumatune_jobs)

@@ -46,6 +46,7 @@ class JobQueriesTest : public ::testing::Test {
     spec.mutable_ga()->set_islands(1);
     spec.mutable_ga()->set_population_size(10);
     const int64_t id = *store_->CreateJob(spec);
+    EXPECT_TRUE(store_->SetState(id, v1::JOB_STATE_RUNNING, "").ok());
     const CompiledJob compiled = *CompileJob(spec);
     robot::Data data;
     const control::ReferenceModel ref;

@@ -5,7 +5,10 @@
 
 #include <atomic>
 #include <cmath>
+#include <set>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "absl/synchronization/mutex.h"
 #include "absl/time/clock.h"
@@ -85,16 +88,15 @@ v1::ProblemSpec Problem(const std::string& id) {
 class PendingBatch {
  public:
   PendingBatch(WorkerPool& pool, int64_t job_id, int n, const std::string& problem = "p1",
-               ResultCheck check = {})
-      : genomes_(2 * n), out_(n) {
+               ResultCheck check = {}, std::vector<std::set<std::string>> barred = {})
+      : genomes_(2 * n), out_(n, {-7, {}}) {
     for (int i = 0; i < n; ++i) {
       genomes_[2 * i] = i;
       genomes_[2 * i + 1] = 0.5;
     }
-    thread_ = std::thread([&pool, this, job_id, problem, check] {
-      status_ = pool.Evaluate(
-          job_id, Problem(problem), genomes_, 2, absl::MakeSpan(out_),
-          [this] { return cancel_.load(); }, check);
+    thread_ = std::thread([&pool, this, job_id, problem, check, barred] {
+      status_ = pool.Evaluate(job_id, Problem(problem), genomes_, 2, absl::MakeSpan(out_),
+                              [this] { return cancel_.load(); }, check, {barred, &producers_});
       done_ = true;
     });
   }
@@ -108,10 +110,12 @@ class PendingBatch {
   void Cancel() { cancel_ = true; }
   bool done() const { return done_; }
   const std::vector<ga::Evaluation>& out() const { return out_; }
+  const std::vector<std::string>& producers() const { return producers_; }
 
  private:
   std::vector<double> genomes_;
   std::vector<ga::Evaluation> out_;
+  std::vector<std::string> producers_;
   std::atomic<bool> cancel_{false}, done_{false};
   absl::Status status_;
   std::thread thread_;
@@ -165,8 +169,48 @@ TEST(WorkerPool, CheapEvaluationsWidenTheWindow) {
   v1::Results results = Answer(first);
   for (v1::Result& r : *results.mutable_results()) r.set_wall_time_s(1e-6);
   pool.OnResults(w, results);
-  // 5 ms / 1 µs asks for far more than the cap of 8 per thread.
+  // 5 ms / 1 µs asks for far more than the cap of 8 per thread, but 2 + 2 delivered results have
+  // earned 4, then 8.
+  std::vector<v1::Task> second = link.Take(4);
+  ASSERT_EQ(second.size(), 4u);
+  EXPECT_EQ(link.pending(), 0u);
+  results = Answer(second);
+  for (v1::Result& r : *results.mutable_results()) r.set_wall_time_s(1e-6);
+  pool.OnResults(w, results);
   EXPECT_EQ(link.Take(8).size(), 8u);
+  EXPECT_EQ(link.pending(), 0u);
+  batch.Cancel();
+}
+
+TEST(WorkerPool, AClaimOfManyThreadsCountsForFourUntilResultsArrive) {
+  WorkerPool pool({.task_deadline = absl::Seconds(30), .tasks_per_thread = 2});
+  RecordingLink link;
+  pool.Connect("liar", 4096, &link);
+  PendingBatch batch(pool, 1, 100);
+  EXPECT_EQ(link.Take(8).size(), 8u);
+  EXPECT_EQ(link.pending(), 0u);
+  batch.Cancel();
+}
+
+TEST(WorkerPool, MissedDeadlinesThrottleThenDisconnect) {
+  WorkerPool pool({.task_deadline = absl::Seconds(2), .tasks_per_thread = 2});
+  RecordingLink link;
+  pool.Connect("slow", 4, &link);
+  PendingBatch batch(pool, 1, 40);
+  // 4 threads × 2.
+  const std::vector<v1::Task> held = link.Take(8);
+  ASSERT_EQ(held.size(), 8u);
+  const absl::Time t0 = absl::Now();
+  // Its 8 expire: earned halves to 4, and nothing more is sent, since its slots still count the
+  // 8 it has not answered.
+  pool.CheckDeadlines(t0 + absl::Seconds(3));
+  EXPECT_FALSE(link.closed());
+  EXPECT_EQ(link.pending(), 0u);
+  pool.CheckDeadlines(t0 + absl::Seconds(5));
+  EXPECT_FALSE(link.closed());
+  pool.CheckDeadlines(t0 + absl::Seconds(7));
+  EXPECT_TRUE(link.closed()) << "a task left unanswered for 3 deadlines";
+  pool.Disconnect("slow");
   batch.Cancel();
 }
 
@@ -233,12 +277,17 @@ TEST(WorkerPool, JobsShareAWorkerRoundRobin) {
   absl::SleepFor(absl::Milliseconds(50));
   const std::string w = "a";
   pool.Connect(w, 4, &link);
-  std::vector<v1::Task> tasks = link.Take(4);
+  // Dispatched in turn: p1, p2, p1, p2, ...
+  std::vector<std::string> order;
+  while (order.size() < 8) {
+    const std::vector<v1::Task> tasks = link.Take(1);
+    ASSERT_FALSE(tasks.empty());
+    for (const v1::Task& t : tasks) order.push_back(t.problem_id());
+    pool.OnResults(w, Answer(tasks));
+  }
   int of_first = 0;
-  for (const v1::Task& t : tasks) of_first += t.problem_id() == "p1";
+  for (size_t i = 0; i < 4; ++i) of_first += order[i] == "p1";
   EXPECT_EQ(of_first, 2);
-  pool.OnResults(w, Answer(tasks));
-  pool.OnResults(w, Answer(link.Take(4)));
   EXPECT_TRUE(first.Wait().ok());
   EXPECT_TRUE(second.Wait().ok());
 }
@@ -347,6 +396,92 @@ TEST(WorkerPool, AResultFailingTheCheckQuarantinesItsWorker) {
     EXPECT_EQ(rejected, 1);
     pool.Disconnect("w1-rogue");
   }
+}
+
+TEST(WorkerPool, ABarredGenomeGoesOnlyToAnotherWorkerAndItsProducerIsNamed) {
+  WorkerPool pool;
+  RecordingLink a, b;
+  pool.Connect("a", 4, &a);
+  pool.Connect("b", 4, &b);
+  PendingBatch batch(pool, 1, 4, "p1", {}, {{"a"}, {"b"}, {"a"}, {}});
+  // Dispatch serves a first (8 slots): it takes the genomes not barred from it, 1 and 3.
+  const std::vector<v1::Task> at_a = a.Take(2), at_b = b.Take(2);
+  ASSERT_EQ(at_a.size(), 2u);
+  ASSERT_EQ(at_b.size(), 2u);
+  EXPECT_EQ(at_a[0].genome(0), 1);
+  EXPECT_EQ(at_a[1].genome(0), 3);
+  EXPECT_EQ(at_b[0].genome(0), 0);
+  EXPECT_EQ(at_b[1].genome(0), 2);
+  pool.OnResults("a", Answer(at_a));
+  pool.OnResults("b", Answer(at_b));
+  ASSERT_TRUE(batch.Wait().ok());
+  EXPECT_EQ(batch.producers()[0], "b");
+  EXPECT_EQ(batch.producers()[1], "a");
+  EXPECT_EQ(batch.producers()[2], "b");
+  EXPECT_EQ(batch.producers()[3], "a");
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(batch.out()[i].fitness, i + 0.5);
+}
+
+TEST(WorkerPool, AGenomeBarredFromEveryConnectedWorkerIsLeftAsItWas) {
+  WorkerPool pool;
+  RecordingLink a;
+  pool.Connect("a", 4, &a);
+  PendingBatch batch(pool, 1, 2, "p1", {}, {{"a"}, {}});
+  const std::vector<v1::Task> tasks = a.Take(1);
+  ASSERT_EQ(tasks.size(), 1u);
+  EXPECT_EQ(tasks[0].genome(0), 1);
+  pool.OnResults("a", Answer(tasks));
+  ASSERT_TRUE(batch.Wait().ok());
+  EXPECT_EQ(batch.producers(), (std::vector<std::string>{"", "a"}));
+  EXPECT_EQ(batch.out()[0].fitness, -7) << "not evaluated";
+  EXPECT_EQ(batch.out()[1].fitness, 1.5);
+}
+
+TEST(WorkerPool, ABarredGenomeThatTheOnlyOtherWorkerFailsIsLeftAsItWas) {
+  WorkerPool pool;
+  RecordingLink a, b;
+  pool.Connect("a", 1, &a);
+  pool.Connect("b", 1, &b);
+  PendingBatch batch(pool, 1, 1, "p1", {}, {{"a"}});
+  const std::vector<v1::Task> tasks = b.Take(1);
+  ASSERT_EQ(tasks.size(), 1u);
+  v1::Results failed = Answer(tasks);
+  failed.mutable_results(0)->set_error("cannot");
+  pool.OnResults("b", failed);
+  ASSERT_TRUE(batch.Wait().ok());
+  EXPECT_EQ(batch.producers()[0], "");
+  EXPECT_EQ(batch.out()[0].fitness, -7);
+  EXPECT_EQ(a.pending(), 0u) << "never sent to the barred worker";
+}
+
+TEST(WorkerPool, WithNoWorkerABarredGenomeWaitsForOne) {
+  WorkerPool pool;
+  PendingBatch batch(pool, 1, 1, "p1", {}, {{"a"}});
+  absl::SleepFor(absl::Milliseconds(50));
+  EXPECT_FALSE(batch.done());
+  RecordingLink b;
+  pool.Connect("b", 1, &b);
+  pool.OnResults("b", Answer(b.Take(1)));
+  ASSERT_TRUE(batch.Wait().ok());
+  EXPECT_EQ(batch.producers()[0], "b");
+}
+
+TEST(WorkerPool, QuarantineClosesTheStreamSendsItsTasksElsewhereAndRefusesTheName) {
+  WorkerPool pool;
+  RecordingLink liar, honest;
+  pool.Connect("w1", 2, &liar, "liar");
+  PendingBatch batch(pool, 1, 2);
+  ASSERT_EQ(liar.Take(2).size(), 2u);
+  pool.Quarantine("w1", "outvoted");
+  EXPECT_TRUE(liar.closed());
+  const absl::Status refused = pool.Admit("liar", absl::Now());
+  EXPECT_EQ(refused.code(), absl::StatusCode::kPermissionDenied);
+  EXPECT_NE(refused.message().find("outvoted"), absl::string_view::npos) << refused;
+  pool.Connect("w2", 2, &honest, "honest");
+  pool.OnResults("w2", Answer(honest.Take(2)));
+  ASSERT_TRUE(batch.Wait().ok());
+  EXPECT_EQ(batch.producers(), (std::vector<std::string>{"w2", "w2"}));
+  pool.Disconnect("w1");
 }
 
 TEST(WorkerPool, CancellationEndsTheWait) {

@@ -270,6 +270,7 @@ TEST_F(StoreTest, AFailedCommitChangesNothing) {
   ASSERT_NE(store, nullptr);
   absl::StatusOr<int64_t> id = store->CreateJob(Spec("job", 1));
   ASSERT_TRUE(id.ok());
+  ASSERT_TRUE(store->SetState(*id, v1::JOB_STATE_RUNNING, "").ok());
   Generation g0 = MakeGeneration(*id, 0);
   v1::JobEvent events[] = {Event("generation 0")};
   ASSERT_TRUE(store->CommitGeneration(g0.record, g0.individuals, events).ok());
@@ -302,7 +303,25 @@ TEST_F(StoreTest, AFailedCommitChangesNothing) {
   EXPECT_EQ(Count(path_, "generations"), 2);
   EXPECT_EQ(Count(path_, "individuals"), 4);
   EXPECT_EQ(Count(path_, "migrations"), 0);
-  EXPECT_EQ(Count(path_, "job_events"), 2);  // QUEUED and generation 0.
+  EXPECT_EQ(Count(path_, "job_events"), 3);  // QUEUED, RUNNING and generation 0.
+}
+
+TEST_F(StoreTest, ACommitIntoAJobThatIsNotRunningChangesNothing) {
+  std::unique_ptr<JobStore> store = OpenStore();
+  ASSERT_NE(store, nullptr);
+  const int64_t queued = *store->CreateJob(Spec("queued", 1));
+  const int64_t failed = *store->CreateJob(Spec("failed", 2));
+  ASSERT_TRUE(store->SetState(failed, v1::JOB_STATE_RUNNING, "").ok());
+  ASSERT_TRUE(store->SetState(failed, v1::JOB_STATE_FAILED, "by another coordinator").ok());
+  const int64_t events = Count(path_, "job_events");
+  for (const int64_t id : {queued, failed}) {
+    const Generation g0 = MakeGeneration(id, 0);
+    const absl::Status s = store->CommitGeneration(g0.record, g0.individuals, {});
+    EXPECT_EQ(s.code(), absl::StatusCode::kFailedPrecondition) << s;
+    EXPECT_NE(s.message().find("not RUNNING: nothing is committed"), std::string::npos) << s;
+  }
+  EXPECT_EQ(Count(path_, "generations"), 0);
+  EXPECT_EQ(Count(path_, "job_events"), events);
 }
 
 TEST_F(StoreTest, ReopeningKeepsEverything) {
@@ -341,6 +360,7 @@ TEST_F(StoreTest, ReopeningKeepsEverything) {
 TEST_F(StoreTest, BestIndividualIsTheLowestFitnessOfAnyGeneration) {
   std::unique_ptr<JobStore> store = OpenStore();
   const int64_t id = *store->CreateJob(Spec("best", 1));
+  ASSERT_TRUE(store->SetState(id, v1::JOB_STATE_RUNNING, "").ok());
   EXPECT_FALSE(store->BestIndividual(id)->has_value());
   for (uint32_t g = 0; g < 2; ++g) {
     Generation gen = MakeGeneration(id, g);
@@ -359,6 +379,7 @@ TEST_F(StoreTest, BestIndividualIsTheLowestFitnessOfAnyGeneration) {
 TEST_F(StoreTest, ResumeStateRoundTrips) {
   std::unique_ptr<JobStore> store = OpenStore();
   const int64_t id = *store->CreateJob(Spec("resume", 1));
+  ASSERT_TRUE(store->SetState(id, v1::JOB_STATE_RUNNING, "").ok());
   const Generation g0 = MakeGeneration(id, 0);
   ASSERT_TRUE(store->CommitGeneration(g0.record, g0.individuals, {}).ok());
   const StoredGeneration loaded = *store->LoadGeneration(id, 0);
@@ -372,6 +393,7 @@ TEST_F(StoreTest, ResumeStateRoundTrips) {
 TEST_F(StoreTest, ACmaesIslandsStateRoundTripsBitForBitAndAGaIslandsStaysNull) {
   std::unique_ptr<JobStore> store = OpenStore();
   const int64_t id = *store->CreateJob(Spec("cmaes", 1));
+  ASSERT_TRUE(store->SetState(id, v1::JOB_STATE_RUNNING, "").ok());
   Generation g0 = MakeGeneration(id, 0);
   const std::vector<double> packed = {1.0, -0.0, std::numeric_limits<double>::denorm_min(),
                                       1.0 / 3.0, std::nextafter(1.0, 2.0)};
@@ -396,6 +418,7 @@ TEST_F(StoreTest, AFileOfSchemaFourKeepsItsGenerationsAndGainsTheCmaesColumn) {
   {
     std::unique_ptr<JobStore> store = OpenStore();
     id = *store->CreateJob(Spec("ga", 1));
+    ASSERT_TRUE(store->SetState(id, v1::JOB_STATE_RUNNING, "").ok());
     const Generation g0 = MakeGeneration(id, 0);
     ASSERT_TRUE(store->CommitGeneration(g0.record, g0.individuals, {}).ok());
   }
@@ -418,6 +441,7 @@ TEST_F(StoreTest, AFileOfSchemaFourKeepsItsGenerationsAndGainsTheCmaesColumn) {
 TEST_F(StoreTest, AttemptsGoInWithTheirGenerationAndLateAnswersReplaceTheirRow) {
   std::unique_ptr<JobStore> store = OpenStore();
   const int64_t id = *store->CreateJob(Spec("attempts", 1));
+  ASSERT_TRUE(store->SetState(id, v1::JOB_STATE_RUNNING, "").ok());
   const absl::Time t = absl::FromUnixSeconds(1700000000);
   ASSERT_TRUE(store->RecordWorker("w1@ipv4:127.0.0.1:1", "ipv4:127.0.0.1:1", 2, t).ok());
   ASSERT_TRUE(store->RecordWorker("w1@ipv4:127.0.0.1:1", "ipv4:127.0.0.1:1", 2, t).ok());
@@ -483,6 +507,7 @@ TEST_F(StoreTest, WaypointsCommitInOrderWithTheirHistoryAndEvents) {
   std::unique_ptr<JobStore> store = OpenStore();
   ASSERT_NE(store, nullptr);
   const int64_t id = *store->CreateJob(PathSpec(2));
+  ASSERT_TRUE(store->SetState(id, v1::JOB_STATE_RUNNING, "").ok());
   v1::JobEvent event;
   event.set_kind(v1::JOB_EVENT_KIND_WAYPOINT);
   event.set_message("point 1/2");
@@ -494,7 +519,7 @@ TEST_F(StoreTest, WaypointsCommitInOrderWithTheirHistoryAndEvents) {
                   ->CommitWaypoint(id, MakeWaypoint(1, 3e-4, true), MakeHistory(1, 31),
                                    absl::MakeSpan(&event, 1))
                   .ok());
-  EXPECT_EQ(event.seq(), 2u);  // after the QUEUED event
+  EXPECT_EQ(event.seq(), 3u);  // after the QUEUED and RUNNING events
   EXPECT_EQ(store->CommitWaypoint(id, MakeWaypoint(1, 3e-4, true), {}, {}).code(),
             absl::StatusCode::kAlreadyExists);
   // A history row of another point changes nothing.
@@ -590,6 +615,7 @@ TEST_F(StoreTest, AFileOfSchemaOneGainsThePathTablesAndKeepsItsEvents) {
   ASSERT_TRUE(store->SetState(id, v1::JOB_STATE_SUCCEEDED, "done", &event).ok());
   EXPECT_EQ(event.seq(), 3u);  // QUEUED and RUNNING were kept
   const int64_t path = *store->CreateJob(PathSpec(1));
+  ASSERT_TRUE(store->SetState(path, v1::JOB_STATE_RUNNING, "").ok());
   EXPECT_TRUE(store->CommitWaypoint(path, MakeWaypoint(0, 0, true), {}, {}).ok());
 }
 
