@@ -25,10 +25,30 @@ void EventHub::Subscription::Push(const v1::JobEvent& event) {
 }
 
 std::shared_ptr<EventHub::Subscription> EventHub::Subscribe(int64_t job_id) {
-  auto subscription = std::make_shared<Subscription>();
+  // Not make_shared: the weak_ptr left in subscribers_ would keep the whole block alive.
+  std::shared_ptr<Subscription> subscription(new Subscription, [this, job_id](Subscription* s) {
+    delete s;
+    Unsubscribe(job_id);
+  });
   absl::MutexLock lock(&mu_);
   subscribers_[job_id].push_back(subscription);
   return subscription;
+}
+
+void EventHub::Unsubscribe(int64_t job_id) {
+  absl::MutexLock lock(&mu_);
+  auto it = subscribers_.find(job_id);
+  if (it == subscribers_.end()) return;
+  std::vector<std::weak_ptr<Subscription>>& subs = it->second;
+  subs.erase(std::remove_if(subs.begin(), subs.end(),
+                            [](const std::weak_ptr<Subscription>& w) { return w.expired(); }),
+             subs.end());
+  if (subs.empty()) subscribers_.erase(it);
+}
+
+size_t EventHub::watched_jobs() {
+  absl::MutexLock lock(&mu_);
+  return subscribers_.size();
 }
 
 void EventHub::Publish(const v1::JobEvent& event) {

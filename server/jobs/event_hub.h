@@ -31,11 +31,17 @@ class EventHub {
     std::deque<v1::JobEvent> events_ ABSL_GUARDED_BY(mu_);
   };
 
-  // Events of `job_id` published from now on; unsubscribed when the last owner drops it.
+  // Events of `job_id` published from now on; unsubscribed when the last owner drops it (so that
+  // watching ids that never publish, missing ones, leaves nothing behind). The hub must outlive
+  // its subscriptions.
   std::shared_ptr<Subscription> Subscribe(int64_t job_id);
   void Publish(const v1::JobEvent& event);
+  // The jobs with at least one subscription.
+  size_t watched_jobs();
 
  private:
+  void Unsubscribe(int64_t job_id);
+
   absl::Mutex mu_;
   std::map<int64_t, std::vector<std::weak_ptr<Subscription>>> subscribers_ ABSL_GUARDED_BY(mu_);
 };

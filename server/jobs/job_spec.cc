@@ -392,6 +392,20 @@ absl::StatusOr<CompiledJob> CompileJob(const v1::JobSpec& spec) {
   if (absl::Status s = ga::Options::Validate(*options, *problem); !s.ok()) {
     return Invalid("ga", s.message());
   }
+  if (!path) {
+    // What the job may store: every generation's individuals, genes and diagnostics as doubles.
+    absl::StatusOr<int> diagnostics = problems::DiagnosticsSize(worker_problem);
+    if (!diagnostics.ok()) return Invalid("problem", diagnostics.status().message());
+    const double bytes = 8.0 * options->islands * options->population_size *
+                         (problem->n_genes() + *diagnostics) *
+                         (options->stopping.generations + 1.0);
+    if (bytes > kMaxJobBytes) {
+      return Invalid("stopping.generations",
+                     absl::StrFormat("islands × population × (genes + diagnostics) × 8 B × "
+                                     "(generations + 1) = %.3g GB would be stored, at most %.3g GB",
+                                     bytes / 1e9, kMaxJobBytes / 1e9));
+    }
+  }
   return CompiledJob{*std::move(problem), *std::move(options), std::move(worker_problem),
                      std::move(path)};
 }

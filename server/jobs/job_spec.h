@@ -20,6 +20,9 @@ inline constexpr size_t kMaxNameLength = 200;  // bytes of UTF-8
 // The largest spec, protobuf-encoded: above the largest custom scenario (kMaxTrajectorySamples
 // samples, ~1.3 MB), below the replies' limit (job_queries.h kMaxReplyBytes, 3 MiB).
 inline constexpr size_t kMaxSpecBytes = 2 << 20;
+// The most a job may store (individuals with genes and diagnostics over all generations): the
+// database stays far below the disk, and the coordinator's memory far below the machine's.
+inline constexpr double kMaxJobBytes = 1 << 30;
 // The longest cancel reason, bytes of UTF-8.
 inline constexpr size_t kMaxReasonLength = 1000;
 inline constexpr int kMaxIslands = 64;

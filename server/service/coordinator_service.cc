@@ -165,6 +165,12 @@ grpc::Status CoordinatorService::TraceGenome(grpc::ServerContext* context,
                                              const v1::TraceGenomeRequest* request,
                                              v1::TraceGenomeResponse* response) {
   if (grpc::Status s = token_.Check(*context); !s.ok()) return s;
+  const CallLimit::Slot slot(traces_);
+  if (!slot.entered()) {
+    return grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                        absl::StrCat("at most ", traces_.max(),
+                                     " TraceGenome calls run at once; try again when one ends"));
+  }
   absl::StatusOr<v1::TraceGenomeResponse> trace = queries_.Trace(*request);
   if (!trace.ok()) return ToGrpc(trace.status());
   *response = *std::move(trace);

@@ -6,6 +6,7 @@
 #include "server/jobs/job_manager.h"
 #include "server/jobs/job_queries.h"
 #include "server/service/auth.h"
+#include "server/service/call_limit.h"
 
 namespace pumatune::server {
 
@@ -46,6 +47,7 @@ class CoordinatorService final : public v1::Coordinator::Service {
   JobManager* jobs_;
   JobQueries queries_;
   TokenCheck token_;
+  CallLimit traces_{2};  // TraceGenome calls at once, each a simulation on this machine
 };
 
 }  // namespace pumatune::server

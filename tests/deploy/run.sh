@@ -288,10 +288,21 @@ t0=$(date +%s)
 up_workers 1
 if job_d=$(submit scale-up) && wait_for 120 generation_at_least "$job_d" 1; then
   old=$(worker_containers)
-  log "scaling 1 -> 4 workers at generation $(job_generation "$job_d")"
+  # The only worker is paused until the new ones are connected, so that the job cannot end before
+  # they get work (it once did, on a fast machine).
+  docker pause $old >/dev/null
+  log "scaling 1 -> 4 workers at generation $(job_generation "$job_d"), the first one paused"
   up_workers 4
-  log "4 workers up at generation $(job_generation "$job_d")"
   new=$(comm -13 <(echo "$old") <(worker_containers))
+  connected() {
+    local c
+    for c in $new; do
+      [ "$(sql "SELECT COUNT(*) FROM workers WHERE id LIKE '%-$(hostname_of "$c"):%'")" -gt 0 ] || return 1
+    done
+  }
+  wait_for 120 connected || log "the new workers did not all connect"
+  docker unpause $old >/dev/null
+  log "4 workers up at generation $(job_generation "$job_d")"
   got_work() {
     local c
     case "$(job_state "$job_d")" in SUCCEEDED | FAILED | CANCELLED) return 77 ;; esac

@@ -3,6 +3,7 @@
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <string>
 
 #include "absl/time/clock.h"
@@ -76,6 +77,18 @@ TEST_F(AuthTest, WithTheTokenAJobRunsOnAWorkerThatHasItToo) {
   ASSERT_OK_AND_ASSIGN(const v1::Job job, client.Submit(BenchmarkJob(1, 3, 1, 10)));
   ASSERT_OK_AND_ASSIGN(const v1::Job end, client.WaitForEnd(job.id(), kJobTimeout));
   EXPECT_EQ(end.state(), v1::JOB_STATE_SUCCEEDED) << end.reason();
+}
+
+using TokenFileTest = ClusterTest;
+
+TEST_F(TokenFileTest, TheTokenCanComeFromAFile) {
+  const std::string path = dir() + "/token";
+  std::ofstream(path) << kToken << "\n";
+  CoordinatorConfig config;
+  config.extra_args = {"--token-file=" + path};
+  ASSERT_OK(StartCoordinator(config));
+  EXPECT_TRUE(Client(kToken).ListAllJobs().ok());
+  EXPECT_EQ(Client("").ListAllJobs().status().code(), absl::StatusCode::kUnauthenticated);
 }
 
 }  // namespace

@@ -39,6 +39,12 @@ std::vector<BadSpec> BadSpecs() {
          for (int k = 0; k < 11; ++k)
            s.mutable_mrac()->add_bounds()->set_name(std::string(200000, 'g'));
        }},
+      {"spec.stopping.generations",  // 10 GB of individuals
+       [](v1::JobSpec& s) {
+         s.mutable_ga()->set_islands(64);
+         s.mutable_ga()->set_population_size(1562);
+         s.mutable_stopping()->set_generations(100);
+       }},
       {"spec.ga.verify",
        [](v1::JobSpec& s) { s.mutable_ga()->set_verify(static_cast<v1::VerifyPolicy>(9)); }},
       {"spec.mrac.scenarios",
