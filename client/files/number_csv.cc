@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -14,6 +15,15 @@
 #include "absl/strings/str_split.h"
 
 namespace pumatune::cli {
+namespace {
+
+// A cell as an error message quotes it: at most 32 bytes of it.
+std::string Quoted(absl::string_view cell) {
+  if (cell.size() <= 32) return absl::StrCat("'", cell, "'");
+  return absl::StrFormat("'%s...' (%d bytes)", cell.substr(0, 32), cell.size());
+}
+
+}  // namespace
 
 absl::StatusOr<std::vector<NumberRow>> ParseNumberCsv(const std::string& source,
                                                       const std::string& text,
@@ -43,7 +53,8 @@ absl::StatusOr<std::vector<NumberRow>> ParseNumberCsv(const std::string& source,
       if (absl::SimpleAtod(cell, &row.values[f]) && std::isfinite(row.values[f])) {
         ++parsed;
       } else if (header_seen) {
-        return error(absl::StrFormat("field %s: '%s' is not a finite number", fields[f], cell));
+        return error(
+            absl::StrFormat("field %s: %s is not a finite number", fields[f], Quoted(cell)));
       }
     }
     if (!header_seen) {
@@ -51,6 +62,9 @@ absl::StatusOr<std::vector<NumberRow>> ParseNumberCsv(const std::string& source,
         return error(absl::StrCat("expected a header line (", header, "), got numbers"));
       header_seen = true;
       continue;
+    }
+    if (rows.size() == kMaxCsvRows) {
+      return error(absl::StrFormat("more than %d rows", kMaxCsvRows));
     }
     rows.push_back(std::move(row));
   }
@@ -62,6 +76,13 @@ absl::StatusOr<std::string> ReadTextFile(const std::string& path, const std::str
   if (!in) {
     return absl::InvalidArgumentError(
         absl::StrCat(what, " '", path, "': cannot read (", std::strerror(errno), ")"));
+  }
+  std::error_code error;
+  const uintmax_t size = std::filesystem::file_size(path, error);
+  if (!error && size > kMaxTextFileBytes) {
+    return absl::InvalidArgumentError(
+        absl::StrFormat("%s '%s': %d bytes, more than the %d MiB such a file may have", what, path,
+                        size, kMaxTextFileBytes >> 20));
   }
   std::stringstream text;
   text << in.rdbuf();

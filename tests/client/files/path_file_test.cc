@@ -45,6 +45,36 @@ INSTANTIATE_TEST_SUITE_P(
         BadCsv{"", "path.csv: needs a header line (x,y,z) and at least 1 point, got none"}),
     [](const testing::TestParamInfo<BadCsv>& param) { return std::to_string(param.index); });
 
+TEST(ParsePathCsv, AHugeCellIsQuotedShortAndTooManyRowsStop) {
+  const std::string cell(1 << 20, '7');
+  absl::StatusOr<std::vector<v1::Point3>> points =
+      ParsePathCsv("path.csv", "x,y,z\n0,1,x" + cell + "\n");
+  ASSERT_FALSE(points.ok());
+  EXPECT_EQ(points.status().message(),
+            "path.csv line 2: field z: 'x7777777777777777777777777777777...' (1048577 bytes) is "
+            "not a finite number");
+  std::string rows = "x,y,z\n";
+  for (int i = 0; i < 100001; ++i) rows += "0,0,0\n";
+  points = ParsePathCsv("path.csv", rows);
+  ASSERT_FALSE(points.ok());
+  EXPECT_EQ(points.status().message(), "path.csv line 100002: more than 100000 rows");
+}
+
+TEST(ReadPathCsv, RefusesAFileOverSixteenMebibytes) {
+  const std::string path = testing::TempDir() + "/huge.csv";
+  {
+    std::ofstream out(path);
+    out << "x,y,z\n";
+    const std::string row(1 << 20, ' ');
+    for (int i = 0; i < 17; ++i) out << row;
+  }
+  const absl::StatusOr<std::vector<v1::Point3>> points = ReadPathCsv(path);
+  ASSERT_FALSE(points.ok());
+  EXPECT_EQ(points.status().message(),
+            "path '" + path + "': 17825798 bytes, more than the 16 MiB such a file may have");
+  std::remove(path.c_str());
+}
+
 TEST(ReadPathCsv, NamesAnUnreadableFile) {
   const absl::StatusOr<std::vector<v1::Point3>> points = ReadPathCsv("/nonexistent/path.csv");
   ASSERT_FALSE(points.ok());
