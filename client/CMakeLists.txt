@@ -60,7 +60,7 @@ target_link_libraries(pumatune_cli PUBLIC pumatune_sim pumatune_control pumatune
                       pumatune_problems  # report/: MracProblemFromProto, as the worker
                       pumatune_ga  # output/search_label.cc: the stored CMA-ES and polish states
                       CLI11::CLI11 nlohmann_json::nlohmann_json absl::status absl::statusor
-                      absl::strings absl::str_format)
+                      absl::strings absl::str_format absl::random_random absl::time)
 target_compile_definitions(pumatune_cli PRIVATE PUMATUNE_VERSION="${PROJECT_VERSION}")
 
 add_executable(pumatune main.cc)

@@ -12,6 +12,7 @@
 #include "server/jobs/engine_state.h"
 #include "server/jobs/job_spec.h"
 #include "server/jobs/path_job.h"
+#include "server/jobs/printable_text.h"
 #include "server/jobs/remote_evaluator.h"
 #include "server/jobs/seed_from.h"
 #include "server/jobs/verification.h"
@@ -53,7 +54,11 @@ void JobManager::Shutdown() {
   runners_.clear();
 }
 
-absl::StatusOr<v1::Job> JobManager::Submit(const v1::JobSpec& submitted) {
+absl::StatusOr<v1::Job> JobManager::Submit(const v1::JobSpec& submitted,
+                                           const std::string& request_id) {
+  if (const std::string why = WhyNotPrintable(request_id, kMaxRequestIdLength); !why.empty()) {
+    return absl::InvalidArgumentError(absl::StrCat("request_id: ", why));
+  }
   v1::JobSpec spec = submitted;
   if (spec.has_path()) {
     *spec.mutable_path() = NormalizedPath(spec.path());
@@ -66,6 +71,12 @@ absl::StatusOr<v1::Job> JobManager::Submit(const v1::JobSpec& submitted) {
     if (!rows.ok()) return rows.status();
     spec.mutable_seed_from()->set_count(rows->size() / compiled->problem.n_genes());
   }
+  if (!request_id.empty()) {
+    // A retry of a submission that was stored: its job, even when the queue is full now.
+    absl::StatusOr<std::optional<int64_t>> known = store_->JobOfRequest(request_id, spec);
+    if (!known.ok()) return known.status();
+    if (known->has_value()) return store_->GetJob(**known);
+  }
   {
     absl::MutexLock lock(&mu_);
     if (static_cast<int>(queue_.size()) >= options_.max_queued_jobs) {
@@ -73,9 +84,10 @@ absl::StatusOr<v1::Job> JobManager::Submit(const v1::JobSpec& submitted) {
           absl::StrCat("the queue holds ", queue_.size(), " jobs already"));
     }
   }
-  absl::StatusOr<int64_t> id = store_->CreateJob(spec);
+  bool existed = false;
+  absl::StatusOr<int64_t> id = store_->CreateJob(spec, request_id, &existed);
   if (!id.ok()) return id.status();
-  {
+  if (!existed) {
     absl::MutexLock lock(&mu_);
     queue_.push_back(*id);
   }

@@ -45,7 +45,7 @@ class JobManager {
   // INVALID_ARGUMENT naming the field for a bad spec (nothing is stored then). A path spec is
   // stored with its point count and the gains of gains_from_job filled in, a seed_from with the
   // number of rows it takes (seed_from.h); RESOURCE_EXHAUSTED when the queue is full.
-  absl::StatusOr<v1::Job> Submit(const v1::JobSpec& spec);
+  absl::StatusOr<v1::Job> Submit(const v1::JobSpec& spec, const std::string& request_id = "");
   // Marks a queued job CANCELLED at once; a running one stops within one generation, and this
   // waits up to `wait` for it to reach CANCELLED. A finished job is returned unchanged.
   absl::StatusOr<v1::Job> Cancel(int64_t job_id, const std::string& reason,

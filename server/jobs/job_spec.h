@@ -23,6 +23,8 @@ inline constexpr size_t kMaxSpecBytes = 2 << 20;
 // The most a job may store (individuals with genes and diagnostics over all generations): the
 // database stays far below the disk, and the coordinator's memory far below the machine's.
 inline constexpr double kMaxJobBytes = 1 << 30;
+// The longest submission request id, bytes of UTF-8.
+inline constexpr size_t kMaxRequestIdLength = 128;
 // The longest cancel reason, bytes of UTF-8.
 inline constexpr size_t kMaxReasonLength = 1000;
 inline constexpr int kMaxIslands = 64;

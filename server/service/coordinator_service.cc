@@ -21,7 +21,7 @@ grpc::Status Invalid(const std::string& message) {
 grpc::Status CoordinatorService::SubmitJob(grpc::ServerContext* context,
                                            const v1::SubmitJobRequest* request, v1::Job* response) {
   if (grpc::Status s = token_.Check(*context); !s.ok()) return s;
-  absl::StatusOr<v1::Job> job = jobs_->Submit(request->spec());
+  absl::StatusOr<v1::Job> job = jobs_->Submit(request->spec(), request->request_id());
   if (!job.ok()) return ToGrpc(job.status());
   *response = *std::move(job);
   return grpc::Status::OK;

@@ -147,6 +147,8 @@ enum Query : int {
   kUpsertWorker,
   kInsertAttempt,
   kUpsertVerification,
+  kSelectRequest,
+  kInsertRequest,
   kQueryCount,
 };
 
@@ -217,6 +219,11 @@ struct JobStore::Statements {
         // kUpsertVerification
         "INSERT OR REPLACE INTO job_verifications (job_id, fitness, fitness_verify) "
         "VALUES (?1, ?2, ?3)",
+        // kSelectRequest
+        "SELECT r.job_id, j.spec FROM submit_requests AS r JOIN jobs AS j ON j.id = r.job_id "
+        "WHERE r.request_id = ?1",
+        // kInsertRequest
+        "INSERT INTO submit_requests (request_id, job_id) VALUES (?1, ?2)",
     };
     auto statements = std::make_unique<Statements>();
     for (const std::string& text : sql) {
@@ -268,12 +275,22 @@ JobStore::JobStore(sqlite::Database db, std::unique_ptr<Statements> statements,
 
 JobStore::~JobStore() = default;
 
-absl::StatusOr<int64_t> JobStore::CreateJob(const v1::JobSpec& spec) {
+absl::StatusOr<int64_t> JobStore::CreateJob(const v1::JobSpec& spec, const std::string& request_id,
+                                            bool* existed) {
   std::string bytes;
   if (!spec.SerializeToString(&bytes)) return absl::InternalError("cannot serialize the JobSpec");
+  if (existed != nullptr) *existed = false;
   absl::MutexLock lock(&mu_);
   absl::StatusOr<sqlite::Transaction> transaction = sqlite::Transaction::Begin(db_);
   if (!transaction.ok()) return transaction.status();
+  if (!request_id.empty()) {
+    absl::StatusOr<std::optional<int64_t>> known = JobOfRequestLocked(request_id, bytes);
+    if (!known.ok()) return known.status();
+    if (known->has_value()) {
+      if (existed != nullptr) *existed = true;
+      return **known;
+    }
+  }
   const int64_t now = NowMs();
   Statement& insert = (*statements_)[kInsertJob];
   Statement::Scope scope(insert);
@@ -286,6 +303,14 @@ absl::StatusOr<int64_t> JobStore::CreateJob(const v1::JobSpec& spec) {
     return status;
   }
   const int64_t job_id = db_.LastInsertRowid();
+  if (!request_id.empty()) {
+    Statement& remember = (*statements_)[kInsertRequest];
+    Statement::Scope request_scope(remember);
+    if (absl::Status status = remember.BindText(1, request_id).Bind(2, job_id).Run();
+        !status.ok()) {
+      return status;
+    }
+  }
   v1::JobEvent event;
   event.set_kind(v1::JOB_EVENT_KIND_STATE);
   event.set_state(v1::JOB_STATE_QUEUED);
@@ -293,6 +318,29 @@ absl::StatusOr<int64_t> JobStore::CreateJob(const v1::JobSpec& spec) {
   if (absl::Status status = AppendEvent(job_id, now, event); !status.ok()) return status;
   if (absl::Status status = transaction->Commit(); !status.ok()) return status;
   return job_id;
+}
+
+absl::StatusOr<std::optional<int64_t>> JobStore::JobOfRequest(const std::string& request_id,
+                                                              const v1::JobSpec& spec) {
+  std::string bytes;
+  if (!spec.SerializeToString(&bytes)) return absl::InternalError("cannot serialize the JobSpec");
+  absl::MutexLock lock(&mu_);
+  return JobOfRequestLocked(request_id, bytes);
+}
+
+absl::StatusOr<std::optional<int64_t>> JobStore::JobOfRequestLocked(const std::string& request_id,
+                                                                    const std::string& spec) {
+  Statement& select = (*statements_)[kSelectRequest];
+  Statement::Scope scope(select);
+  absl::StatusOr<bool> row = select.BindText(1, request_id).Step();
+  if (!row.ok()) return row.status();
+  if (!*row) return std::optional<int64_t>();
+  const int64_t job_id = select.ColumnInt64(0);
+  if (select.ColumnBlob(1) != spec) {
+    return absl::AlreadyExistsError(absl::StrCat("request_id '", request_id, "' was used for job ",
+                                                 job_id, " with another spec"));
+  }
+  return std::optional<int64_t>(job_id);
 }
 
 absl::StatusOr<v1::Job> JobStore::GetJob(int64_t job_id) {

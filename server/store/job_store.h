@@ -88,8 +88,15 @@ class JobStore {
   JobStore& operator=(const JobStore&) = delete;
   ~JobStore();
 
-  // Stores a QUEUED job and its first event, in one transaction; returns its id (1, 2, ...).
-  absl::StatusOr<int64_t> CreateJob(const v1::JobSpec& spec);
+  // Stores a QUEUED job and its first event, in one transaction; returns its id (1, 2, ...). With
+  // a `request_id` (idempotent submission) a second call returns the first call's job, `existed`
+  // set, or ALREADY_EXISTS if that job has another spec.
+  absl::StatusOr<int64_t> CreateJob(const v1::JobSpec& spec, const std::string& request_id = "",
+                                    bool* existed = nullptr);
+  // The job that request `request_id` created, if any; ALREADY_EXISTS if it was created with
+  // another spec than `spec`.
+  absl::StatusOr<std::optional<int64_t>> JobOfRequest(const std::string& request_id,
+                                                      const v1::JobSpec& spec);
 
   absl::StatusOr<v1::Job> GetJob(int64_t job_id);
 
@@ -179,6 +186,9 @@ class JobStore {
   // FAILED_PRECONDITION unless the job is RUNNING: a commit into a job that another coordinator
   // or a cancellation ended changes nothing.
   absl::Status CheckRunning(int64_t job_id) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  absl::StatusOr<std::optional<int64_t>> JobOfRequestLocked(const std::string& request_id,
+                                                            const std::string& spec)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   absl::Status AppendEvent(int64_t job_id, int64_t time_ms, v1::JobEvent& event)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   // As AppendEvent for each, all stamped `time_ms`.

@@ -210,6 +210,13 @@ INSERT INTO evaluation_attempts_6 SELECT * FROM evaluation_attempts;
 DROP TABLE evaluation_attempts;
 ALTER TABLE evaluation_attempts_6 RENAME TO evaluation_attempts;
 )sql",
+    // 7: idempotent submission, a client's request id → the job it created.
+    R"sql(
+CREATE TABLE submit_requests (
+  request_id TEXT PRIMARY KEY,
+  job_id INTEGER NOT NULL REFERENCES jobs (id)
+) WITHOUT ROWID;
+)sql",
 };
 
 }  // namespace

@@ -301,6 +301,28 @@ TEST_F(BadInputTest, EachBadSpecIsRejectedNamingItsFieldAndLeavesNoTrace) {
       0);
 }
 
+TEST_F(BadInputTest, ASubmissionRetriedWithItsRequestIdIsStoredOnce) {
+  ASSERT_OK(StartCoordinator());
+  CoordinatorClient client = Client();
+  const v1::JobSpec spec = BenchmarkJob(1, 2, 1, 10);
+  ASSERT_OK_AND_ASSIGN(const v1::Job first, client.Submit(spec, "req-1"));
+  ASSERT_OK_AND_ASSIGN(const v1::Job again, client.Submit(spec, "req-1"));
+  EXPECT_EQ(again.id(), first.id());
+  ASSERT_OK_AND_ASSIGN(const v1::Job other, client.Submit(spec, "req-2"));
+  EXPECT_NE(other.id(), first.id());
+  // The same id with another spec is a client's mistake, not a retry.
+  const absl::StatusOr<v1::Job> clash = client.Submit(BenchmarkJob(2, 2, 1, 10), "req-1");
+  EXPECT_EQ(clash.status().code(), absl::StatusCode::kAlreadyExists) << clash.status();
+  EXPECT_NE(
+      clash.status().message().find("request_id 'req-1' was used for job 1 with another spec"),
+      std::string::npos)
+      << clash.status();
+  const absl::StatusOr<v1::Job> bad = client.Submit(spec, "tab\t");
+  EXPECT_EQ(bad.status().code(), absl::StatusCode::kInvalidArgument) << bad.status();
+  ASSERT_OK_AND_ASSIGN(const std::vector<v1::Job> jobs, client.ListAllJobs());
+  EXPECT_EQ(jobs.size(), 2u);
+}
+
 TEST_F(BadInputTest, ACancelReasonThatIsNotShortPrintableTextIsRejected) {
   ASSERT_OK(StartCoordinator());
   CoordinatorClient client = Client();

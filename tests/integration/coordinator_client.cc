@@ -23,8 +23,10 @@ std::unique_ptr<grpc::ClientContext> CoordinatorClient::Context(absl::Duration t
   return context;
 }
 
-absl::StatusOr<v1::Job> CoordinatorClient::Submit(const v1::JobSpec& spec) {
+absl::StatusOr<v1::Job> CoordinatorClient::Submit(const v1::JobSpec& spec,
+                                                  const std::string& request_id) {
   v1::SubmitJobRequest request;
+  request.set_request_id(request_id);
   *request.mutable_spec() = spec;
   v1::Job job;
   grpc::Status status = stub_->SubmitJob(Context().get(), request, &job);

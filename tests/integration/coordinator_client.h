@@ -34,7 +34,7 @@ class CoordinatorClient {
                                                bool wait_for_ready = false) const;
   v1::Coordinator::Stub& stub() { return *stub_; }
 
-  absl::StatusOr<v1::Job> Submit(const v1::JobSpec& spec);
+  absl::StatusOr<v1::Job> Submit(const v1::JobSpec& spec, const std::string& request_id = "");
   absl::StatusOr<v1::Job> GetJob(int64_t job_id);
   absl::StatusOr<v1::Job> Cancel(int64_t job_id, const std::string& reason = "");
   absl::StatusOr<v1::GetGenerationsResponse> GetGenerations(int64_t job_id);

@@ -426,7 +426,7 @@ TEST_F(StoreTest, AFileOfSchemaFourKeepsItsGenerationsAndGainsTheCmaesColumn) {
     absl::StatusOr<sqlite::Database> db = sqlite::Database::Open(path_);
     ASSERT_TRUE(db->Exec("ALTER TABLE generations DROP COLUMN cmaes_state; ALTER TABLE generations "
                          "DROP COLUMN polish_state; "
-                         "PRAGMA user_version = 4")
+                         "DROP TABLE submit_requests; PRAGMA user_version = 4")
                     .ok());
   }
   std::unique_ptr<JobStore> store = OpenStore();
@@ -599,13 +599,14 @@ TEST_F(StoreTest, AFileOfSchemaOneGainsThePathTablesAndKeepsItsEvents) {
     // Back to version 1: no path tables.
     absl::StatusOr<sqlite::Database> db = sqlite::Database::Open(path_);
     ASSERT_TRUE(db.ok());
-    ASSERT_TRUE(db->Exec("DROP TABLE job_validations; DROP TABLE job_verifications; "
-                         "DROP TABLE path_track; "
-                         "DROP TABLE path_tracking; DROP TABLE path_generations; "
-                         "DROP TABLE path_waypoints; "
-                         "ALTER TABLE generations DROP COLUMN cmaes_state; ALTER TABLE generations "
-                         "DROP COLUMN polish_state; PRAGMA user_version = 1")
-                    .ok());
+    ASSERT_TRUE(
+        db->Exec("DROP TABLE job_validations; DROP TABLE job_verifications; "
+                 "DROP TABLE path_track; "
+                 "DROP TABLE path_tracking; DROP TABLE path_generations; "
+                 "DROP TABLE path_waypoints; "
+                 "ALTER TABLE generations DROP COLUMN cmaes_state; ALTER TABLE generations "
+                 "DROP COLUMN polish_state; DROP TABLE submit_requests; PRAGMA user_version = 1")
+            .ok());
   }
   std::unique_ptr<JobStore> store = OpenStore();
   ASSERT_NE(store, nullptr);
@@ -644,10 +645,11 @@ TEST_F(StoreTest, AVerificationIsStoredWithItsJobAndSurvivesAnUpgradeFromSchemaT
     // Back to version 2: no verification table.
     absl::StatusOr<sqlite::Database> db = sqlite::Database::Open(path_);
     ASSERT_TRUE(db.ok());
-    ASSERT_TRUE(db->Exec("DROP TABLE job_validations; DROP TABLE job_verifications; "
-                         "ALTER TABLE generations DROP COLUMN cmaes_state; ALTER TABLE generations "
-                         "DROP COLUMN polish_state; PRAGMA user_version = 2")
-                    .ok());
+    ASSERT_TRUE(
+        db->Exec("DROP TABLE job_validations; DROP TABLE job_verifications; "
+                 "ALTER TABLE generations DROP COLUMN cmaes_state; ALTER TABLE generations "
+                 "DROP COLUMN polish_state; DROP TABLE submit_requests; PRAGMA user_version = 2")
+            .ok());
   }
   std::unique_ptr<JobStore> store = OpenStore();
   ASSERT_NE(store, nullptr);
@@ -702,7 +704,7 @@ TEST_F(StoreTest, AValidationIsStoredRowByRowReplacedWholeAndSurvivesAnUpgradeFr
     // Back to version 3: no validation table; opening migrates again.
     ASSERT_TRUE(db->Exec("DROP TABLE job_validations; ALTER TABLE generations DROP COLUMN "
                          "cmaes_state; ALTER TABLE generations DROP COLUMN polish_state; "
-                         "PRAGMA user_version = 3")
+                         "DROP TABLE submit_requests; PRAGMA user_version = 3")
                     .ok());
   }
   std::unique_ptr<JobStore> store = OpenStore();
