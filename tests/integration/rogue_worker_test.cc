@@ -63,6 +63,16 @@ class RogueWorkerTest : public ClusterTest {
     return absl::DeadlineExceededError(absl::StrCat(n, " workers did not connect"));
   }
 
+  // Submits `spec`, waits for its end, and expects it SUCCEEDED with `undisturbed`'s result.
+  void ExpectTheUndisturbedEnd(const v1::JobSpec& spec, const JobResult& undisturbed) {
+    CoordinatorClient client = Client();
+    ASSERT_OK_AND_ASSIGN(const v1::Job job, client.Submit(spec));
+    ASSERT_OK_AND_ASSIGN(const v1::Job end, client.WaitForEnd(job.id(), kJobTimeout));
+    ASSERT_EQ(end.state(), v1::JOB_STATE_SUCCEEDED) << end.reason();
+    ASSERT_OK_AND_ASSIGN(const JobResult result, FetchResult(client, job.id()));
+    ExpectSameResult(undisturbed, result);
+  }
+
   static bool Mentions(const std::vector<std::string>& messages, const std::string& text) {
     for (const std::string& m : messages) {
       if (absl::StrContains(m, text)) return true;
@@ -125,12 +135,7 @@ TEST_F(RogueWorkerTest, ErrorsAndDuplicatesAreWorkedAroundWithoutQuarantine) {
     // Both connected before the job, or the rogue, alone, would fail it with its errors.
     ASSERT_OK(StartWorker().status());
     ASSERT_OK(WaitForWorkers(config.db, 2));
-    CoordinatorClient client = Client();
-    ASSERT_OK_AND_ASSIGN(const v1::Job job, client.Submit(Job()));
-    ASSERT_OK_AND_ASSIGN(const v1::Job end, client.WaitForEnd(job.id(), kJobTimeout));
-    ASSERT_EQ(end.state(), v1::JOB_STATE_SUCCEEDED) << end.reason();
-    ASSERT_OK_AND_ASSIGN(const JobResult result, FetchResult(client, job.id()));
-    ExpectSameResult(undisturbed, result);
+    ExpectTheUndisturbedEnd(Job(), undisturbed);
     EXPECT_TRUE(rogue->running()) << "an error or a duplicate is no lie";
 
     std::vector<std::string> messages, rejected;
@@ -169,12 +174,7 @@ TEST_F(RogueWorkerTest, PlausibleLiesAreOutvotedAndTheJobEndsAsIfTheLiarHadNever
     ASSERT_OK(StartWorker().status());
     ASSERT_OK(StartWorker().status());
     ASSERT_OK(WaitForWorkers(config.db, 3));
-    CoordinatorClient client = Client();
-    ASSERT_OK_AND_ASSIGN(const v1::Job job, client.Submit(spec));
-    ASSERT_OK_AND_ASSIGN(const v1::Job end, client.WaitForEnd(job.id(), kJobTimeout));
-    ASSERT_EQ(end.state(), v1::JOB_STATE_SUCCEEDED) << end.reason();
-    ASSERT_OK_AND_ASSIGN(const JobResult result, FetchResult(client, job.id()));
-    ExpectSameResult(undisturbed, result);
+    ExpectTheUndisturbedEnd(spec, undisturbed);
     // The rogue had work (3 workers, 20 tasks a generation), lied, and was disconnected.
     ASSERT_TRUE(rogue->WaitExit(kRogueTimeout).has_value()) << "the rogue was not disconnected";
 
@@ -201,12 +201,7 @@ TEST_F(RogueWorkerTest, AHangingWorkerClaimingManyThreadsDelaysTheJobOneDeadline
   ASSERT_OK(rogue->WaitForLine("connected", kRogueTimeout).status());
   ASSERT_OK(StartWorker().status());
   ASSERT_OK(WaitForWorkers(config.db, 2));
-  CoordinatorClient client = Client();
-  ASSERT_OK_AND_ASSIGN(const v1::Job job, client.Submit(Job()));
-  ASSERT_OK_AND_ASSIGN(const v1::Job end, client.WaitForEnd(job.id(), kJobTimeout));
-  ASSERT_EQ(end.state(), v1::JOB_STATE_SUCCEEDED) << end.reason();
-  ASSERT_OK_AND_ASSIGN(const JobResult result, FetchResult(client, job.id()));
-  ExpectSameResult(undisturbed, result);
+  ExpectTheUndisturbedEnd(Job(), undisturbed);
   ASSERT_TRUE(rogue->WaitExit(kRogueTimeout).has_value()) << "the hanging worker stayed connected";
   ASSERT_OK_AND_ASSIGN(const Database file, Database::OpenReadOnly(db_path()));
   ASSERT_OK_AND_ASSIGN(const int64_t expired,
