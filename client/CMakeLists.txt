@@ -16,6 +16,7 @@ add_library(pumatune_cli
   model/model_queries.cc
   output/diagnostics_output.cc
   rpc/connection.cc
+  rpc/generations.cc
   args/job_id.cc
   output/job_state.cc
   output/job_summary.cc
@@ -45,6 +46,7 @@ add_library(pumatune_cli
   commands/validate_command.cc
   commands/cancel_command.cc
   commands/health_command.cc
+  commands/backup_command.cc
   commands/report_command.cc
   report/gnuplot.cc
   report/plot.cc
@@ -60,7 +62,8 @@ target_link_libraries(pumatune_cli PUBLIC pumatune_sim pumatune_control pumatune
                       pumatune_problems  # report/: MracProblemFromProto, as the worker
                       pumatune_ga  # output/search_label.cc: the stored CMA-ES and polish states
                       CLI11::CLI11 nlohmann_json::nlohmann_json absl::status absl::statusor
-                      absl::strings absl::str_format absl::random_random absl::time)
+                      absl::strings absl::str_format absl::random_random absl::time
+                      SQLite::SQLite3)  # commands/backup_command.cc: checks the copy
 target_compile_definitions(pumatune_cli PRIVATE PUMATUNE_VERSION="${PROJECT_VERSION}")
 
 add_executable(pumatune main.cc)

@@ -13,6 +13,7 @@
 #include "client/output/history_rows.h"
 #include "client/output/path_history_rows.h"
 #include "client/rpc/connection.h"
+#include "client/rpc/generations.h"
 #include "pumatune/v1/coordinator.grpc.pb.h"
 
 namespace pumatune::cli {
@@ -64,17 +65,12 @@ absl::Status RunHistory(const HistoryOptions& o) {
     return absl::InvalidArgumentError(
         absl::StrCat("--point: job ", *id, " is a tuning job; --point is for path jobs"));
   }
-  v1::GetGenerationsRequest request;
-  request.set_job_id(*id);
-  v1::GetGenerationsResponse history;
-  const grpc::Status status =
-      v1::Coordinator::NewStub(connection->channel())
-          ->GetGenerations(connection->UnaryContext().get(), request, &history);
-  if (!status.ok()) return connection->Error(status, o.job);
+  const absl::StatusOr<v1::GetGenerationsResponse> history = FetchGenerations(*connection, *id);
+  if (!history.ok()) return history.status();
   if (o.json) {
-    std::cout << HistoryJson(*id, history).dump(2) << "\n";
+    std::cout << HistoryJson(*id, *history).dump(2) << "\n";
   } else {
-    std::cout << (o.csv ? HistoryCsv(history) : HistoryTable(history));
+    std::cout << (o.csv ? HistoryCsv(*history) : HistoryTable(*history));
   }
   return absl::OkStatus();
 }

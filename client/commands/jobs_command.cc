@@ -67,8 +67,10 @@ absl::Status RunJobs(const JobsOptions& o) {
   }
   TextTable table({"id", "name", "state", "generation", "best", "created (UTC)"});
   for (const v1::Job& job : *jobs) {
-    table.AddRow({absl::StrCat(job.id()), job.spec().name(), StateName(job.state()),
-                  GenerationProgress(job), BestFitness(job), FormatTimestamp(job.created_at())});
+    table.AddRow({absl::StrCat(job.id()),
+                  job.damage().empty() ? job.spec().name() : "(damaged: pumatune show tells)",
+                  StateName(job.state()), GenerationProgress(job), BestFitness(job),
+                  FormatTimestamp(job.created_at())});
   }
   std::cout << table.Format();
   return absl::OkStatus();

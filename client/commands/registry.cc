@@ -5,11 +5,12 @@ namespace pumatune::cli {
 // `pumatune report JOB -o DIR`: the paper's figures for a job (commands/report_command.cc).
 
 std::vector<Command> AddCommands(CLI::App& app) {
-  return {AddSubmitCommand(app), AddPlanCommand(app),   AddWatchCommand(app),
-          AddJobsCommand(app),   AddShowCommand(app),   AddHistoryCommand(app),
-          AddBestCommand(app),   AddParetoCommand(app), AddValidateCommand(app),
-          AddCancelCommand(app), AddHealthCommand(app), AddSimulateCommand(app),
-          AddModelCommand(app),  AddGainsCommand(app),  AddReportCommand(app)};
+  return {AddSubmitCommand(app),   AddPlanCommand(app),   AddWatchCommand(app),
+          AddJobsCommand(app),     AddShowCommand(app),   AddHistoryCommand(app),
+          AddBestCommand(app),     AddParetoCommand(app), AddValidateCommand(app),
+          AddCancelCommand(app),   AddBackupCommand(app), AddHealthCommand(app),
+          AddSimulateCommand(app), AddModelCommand(app),  AddGainsCommand(app),
+          AddReportCommand(app)};
 }
 
 }  // namespace pumatune::cli

@@ -40,6 +40,8 @@ Command AddParetoCommand(CLI::App& app);
 Command AddValidateCommand(CLI::App& app);
 // `pumatune cancel JOB`.
 Command AddCancelCommand(CLI::App& app);
+// `pumatune backup FILE`: a copy of the coordinator's database.
+Command AddBackupCommand(CLI::App& app);
 // `pumatune health`: the coordinator's gRPC health status.
 Command AddHealthCommand(CLI::App& app);
 // `pumatune plan --path ...`: submits a path job (commands/plan_command.cc).

@@ -11,6 +11,7 @@
 #include "client/report/gnuplot.h"
 #include "client/report/mrac_report.h"
 #include "client/report/path_report.h"
+#include "client/rpc/generations.h"
 #include "pumatune/v1/coordinator.grpc.pb.h"
 
 namespace pumatune::cli::report {
@@ -57,13 +58,9 @@ absl::Status AddMrac(const Connection& connection, const ReportOptions& options,
       !s.ok()) {
     return s;
   }
-  v1::GetGenerationsRequest generations;
-  generations.set_job_id(job.id());
-  if (absl::Status s = Call(connection, job.id(), &v1::Coordinator::Stub::GetGenerations,
-                            generations, &in.generations);
-      !s.ok()) {
-    return s;
-  }
+  absl::StatusOr<v1::GetGenerationsResponse> generations = FetchGenerations(connection, job.id());
+  if (!generations.ok()) return generations.status();
+  in.generations = *std::move(generations);
   absl::StatusOr<MracReport> report = WriteMracData(connection, in, options.local, options.dir);
   if (!report.ok()) return report.status();
   page.facts.push_back({"tuned on", report->tuned_on});

@@ -16,11 +16,11 @@
 #include "server/jobs/remote_evaluator.h"
 #include "server/jobs/seed_from.h"
 #include "server/jobs/verification.h"
+#include "server/store/sqlite/status.h"
 #include "worker/problems/proto_mapping.h"
 #include "worker/problems/validation_runs.h"
 
 namespace pumatune::server {
-namespace {}  // namespace
 
 JobManager::JobManager(store::JobStore* store, WorkerPool* pool, JobManagerOptions options)
     : store_(store), pool_(pool), options_(options) {}
@@ -86,7 +86,10 @@ absl::StatusOr<v1::Job> JobManager::Submit(const v1::JobSpec& submitted,
   }
   bool existed = false;
   absl::StatusOr<int64_t> id = store_->CreateJob(spec, request_id, &existed);
-  if (!id.ok()) return id.status();
+  if (!id.ok()) {
+    return absl::Status(id.status().code(),
+                        absl::StrCat("the job was not stored: ", id.status().message()));
+  }
   if (!existed) {
     absl::MutexLock lock(&mu_);
     queue_.push_back(*id);
@@ -142,7 +145,12 @@ absl::StatusOr<v1::Job> JobManager::Cancel(int64_t job_id, const std::string& re
     }
   }
   if (queued) {
-    Transition(job_id, v1::JOB_STATE_CANCELLED, why);
+    if (absl::Status s = Transition(job_id, v1::JOB_STATE_CANCELLED, why); !s.ok()) {
+      // Still queued; the runner that takes it ends it CANCELLED (cancelled_ holds the reason).
+      Hold(job_id);
+      return absl::Status(s.code(),
+                          absl::StrCat("job ", job_id, " is not cancelled yet: ", s.message()));
+    }
   } else {
     // The runner sees the flag within one generation.
     const absl::Time until = absl::Now() + wait;
@@ -171,10 +179,28 @@ bool JobManager::ShuttingDown() {
   return shutting_down_;
 }
 
-void JobManager::Transition(int64_t job_id, v1::JobState state, const std::string& reason) {
+absl::Status JobManager::Transition(int64_t job_id, v1::JobState state, const std::string& reason) {
   v1::JobEvent event;
-  if (absl::Status s = store_->SetState(job_id, state, reason, &event); !s.ok()) return;
+  if (absl::Status s = store_->SetState(job_id, state, reason, &event); !s.ok()) return s;
   hub_.Publish(event);
+  return absl::OkStatus();
+}
+
+void JobManager::Finish(int64_t job_id, v1::JobState state, const std::string& reason) {
+  if (store::sqlite::IsStorageFault(Transition(job_id, state, reason))) Hold(job_id);
+}
+
+void JobManager::Fail(int64_t job_id, const absl::Status& status, const std::string& context) {
+  if (store::sqlite::IsStorageFault(status)) {
+    Hold(job_id);
+  } else {
+    Finish(job_id, v1::JOB_STATE_FAILED, absl::StrCat(context, status.message()));
+  }
+}
+
+void JobManager::Hold(int64_t job_id) {
+  absl::MutexLock lock(&mu_);
+  queue_.push_front(job_id);
 }
 
 void JobManager::RunnerLoop() {
@@ -188,6 +214,11 @@ void JobManager::RunnerLoop() {
       mu_.AwaitWithTimeout(absl::Condition(+ready, this), absl::Milliseconds(200));
       if (shutting_down_) return;
       if (queue_.empty()) continue;
+      if (!store_->writable()) {
+        // While the store cannot write, a job could only fail: they wait in the queue.
+        mu_.AwaitWithTimeout(absl::Condition(&shutting_down_), absl::Milliseconds(200));
+        continue;
+      }
       job_id = queue_.front();
       queue_.pop_front();
       running_.insert(job_id);
@@ -200,22 +231,31 @@ void JobManager::RunnerLoop() {
 
 void JobManager::RunJob(int64_t job_id) {
   absl::StatusOr<v1::Job> job = store_->GetJob(job_id);
-  if (!job.ok()) return;
+  if (!job.ok()) {
+    // A damaged row (DATA_LOSS) fails this job alone; its state column still takes the news.
+    Fail(job_id, job.status());
+    return;
+  }
   absl::StatusOr<CompiledJob> compiled = CompileJob(job->spec());
   if (!compiled.ok()) {
-    Transition(job_id, v1::JOB_STATE_FAILED, std::string(compiled.status().message()));
+    Fail(job_id, compiled.status());
     return;
   }
   if (job->spec().has_seed_from()) {
     absl::StatusOr<std::vector<double>> rows =
         SeedPopulation(*store_, *compiled, job->spec().seed_from());
     if (!rows.ok()) {
-      Transition(job_id, v1::JOB_STATE_FAILED, std::string(rows.status().message()));
+      Fail(job_id, rows.status());
       return;
     }
     compiled->options.initial_population = *std::move(rows);
   }
-  if (job->state() == v1::JOB_STATE_QUEUED) Transition(job_id, v1::JOB_STATE_RUNNING, "started");
+  if (job->state() == v1::JOB_STATE_QUEUED) {
+    if (absl::Status s = Transition(job_id, v1::JOB_STATE_RUNNING, "started"); !s.ok()) {
+      Fail(job_id, s);
+      return;
+    }
+  }
   if (compiled->path.has_value()) {
     RunPath(job_id, *compiled);
   } else {
@@ -228,13 +268,13 @@ void JobManager::RunPath(int64_t job_id, const CompiledJob& compiled) {
   absl::StatusOr<std::string> outcome =
       RunPathJob(job_id, compiled, PathJobContext{store_, pool_, &hub_, stop});
   if (Cancelled(job_id)) {
-    Transition(job_id, v1::JOB_STATE_CANCELLED, CancelReason(job_id));
+    Finish(job_id, v1::JOB_STATE_CANCELLED, CancelReason(job_id));
   } else if (ShuttingDown()) {
     // Left RUNNING: the next coordinator resumes it after the last committed waypoint.
   } else if (!outcome.ok()) {
-    Transition(job_id, v1::JOB_STATE_FAILED, std::string(outcome.status().message()));
+    Fail(job_id, outcome.status());
   } else {
-    Transition(job_id, v1::JOB_STATE_SUCCEEDED, *outcome);
+    Finish(job_id, v1::JOB_STATE_SUCCEEDED, *outcome);
   }
 }
 
@@ -250,7 +290,7 @@ void JobManager::RunTuning(int64_t job_id, const CompiledJob& compiled) {
   std::vector<v1::JobEvent> pending;
   absl::StatusOr<std::optional<int>> last = store_->LastCommittedGeneration(job_id);
   if (!last.ok()) {
-    Transition(job_id, v1::JOB_STATE_FAILED, std::string(last.status().message()));
+    Fail(job_id, last.status());
     return;
   }
   if (last->has_value()) {
@@ -262,7 +302,7 @@ void JobManager::RunTuning(int64_t job_id, const CompiledJob& compiled) {
         : !stored.ok() ? absl::StatusOr<ga::State>(stored.status())
                        : FromRows(compiled.options, n_genes, *records, stored->individuals);
     if (!state.ok()) {
-      Transition(job_id, v1::JOB_STATE_FAILED, std::string(state.status().message()));
+      Fail(job_id, state.status());
       return;
     }
     engine = ga::Engine::Resume(compiled.problem, compiled.options, &evaluator, *std::move(state));
@@ -273,7 +313,7 @@ void JobManager::RunTuning(int64_t job_id, const CompiledJob& compiled) {
     engine = ga::Engine::Create(compiled.problem, compiled.options, &evaluator);
   }
   if (!engine.ok()) {
-    Transition(job_id, v1::JOB_STATE_FAILED, std::string(engine.status().message()));
+    Fail(job_id, engine.status());
     return;
   }
 
@@ -301,14 +341,13 @@ void JobManager::RunTuning(int64_t job_id, const CompiledJob& compiled) {
 
   absl::StatusOr<ga::Outcome> outcome = engine->Run();
   if (!commit_error.ok()) {
-    Transition(job_id, v1::JOB_STATE_FAILED,
-               absl::StrCat("recording failed: ", commit_error.message()));
+    Fail(job_id, commit_error, "recording failed: ");
   } else if (Cancelled(job_id)) {
-    Transition(job_id, v1::JOB_STATE_CANCELLED, CancelReason(job_id));
+    Finish(job_id, v1::JOB_STATE_CANCELLED, CancelReason(job_id));
   } else if (ShuttingDown()) {
     // Left RUNNING: the next coordinator resumes it from the last committed generation.
   } else if (!outcome.ok()) {
-    Transition(job_id, v1::JOB_STATE_FAILED, std::string(outcome.status().message()));
+    Fail(job_id, outcome.status());
   } else {
     std::string reason =
         absl::StrCat("stopped by ", std::string(ga::StopReasonName(outcome->reason)));
@@ -321,23 +360,27 @@ void JobManager::RunTuning(int64_t job_id, const CompiledJob& compiled) {
                           polish->search.iteration, polish->search.evaluations,
                           state.best_history[state.generation - polish->search.iteration]));
     }
+    if (compiled.options.verify != ga::VerifyPolicy::kNone) {
+      // Counted since this run began: a resumed job's earlier runs are not in it.
+      absl::StrAppend(
+          &reason, "; ", DescribeTally(evaluator.tally()),
+          last->has_value() ? absl::StrCat(" since resuming at generation ", **last) : "");
+    }
     if (compiled.worker_problem.has_mrac()) {
       absl::StatusOr<std::string> verified = VerifyBest(job_id, compiled, *outcome);
       if (!verified.ok()) {
-        Transition(job_id, v1::JOB_STATE_FAILED,
-                   absl::StrCat("verifying the best failed: ", verified.status().message()));
+        Fail(job_id, verified.status(), "verifying the best failed: ");
         return;
       }
       absl::StrAppend(&reason, "; ", *verified);
       absl::StatusOr<std::string> validated = ValidateBest(job_id, compiled, *outcome);
       if (!validated.ok()) {
-        Transition(job_id, v1::JOB_STATE_FAILED,
-                   absl::StrCat("validating the best failed: ", validated.status().message()));
+        Fail(job_id, validated.status(), "validating the best failed: ");
         return;
       }
       absl::StrAppend(&reason, "; ", *validated);
     }
-    Transition(job_id, v1::JOB_STATE_SUCCEEDED, reason);
+    Finish(job_id, v1::JOB_STATE_SUCCEEDED, reason);
   }
 }
 

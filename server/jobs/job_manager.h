@@ -3,6 +3,11 @@
 // and evaluation attempts in one transaction, publishes events to watchers, and on start resumes
 // every unfinished job from its last committed generation.
 //
+// A storage fault (the disk full, the file read-only) fails no job: the job goes back to the
+// queue's front, no runner takes a job while the store is unwritable, and once it can write
+// again (JobStore::ProbeWrite) the job resumes from its last committed generation, ending as it
+// would have.
+//
 // Thread-safe. Shutdown() stops dispatching: running jobs drop the generation in progress and stay
 // RUNNING in the store, to be resumed by the next coordinator.
 #pragma once
@@ -73,7 +78,14 @@ class JobManager {
   // so that the job stays the same whatever happens to the other one.
   absl::Status ResolveGains(v1::PathPlanning& path);
   // Stores and publishes a state transition.
-  void Transition(int64_t job_id, v1::JobState state, const std::string& reason);
+  absl::Status Transition(int64_t job_id, v1::JobState state, const std::string& reason);
+  // A transition that ends a run: held (Hold) if the store cannot take it.
+  void Finish(int64_t job_id, v1::JobState state, const std::string& reason);
+  // Ends a run that failed with `status`: FAILED with `context` and its message, or held when
+  // it is a storage fault.
+  void Fail(int64_t job_id, const absl::Status& status, const std::string& context = "");
+  // Puts a job whose write failed back at the queue's front, to resume once the store can write.
+  void Hold(int64_t job_id);
   bool Cancelled(int64_t job_id);
   std::string CancelReason(int64_t job_id);
   bool ShuttingDown();

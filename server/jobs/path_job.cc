@@ -89,8 +89,13 @@ v1::Waypoint StartWaypoint(const CompiledPath& path) {
   return w;
 }
 
+// Keeps the payloads, so that JobManager still tells a storage fault (sqlite::IsStorageFault).
 absl::Status Recording(const absl::Status& status) {
-  return absl::Status(status.code(), absl::StrCat("recording failed: ", status.message()));
+  absl::Status recording(status.code(), absl::StrCat("recording failed: ", status.message()));
+  status.ForEachPayload([&](absl::string_view type_url, const absl::Cord& payload) {
+    recording.SetPayload(type_url, payload);
+  });
+  return recording;
 }
 
 // Commits `waypoint` with its history, the `pending` events and a WAYPOINT event, and publishes

@@ -37,6 +37,13 @@ struct Ballot {
 
 }  // namespace
 
+std::string DescribeTally(const VerifyTally& t) {
+  return absl::StrFormat(
+      "replication: %d replicas for %d evaluations (%.1f %%), %d disagreements, %d unconfirmed",
+      t.replicas, t.evaluations, t.evaluations > 0 ? 100.0 * t.replicas / t.evaluations : 0.0,
+      t.mismatches, t.unconfirmed);
+}
+
 RemoteEvaluator::RemoteEvaluator(WorkerPool* pool, int64_t job_id, v1::ProblemSpec problem,
                                  std::function<bool()> cancelled)
     : pool_(pool),

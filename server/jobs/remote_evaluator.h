@@ -26,13 +26,16 @@ namespace pumatune::server {
 // Workers asked about one result, the producer included, before the batch fails.
 inline constexpr int kMaxVoters = 5;
 
-// What verification did over a job (for its events and the cost of verification).
+// What verification did over one run of a job (for its final reason: the cost of verification).
 struct VerifyTally {
   int64_t evaluations = 0;  // results of Evaluate batches
   int64_t replicas = 0;     // results asked again of a second or later worker
   int64_t unconfirmed = 0;  // results no other worker could be asked about
   int64_t mismatches = 0;   // results on which workers disagreed
 };
+
+// "replication: 129 replicas for 1245 evaluations (10.4 %), 0 disagreements, 0 unconfirmed".
+std::string DescribeTally(const VerifyTally& tally);
 
 class RemoteEvaluator final : public ga::BatchEvaluator {
  public:

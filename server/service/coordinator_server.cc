@@ -11,6 +11,8 @@
 #include <sstream>
 #include <thread>
 
+#include "absl/strings/ascii.h"
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
 #include "server/jobs/job_manager.h"
@@ -36,27 +38,53 @@ absl::StatusOr<std::string> ReadFile(const std::string& path, const char* flag) 
   return buffer.str();
 }
 
-absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> Credentials(const CoordinatorOptions& o) {
-  if (o.tls_cert.empty()) return grpc::InsecureServerCredentials();
-  absl::StatusOr<std::string> cert = ReadFile(o.tls_cert, "--tls-cert");
-  if (!cert.ok()) return cert.status();
-  absl::StatusOr<std::string> key = ReadFile(o.tls_key, "--tls-key");
-  if (!key.ok()) return key.status();
-  grpc::SslServerCredentialsOptions ssl;
-  ssl.pem_key_cert_pairs.push_back({*key, *cert});
-  return grpc::SslServerCredentials(ssl);
-}
-
 // Builds and starts a server for `service` on `address`; `port` receives the bound port.
 std::unique_ptr<grpc::Server> StartServer(const std::string& address,
                                           std::shared_ptr<grpc::ServerCredentials> credentials,
                                           grpc::Service* service, int* port) {
   grpc::ServerBuilder builder;
   builder.AddListeningPort(address, credentials, port);
-  builder.RegisterService(service);
+  if (service != nullptr) builder.RegisterService(service);
   builder.SetMaxReceiveMessageSize(kMaxMessageBytes);
   builder.SetMaxSendMessageSize(kMaxMessageBytes);
   return builder.BuildAndStart();
+}
+
+// INVALID_ARGUMENT unless `pem` holds a PEM block whose BEGIN line ends with `label`.
+absl::Status CheckPem(const std::string& pem, absl::string_view label, const char* flag,
+                      const std::string& path) {
+  const size_t begin = pem.find("-----BEGIN ");
+  const size_t end = begin == std::string::npos ? begin : pem.find("-----", begin + 11);
+  if (end == std::string::npos ||
+      !absl::EndsWith(absl::string_view(pem).substr(begin, end - begin), label)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(flag, ": '", path, "' holds no PEM ", absl::AsciiStrToLower(label)));
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> Credentials(const CoordinatorOptions& o) {
+  if (o.tls_cert.empty()) return grpc::InsecureServerCredentials();
+  absl::StatusOr<std::string> cert = ReadFile(o.tls_cert, "--tls-cert");
+  if (!cert.ok()) return cert.status();
+  absl::StatusOr<std::string> key = ReadFile(o.tls_key, "--tls-key");
+  if (!key.ok()) return key.status();
+  if (absl::Status s = CheckPem(*cert, "CERTIFICATE", "--tls-cert", o.tls_cert); !s.ok()) return s;
+  if (absl::Status s = CheckPem(*key, "PRIVATE KEY", "--tls-key", o.tls_key); !s.ok()) return s;
+  grpc::SslServerCredentialsOptions ssl;
+  ssl.pem_key_cert_pairs.push_back({*key, *cert});
+  std::shared_ptr<grpc::ServerCredentials> credentials = grpc::SslServerCredentials(ssl);
+  // gRPC checks the pair only when a server starts: one on a loopback port tells a bad pair
+  // from an address that cannot be bound.
+  int port = 0;
+  std::unique_ptr<grpc::Server> trial = StartServer("127.0.0.1:0", credentials, nullptr, &port);
+  if (!trial || port == 0) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--tls-key: gRPC refuses the pair of '", o.tls_key, "' and --tls-cert '", o.tls_cert,
+        "': the key is not a valid PEM private key, or not the certificate's"));
+  }
+  trial->Shutdown();
+  return credentials;
 }
 
 std::string HostOf(const std::string& address) { return address.substr(0, address.rfind(':')); }
@@ -86,7 +114,7 @@ absl::Status RunCoordinator(const CoordinatorOptions& options) {
 
   WorkerPool pool({.task_deadline = options.task_deadline, .tasks_per_thread = 2});
   JobManager jobs(store->get(), &pool, {.max_running_jobs = options.max_running_jobs});
-  CoordinatorService coordinator_service(&jobs, TokenCheck(options.token));
+  CoordinatorService coordinator_service(&jobs, TokenCheck(options.token), options.db);
   WorkerPoolService worker_service(&pool, store->get(), TokenCheck(options.token), kHeartbeat,
                                    {.max_streams = options.max_worker_streams});
 
@@ -119,8 +147,28 @@ absl::Status RunCoordinator(const CoordinatorOptions& options) {
       worker_service.CloseSilentStreams(absl::Now());
     }
   });
-  SetServing(clients.get(), true);
+  // Health is NOT_SERVING while the store cannot write (a full disk, a read-only file), and the
+  // store is probed until it can. Its own thread: a probe may wait busy_timeout.
+  absl::Mutex health_mu;
+  bool serving = true;  // Cleared at SIGTERM, after which the store's health sets nothing.
+  store->get()->ProbeWrite().IgnoreError();
+  SetServing(clients.get(), store->get()->writable());
   SetServing(workers.get(), true);
+  std::thread store_health([&] {
+    bool writable = store->get()->writable();
+    while (!stopping.load()) {
+      absl::SleepFor(kDeadlineCheck);
+      if (!store->get()->writable()) store->get()->ProbeWrite().IgnoreError();
+      absl::MutexLock lock(&health_mu);
+      if (store->get()->writable() != writable && serving) {
+        writable = !writable;
+        SetServing(clients.get(), writable);
+        std::fprintf(stderr, "pumatune-coordinator: %s\n",
+                     writable ? "the database can be written again: SERVING, jobs resume"
+                              : "the database cannot be written: NOT_SERVING, jobs wait");
+      }
+    }
+  });
   std::printf("listening clients=%s:%d workers=%s:%d db=%s\n", HostOf(options.listen).c_str(),
               client_port, HostOf(options.worker_listen).c_str(), worker_port, options.db.c_str());
   std::fflush(stdout);
@@ -136,8 +184,11 @@ absl::Status RunCoordinator(const CoordinatorOptions& options) {
     std::fprintf(stderr, "pumatune-coordinator: SIGHUP ignored, still serving (SIGTERM stops)\n");
   }
   std::fprintf(stderr, "pumatune-coordinator: signal %d, shutting down\n", signal);
-
-  SetServing(clients.get(), false);
+  {
+    absl::MutexLock lock(&health_mu);
+    serving = false;
+    SetServing(clients.get(), false);
+  }
   SetServing(workers.get(), false);
   jobs.Shutdown();
   // One deadline for both servers: their open streams are cancelled together.
@@ -147,6 +198,7 @@ absl::Status RunCoordinator(const CoordinatorOptions& options) {
   drain_workers.join();
   stopping = true;
   deadlines.join();
+  store_health.join();
   return absl::OkStatus();
 }
 

@@ -1,5 +1,8 @@
 #include "server/service/coordinator_service.h"
 
+#include <optional>
+#include <vector>
+
 #include "absl/strings/str_cat.h"
 #include "pumatune/v1/job_states.h"
 #include "server/jobs/job_spec.h"
@@ -14,6 +17,33 @@ constexpr size_t kMaxHistoryPoints = 1000;  // GetPath: points whose GA history 
 
 grpc::Status Invalid(const std::string& message) {
   return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, message);
+}
+
+// Moves items[first..] into `reply` while the reply stays within kMaxReplyBytes (at least one
+// item, so that paging always advances); returns the index of the first item left, or nullopt
+// when none is left.
+template <typename T>
+std::optional<uint32_t> FillReply(std::vector<T>& items, size_t first,
+                                  google::protobuf::RepeatedPtrField<T>* reply) {
+  size_t bytes = 0;
+  for (size_t i = first; i < items.size(); ++i) {
+    bytes += items[i].ByteSizeLong();
+    if (bytes > kMaxReplyBytes && i > first) return static_cast<uint32_t>(i);
+    *reply->Add() = std::move(items[i]);
+  }
+  return std::nullopt;
+}
+
+// A job too large for one reply (stored before specs were limited to kMaxSpecBytes): what of it
+// fits, with Job.damage saying why the rest is missing.
+void FitReply(v1::Job& job) {
+  const size_t bytes = job.ByteSizeLong();
+  if (bytes <= kMaxReplyBytes) return;
+  job.clear_spec();
+  job.set_reason(job.reason().substr(0, kMaxReasonLength));
+  job.set_damage(absl::StrCat("job ", job.id(), " takes ", bytes,
+                              " bytes, more than one reply holds (", kMaxReplyBytes,
+                              "): its spec is left out"));
 }
 
 }  // namespace
@@ -32,6 +62,7 @@ grpc::Status CoordinatorService::GetJob(grpc::ServerContext* context,
   if (grpc::Status s = token_.Check(*context); !s.ok()) return s;
   absl::StatusOr<v1::Job> job = jobs_->store()->GetJob(request->job_id());
   if (!job.ok()) return ToGrpc(job.status());
+  FitReply(*job);
   *response = *std::move(job);
   return grpc::Status::OK;
 }
@@ -56,6 +87,7 @@ grpc::Status CoordinatorService::ListJobs(grpc::ServerContext* context,
   response->set_next_page_token(result->next_page_token);
   size_t bytes = 0;
   for (v1::Job& job : result->jobs) {
+    FitReply(job);
     bytes += job.ByteSizeLong();
     if (bytes > kMaxReplyBytes && response->jobs_size() > 0) {
       response->set_next_page_token(absl::StrCat(response->jobs(response->jobs_size() - 1).id()));
@@ -123,7 +155,10 @@ grpc::Status CoordinatorService::GetGenerations(grpc::ServerContext* context,
   absl::StatusOr<std::vector<v1::GenerationRecord>> records =
       jobs_->store()->GetGenerations(request->job_id());
   if (!records.ok()) return ToGrpc(records.status());
-  for (v1::GenerationRecord& r : *records) *response->add_generations() = std::move(r);
+  if (std::optional<uint32_t> next =
+          FillReply(*records, request->from_generation(), response->mutable_generations())) {
+    response->set_next_generation(*next);
+  }
   return grpc::Status::OK;
 }
 
@@ -144,9 +179,14 @@ grpc::Status CoordinatorService::GetIndividuals(grpc::ServerContext* context,
   absl::StatusOr<store::StoredGeneration> stored =
       store->LoadGeneration(request->job_id(), generation);
   if (!stored.ok()) return ToGrpc(stored.status());
+  std::vector<v1::Individual> selected;
   for (v1::Individual& ind : stored->individuals) {
     if (request->has_island() && ind.island() != request->island()) continue;
-    *response->add_individuals() = std::move(ind);
+    selected.push_back(std::move(ind));
+  }
+  if (std::optional<uint32_t> next =
+          FillReply(selected, request->from_index(), response->mutable_individuals())) {
+    response->set_next_index(*next);
   }
   return grpc::Status::OK;
 }

@@ -12,8 +12,9 @@ namespace pumatune::server {
 
 class CoordinatorService final : public v1::Coordinator::Service {
  public:
-  CoordinatorService(JobManager* jobs, TokenCheck token)
-      : jobs_(jobs), queries_(jobs->store()), token_(std::move(token)) {}
+  // `db` is the store's file, which Backup copies.
+  CoordinatorService(JobManager* jobs, TokenCheck token, std::string db)
+      : jobs_(jobs), queries_(jobs->store()), token_(std::move(token)), db_(std::move(db)) {}
 
   grpc::Status SubmitJob(grpc::ServerContext* context, const v1::SubmitJobRequest* request,
                          v1::Job* response) override;
@@ -42,12 +43,16 @@ class CoordinatorService final : public v1::Coordinator::Service {
                            v1::TraceGenomeResponse* response) override;
   grpc::Status GetPath(grpc::ServerContext* context, const v1::GetPathRequest* request,
                        v1::GetPathResponse* response) override;
+  grpc::Status Backup(grpc::ServerContext* context, const v1::BackupRequest* request,
+                      grpc::ServerWriter<v1::BackupChunk>* writer) override;
 
  private:
   JobManager* jobs_;
   JobQueries queries_;
   TokenCheck token_;
-  CallLimit traces_{2};  // TraceGenome calls at once, each a simulation on this machine
+  const std::string db_;
+  CallLimit traces_{2};   // TraceGenome calls at once, each a simulation on this machine
+  CallLimit backups_{1};  // Backup calls at once, each a copy of the file in the temp folder
 };
 
 }  // namespace pumatune::server

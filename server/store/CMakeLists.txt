@@ -5,10 +5,12 @@ add_library(pumatune_store
   sqlite/database.cc
   sqlite/statement.cc
   sqlite/transaction.cc
+  backup.cc
   db_lock.cc
   doubles_blob.cc
   schema.cc
   job_store.cc
+  store_writes.cc
   path_records.cc
   validation_records.cc)
 target_include_directories(pumatune_store PUBLIC ${PROJECT_SOURCE_DIR})

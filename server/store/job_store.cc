@@ -275,12 +275,11 @@ JobStore::JobStore(sqlite::Database db, std::unique_ptr<Statements> statements,
 
 JobStore::~JobStore() = default;
 
-absl::StatusOr<int64_t> JobStore::CreateJob(const v1::JobSpec& spec, const std::string& request_id,
-                                            bool* existed) {
+absl::StatusOr<int64_t> JobStore::CreateJobLocked(const v1::JobSpec& spec,
+                                                  const std::string& request_id, bool* existed) {
   std::string bytes;
   if (!spec.SerializeToString(&bytes)) return absl::InternalError("cannot serialize the JobSpec");
   if (existed != nullptr) *existed = false;
-  absl::MutexLock lock(&mu_);
   absl::StatusOr<sqlite::Transaction> transaction = sqlite::Transaction::Begin(db_);
   if (!transaction.ok()) return transaction.status();
   if (!request_id.empty()) {
@@ -353,12 +352,11 @@ absl::StatusOr<v1::Job> JobStore::GetJob(int64_t job_id) {
   return ReadJob(select);
 }
 
-absl::Status JobStore::SetState(int64_t job_id, v1::JobState state, absl::string_view reason,
-                                v1::JobEvent* stored) {
+absl::Status JobStore::SetStateLocked(int64_t job_id, v1::JobState state, absl::string_view reason,
+                                      v1::JobEvent* stored) {
   if (state == v1::JOB_STATE_UNSPECIFIED || !v1::JobState_IsValid(state)) {
     return absl::InvalidArgumentError(absl::StrCat("state must be set, got ", state));
   }
-  absl::MutexLock lock(&mu_);
   absl::StatusOr<sqlite::Transaction> transaction = sqlite::Transaction::Begin(db_);
   if (!transaction.ok()) return transaction.status();
   absl::StatusOr<v1::JobState> from = StateOf(job_id);
@@ -388,14 +386,13 @@ absl::Status JobStore::SetState(int64_t job_id, v1::JobState state, absl::string
   return absl::OkStatus();
 }
 
-absl::Status JobStore::CommitGeneration(const v1::GenerationRecord& record,
-                                        absl::Span<const v1::Individual> individuals,
-                                        absl::Span<v1::JobEvent> events,
-                                        absl::Span<const AttemptRow> attempts) {
+absl::Status JobStore::CommitGenerationLocked(const v1::GenerationRecord& record,
+                                              absl::Span<const v1::Individual> individuals,
+                                              absl::Span<v1::JobEvent> events,
+                                              absl::Span<const AttemptRow> attempts) {
   if (absl::Status status = ValidateCommit(record, individuals); !status.ok()) return status;
   const int64_t job_id = record.job_id();
   const int64_t generation = record.generation();
-  absl::MutexLock lock(&mu_);
   absl::StatusOr<sqlite::Transaction> transaction = sqlite::Transaction::Begin(db_);
   if (!transaction.ok()) return transaction.status();
   if (absl::Status s = CheckRunning(job_id); !s.ok()) return s;
@@ -500,9 +497,8 @@ absl::Status JobStore::TouchJob(int64_t job_id, int64_t time_ms) {
   return touch.Bind(1, job_id).Bind(2, time_ms).Run();
 }
 
-absl::Status JobStore::RecordWorker(const std::string& worker_id, const std::string& address,
-                                    int threads, absl::Time time) {
-  absl::MutexLock lock(&mu_);
+absl::Status JobStore::RecordWorkerLocked(const std::string& worker_id, const std::string& address,
+                                          int threads, absl::Time time) {
   Statement& upsert = (*statements_)[kUpsertWorker];
   Statement::Scope scope(upsert);
   return upsert.BindText(1, worker_id)
@@ -512,8 +508,8 @@ absl::Status JobStore::RecordWorker(const std::string& worker_id, const std::str
       .Run();
 }
 
-absl::Status JobStore::RecordVerification(int64_t job_id, double fitness, double fitness_verify) {
-  absl::MutexLock lock(&mu_);
+absl::Status JobStore::RecordVerificationLocked(int64_t job_id, double fitness,
+                                                double fitness_verify) {
   if (absl::StatusOr<v1::JobState> state = StateOf(job_id); !state.ok()) return state.status();
   Statement& upsert = (*statements_)[kUpsertVerification];
   Statement::Scope scope(upsert);
@@ -651,7 +647,9 @@ absl::StatusOr<v1::Job> JobStore::ReadJob(Statement& row) {
   v1::Job job;
   job.set_id(row.ColumnInt64(0));
   if (!job.mutable_spec()->ParseFromString(row.ColumnBlob(1))) {
-    return absl::DataLossError(absl::StrCat("jobs.spec of job ", job.id(), " is not a JobSpec"));
+    return absl::DataLossError(absl::StrCat("job ", job.id(),
+                                            " cannot be read: its stored spec (jobs.spec, ",
+                                            row.ColumnBlob(1).size(), " bytes) is not a JobSpec"));
   }
   absl::StatusOr<v1::JobState> state = ParseState(row.ColumnText(2));
   if (!state.ok()) return state.status();
@@ -679,6 +677,17 @@ absl::StatusOr<v1::Job> JobStore::ReadJob(Statement& row) {
   return job;
 }
 
+v1::Job JobStore::DamagedJob(Statement& row, const absl::Status& damage) {
+  v1::Job job;
+  job.set_id(row.ColumnInt64(0));
+  job.set_state(ParseState(row.ColumnText(2)).value_or(v1::JOB_STATE_UNSPECIFIED));
+  SetTimestamp(row.ColumnInt64(3), job.mutable_created_at());
+  SetTimestamp(row.ColumnInt64(4), job.mutable_updated_at());
+  job.set_reason(row.ColumnText(5));
+  job.set_damage(std::string(damage.message()));
+  return job;
+}
+
 absl::StatusOr<std::vector<v1::Job>> JobStore::ReadJobs(Statement& rows, int limit) {
   std::vector<v1::Job> jobs;
   while (static_cast<int>(jobs.size()) < limit) {
@@ -686,8 +695,13 @@ absl::StatusOr<std::vector<v1::Job>> JobStore::ReadJobs(Statement& rows, int lim
     if (!row.ok()) return row.status();
     if (!*row) break;
     absl::StatusOr<v1::Job> job = ReadJob(rows);
-    if (!job.ok()) return job.status();
-    jobs.push_back(*std::move(job));
+    if (job.ok()) {
+      jobs.push_back(*std::move(job));
+    } else if (job.status().code() == absl::StatusCode::kDataLoss) {
+      jobs.push_back(DamagedJob(rows, job.status()));  // One bad row spoils no other job.
+    } else {
+      return job.status();
+    }
   }
   return jobs;
 }

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -76,8 +77,9 @@ struct StoreSettings {
 //
 // Errors: NOT_FOUND for an unknown job or generation, INVALID_ARGUMENT for malformed input,
 // FAILED_PRECONDITION for a forbidden state transition, ALREADY_EXISTS for a generation
-// committed twice; SQLite failures carry their code (sqlite::SqliteCode). A failed write changes
-// nothing.
+// committed twice; SQLite failures carry their code (sqlite::SqliteCode) and never the SQL text. A
+// failed write changes nothing. A storage fault (sqlite::IsStorageFault: disk full, read-only,
+// I/O error) is UNAVAILABLE and makes writable() false until ProbeWrite succeeds.
 class JobStore {
  public:
   // Opens or creates `path` and applies the migrations it lacks (schema.h). DATA_LOSS for a file
@@ -141,6 +143,7 @@ class JobStore {
 
   absl::StatusOr<StoredGeneration> LoadGeneration(int64_t job_id, int generation);
 
+  // A job whose row does not decode is listed with Job.damage set (GetJob on it is DATA_LOSS).
   absl::StatusOr<JobPage> ListJobs(const JobFilter& filter, const PageRequest& page);
 
   // Every committed generation's record, in order.
@@ -150,6 +153,13 @@ class JobStore {
   absl::StatusOr<std::vector<v1::Job>> UnfinishedJobs();
 
   absl::StatusOr<StoreSettings> Settings();
+
+  // False since a write failed with a storage fault, until ProbeWrite succeeds (store_writes.cc).
+  bool writable() const;
+  // The storage fault that made the store unwritable; OK while it is writable.
+  absl::Status write_fault();
+  // Tries the smallest write; on success the store is writable again.
+  absl::Status ProbeWrite();
 
   // Path jobs (SPEC 6; path_records.cc). A path job's Job carries its PathSummary.
 
@@ -179,9 +189,39 @@ class JobStore {
   JobStore(sqlite::Database db, std::unique_ptr<Statements> statements,
            std::unique_ptr<PathStatements> path_statements);
 
+  // The bodies of the public writes, which take the lock and pass their status to Noted.
+  absl::StatusOr<int64_t> CreateJobLocked(const v1::JobSpec& spec, const std::string& request_id,
+                                          bool* existed) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  absl::Status SetStateLocked(int64_t job_id, v1::JobState state, absl::string_view reason,
+                              v1::JobEvent* stored) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  absl::Status CommitGenerationLocked(const v1::GenerationRecord& record,
+                                      absl::Span<const v1::Individual> individuals,
+                                      absl::Span<v1::JobEvent> events,
+                                      absl::Span<const AttemptRow> attempts)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  absl::Status RecordWorkerLocked(const std::string& worker_id, const std::string& address,
+                                  int threads, absl::Time time) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  absl::Status RecordVerificationLocked(int64_t job_id, double fitness, double fitness_verify)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  absl::Status RecordValidationLocked(int64_t job_id, const v1::Validation& validation)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  absl::Status CommitWaypointLocked(int64_t job_id, const v1::Waypoint& waypoint,
+                                    absl::Span<const v1::PathPointGeneration> history,
+                                    absl::Span<v1::JobEvent> events,
+                                    absl::Span<const AttemptRow> attempts)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  absl::Status CommitTrackLocked(int64_t job_id, absl::Span<const v1::TrackedSample> track,
+                                 bool diverged, double t_stop, absl::Span<v1::JobEvent> events)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  // Returns `status`; a storage fault makes the store unwritable and is logged once.
+  absl::Status Noted(absl::Status status) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+
   absl::StatusOr<v1::Job> ReadJob(sqlite::Statement& row) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  // The rows' jobs; a row that does not decode (DATA_LOSS) gives a DamagedJob.
   absl::StatusOr<std::vector<v1::Job>> ReadJobs(sqlite::Statement& rows, int limit)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  // What can be read of a job row that ReadJob refused with `damage`, which Job.damage tells.
+  static v1::Job DamagedJob(sqlite::Statement& row, const absl::Status& damage);
   absl::StatusOr<v1::JobState> StateOf(int64_t job_id) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   // FAILED_PRECONDITION unless the job is RUNNING: a commit into a job that another coordinator
   // or a cancellation ended changes nothing.
@@ -210,6 +250,8 @@ class JobStore {
   // Declared after db_, so finalized before it closes.
   std::unique_ptr<Statements> statements_ ABSL_GUARDED_BY(mu_);
   std::unique_ptr<PathStatements> path_statements_ ABSL_GUARDED_BY(mu_);
+  absl::Status write_fault_ ABSL_GUARDED_BY(mu_);
+  std::atomic<bool> writable_{true};
 };
 
 }  // namespace pumatune::store

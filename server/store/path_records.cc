@@ -78,10 +78,10 @@ absl::StatusOr<std::unique_ptr<JobStore::PathStatements>> JobStore::PreparePath(
   return statements;
 }
 
-absl::Status JobStore::CommitWaypoint(int64_t job_id, const v1::Waypoint& waypoint,
-                                      absl::Span<const v1::PathPointGeneration> history,
-                                      absl::Span<v1::JobEvent> events,
-                                      absl::Span<const AttemptRow> attempts) {
+absl::Status JobStore::CommitWaypointLocked(int64_t job_id, const v1::Waypoint& waypoint,
+                                            absl::Span<const v1::PathPointGeneration> history,
+                                            absl::Span<v1::JobEvent> events,
+                                            absl::Span<const AttemptRow> attempts) {
   if (waypoint.theta_size() != 6) {
     return absl::InvalidArgumentError(
         absl::StrCat("waypoint.theta has 6 values, got ", waypoint.theta_size()));
@@ -92,7 +92,6 @@ absl::Status JobStore::CommitWaypoint(int64_t job_id, const v1::Waypoint& waypoi
           "history[", i, "].point must be ", waypoint.index(), ", got ", history[i].point()));
     }
   }
-  absl::MutexLock lock(&mu_);
   absl::StatusOr<sqlite::Transaction> transaction = sqlite::Transaction::Begin(db_);
   if (!transaction.ok()) return transaction.status();
   if (absl::Status s = CheckRunning(job_id); !s.ok()) return s;
@@ -214,9 +213,9 @@ absl::StatusOr<std::vector<v1::PathPointGeneration>> JobStore::GetPointHistory(
   return history;
 }
 
-absl::Status JobStore::CommitTrack(int64_t job_id, absl::Span<const v1::TrackedSample> track,
-                                   bool diverged, double t_stop, absl::Span<v1::JobEvent> events) {
-  absl::MutexLock lock(&mu_);
+absl::Status JobStore::CommitTrackLocked(int64_t job_id, absl::Span<const v1::TrackedSample> track,
+                                         bool diverged, double t_stop,
+                                         absl::Span<v1::JobEvent> events) {
   absl::StatusOr<sqlite::Transaction> transaction = sqlite::Transaction::Begin(db_);
   if (!transaction.ok()) return transaction.status();
   if (absl::StatusOr<v1::JobState> state = StateOf(job_id); !state.ok()) return state.status();

@@ -11,8 +11,7 @@ namespace pumatune::store {
 
 using sqlite::Statement;
 
-absl::Status JobStore::RecordValidation(int64_t job_id, const v1::Validation& validation) {
-  absl::MutexLock lock(&mu_);
+absl::Status JobStore::RecordValidationLocked(int64_t job_id, const v1::Validation& validation) {
   absl::StatusOr<sqlite::Transaction> transaction = sqlite::Transaction::Begin(db_);
   if (!transaction.ok()) return transaction.status();
   if (absl::StatusOr<v1::JobState> state = StateOf(job_id); !state.ok()) return state.status();

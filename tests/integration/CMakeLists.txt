@@ -34,7 +34,10 @@ add_executable(integration_test
   seed_from_test.cc
   nsga2_job_test.cc
   rogue_worker_test.cc
-  database_guard_test.cc)
+  database_guard_test.cc
+  storage_fault_test.cc
+  backup_test.cc
+  reply_size_test.cc)
 target_link_libraries(integration_test PRIVATE pumatune_integration_harness pumatune_sim
   pumatune_test_data nlohmann_json::nlohmann_json GTest::gtest_main)
 # A worker that lies, speaking the real protocol (issue 15).

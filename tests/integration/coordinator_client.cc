@@ -56,10 +56,15 @@ absl::StatusOr<v1::Job> CoordinatorClient::Cancel(int64_t job_id, const std::str
 absl::StatusOr<v1::GetGenerationsResponse> CoordinatorClient::GetGenerations(int64_t job_id) {
   v1::GetGenerationsRequest request;
   request.set_job_id(job_id);
-  v1::GetGenerationsResponse response;
-  grpc::Status status = stub_->GetGenerations(Context().get(), request, &response);
-  if (!status.ok()) return ToAbsl(status);
-  return response;
+  v1::GetGenerationsResponse all;
+  while (true) {
+    v1::GetGenerationsResponse page;
+    grpc::Status status = stub_->GetGenerations(Context().get(), request, &page);
+    if (!status.ok()) return ToAbsl(status);
+    all.mutable_generations()->MergeFrom(page.generations());
+    if (!page.has_next_generation()) return all;
+    request.set_from_generation(page.next_generation());
+  }
 }
 
 absl::StatusOr<v1::GetIndividualsResponse> CoordinatorClient::GetIndividuals(
@@ -67,10 +72,15 @@ absl::StatusOr<v1::GetIndividualsResponse> CoordinatorClient::GetIndividuals(
   v1::GetIndividualsRequest request;
   request.set_job_id(job_id);
   if (generation) request.set_generation(*generation);
-  v1::GetIndividualsResponse response;
-  grpc::Status status = stub_->GetIndividuals(Context().get(), request, &response);
-  if (!status.ok()) return ToAbsl(status);
-  return response;
+  v1::GetIndividualsResponse all;
+  while (true) {
+    v1::GetIndividualsResponse page;
+    grpc::Status status = stub_->GetIndividuals(Context().get(), request, &page);
+    if (!status.ok()) return ToAbsl(status);
+    all.mutable_individuals()->MergeFrom(page.individuals());
+    if (!page.has_next_index()) return all;
+    request.set_from_index(page.next_index());
+  }
 }
 
 absl::StatusOr<v1::GetBestResponse> CoordinatorClient::GetBest(int64_t job_id) {

@@ -37,6 +37,7 @@ class CoordinatorClient {
   absl::StatusOr<v1::Job> Submit(const v1::JobSpec& spec, const std::string& request_id = "");
   absl::StatusOr<v1::Job> GetJob(int64_t job_id);
   absl::StatusOr<v1::Job> Cancel(int64_t job_id, const std::string& reason = "");
+  // Every page of GetGenerations and GetIndividuals, joined.
   absl::StatusOr<v1::GetGenerationsResponse> GetGenerations(int64_t job_id);
   // The last committed generation's individuals when `generation` is unset.
   absl::StatusOr<v1::GetIndividualsResponse> GetIndividuals(

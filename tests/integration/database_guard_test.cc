@@ -1,8 +1,9 @@
 // The coordinator's database is its own (issue 15): a second coordinator on the same file exits at
 // start naming the first, the first goes on serving; SIGHUP does not stop a coordinator; a
-// corrupted file is refused at start.
+// corrupted file is refused at start; a row that does not decode fails its job alone.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sqlite3.h>
 
 #include <fstream>
 #include <memory>
@@ -93,6 +94,43 @@ TEST_F(DatabaseGuardTest, ACorruptedFileIsRefusedAtStart) {
   const auto [code, err] = RunRefused(db);
   EXPECT_EQ(code, 1) << err;
   EXPECT_TRUE(absl::StrContains(err, "is corrupted")) << err;
+}
+
+TEST_F(DatabaseGuardTest, ARowThatDoesNotDecodeFailsItsJobAloneAndTheListStillWorks) {
+  // Two queued jobs (no worker yet); then job 1's spec is overwritten with bytes that are no
+  // JobSpec, as a bad disk or a hand edit would.
+  ASSERT_OK(StartCoordinator({}));
+  CoordinatorClient client = Client();
+  ASSERT_OK_AND_ASSIGN(const v1::Job damaged, client.Submit(BenchmarkJob(3, 3, 1, 8)));
+  ASSERT_OK_AND_ASSIGN(const v1::Job sound, client.Submit(BenchmarkJob(4, 3, 1, 8)));
+  ASSERT_OK(StopCoordinator());
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(db_path().c_str(), &db), SQLITE_OK);
+    const std::string sql =
+        absl::StrCat("UPDATE jobs SET spec = x'ffffffff0f' WHERE id = ", damaged.id());
+    EXPECT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK);
+    sqlite3_close(db);
+  }
+  ASSERT_OK(StartCoordinator({}));
+  ASSERT_OK(StartWorker().status());
+  client = Client();
+  ASSERT_OK_AND_ASSIGN(const v1::Job end, client.WaitForEnd(sound.id(), kJobTimeout));
+  EXPECT_EQ(end.state(), v1::JOB_STATE_SUCCEEDED) << end.reason();
+  ASSERT_OK_AND_ASSIGN(const CliRun jobs, RunCli({"jobs"}));
+  EXPECT_EQ(jobs.exit_code, 0) << jobs.err;
+  EXPECT_TRUE(absl::StrContains(jobs.out, "(damaged: pumatune show tells)")) << jobs.out;
+  EXPECT_TRUE(absl::StrContains(jobs.out, "SUCCEEDED")) << jobs.out;
+  // The damaged job ends FAILED with the reason; GetJob on it says DATA_LOSS, naming it.
+  ASSERT_OK_AND_ASSIGN(const std::vector<v1::Job> listed, client.ListAllJobs());
+  ASSERT_EQ(listed.size(), 2u);
+  EXPECT_EQ(listed[1].id(), damaged.id());
+  EXPECT_EQ(listed[1].state(), v1::JOB_STATE_FAILED);
+  EXPECT_EQ(listed[1].reason(), absl::StrCat("job ", damaged.id(),
+                                             " cannot be read: its stored spec (jobs.spec, 5 "
+                                             "bytes) is not a JobSpec"));
+  const absl::StatusOr<v1::Job> get = client.GetJob(damaged.id());
+  EXPECT_EQ(get.status().code(), absl::StatusCode::kDataLoss) << get.status();
 }
 
 }  // namespace

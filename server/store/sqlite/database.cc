@@ -10,10 +10,10 @@
 
 namespace pumatune::store::sqlite {
 
-absl::StatusOr<Database> Database::Open(const std::string& path) {
+absl::StatusOr<Database> Database::Open(const std::string& path, bool read_only) {
   sqlite3* db = nullptr;
-  const int rc =
-      sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);
+  const int flags = read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
+  const int rc = sqlite3_open_v2(path.c_str(), &db, flags, nullptr);
   Database database(db);  // Closes `db` on every path, even when the open failed.
   if (rc != SQLITE_OK) {
     if (db == nullptr) return SqliteError(rc, "open " + path, sqlite3_errstr(rc));

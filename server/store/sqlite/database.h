@@ -15,8 +15,8 @@ namespace pumatune::store::sqlite {
 // safe for concurrent use: its owner serialises calls.
 class Database {
  public:
-  // Opens `path` read-write, creating it if missing.
-  static absl::StatusOr<Database> Open(const std::string& path);
+  // Opens `path` read-write, creating it if missing; or, `read_only`, an existing file for reading.
+  static absl::StatusOr<Database> Open(const std::string& path, bool read_only = false);
 
   Database(Database&& other) noexcept;
   Database& operator=(Database&& other) noexcept;

@@ -1,0 +1,104 @@
+// JobStore's write entry points: each takes the lock, runs its body (the *Locked methods in
+// job_store.cc, path_records.cc and validation_records.cc) and notes a storage fault, so that
+// writable() tells whether the file could take the last write.
+#include <cstdio>
+
+#include "absl/strings/str_cat.h"
+#include "server/store/job_store.h"
+#include "server/store/schema.h"
+#include "server/store/sqlite/status.h"
+#include "server/store/sqlite/transaction.h"
+
+namespace pumatune::store {
+
+absl::Status JobStore::Noted(absl::Status status) {
+  if (sqlite::IsStorageFault(status)) {
+    if (write_fault_.ok()) {
+      std::fprintf(stderr, "pumatune-coordinator: %s (in: %s)\n",
+                   std::string(status.message()).c_str(), sqlite::SqliteContext(status).c_str());
+    }
+    write_fault_ = status;
+    writable_ = false;
+  }
+  return status;
+}
+
+bool JobStore::writable() const { return writable_.load(); }
+
+absl::Status JobStore::write_fault() {
+  absl::MutexLock lock(&mu_);
+  return write_fault_;
+}
+
+absl::Status JobStore::ProbeWrite() {
+  absl::MutexLock lock(&mu_);
+  // Rewriting the header's user_version (page 1) appends one page to the WAL: the smallest write
+  // that still needs the file to take new bytes.
+  absl::Status status = [&] {
+    absl::StatusOr<sqlite::Transaction> transaction = sqlite::Transaction::Begin(db_);
+    if (!transaction.ok()) return transaction.status();
+    if (absl::Status s = db_.Exec(absl::StrCat("PRAGMA user_version = ", kSchemaVersion));
+        !s.ok()) {
+      return s;
+    }
+    return transaction->Commit();
+  }();
+  if (!status.ok()) return Noted(status);
+  write_fault_ = absl::OkStatus();
+  writable_ = true;
+  return status;
+}
+
+absl::StatusOr<int64_t> JobStore::CreateJob(const v1::JobSpec& spec, const std::string& request_id,
+                                            bool* existed) {
+  absl::MutexLock lock(&mu_);
+  absl::StatusOr<int64_t> id = CreateJobLocked(spec, request_id, existed);
+  if (!id.ok()) return Noted(id.status());
+  return id;
+}
+
+absl::Status JobStore::SetState(int64_t job_id, v1::JobState state, absl::string_view reason,
+                                v1::JobEvent* stored) {
+  absl::MutexLock lock(&mu_);
+  return Noted(SetStateLocked(job_id, state, reason, stored));
+}
+
+absl::Status JobStore::CommitGeneration(const v1::GenerationRecord& record,
+                                        absl::Span<const v1::Individual> individuals,
+                                        absl::Span<v1::JobEvent> events,
+                                        absl::Span<const AttemptRow> attempts) {
+  absl::MutexLock lock(&mu_);
+  return Noted(CommitGenerationLocked(record, individuals, events, attempts));
+}
+
+absl::Status JobStore::RecordWorker(const std::string& worker_id, const std::string& address,
+                                    int threads, absl::Time time) {
+  absl::MutexLock lock(&mu_);
+  return Noted(RecordWorkerLocked(worker_id, address, threads, time));
+}
+
+absl::Status JobStore::RecordVerification(int64_t job_id, double fitness, double fitness_verify) {
+  absl::MutexLock lock(&mu_);
+  return Noted(RecordVerificationLocked(job_id, fitness, fitness_verify));
+}
+
+absl::Status JobStore::RecordValidation(int64_t job_id, const v1::Validation& validation) {
+  absl::MutexLock lock(&mu_);
+  return Noted(RecordValidationLocked(job_id, validation));
+}
+
+absl::Status JobStore::CommitWaypoint(int64_t job_id, const v1::Waypoint& waypoint,
+                                      absl::Span<const v1::PathPointGeneration> history,
+                                      absl::Span<v1::JobEvent> events,
+                                      absl::Span<const AttemptRow> attempts) {
+  absl::MutexLock lock(&mu_);
+  return Noted(CommitWaypointLocked(job_id, waypoint, history, events, attempts));
+}
+
+absl::Status JobStore::CommitTrack(int64_t job_id, absl::Span<const v1::TrackedSample> track,
+                                   bool diverged, double t_stop, absl::Span<v1::JobEvent> events) {
+  absl::MutexLock lock(&mu_);
+  return Noted(CommitTrackLocked(job_id, track, diverged, t_stop, events));
+}
+
+}  // namespace pumatune::store
