@@ -27,8 +27,11 @@ struct BackupOptions {
 
 // The copy's quick_check verdict and number of jobs, read with SQLite from the file itself.
 absl::StatusOr<int64_t> CheckCopy(const std::string& path) {
+  // immutable: a read that makes no -wal or -shm file beside the copy (the copy is in WAL mode,
+  // as its source).
+  const std::string uri = absl::StrCat("file:", path, "?immutable=1");
   sqlite3* db = nullptr;
-  const int rc = sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr);
+  const int rc = sqlite3_open_v2(uri.c_str(), &db, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, nullptr);
   const std::unique_ptr<sqlite3, int (*)(sqlite3*)> close(db, sqlite3_close);
   if (rc != SQLITE_OK) {
     return absl::DataLossError(absl::StrCat("the copy does not open: ", sqlite3_errstr(rc)));
@@ -53,12 +56,11 @@ absl::Status RunBackup(const BackupOptions& o) {
     return absl::InvalidArgumentError(
         absl::StrCat("FILE: '", o.file, "' exists; remove it, choose another or pass --force"));
   }
+  const absl::StatusOr<Connection> connection = Connection::Open(o.connection);
+  if (!connection.ok()) return connection.status();
   const std::string partial = o.file + ".partial";
   std::ofstream out(partial, std::ios::binary | std::ios::trunc);
   if (!out) return absl::InvalidArgumentError(absl::StrCat("FILE: cannot write '", partial, "'"));
-
-  const absl::StatusOr<Connection> connection = Connection::Open(o.connection);
-  if (!connection.ok()) return connection.status();
   const std::unique_ptr<grpc::ClientContext> context = connection->StreamContext();
   auto reader = v1::Coordinator::NewStub(connection->channel())->Backup(context.get(), {});
   v1::BackupChunk chunk;

@@ -35,6 +35,11 @@ constexpr PaperRun kDisturbance{"disturbance_unlimited", "disturbance",
                                 sim::ActuatorMode::kUnlimited};
 constexpr PaperRun kPaperRuns[] = {kStep, kStepTable4, kSinusoid, kDisturbance};
 
+// The zooms: the first 0.5 s, where the torques act, and the load of the disturbance (2.6–2.7 s)
+// with the recovery after it.
+constexpr std::pair<double, double> kStart{0, 0.5};
+constexpr std::pair<double, double> kLoad{2.5, 3.7};
+
 std::string Label(const sim::Scenario& s) {
   return absl::StrFormat("%s, %s actuators, %g s", s.name, sim::ActuatorModeName(s.actuators.mode),
                          s.duration);
@@ -62,6 +67,7 @@ std::vector<std::string> Cells(const Run& run, int joint) {
           FormatNumber(d.rms_error[joint]),
           FormatNumber(d.max_error[joint]),
           FormatNumber(d.max_tau[joint]),
+          run.tau_max[joint] > 0 ? FormatNumber(d.max_tau[joint] / run.tau_max[joint]) : "-",
           FormatNumber(100 * d.saturation_fraction[joint])};
 }
 
@@ -125,6 +131,7 @@ absl::StatusOr<MracReport> WriteMracData(const Connection& connection, const Mra
     if (!trace.ok()) return trace.status();
     run.source = local ? kInProcess : first_of_name ? kCoordinator : kSameName;
     run.trace = *std::move(trace);
+    run.tau_max = mrac->model.tau_max;
     weighted_J += ws.weight * run.trace.J;
     ids.insert(run.id);
     runs.push_back(std::move(run));
@@ -141,6 +148,7 @@ absl::StatusOr<MracReport> WriteMracData(const Connection& connection, const Mra
     if (!trace.ok()) return trace.status();
     run.source = local ? kInProcess : kNotTheJobs;
     run.trace = *std::move(trace);
+    run.tau_max = mrac->model.tau_max;
     ids.insert(run.id);
     runs.push_back(std::move(run));
   }
@@ -175,24 +183,33 @@ absl::StatusOr<MracReport> WriteMracData(const Connection& connection, const Mra
        "The step of SPEC 3 (θd jumps at t = 0 to (0.8, −0.5, 0.6, 0.5, 0.5, 0.5) rad). Figs. 5–8 "
        "with unlimited actuators (the paper's \"more powerful actuators\"), Figs. 9–10 with the "
        "torques saturated at Table 4's maxima.",
-       {ErrorPlot(step, "Fig. 5", 0, reference), ErrorPlot(step, "Fig. 6", 3, reference),
-        TorquePlot(step, "Fig. 7", 0), TorquePlot(step, "Fig. 8", 3),
-        TorquePlot(table4, "Fig. 9", 0), TorquePlot(table4, "Fig. 10", 3)}});
+       {ErrorPlot(step, "Fig. 5", 0), ModelErrorPlot(step, "Fig. 5", 0, reference),
+        ErrorPlot(step, "Fig. 6", 3), ModelErrorPlot(step, "Fig. 6", 3, reference),
+        TorquePlot(step, "Fig. 7", 0), TorquePlot(step, "Fig. 7", 0, kStart),
+        TorquePlot(step, "Fig. 8", 3), TorquePlot(step, "Fig. 8", 3, kStart),
+        TorquePlot(table4, "Fig. 9", 0), TorquePlot(table4, "Fig. 9", 0, kStart),
+        TorquePlot(table4, "Fig. 10", 3), TorquePlot(table4, "Fig. 10", 3, kStart)}});
   const Run& sinusoid = find(kSinusoid.id);
   report.sections.push_back(
       {"Sinusoid tracking (Figs. 11–15)",
        "θd(t) = q(0) + 0.5 rad · sin(2π · 0.5 Hz · t) on every joint, unlimited actuators.",
-       {DesiredPlot(sinusoid, "Fig. 11"), ErrorPlot(sinusoid, "Fig. 12", 0, reference),
-        ErrorPlot(sinusoid, "Fig. 13", 3, reference), TorquePlot(sinusoid, "Fig. 14", 0),
-        TorquePlot(sinusoid, "Fig. 15", 3)}});
+       {DesiredPlot(sinusoid, "Fig. 11"), ErrorPlot(sinusoid, "Fig. 12", 0),
+        ModelErrorPlot(sinusoid, "Fig. 12", 0, reference), ErrorPlot(sinusoid, "Fig. 13", 3),
+        ModelErrorPlot(sinusoid, "Fig. 13", 3, reference), TorquePlot(sinusoid, "Fig. 14", 0),
+        TorquePlot(sinusoid, "Fig. 14", 0, kStart), TorquePlot(sinusoid, "Fig. 15", 3),
+        TorquePlot(sinusoid, "Fig. 15", 3, kStart)}});
   const Run& disturbance = find(kDisturbance.id);
   report.sections.push_back(
       {"Disturbance rejection (Figs. 16–19)",
        "The step, plus a downward force of 10 kg · g on the flange during 2.6 s ≤ t < 2.7 s, "
        "unlimited actuators.",
-       {ResponsePlot(disturbance, "Figs. 16–19"), ErrorPlot(disturbance, "Fig. 16", 0, reference),
-        ErrorPlot(disturbance, "Fig. 17", 3, reference), TorquePlot(disturbance, "Fig. 18", 0),
-        TorquePlot(disturbance, "Fig. 19", 3)}});
+       {ResponsePlot(disturbance, "Figs. 16–19"), ErrorPlot(disturbance, "Fig. 16", 0),
+        ErrorPlot(disturbance, "Fig. 16", 0, kLoad),
+        ModelErrorPlot(disturbance, "Fig. 16", 0, reference), ErrorPlot(disturbance, "Fig. 17", 3),
+        ErrorPlot(disturbance, "Fig. 17", 3, kLoad),
+        ModelErrorPlot(disturbance, "Fig. 17", 3, reference), TorquePlot(disturbance, "Fig. 18", 0),
+        TorquePlot(disturbance, "Fig. 18", 0, kLoad), TorquePlot(disturbance, "Fig. 19", 3),
+        TorquePlot(disturbance, "Fig. 19", 3, kLoad)}});
   for (size_t k = 0; k < job_runs; ++k) {
     const Run& run = runs[k];
     if (!absl::StartsWith(run.id, "scenario")) continue;  // drawn as a paper figure
@@ -201,7 +218,8 @@ absl::StatusOr<MracReport> WriteMracData(const Connection& connection, const Mra
         {absl::StrCat("The job's scenario ", k + 1, ": ", run.label),
          "One of the scenarios the job was tuned on that is none of the paper's; drawn as "
          "Figs. 5–8.",
-         {ErrorPlot(run, figure, 0, reference), ErrorPlot(run, figure, 3, reference),
+         {ErrorPlot(run, figure, 0), ModelErrorPlot(run, figure, 0, reference),
+          ErrorPlot(run, figure, 3), ModelErrorPlot(run, figure, 3, reference),
           TorquePlot(run, figure, 0), TorquePlot(run, figure, 3)}});
   }
 
@@ -209,7 +227,7 @@ absl::StatusOr<MracReport> WriteMracData(const Connection& connection, const Mra
       "Re-simulations of the best gains", {"run", "scenario", "J (rad·√s)", "diverged", "how"}, {}};
   Table diagnostics{"Diagnostics per joint (SPEC 4)",
                     {"run", "joint", "settling (s)", "overshoot (%)", "RMS error (rad)",
-                     "max error (rad)", "max |τcmd| (N·m)", "saturated (%)"},
+                     "max error (rad)", "max |τcmd| (N·m)", "max |τcmd| / τmax", "saturated (%)"},
                     {}};
   std::vector<const Run*> all;
   for (const Run& run : runs) {

@@ -31,9 +31,7 @@ class BatchEvaluator {
   // may be false (remote workers) has out[i], i in `which`, computed again elsewhere, and may
   // overwrite any entry of `out` it finds false. A non-OK status fails the whole batch. Local
   // evaluators are trusted: the default confirms everything as it is.
-  virtual absl::Status Verify(absl::Span<const int> which, absl::Span<Evaluation> out) {
-    (void)which;
-    (void)out;
+  virtual absl::Status Verify(absl::Span<const int> /*which*/, absl::Span<Evaluation> /*out*/) {
     return absl::OkStatus();
   }
 };

@@ -84,6 +84,11 @@ absl::StatusOr<v1::Job> JobManager::Submit(const v1::JobSpec& submitted,
           absl::StrCat("the queue holds ", queue_.size(), " jobs already"));
     }
   }
+  if (!store_->writable()) {
+    // A small insert could still fit in the space a failed commit left; it is not tried.
+    return absl::UnavailableError(
+        absl::StrCat("the job was not stored: ", store_->write_fault().message()));
+  }
   bool existed = false;
   absl::StatusOr<int64_t> id = store_->CreateJob(spec, request_id, &existed);
   if (!id.ok()) {
@@ -138,29 +143,37 @@ absl::StatusOr<v1::Job> JobManager::Cancel(int64_t job_id, const std::string& re
   {
     absl::MutexLock lock(&mu_);
     cancelled_.emplace(job_id, why);
+    // A job in the queue is in no runner: queued, held after a storage fault, or waiting to
+    // resume; it ends here.
     auto it = std::find(queue_.begin(), queue_.end(), job_id);
-    if (it != queue_.end() && job->state() == v1::JOB_STATE_QUEUED) {
+    if (it != queue_.end()) {
       queue_.erase(it);
       queued = true;
     }
   }
   if (queued) {
-    if (absl::Status s = Transition(job_id, v1::JOB_STATE_CANCELLED, why); !s.ok()) {
-      // Still queued; the runner that takes it ends it CANCELLED (cancelled_ holds the reason).
-      Hold(job_id);
-      return absl::Status(s.code(),
-                          absl::StrCat("job ", job_id, " is not cancelled yet: ", s.message()));
+    if (absl::Status s = Transition(job_id, v1::JOB_STATE_CANCELLED, why);
+        store::sqlite::IsStorageFault(s)) {
+      // Back in the queue: the runner that takes it ends it CANCELLED (RunJob, cancelled_).
+      Hold(job_id, s);
     }
   } else {
-    // The runner sees the flag within one generation.
+    // The runner sees the flag within one generation; its end cannot be stored while the store
+    // cannot write.
     const absl::Time until = absl::Now() + wait;
-    while (absl::Now() < until) {
+    while (absl::Now() < until && store_->writable()) {
       job = store_->GetJob(job_id);
       if (!job.ok() || v1::IsFinal(job->state())) break;
       absl::SleepFor(absl::Milliseconds(20));
     }
   }
-  return store_->GetJob(job_id);
+  job = store_->GetJob(job_id);
+  if (job.ok() && !v1::IsFinal(job->state()) && !store_->writable()) {
+    return absl::UnavailableError(
+        absl::StrCat("job ", job_id, " is not cancelled yet: ", store_->write_fault().message(),
+                     "; it ends CANCELLED once the database can be written"));
+  }
+  return job;
 }
 
 bool JobManager::Cancelled(int64_t job_id) {
@@ -187,18 +200,22 @@ absl::Status JobManager::Transition(int64_t job_id, v1::JobState state, const st
 }
 
 void JobManager::Finish(int64_t job_id, v1::JobState state, const std::string& reason) {
-  if (store::sqlite::IsStorageFault(Transition(job_id, state, reason))) Hold(job_id);
+  if (absl::Status s = Transition(job_id, state, reason); store::sqlite::IsStorageFault(s)) {
+    Hold(job_id, s);
+  }
 }
 
 void JobManager::Fail(int64_t job_id, const absl::Status& status, const std::string& context) {
   if (store::sqlite::IsStorageFault(status)) {
-    Hold(job_id);
+    Hold(job_id, status);
   } else {
     Finish(job_id, v1::JOB_STATE_FAILED, absl::StrCat(context, status.message()));
   }
 }
 
-void JobManager::Hold(int64_t job_id) {
+void JobManager::Hold(int64_t job_id, const absl::Status& fault) {
+  // A fault met on a read counts too: no runner takes the job again before a probe succeeds.
+  store_->ReportFault(fault);
   absl::MutexLock lock(&mu_);
   queue_.push_front(job_id);
 }
@@ -221,15 +238,16 @@ void JobManager::RunnerLoop() {
       }
       job_id = queue_.front();
       queue_.pop_front();
-      running_.insert(job_id);
     }
     RunJob(job_id);
-    absl::MutexLock lock(&mu_);
-    running_.erase(job_id);
   }
 }
 
 void JobManager::RunJob(int64_t job_id) {
+  if (Cancelled(job_id)) {
+    Finish(job_id, v1::JOB_STATE_CANCELLED, CancelReason(job_id));
+    return;
+  }
   absl::StatusOr<v1::Job> job = store_->GetJob(job_id);
   if (!job.ok()) {
     // A damaged row (DATA_LOSS) fails this job alone; its state column still takes the news.

@@ -5,8 +5,8 @@
 //
 // A storage fault (the disk full, the file read-only) fails no job: the job goes back to the
 // queue's front, no runner takes a job while the store is unwritable, and once it can write
-// again (JobStore::ProbeWrite) the job resumes from its last committed generation, ending as it
-// would have.
+// again (JobStore::ProbeWrite) the job resumes from its last committed generation, ending with
+// the generations and best it would have had.
 //
 // Thread-safe. Shutdown() stops dispatching: running jobs drop the generation in progress and stay
 // RUNNING in the store, to be resumed by the next coordinator.
@@ -16,7 +16,6 @@
 #include <deque>
 #include <map>
 #include <memory>
-#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -51,7 +50,8 @@ class JobManager {
   // stored with its point count and the gains of gains_from_job filled in, a seed_from with the
   // number of rows it takes (seed_from.h); RESOURCE_EXHAUSTED when the queue is full.
   absl::StatusOr<v1::Job> Submit(const v1::JobSpec& spec, const std::string& request_id = "");
-  // Marks a queued job CANCELLED at once; a running one stops within one generation, and this
+  // Marks a job in the queue (queued, held after a storage fault, or waiting to resume) CANCELLED
+  // at once; a running one stops within one generation, and this
   // waits up to `wait` for it to reach CANCELLED. A finished job is returned unchanged.
   absl::StatusOr<v1::Job> Cancel(int64_t job_id, const std::string& reason,
                                  absl::Duration wait = absl::Seconds(10));
@@ -84,8 +84,9 @@ class JobManager {
   // Ends a run that failed with `status`: FAILED with `context` and its message, or held when
   // it is a storage fault.
   void Fail(int64_t job_id, const absl::Status& status, const std::string& context = "");
-  // Puts a job whose write failed back at the queue's front, to resume once the store can write.
-  void Hold(int64_t job_id);
+  // Puts a job that met the storage fault `fault` back at the queue's front, to resume once the
+  // store can write.
+  void Hold(int64_t job_id, const absl::Status& fault);
   bool Cancelled(int64_t job_id);
   std::string CancelReason(int64_t job_id);
   bool ShuttingDown();
@@ -98,7 +99,6 @@ class JobManager {
   absl::Mutex mu_;
   std::deque<int64_t> queue_ ABSL_GUARDED_BY(mu_);
   std::map<int64_t, std::string> cancelled_ ABSL_GUARDED_BY(mu_);  // job id → reason
-  std::set<int64_t> running_ ABSL_GUARDED_BY(mu_);
   bool shutting_down_ ABSL_GUARDED_BY(mu_) = false;
   std::vector<std::thread> runners_;
 };

@@ -6,7 +6,9 @@
 // function of the genome and the problem, bit-identical on every worker of one build (SPEC 7),
 // so two honest workers agree bit for bit, fitness and diagnostics. Each result to confirm is
 // evaluated again by a worker other than the one that produced it; if the two differ, by further
-// distinct workers until two agree (at most kMaxVoters in all, else the batch fails). The agreed
+// distinct workers until two agree (at most kMaxVoters in all, else the batch fails). Workers are
+// told apart by name (one stream per name; with --worker-tokens a name is bound to its token), so
+// a worker that reconnects never votes on its own result. The agreed
 // result is kept and every worker that gave another is quarantined; every other result of the
 // batch that a quarantined worker produced, and no vote confirmed, is evaluated again by the
 // others. With only the producer connected there is no one to ask: the result stays as it is,

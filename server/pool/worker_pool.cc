@@ -123,18 +123,22 @@ void WorkerPool::OnResults(const std::string& worker_id, const v1::Results& resu
     ga::Evaluation& out = task.batch->out[task.index];
     out.fitness = result.fitness();
     out.diagnostics.assign(result.diagnostics().begin(), result.diagnostics().end());
-    if (task.batch->producers != nullptr) (*task.batch->producers)[task.index] = worker_id;
+    if (task.batch->producers != nullptr) (*task.batch->producers)[task.index] = worker.name;
     FinishLocked(t);
   }
   DispatchLocked();
 }
 
-void WorkerPool::Quarantine(const std::string& worker_id, const std::string& reason) {
+void WorkerPool::Quarantine(const std::string& name, const std::string& reason) {
   absl::MutexLock lock(&mu_);
-  auto w = workers_.find(worker_id);
-  if (w == workers_.end() || w->second.quarantined) return;
-  QuarantineLocked(w->second, reason, absl::Now());
-  DispatchLocked();
+  const absl::Time now = absl::Now();
+  for (auto& [id, worker] : workers_) {
+    if (worker.name != name || worker.quarantined) continue;
+    QuarantineLocked(worker, reason, now);
+    DispatchLocked();
+    return;
+  }
+  quarantined_[name] = {now + options_.quarantine, reason};  // gone already: refused on return
 }
 
 void WorkerPool::QuarantineLocked(Worker& worker, const std::string& reason, absl::Time now) {
@@ -235,8 +239,9 @@ void WorkerPool::RequeueLocked(uint64_t task_id, AttemptOutcome outcome, absl::T
 
 uint64_t WorkerPool::NextTaskLocked(const std::string& worker_id) {
   // A worker may take a task it failed only when every connected worker has failed it.
+  const std::string& name = workers_.at(worker_id).name;
   const auto may_take = [&](const TaskState& task) {
-    if (task.barred.contains(worker_id)) return false;
+    if (task.barred.contains(name)) return false;
     if (!task.failed_on.contains(worker_id)) return true;
     for (const auto& [id, worker] : workers_) {
       if (!worker.quarantined && !task.failed_on.contains(id)) return false;
@@ -302,9 +307,12 @@ void WorkerPool::DispatchLocked() {
 
 void WorkerPool::DropUnplaceableLocked(absl::Time now) {
   if (barred_tasks_.empty()) return;
-  std::set<std::string> available;  // not quarantined, owing no answer past its deadline
+  // Not quarantined, owing no answer past its deadline.
+  std::vector<std::pair<const std::string*, const Worker*>> available;
   for (const auto& [id, worker] : workers_) {
-    if (!worker.quarantined && !worker.Owes(now - options_.task_deadline)) available.insert(id);
+    if (!worker.quarantined && !worker.Owes(now - options_.task_deadline)) {
+      available.emplace_back(&id, &worker);
+    }
   }
   if (available.empty()) return;  // the task waits for a worker, as every task does
   std::vector<uint64_t> dropped;
@@ -313,7 +321,7 @@ void WorkerPool::DropUnplaceableLocked(absl::Time now) {
     if (!task.worker_id.empty()) continue;  // in flight
     bool placeable = false;
     for (auto w = available.begin(); !placeable && w != available.end(); ++w) {
-      placeable = !task.barred.contains(*w) && !task.failed_on.contains(*w);
+      placeable = !task.barred.contains(w->second->name) && !task.failed_on.contains(*w->first);
     }
     if (!placeable) dropped.push_back(task_id);
   }

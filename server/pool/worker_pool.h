@@ -75,11 +75,12 @@ inline constexpr int kMaxFailures = 5;
 // Where a batch's genomes may go, and who answered them (the replicas of result verification,
 // server/jobs/result_vote.h).
 struct Placement {
-  // Per genome, or empty for none: the workers (ids) that must not evaluate it. Such a genome
-  // never goes back to a worker that failed it either; once every connected worker is barred or
-  // has failed it, it is not evaluated: its out entry is left as it was.
+  // Per genome, or empty for none: the workers (names, so that a worker that reconnects is still
+  // barred) that must not evaluate it. Such a genome never goes back to a worker that failed it
+  // either; once every connected worker is barred or has failed it, it is not evaluated: its out
+  // entry is left as it was.
   std::vector<std::set<std::string>> barred;
-  // If set, resized to the batch: per genome the id of the worker whose result was used, or ""
+  // If set, resized to the batch: per genome the name of the worker whose result was used, or ""
   // for a barred genome that no connected worker could take.
   std::vector<std::string>* producers = nullptr;
 };
@@ -97,9 +98,10 @@ class WorkerPool {
   // Its stream closed: its tasks in flight go back in the queue.
   void Disconnect(const std::string& worker_id);
   void OnResults(const std::string& worker_id, const v1::Results& results);
-  // The worker lied (a result that other workers contradict): its stream is closed, its tasks go
-  // to other workers and Admit refuses its name for `quarantine`. `reason` says why.
-  void Quarantine(const std::string& worker_id, const std::string& reason);
+  // The worker `name` lied (a result that other workers contradict): Admit refuses the name for
+  // `quarantine`, and if it is connected its stream is closed and its tasks go to other workers.
+  // `reason` says why.
+  void Quarantine(const std::string& name, const std::string& reason);
   // Re-dispatches every task whose deadline has passed by `now`.
   void CheckDeadlines(absl::Time now);
 
@@ -133,7 +135,7 @@ class WorkerPool {
     absl::Time started;
     absl::Time deadline;
     std::set<std::string> failed_on;  // workers whose attempt failed: error, rejected, lost
-    std::set<std::string> barred;     // workers that must never take it (Placement)
+    std::set<std::string> barred;     // names of workers that must never take it (Placement)
     std::string error;                // the first error, from error_worker
     std::string error_worker;
     int failures = 0;  // errors and rejections

@@ -27,6 +27,10 @@ ABSL_FLAG(int, max_worker_streams, 1024,
           "worker streams served at once; env PUMATUNE_MAX_WORKER_STREAMS");
 ABSL_FLAG(std::string, token_file, "",
           "file whose first line is the shared token, kept out of ps; env PUMATUNE_TOKEN_FILE");
+ABSL_FLAG(std::string, worker_tokens, "",
+          "file of per-worker tokens, lines 'NAME TOKEN': a worker stream must carry one, and "
+          "the worker is named as its token says (instead of the shared token); env "
+          "PUMATUNE_WORKER_TOKENS_FILE");
 
 namespace pumatune::server {
 namespace {
@@ -52,7 +56,8 @@ absl::StatusOr<CoordinatorOptions> ParseCoordinatorOptions(int argc, char** argv
   absl::SetProgramUsageMessage(
       "pumatune-coordinator: runs MRAC tuning jobs on connected workers and records them in "
       "SQLite.\nUsage: pumatune-coordinator [--listen HOST:PORT] [--worker-listen HOST:PORT] "
-      "[--db PATH] [--token TOKEN | --token-file FILE] [--tls-cert FILE --tls-key FILE]");
+      "[--db PATH] [--token TOKEN | --token-file FILE] [--worker-tokens FILE] "
+      "[--tls-cert FILE --tls-key FILE]");
   for (absl::Status s :
        {FromEnvironment(FLAGS_listen, "PUMATUNE_LISTEN", "listen"),
         FromEnvironment(FLAGS_worker_listen, "PUMATUNE_WORKER_LISTEN", "worker-listen"),
@@ -64,7 +69,8 @@ absl::StatusOr<CoordinatorOptions> ParseCoordinatorOptions(int argc, char** argv
         FromEnvironment(FLAGS_max_running_jobs, "PUMATUNE_MAX_RUNNING_JOBS", "max-running-jobs"),
         FromEnvironment(FLAGS_max_worker_streams, "PUMATUNE_MAX_WORKER_STREAMS",
                         "max-worker-streams"),
-        FromEnvironment(FLAGS_token_file, "PUMATUNE_TOKEN_FILE", "token-file")}) {
+        FromEnvironment(FLAGS_token_file, "PUMATUNE_TOKEN_FILE", "token-file"),
+        FromEnvironment(FLAGS_worker_tokens, "PUMATUNE_WORKER_TOKENS_FILE", "worker-tokens")}) {
     if (!s.ok()) return s;
   }
   // Abseil flag names are identifiers; the documented spellings use dashes (--worker-listen).
@@ -88,6 +94,7 @@ absl::StatusOr<CoordinatorOptions> ParseCoordinatorOptions(int argc, char** argv
   o.task_deadline = absl::GetFlag(FLAGS_task_deadline);
   o.max_running_jobs = absl::GetFlag(FLAGS_max_running_jobs);
   o.max_worker_streams = absl::GetFlag(FLAGS_max_worker_streams);
+  o.worker_tokens = absl::GetFlag(FLAGS_worker_tokens);
   if (const std::string file = absl::GetFlag(FLAGS_token_file); !file.empty()) {
     if (!o.token.empty()) {
       return absl::InvalidArgumentError("--token and --token-file: give one or neither");

@@ -18,6 +18,7 @@ struct CoordinatorOptions {
   absl::Duration task_deadline = absl::Seconds(30);  // PUMATUNE_TASK_DEADLINE
   int max_running_jobs = 4;                          // PUMATUNE_MAX_RUNNING_JOBS
   int max_worker_streams = 1024;                     // PUMATUNE_MAX_WORKER_STREAMS
+  std::string worker_tokens;  // per-worker tokens file (PUMATUNE_WORKER_TOKENS_FILE); empty: none
 };
 
 // Parses argv (Abseil flags); INVALID_ARGUMENT naming the flag for a bad value.

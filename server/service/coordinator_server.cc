@@ -50,17 +50,21 @@ std::unique_ptr<grpc::Server> StartServer(const std::string& address,
   return builder.BuildAndStart();
 }
 
-// INVALID_ARGUMENT unless `pem` holds a PEM block whose BEGIN line ends with `label`.
+// INVALID_ARGUMENT unless `pem` holds a PEM block whose BEGIN line ends with `label` (any of its
+// blocks: an EC key file starts with EC PARAMETERS).
 absl::Status CheckPem(const std::string& pem, absl::string_view label, const char* flag,
                       const std::string& path) {
-  const size_t begin = pem.find("-----BEGIN ");
-  const size_t end = begin == std::string::npos ? begin : pem.find("-----", begin + 11);
-  if (end == std::string::npos ||
-      !absl::EndsWith(absl::string_view(pem).substr(begin, end - begin), label)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(flag, ": '", path, "' holds no PEM ", absl::AsciiStrToLower(label)));
+  const std::string kBegin = "-----BEGIN ";
+  for (size_t begin = pem.find(kBegin); begin != std::string::npos;
+       begin = pem.find(kBegin, begin + kBegin.size())) {
+    const size_t end = pem.find("-----", begin + kBegin.size());
+    if (end == std::string::npos) break;
+    if (absl::EndsWith(absl::string_view(pem).substr(begin, end - begin), label)) {
+      return absl::OkStatus();
+    }
   }
-  return absl::OkStatus();
+  return absl::InvalidArgumentError(
+      absl::StrCat(flag, ": '", path, "' holds no PEM ", absl::AsciiStrToLower(label)));
 }
 
 absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> Credentials(const CoordinatorOptions& o) {
@@ -115,8 +119,15 @@ absl::Status RunCoordinator(const CoordinatorOptions& options) {
   WorkerPool pool({.task_deadline = options.task_deadline, .tasks_per_thread = 2});
   JobManager jobs(store->get(), &pool, {.max_running_jobs = options.max_running_jobs});
   CoordinatorService coordinator_service(&jobs, TokenCheck(options.token), options.db);
+  WorkerTokens worker_tokens;
+  if (!options.worker_tokens.empty()) {
+    absl::StatusOr<WorkerTokens> loaded = WorkerTokens::Load(options.worker_tokens);
+    if (!loaded.ok()) return loaded.status();
+    worker_tokens = *std::move(loaded);
+  }
   WorkerPoolService worker_service(&pool, store->get(), TokenCheck(options.token), kHeartbeat,
-                                   {.max_streams = options.max_worker_streams});
+                                   {.max_streams = options.max_worker_streams},
+                                   std::move(worker_tokens));
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
@@ -152,10 +163,11 @@ absl::Status RunCoordinator(const CoordinatorOptions& options) {
   absl::Mutex health_mu;
   bool serving = true;  // Cleared at SIGTERM, after which the store's health sets nothing.
   store->get()->ProbeWrite().IgnoreError();
-  SetServing(clients.get(), store->get()->writable());
+  const bool initially_writable = store->get()->writable();
+  SetServing(clients.get(), initially_writable);
   SetServing(workers.get(), true);
   std::thread store_health([&] {
-    bool writable = store->get()->writable();
+    bool writable = initially_writable;  // what health says
     while (!stopping.load()) {
       absl::SleepFor(kDeadlineCheck);
       if (!store->get()->writable()) store->get()->ProbeWrite().IgnoreError();

@@ -84,16 +84,10 @@ grpc::Status CoordinatorService::ListJobs(grpc::ServerContext* context,
   if (!result.ok()) return ToGrpc(result.status());
   // A page also ends before the reply outgrows what a client accepts by default; the next page
   // starts after the last job sent (the store's token is that job's id).
+  for (v1::Job& job : result->jobs) FitReply(job);
   response->set_next_page_token(result->next_page_token);
-  size_t bytes = 0;
-  for (v1::Job& job : result->jobs) {
-    FitReply(job);
-    bytes += job.ByteSizeLong();
-    if (bytes > kMaxReplyBytes && response->jobs_size() > 0) {
-      response->set_next_page_token(absl::StrCat(response->jobs(response->jobs_size() - 1).id()));
-      break;
-    }
-    *response->add_jobs() = std::move(job);
+  if (FillReply(result->jobs, 0, response->mutable_jobs())) {
+    response->set_next_page_token(absl::StrCat(response->jobs(response->jobs_size() - 1).id()));
   }
   return grpc::Status::OK;
 }

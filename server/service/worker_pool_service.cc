@@ -8,6 +8,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/synchronization/mutex.h"
 #include "absl/time/clock.h"
+#include "server/service/status.h"
 
 namespace pumatune::server {
 namespace {
@@ -78,7 +79,14 @@ void WorkerPoolService::CloseSilentStreams(absl::Time now) {
 grpc::Status WorkerPoolService::Connect(
     grpc::ServerContext* context,
     grpc::ServerReaderWriter<v1::CoordinatorMessage, v1::WorkerMessage>* stream) {
-  if (grpc::Status s = token_.Check(*context); !s.ok()) return s;
+  std::string issued_to;  // with worker tokens, the name the stream's token belongs to
+  if (worker_tokens_.empty()) {
+    if (grpc::Status s = token_.Check(*context); !s.ok()) return s;
+  } else {
+    absl::StatusOr<std::string> name = worker_tokens_.NameOf(*context);
+    if (!name.ok()) return ToGrpc(name.status());
+    issued_to = *std::move(name);
+  }
   {
     absl::MutexLock lock(&mu_);
     if (open_streams_ >= limits_.max_streams) {
@@ -112,9 +120,16 @@ grpc::Status WorkerPoolService::Connect(
   // The worker's own name (metadata pumatune-worker-name) when it gives one, else its address.
   std::string name = context->peer();
   const auto& metadata = context->client_metadata();
-  if (auto it = metadata.find("pumatune-worker-name"); it != metadata.end()) {
+  if (auto it = metadata.find("pumatune-worker-name");
+      it != metadata.end() && !it->second.empty()) {
     name = std::string(it->second.data(), std::min<size_t>(it->second.size(), 200));
+    if (!issued_to.empty() && name != issued_to) {
+      return grpc::Status(grpc::StatusCode::PERMISSION_DENIED,
+                          absl::StrCat("pumatune-worker-name '", name,
+                                       "': this token is issued to worker '", issued_to, "'"));
+    }
   }
+  if (!issued_to.empty()) name = issued_to;
   if (absl::Status admitted = pool_->Admit(name, absl::Now()); !admitted.ok()) {
     return grpc::Status(grpc::StatusCode::PERMISSION_DENIED, std::string(admitted.message()));
   }

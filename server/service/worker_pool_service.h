@@ -29,12 +29,16 @@ struct WorkerStreamLimits {
 
 class WorkerPoolService final : public v1::WorkerPool::Service {
  public:
-  // `store`, when not null, records every worker that connects.
+  // `store`, when not null, records every worker that connects. With `worker_tokens`, a stream
+  // must carry one of them instead of `token`, and the worker's name is the one its token was
+  // issued to (a different pumatune-worker-name is PERMISSION_DENIED).
   WorkerPoolService(WorkerPool* pool, store::JobStore* store, TokenCheck token,
-                    absl::Duration heartbeat_interval, WorkerStreamLimits limits = {})
+                    absl::Duration heartbeat_interval, WorkerStreamLimits limits = {},
+                    WorkerTokens worker_tokens = {})
       : pool_(pool),
         store_(store),
         token_(std::move(token)),
+        worker_tokens_(std::move(worker_tokens)),
         heartbeat_interval_(heartbeat_interval),
         limits_(limits) {}
 
@@ -49,6 +53,7 @@ class WorkerPoolService final : public v1::WorkerPool::Service {
   WorkerPool* pool_;
   store::JobStore* store_;
   TokenCheck token_;
+  const WorkerTokens worker_tokens_;
   absl::Duration heartbeat_interval_;
   const WorkerStreamLimits limits_;
   std::atomic<uint64_t> next_worker_{1};

@@ -264,12 +264,13 @@ absl::StatusOr<std::unique_ptr<JobStore>> JobStore::Open(const std::string& path
   absl::StatusOr<std::unique_ptr<PathStatements>> path_statements = PreparePath(*db);
   if (!path_statements.ok()) return path_statements.status();
   return std::unique_ptr<JobStore>(
-      new JobStore(*std::move(db), *std::move(statements), *std::move(path_statements)));
+      new JobStore(path, *std::move(db), *std::move(statements), *std::move(path_statements)));
 }
 
-JobStore::JobStore(sqlite::Database db, std::unique_ptr<Statements> statements,
+JobStore::JobStore(std::string path, sqlite::Database db, std::unique_ptr<Statements> statements,
                    std::unique_ptr<PathStatements> path_statements)
-    : db_(std::move(db)),
+    : path_(std::move(path)),
+      db_(std::move(db)),
       statements_(std::move(statements)),
       path_statements_(std::move(path_statements)) {}
 

@@ -86,6 +86,9 @@ class JobStore {
   // that fails PRAGMA quick_check.
   static absl::StatusOr<std::unique_ptr<JobStore>> Open(const std::string& path);
 
+  // Free bytes beside the file that ProbeWrite asks for after SQLITE_FULL.
+  static constexpr uint64_t kMinFreeBytes = 4 << 20;
+
   JobStore(const JobStore&) = delete;
   JobStore& operator=(const JobStore&) = delete;
   ~JobStore();
@@ -158,8 +161,13 @@ class JobStore {
   bool writable() const;
   // The storage fault that made the store unwritable; OK while it is writable.
   absl::Status write_fault();
-  // Tries the smallest write; on success the store is writable again.
+  // Tries the smallest write; on success the store is writable again. After a full disk it also
+  // needs kMinFreeBytes free beside the file: a failed commit leaves its WAL frames allocated,
+  // and a one-page write would fit in them while the disk is still full.
   absl::Status ProbeWrite();
+  // A storage fault that a caller met on a read (a write notes its own): the store counts as
+  // unwritable until ProbeWrite succeeds. Other statuses are ignored.
+  void ReportFault(const absl::Status& status);
 
   // Path jobs (SPEC 6; path_records.cc). A path job's Job carries its PathSummary.
 
@@ -186,7 +194,7 @@ class JobStore {
   struct Statements;
   struct PathStatements;
 
-  JobStore(sqlite::Database db, std::unique_ptr<Statements> statements,
+  JobStore(std::string path, sqlite::Database db, std::unique_ptr<Statements> statements,
            std::unique_ptr<PathStatements> path_statements);
 
   // The bodies of the public writes, which take the lock and pass their status to Noted.
@@ -245,6 +253,7 @@ class JobStore {
   absl::Status ReadPathSummary(v1::Job& job) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   static absl::StatusOr<std::unique_ptr<PathStatements>> PreparePath(sqlite::Database& db);
 
+  const std::string path_;
   absl::Mutex mu_;
   sqlite::Database db_ ABSL_GUARDED_BY(mu_);
   // Declared after db_, so finalized before it closes.

@@ -1,7 +1,10 @@
 // JobStore's write entry points: each takes the lock, runs its body (the *Locked methods in
 // job_store.cc, path_records.cc and validation_records.cc) and notes a storage fault, so that
 // writable() tells whether the file could take the last write.
+#include <sqlite3.h>
+
 #include <cstdio>
+#include <filesystem>
 
 #include "absl/strings/str_cat.h"
 #include "server/store/job_store.h"
@@ -30,10 +33,24 @@ absl::Status JobStore::write_fault() {
   return write_fault_;
 }
 
+void JobStore::ReportFault(const absl::Status& status) {
+  absl::MutexLock lock(&mu_);
+  Noted(status);
+}
+
 absl::Status JobStore::ProbeWrite() {
   absl::MutexLock lock(&mu_);
-  // Rewriting the header's user_version (page 1) appends one page to the WAL: the smallest write
-  // that still needs the file to take new bytes.
+  if (sqlite::SqliteCode(write_fault_).value_or(0) == SQLITE_FULL) {
+    const std::filesystem::path dir = std::filesystem::absolute(path_).parent_path();
+    std::error_code error;
+    const std::filesystem::space_info space = std::filesystem::space(dir, error);
+    if (error || space.available < kMinFreeBytes) {
+      return absl::UnavailableError(
+          absl::StrCat("the database cannot be written now: ", error ? 0 : space.available,
+                       " bytes free in ", dir.string(), ", waiting for ", kMinFreeBytes));
+    }
+  }
+  // Rewriting the header's user_version (page 1) appends a page to the WAL: the smallest write.
   absl::Status status = [&] {
     absl::StatusOr<sqlite::Transaction> transaction = sqlite::Transaction::Begin(db_);
     if (!transaction.ok()) return transaction.status();

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <filesystem>
 #include <string>
 
 #include "absl/strings/match.h"
@@ -32,6 +33,9 @@ TEST_F(BackupTest, ACopyTakenMidJobResumesAndEndsAsTheUndisturbedRun) {
   EXPECT_EQ(backup.exit_code, 0) << backup.err;
   EXPECT_TRUE(absl::StartsWith(backup.out, "backed up 1 job (")) << backup.out;
   EXPECT_TRUE(absl::StrContains(backup.out, "quick_check ok) to " + copy)) << backup.out;
+  for (const char* stray : {".partial", ".partial-wal", ".partial-shm", "-wal", "-shm"}) {
+    EXPECT_FALSE(std::filesystem::exists(copy + stray)) << copy << stray << " left behind";
+  }
   // The fool's second run onto the same file is refused, and the copy kept.
   ASSERT_OK_AND_ASSIGN(const CliRun again, RunCli({"backup", copy}));
   EXPECT_EQ(again.exit_code, 2) << again.err;

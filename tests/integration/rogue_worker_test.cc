@@ -5,6 +5,7 @@
 // job's attempts and events; a rogue that answers errors or duplicates is worked around.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <memory>
 #include <optional>
 #include <string>
@@ -30,10 +31,12 @@ class RogueWorkerTest : public ClusterTest {
  protected:
   // The rogue_worker binary under the name `rogue`, lying as `mode`.
   absl::StatusOr<std::unique_ptr<Process>> StartRogue(const std::string& mode, int n,
-                                                      const std::string& name = "rogue") {
-    return Process::Start(ROGUE_WORKER_BINARY,
-                          {"--coordinator=" + worker_address(), "--name=" + name, "--mode=" + mode},
-                          absl::StrCat(dir(), "/rogue-", mode, "-", n));
+                                                      const std::string& name = "rogue",
+                                                      const std::string& token = "") {
+    std::vector<std::string> args = {"--coordinator=" + worker_address(), "--name=" + name,
+                                     "--mode=" + mode};
+    if (!token.empty()) args.push_back("--token=" + token);
+    return Process::Start(ROGUE_WORKER_BINARY, args, absl::StrCat(dir(), "/rogue-", mode, "-", n));
   }
 
   // Every MESSAGE event of job 1 and the worker of every REJECTED attempt, from the file.
@@ -181,7 +184,7 @@ TEST_F(RogueWorkerTest, PlausibleLiesAreOutvotedAndTheJobEndsAsIfTheLiarHadNever
     std::vector<std::string> messages, rejected;
     Records(config.db, messages, rejected);
     EXPECT_TRUE(Mentions(messages,
-                         "-rogue quarantined by verification: its result for batch "
+                         "worker rogue quarantined by verification: its result for batch "
                          "candidate "))
         << absl::StrJoin(messages, "\n");
     KillAll();
@@ -231,6 +234,46 @@ TEST_F(RogueWorkerTest, StreamsAreBoundedSilentOnesClosedNamesUnique) {
   ASSERT_OK_AND_ASSIGN(std::unique_ptr<Process> third, StartRogue("hang", 4, "third"));
   ASSERT_OK_AND_ASSIGN(const std::string full, third->WaitForLine("refused: ", kRogueTimeout));
   EXPECT_TRUE(absl::StrContains(full, "serves at most 2 worker streams")) << full;
+}
+
+// With per-worker tokens a liar holds one name, so it cannot open a second stream to confirm its
+// own lies (a Sybil): the token is bound to its name. Its one stream is outvoted as before.
+TEST_F(RogueWorkerTest, WithWorkerTokensALiarHasOneNameAndIsOutvoted) {
+  const v1::JobSpec spec = Job();
+  ASSERT_OK_AND_ASSIGN(const JobResult undisturbed, RunUndisturbed(spec, 1, "undisturbed.db"));
+  // Children so far: that run's coordinator (1) and worker (2); next, this coordinator (3) and
+  // the workers worker-4 and worker-5, named by StartWorker.
+  const std::string tokens = dir() + "/worker-tokens";
+  std::ofstream(tokens) << "# name token\nworker-4 t-4\nworker-5 t-5\nmallory t-mallory\n";
+  CoordinatorConfig config;
+  config.db = "tokens.db";
+  config.extra_args = {"--worker-tokens=" + tokens};
+  ASSERT_OK(StartCoordinator(config));
+  ASSERT_OK(StartWorker("t-4").status());
+  ASSERT_OK(StartWorker("t-5").status());
+  ASSERT_OK_AND_ASSIGN(std::unique_ptr<Process> mallory,
+                       StartRogue("zero", 1, "mallory", "t-mallory"));
+  ASSERT_OK(mallory->WaitForLine("connected", kRogueTimeout).status());
+  ASSERT_OK_AND_ASSIGN(std::unique_ptr<Process> sybil,
+                       StartRogue("zero", 2, "mallory-2", "t-mallory"));
+  ASSERT_OK_AND_ASSIGN(const std::string bound, sybil->WaitForLine("refused: ", kRogueTimeout));
+  EXPECT_TRUE(absl::StrContains(
+      bound, "pumatune-worker-name 'mallory-2': this token is issued to worker 'mallory'"))
+      << bound;
+  ASSERT_OK_AND_ASSIGN(std::unique_ptr<Process> twin,
+                       StartRogue("zero", 3, "mallory", "t-mallory"));
+  ASSERT_OK_AND_ASSIGN(const std::string twice, twin->WaitForLine("refused: ", kRogueTimeout));
+  EXPECT_TRUE(absl::StrContains(twice, "a worker named 'mallory' is connected already")) << twice;
+  ASSERT_OK_AND_ASSIGN(std::unique_ptr<Process> stranger, StartRogue("zero", 4, "x", "t-guess"));
+  ASSERT_OK_AND_ASSIGN(const std::string guess, stranger->WaitForLine("refused: ", kRogueTimeout));
+  EXPECT_TRUE(absl::StrContains(guess, "wrong authorization token")) << guess;
+
+  ASSERT_OK(WaitForWorkers(config.db, 3));
+  ExpectTheUndisturbedEnd(spec, undisturbed);
+  std::vector<std::string> messages, rejected;
+  Records(config.db, messages, rejected);
+  EXPECT_TRUE(Mentions(messages, "worker mallory quarantined by verification"))
+      << absl::StrJoin(messages, "\n");
 }
 
 }  // namespace

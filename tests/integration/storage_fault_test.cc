@@ -86,7 +86,9 @@ TEST_F(StorageFaultTest, AFullDiskHoldsTheJobAndItEndsIdenticallyOnceSpaceReturn
   ASSERT_OK_AND_ASSIGN(Process* const w2, StartWorker());
   CoordinatorClient client = Client();
   ASSERT_OK_AND_ASSIGN(const v1::Job job, client.Submit(spec));
+  ASSERT_OK_AND_ASSIGN(const v1::Job other, client.Submit(BenchmarkJob(6, 2000, 1, 10)));
   ASSERT_OK(client.WaitForGeneration(job.id(), 3, kJobTimeout).status());
+  ASSERT_OK(client.WaitForGeneration(other.id(), 1, kJobTimeout).status());
 
   // With the workers paused, the job cannot end before the disk is full.
   w1->Signal(SIGSTOP);
@@ -112,14 +114,21 @@ TEST_F(StorageFaultTest, AFullDiskHoldsTheJobAndItEndsIdenticallyOnceSpaceReturn
     EXPECT_FALSE(absl::StrContains(refused.status().message(), sql)) << refused.status();
   }
 
+  // A cancel cannot be stored now; the job ends CANCELLED once it can.
+  const absl::StatusOr<v1::Job> cancel = client.Cancel(other.id(), "cancelled while held");
+  EXPECT_EQ(cancel.status().code(), absl::StatusCode::kUnavailable) << cancel.status();
+
   std::filesystem::remove(filler);
   WaitForHealth("SERVING");
+  ASSERT_OK_AND_ASSIGN(const v1::Job cancelled, client.WaitForEnd(other.id(), kJobTimeout));
+  EXPECT_EQ(cancelled.state(), v1::JOB_STATE_CANCELLED) << cancelled.reason();
+  EXPECT_EQ(cancelled.reason(), "cancelled while held");
   ASSERT_OK_AND_ASSIGN(const v1::Job end, client.WaitForEnd(job.id(), kJobTimeout));
   ASSERT_EQ(end.state(), v1::JOB_STATE_SUCCEEDED) << end.reason();
   ASSERT_OK_AND_ASSIGN(const JobResult result, FetchResult(client, job.id()));
   ExpectSameResult(undisturbed, result);
   ASSERT_OK_AND_ASSIGN(const std::vector<v1::Job> jobs, client.ListAllJobs());
-  EXPECT_EQ(jobs.size(), 1u) << "the refused submit stored a job";
+  EXPECT_EQ(jobs.size(), 2u) << "the refused submit stored a job";
 }
 
 }  // namespace

@@ -58,16 +58,24 @@ TEST_F(TlsTest, AKeyThatIsNotTheCertificatesOrNotAKeyIsNamedAtStart) {
   EXPECT_TRUE(
       absl::StrContains(err, absl::StrCat("--tls-cert: '", garbage, "' holds no PEM certificate")))
       << err;
+
+  // An EC key file starts with an EC PARAMETERS block before its key: it is accepted.
+  const std::string ec_key = dir() + "/ec-key.pem", ec_cert = dir() + "/ec-cert.pem";
+  const std::string openssl =
+      absl::StrCat("openssl ecparam -genkey -name prime256v1 -out ", ec_key, " 2>>", dir(),
+                   "/openssl.err && openssl req -x509 -key ", ec_key,
+                   " -days 1 -subj /CN=localhost -addext subjectAltName=IP:127.0.0.1 -out ",
+                   ec_cert, " 2>>", dir(), "/openssl.err");
+  ASSERT_EQ(std::system(openssl.c_str()), 0) << "openssl could not make an EC certificate";
+  CoordinatorConfig config;
+  config.tls_cert = ec_cert;
+  config.tls_key = ec_key;
+  EXPECT_TRUE(StartCoordinator(config).ok()) << coordinator().Stderr();
 }
 
 TEST_F(TlsTest, AJobRunsOverTlsAndPlaintextClientsAreRefused) {
   const std::string cert = dir() + "/cert.pem", key = dir() + "/key.pem";
-  // A self-signed certificate for 127.0.0.1, made with Debian's openssl.
-  const std::string openssl = absl::StrCat(
-      "openssl req -x509 -newkey rsa:2048 -nodes -days 1 -subj /CN=localhost -addext "
-      "subjectAltName=IP:127.0.0.1,DNS:localhost -keyout ",
-      key, " -out ", cert, " 2>", dir(), "/openssl.err");
-  ASSERT_EQ(std::system(openssl.c_str()), 0) << "openssl could not make a certificate";
+  MakeCertificate(dir(), cert, key);
 
   CoordinatorConfig config;
   config.tls_cert = cert;

@@ -31,4 +31,6 @@ pumatune_add_test(objectives_spec_test SOURCES jobs/objectives_spec_test.cc LIBS
 pumatune_add_test(printable_text_test SOURCES jobs/printable_text_test.cc LIBS pumatune_jobs)
 pumatune_add_test(event_hub_test SOURCES jobs/event_hub_test.cc LIBS pumatune_jobs)
 pumatune_add_test(call_limit_test SOURCES service/call_limit_test.cc LIBS Threads::Threads)
+pumatune_add_test(worker_tokens_test SOURCES service/worker_tokens_test.cc
+  LIBS pumatune_coordinator_service)
 target_include_directories(call_limit_test PRIVATE ${PROJECT_SOURCE_DIR})

@@ -47,7 +47,7 @@ absl::StatusOr<int64_t> Database::QueryInt64(absl::string_view sql) {
   if (!statement.ok()) return statement.status();
   absl::StatusOr<bool> row = statement->Step();
   if (!row.ok()) return row.status();
-  if (!*row) return absl::InternalError(absl::StrCat(sql, ": no row"));
+  if (!*row) return SqliteInternal("a query returned no row", sql);
   return statement->ColumnInt64(0);
 }
 
@@ -56,7 +56,7 @@ absl::StatusOr<std::string> Database::QueryText(absl::string_view sql) {
   if (!statement.ok()) return statement.status();
   absl::StatusOr<bool> row = statement->Step();
   if (!row.ok()) return row.status();
-  if (!*row) return absl::InternalError(absl::StrCat(sql, ": no row"));
+  if (!*row) return SqliteInternal("a query returned no row", sql);
   return statement->ColumnText(0);
 }
 

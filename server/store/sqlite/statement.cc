@@ -73,7 +73,7 @@ absl::StatusOr<bool> Statement::Step() {
 absl::Status Statement::Run() {
   absl::StatusOr<bool> row = Step();
   if (!row.ok()) return row.status();
-  if (*row) return absl::InternalError(absl::StrCat(sqlite3_sql(stmt_), ": returned a row"));
+  if (*row) return SqliteInternal("a statement returned a row", sqlite3_sql(stmt_));
   return absl::OkStatus();
 }
 

@@ -47,7 +47,10 @@ absl::StatusCode CanonicalCode(int extended_code) {
 }
 
 absl::string_view WhatFailed(int extended_code) {
-  if (IsStorageCode(extended_code)) return "the database cannot be written now";
+  if ((extended_code & 0xFF) == SQLITE_FULL || (extended_code & 0xFF) == SQLITE_READONLY) {
+    return "the database cannot be written now";
+  }
+  if (IsStorageCode(extended_code)) return "the database cannot be used now";
   if ((extended_code & 0xFF) == SQLITE_CORRUPT || (extended_code & 0xFF) == SQLITE_NOTADB) {
     return "the database file is damaged";
   }
@@ -61,6 +64,13 @@ absl::Status SqliteError(int extended_code, absl::string_view context, absl::str
       CanonicalCode(extended_code),
       absl::StrCat(WhatFailed(extended_code), ": ", message, " (SQLite code ", extended_code, ")"));
   status.SetPayload(kCodePayload, absl::Cord(absl::StrCat(extended_code)));
+  status.SetPayload(kContextPayload, absl::Cord(context));
+  return status;
+}
+
+absl::Status SqliteInternal(absl::string_view what, absl::string_view context) {
+  absl::Status status(absl::StatusCode::kInternal,
+                      absl::StrCat("the database refused the request: ", what));
   status.SetPayload(kContextPayload, absl::Cord(context));
   return status;
 }

@@ -472,7 +472,7 @@ TEST(WorkerPool, QuarantineClosesTheStreamSendsItsTasksElsewhereAndRefusesTheNam
   pool.Connect("w1", 2, &liar, "liar");
   PendingBatch batch(pool, 1, 2);
   ASSERT_EQ(liar.Take(2).size(), 2u);
-  pool.Quarantine("w1", "outvoted");
+  pool.Quarantine("liar", "outvoted");  // by name, as verification knows its workers
   EXPECT_TRUE(liar.closed());
   const absl::Status refused = pool.Admit("liar", absl::Now());
   EXPECT_EQ(refused.code(), absl::StatusCode::kPermissionDenied);
@@ -480,8 +480,11 @@ TEST(WorkerPool, QuarantineClosesTheStreamSendsItsTasksElsewhereAndRefusesTheNam
   pool.Connect("w2", 2, &honest, "honest");
   pool.OnResults("w2", Answer(honest.Take(2)));
   ASSERT_TRUE(batch.Wait().ok());
-  EXPECT_EQ(batch.producers(), (std::vector<std::string>{"w2", "w2"}));
+  EXPECT_EQ(batch.producers(), (std::vector<std::string>{"honest", "honest"}));
   pool.Disconnect("w1");
+  // A name that is not connected is refused when it comes back.
+  pool.Quarantine("gone", "outvoted after it left");
+  EXPECT_EQ(pool.Admit("gone", absl::Now()).code(), absl::StatusCode::kPermissionDenied);
 }
 
 TEST(WorkerPool, CancellationEndsTheWait) {

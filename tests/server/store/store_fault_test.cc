@@ -91,7 +91,7 @@ TEST_F(StoreFaultTest, AWriteTheFileCannotTakeMakesTheStoreUnwritableUntilAProbe
     const absl::Status s = store_->SetState(job, v1::JOB_STATE_RUNNING, "started");
     EXPECT_EQ(s.code(), absl::StatusCode::kUnavailable) << s;
     EXPECT_TRUE(sqlite::IsStorageFault(s)) << s;
-    EXPECT_TRUE(absl::StartsWith(s.message(), "the database cannot be written now: ")) << s;
+    EXPECT_TRUE(absl::StartsWith(s.message(), "the database cannot be used now: ")) << s;
     EXPECT_FALSE(absl::StrContains(s.message(), "BEGIN")) << s;
     EXPECT_FALSE(store_->writable());
     EXPECT_EQ(store_->write_fault().message(), s.message());
