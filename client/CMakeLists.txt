@@ -51,6 +51,7 @@ add_library(pumatune_cli
   report/gnuplot.cc
   report/plot.cc
   report/resimulation.cc
+  report/scenario_metrics.cc
   report/mrac_figures.cc
   report/mrac_report.cc
   report/path_report.cc

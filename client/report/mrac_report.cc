@@ -1,5 +1,6 @@
 #include "client/report/mrac_report.h"
 
+#include <map>
 #include <set>
 
 #include "absl/strings/match.h"
@@ -7,6 +8,7 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "client/output/text_table.h"
+#include "client/report/scenario_metrics.h"
 #include "client/rpc/best_gains.h"
 #include "worker/problems/mrac_problem.h"
 
@@ -58,17 +60,71 @@ const PaperRun* PaperRunOf(const sim::Scenario& s, double g) {
   return nullptr;
 }
 
-std::vector<std::string> Cells(const Run& run, int joint) {
-  const sim::Diagnostics& d = run.trace.diagnostics;
-  return {run.id,
-          std::to_string(joint + 1),
-          FormatNumber(d.settling_time[joint]),
-          FormatNumber(d.overshoot[joint]),
-          FormatNumber(d.rms_error[joint]),
-          FormatNumber(d.max_error[joint]),
-          FormatNumber(d.max_tau[joint]),
-          run.tau_max[joint] > 0 ? FormatNumber(d.max_tau[joint] / run.tau_max[joint]) : "-",
-          FormatNumber(100 * d.saturation_fraction[joint])};
+// max |τcmd| / τmax of one joint: shown for every run, unlimited actuators included.
+std::string TorqueRatio(const Run& run, int joint) {
+  return run.tau_max[joint] > 0
+             ? FormatNumber(run.trace.diagnostics.max_tau[joint] / run.tau_max[joint])
+             : "-";
+}
+
+// The diagnostics that mean something for each kind of run (scenario_metrics.h), one row per
+// joint: settling, overshoot and final error for a step; RMS and max ε and the lag for a tracking
+// run; the deviation from the undisturbed run and the recovery for a disturbed one.
+std::vector<Table> DiagnosticsTables(const std::vector<Run>& runs,
+                                     const std::map<std::string, Trace>& undisturbed) {
+  Table step{"Step runs: diagnostics per joint (SPEC 4)",
+             {"run", "joint", "settling (s)", "overshoot (%)", "final |ε| (rad)",
+              "max |τcmd| / τmax", "saturated (%)"},
+             {}};
+  Table tracking{"Tracking runs: the tracking error ε = θd − q per joint",
+                 {"run", "joint", "RMS ε (rad)", "max |ε| (rad)", "lag (ms)", "phase lag (°)",
+                  "max |τcmd| / τmax"},
+                 {}};
+  Table disturbance{
+      "Disturbance runs: the load's effect per joint, against the same run "
+      "without it",
+      {"run", "joint", "peak deviation (rad)", "recovery (s)", "max |τcmd| / τmax"},
+      {}};
+  for (const Run& run : runs) {
+    const sim::Diagnostics& d = run.trace.diagnostics;
+    switch (KindOf(run.scenario, run.trace)) {
+      case RunKind::kStep:
+        for (int j = 0; j < robot::kDof; ++j) {
+          step.rows.push_back({run.id, std::to_string(j + 1), FormatNumber(d.settling_time[j]),
+                               FormatNumber(d.overshoot[j]), FormatNumber(d.final_error[j]),
+                               TorqueRatio(run, j), FormatNumber(100 * d.saturation_fraction[j])});
+        }
+        break;
+      case RunKind::kTracking: {
+        const TrackingMetrics m = Tracking(run.trace);
+        for (int j = 0; j < robot::kDof; ++j) {
+          tracking.rows.push_back(
+              {run.id, std::to_string(j + 1), FormatNumber(m.rms_eps[j]),
+               FormatNumber(m.max_eps[j]), FormatNumber(1e3 * m.lag[j]),
+               m.frequency[j] > 0 ? FormatNumber(360 * m.frequency[j] * m.lag[j]) : "-",
+               TorqueRatio(run, j)});
+        }
+        break;
+      }
+      case RunKind::kDisturbance: {
+        const auto twin = undisturbed.find(run.id);
+        if (twin == undisturbed.end()) break;
+        const DisturbanceMetrics m =
+            Disturbance(run.trace, twin->second, run.scenario.disturbances.back().t_end);
+        for (int j = 0; j < robot::kDof; ++j) {
+          disturbance.rows.push_back({run.id, std::to_string(j + 1),
+                                      FormatNumber(m.peak_deviation[j]),
+                                      FormatNumber(m.recovery[j]), TorqueRatio(run, j)});
+        }
+        break;
+      }
+    }
+  }
+  std::vector<Table> tables;
+  for (Table* t : {&step, &tracking, &disturbance}) {
+    if (!t->rows.empty()) tables.push_back(std::move(*t));
+  }
+  return tables;
 }
 
 // diagnostics.dat: the numbers of the diagnostics table, run by run (numbered as in its comment).
@@ -159,6 +215,18 @@ absl::StatusOr<MracReport> WriteMracData(const Connection& connection, const Mra
     return runs.front();  // unreachable: every paper run was added above
   };
 
+  // Each disturbed run again without its load, for the deviation the load causes.
+  std::map<std::string, Trace> undisturbed;
+  for (size_t k = 0; k < runs.size(); ++k) {
+    if (runs[k].scenario.disturbances.empty()) continue;
+    sim::Scenario without = runs[k].scenario;
+    without.disturbances.clear();
+    absl::StatusOr<Trace> trace = SimulateLocally(k < job_runs ? mrac->plants[0] : mrac->model,
+                                                  without, best->gains, options);
+    if (!trace.ok()) return trace.status();
+    undisturbed.emplace(runs[k].id, *std::move(trace));
+  }
+
   MracReport report;
   report.tuned_on = absl::StrJoin(tuned_on, "; ");
   for (const Run& run : runs) {
@@ -225,18 +293,17 @@ absl::StatusOr<MracReport> WriteMracData(const Connection& connection, const Mra
 
   Table run_table{
       "Re-simulations of the best gains", {"run", "scenario", "J (rad·√s)", "diverged", "how"}, {}};
-  Table diagnostics{"Diagnostics per joint (SPEC 4)",
-                    {"run", "joint", "settling (s)", "overshoot (%)", "RMS error (rad)",
-                     "max error (rad)", "max |τcmd| (N·m)", "max |τcmd| / τmax", "saturated (%)"},
-                    {}};
   std::vector<const Run*> all;
   for (const Run& run : runs) {
-    run_table.rows.push_back({run.id, run.label, FormatNumber(run.trace.J),
-                              run.trace.diagnostics.diverged ? "yes" : "no", run.source});
-    for (int i = 0; i < robot::kDof; ++i) diagnostics.rows.push_back(Cells(run, i));
+    const sim::Diagnostics& d = run.trace.diagnostics;
+    run_table.rows.push_back(
+        {run.id, run.label, FormatNumber(run.trace.J),
+         d.diverged || d.stiff ? absl::StrFormat("yes, at t = %.4g s", d.t_stop) : "no",
+         run.source});
     all.push_back(&run);
   }
-  report.tables = {run_table, diagnostics};
+  report.tables = {run_table};
+  for (Table& t : DiagnosticsTables(runs, undisturbed)) report.tables.push_back(std::move(t));
   if (absl::Status s = WriteTextFile(dir, "diagnostics.dat", DiagnosticsDat(all)); !s.ok()) {
     return s;
   }
