@@ -1,8 +1,12 @@
 #include "client/report/path_report.h"
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <map>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "client/output/text_table.h"
 
@@ -31,7 +35,8 @@ std::string PathDat(const v1::GetPathResponse& path) {
       {"index", "target_x", "target_y", "target_z", "reached_x", "reached_y", "reached_z"}, rows);
 }
 
-// fig21_track.dat: t (s), desired x y z, actual x y z, deviation (m).
+// fig21_track.dat: t (s), desired x y z, actual x y z, the deviation from the polyline and the
+// same-time deviation |actual − desired| (m).
 std::string TrackDat(const v1::GetPathResponse& path) {
   std::vector<std::vector<double>> rows;
   for (const v1::TrackedSample& s : path.track()) {
@@ -39,11 +44,15 @@ std::string TrackDat(const v1::GetPathResponse& path) {
     for (double v : Xyz(s.desired())) row.push_back(v);
     for (double v : Xyz(s.actual())) row.push_back(v);
     row.push_back(s.deviation_m());
+    row.push_back(std::hypot(s.actual().x() - s.desired().x(), s.actual().y() - s.desired().y(),
+                             s.actual().z() - s.desired().z()));
   }
   return DatTable(
       {"The tracking simulation of the path job (GetPath): flange at theta_d(t) and "
-       "at q(t), m"},
-      {"t", "desired_x", "desired_y", "desired_z", "actual_x", "actual_y", "actual_z", "deviation"},
+       "at q(t), m; deviation: to the nearest point of the polyline p_0..p_N; same_time: from "
+       "the desired point at the same time"},
+      {"t", "desired_x", "desired_y", "desired_z", "actual_x", "actual_y", "actual_z", "deviation",
+       "same_time"},
       rows);
 }
 
@@ -71,36 +80,81 @@ Plot ConvergencePlot(const std::vector<uint32_t>& points) {
   return plot;
 }
 
-// Fig. 21 (paper: "path tracking of the robot"), in 3-D or projected on two axes (1-based
-// columns x = 2, y = 3, z = 4 of both files, +3 for the tracked one).
-Plot PathPlot(const std::string& view, bool tracked) {
+// Where the desired and tracked paths lie, m, per axis x, y, z.
+struct Extent {
+  std::array<double, 3> lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
+  void Add(const v1::Point3& p) {
+    const std::vector<double> v = Xyz(p);
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], v[a]);
+      hi[a] = std::max(hi[a], v[a]);
+    }
+  }
+};
+
+Extent ExtentOf(const v1::GetPathResponse& path) {
+  Extent e;
+  e.Add(path.start().reached());
+  for (const v1::Waypoint& w : path.waypoints()) {
+    e.Add(w.target());
+    e.Add(w.reached());
+  }
+  for (const v1::TrackedSample& s : path.track()) {
+    e.Add(s.desired());
+    e.Add(s.actual());
+  }
+  return e;
+}
+
+// The 1-2-5 step of at least `span` / 6: tick spacing, mm.
+double NiceStep(double span) {
+  const double raw = std::max(span, 1e-3) / 6;
+  const double decade = std::pow(10, std::floor(std::log10(raw)));
+  for (double m : {1.0, 2.0, 5.0}) {
+    if (m * decade >= raw) return m * decade;
+  }
+  return 10 * decade;
+}
+
+// Fig. 21 (paper: "path tracking of the robot"), in 3-D or projected on two axes, in mm and at
+// equal scales. Every axis spans the same length (the largest extent, plus a margin) around the
+// data's centre, so that a path that is flat along one axis is not a sliver, and every axis has
+// the same tick spacing.
+Plot PathPlot(const std::string& view, bool tracked, const Extent& extent) {
   Plot plot;
   plot.name = absl::StrCat("fig21_path_", view);
   plot.caption =
       "The desired flange path (the waypoints p_k) and the flange path of the MRAC "
-      "closed loop driven through the GA's joint waypoints.";
-  plot.equal_axes = view != "3d";
-  std::string path_cols, track_cols;
+      "closed loop driven through the GA's joint waypoints; axes in mm at equal scales.";
+  std::vector<int> axes;  // 0 x, 1 y, 2 z
   if (view == "3d") {
     plot.title = "Fig. 21: desired and tracked flange path (3-D)";
     plot.three_d = true;
-    plot.xlabel = "x (m)";
-    plot.ylabel = "y (m)";
-    plot.zlabel = "z (m)";
-    path_cols = "2:3:4";
-    track_cols = "5:6:7";
-  } else if (view == "yz") {
-    plot.title = "Fig. 21: desired and tracked flange path (y-z projection)";
-    plot.xlabel = "y (m)";
-    plot.ylabel = "z (m)";
-    path_cols = "3:4";
-    track_cols = "6:7";
+    plot.commands.push_back("set view equal xyz");
+    axes = {0, 1, 2};
   } else {
-    plot.title = "Fig. 21: desired and tracked flange path (x-y projection)";
-    plot.xlabel = "x (m)";
-    plot.ylabel = "y (m)";
-    path_cols = "2:3";
-    track_cols = "5:6";
+    plot.title = absl::StrCat("Fig. 21: desired and tracked flange path (",
+                              view == "yz" ? "y-z" : "x-y", " projection)");
+    plot.equal_axes = true;
+    axes = view == "yz" ? std::vector<int>{1, 2} : std::vector<int>{0, 1};
+  }
+  constexpr const char* kAxisName[] = {"x", "y", "z"};
+  constexpr const char* kGnuplotAxis[] = {"x", "y", "z"};
+  double span = 0;
+  for (int a : axes) span = std::max(span, 1e3 * (extent.hi[a] - extent.lo[a]));
+  const double half = 0.55 * std::max(span, 1.0);  // mm
+  const double step = NiceStep(2 * half);
+  std::string path_cols, track_cols;
+  for (size_t i = 0; i < axes.size(); ++i) {
+    const int a = axes[i];
+    const double centre = 1e3 * (extent.lo[a] + extent.hi[a]) / 2;
+    plot.commands.push_back(
+        absl::StrFormat("set %srange [%.6g:%.6g]", kGnuplotAxis[i], centre - half, centre + half));
+    plot.commands.push_back(absl::StrFormat("set %stics %.6g", kGnuplotAxis[i], step));
+    const std::string label = absl::StrCat(kAxisName[a], " (mm)");
+    (i == 0 ? plot.xlabel : i == 1 ? plot.ylabel : plot.zlabel) = label;
+    absl::StrAppend(&path_cols, i == 0 ? "" : ":", "($", 2 + a, "*1e3)");
+    absl::StrAppend(&track_cols, i == 0 ? "" : ":", "($", 5 + a, "*1e3)");
   }
   plot.series.push_back(
       {kPathDat, path_cols, "desired path (waypoints p_k)", "linespoints lw 1.5 pt 7 ps 0.4 lc 1"});
@@ -114,10 +168,17 @@ Plot DeviationPlot() {
   Plot plot;
   plot.name = "fig21_deviation";
   plot.title = "Fig. 21: deviation of the tracked flange path from the desired one";
-  plot.caption = "Distance of the flange at q(t) from the desired polyline p_0..p_N.";
+  plot.caption =
+      "Distance of the flange at q(t) from the desired point at the same time (which also counts "
+      "lagging along the path) and from the nearest point of the desired polyline p_0..p_N "
+      "(which counts only leaving it).";
   plot.xlabel = "time t (s)";
-  plot.ylabel = "deviation (m)";
-  plot.series.push_back({kTrackDat, "1:8", "deviation", "lines lw 1.5 lc 2"});
+  plot.ylabel = "deviation (mm)";
+  plot.commands.push_back("set yrange [0:*]");  // a distance, from 0 up
+  plot.series.push_back(
+      {kTrackDat, "1:($9*1e3)", "from the desired point at the same time", "lines lw 1.5 lc 1"});
+  plot.series.push_back(
+      {kTrackDat, "1:($8*1e3)", "from the nearest point of the path", "lines lw 1.5 lc 2"});
   return plot;
 }
 
@@ -165,6 +226,7 @@ absl::StatusOr<PathReport> WritePathData(const v1::GetPathResponse& path,
   }
   if (absl::Status s = WriteTextFile(dir, kPathDat, PathDat(path)); !s.ok()) return s;
   const bool tracked = path.track_size() > 0;
+  const Extent extent = ExtentOf(path);
   if (absl::Status s = WriteTextFile(dir, kTrackDat, TrackDat(path)); !s.ok()) return s;
 
   const v1::PathSummary& sum = path.summary();
@@ -188,7 +250,8 @@ absl::StatusOr<PathReport> WritePathData(const v1::GetPathResponse& path,
                    tracked ? absl::StrCat("Maximum deviation ", FormatNumber(sum.max_deviation_m()),
                                           " m, RMS ", FormatNumber(sum.rms_deviation_m()), " m.")
                            : "The job has not run its tracking simulation: the desired path only.",
-                   {PathPlot("3d", tracked), PathPlot("yz", tracked), PathPlot("xy", tracked)}};
+                   {PathPlot("3d", tracked, extent), PathPlot("yz", tracked, extent),
+                    PathPlot("xy", tracked, extent)}};
   if (tracked) tracking.plots.push_back(DeviationPlot());
   report.sections.push_back(std::move(tracking));
 

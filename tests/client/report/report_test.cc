@@ -306,7 +306,9 @@ v1::GetPathResponse CirclePath() {
     v1::TrackedSample* t = path.add_track();
     t->set_t(0.025 * i);
     set(t->mutable_desired(), x0, y0 + r * (std::cos(s) - 1), z0 + r * std::sin(s));
-    set(t->mutable_actual(), x0 + 0.002, y0 + r * (std::cos(s) - 1), z0 + r * std::sin(s));
+    // 2 mm off the path's plane and 0.1 rad behind along it.
+    set(t->mutable_actual(), x0 + 0.002, y0 + r * (std::cos(s - 0.1) - 1),
+        z0 + r * std::sin(s - 0.1));
     t->set_deviation_m(0.002);
   }
   return path;
@@ -333,6 +335,22 @@ TEST(PathReport, FiguresFromAGetPathResponse) {
   ExpectReport(dir, {"fig20_convergence", "fig21_path_3d", "fig21_path_yz", "fig21_path_xy",
                      "fig21_deviation"});
   EXPECT_TRUE(absl::StrContains(Read(dir / "fig20_point12.dat"), "0.5 2"));
+  // In mm, at equal scales with equal tick spacing; the 3-D view with equal axes.
+  const std::string xy = Read(dir / "fig21_path_xy.gp");
+  EXPECT_TRUE(absl::StrContains(xy, "set size ratio -1")) << xy;
+  EXPECT_TRUE(absl::StrContains(xy, "\"x (mm)\"")) << xy;
+  EXPECT_TRUE(absl::StrContains(xy, "using ($2*1e3):($3*1e3)")) << xy;
+  const std::regex tics(R"(set xtics (\S+)\nset yrange \[[^\]]*\]\nset ytics (\S+)\n)");
+  std::smatch step;
+  ASSERT_TRUE(std::regex_search(xy, step, tics)) << xy;
+  EXPECT_EQ(step[1], step[2]) << xy;
+  EXPECT_TRUE(absl::StrContains(Read(dir / "fig21_path_3d.gp"), "set view equal xyz"));
+  // Both deviations: the same-time one also counts the lag along the path.
+  const std::string deviation = Read(dir / "fig21_deviation.gp");
+  EXPECT_TRUE(absl::StrContains(deviation, "using 1:($9*1e3)")) << deviation;
+  EXPECT_TRUE(absl::StrContains(deviation, "using 1:($8*1e3)")) << deviation;
+  const std::string track = Read(dir / "fig21_track.dat");
+  EXPECT_TRUE(absl::StrContains(track, "deviation same_time\n")) << track.substr(0, 400);
   ExpectOpensInChromium(dir, "PathReport");
 }
 
