@@ -21,34 +21,48 @@ std::string Actuators(v1::ActuatorMode mode) {
 
 }  // namespace
 
-std::string ValidationTable(const v1::Validation& validation) {
-  TextTable table({"scenario", "actuators", "plant", "J vs xm", "RMS err (rad)", "max err (rad)",
-                   "peak tau/tau_max", "saturated (%)", "overshoot (%)", "settling (s)",
-                   "growth / recovery", "status"});
-  int stopped = 0, over_limit = 0;
+std::vector<std::string> ValidationHeader() {
+  return {"scenario",         "actuators",         "plant",
+          "J vs xm",          "RMS err (rad)",     "max err (rad)",
+          "peak tau/tau_max", "saturated (%)",     "overshoot (%)",
+          "settling (s)",     "growth / recovery", "status"};
+}
+
+std::vector<std::vector<std::string>> ValidationRows(const v1::Validation& validation) {
+  std::vector<std::vector<std::string>> rows;
   for (const v1::ValidationRow& row : validation.rows()) {
-    const bool halted = row.diverged() || row.stiff();
-    stopped += halted ? 1 : 0;
-    over_limit += Worst(row.peak_torque()) > 1 ? 1 : 0;
     std::string extra = "-";
     if (row.growth() > 0) extra = absl::StrCat("growth x", FormatNumber(row.growth()));
     if (row.scenario() == "disturbance") extra = absl::StrCat(FormatNumber(row.recovery_s()), " s");
-    table.AddRow({row.duration_s() == 5
-                      ? row.scenario()
-                      : absl::StrCat(row.scenario(), " ", FormatNumber(row.duration_s()), " s"),
-                  Actuators(row.actuators()), row.variant_name(), FormatNumber(row.j()),
-                  FormatNumber(Worst(row.rms_error())), FormatNumber(Worst(row.max_error())),
-                  FormatNumber(Worst(row.peak_torque())),
-                  FormatNumber(100 * Worst(row.saturation_fraction())),
-                  FormatNumber(row.overshoot()), FormatNumber(row.settling_s()), extra,
-                  row.diverged() ? "diverged"
-                  : row.stiff()  ? "stiff"
-                                 : "ok"});
+    rows.push_back({row.duration_s() == 5
+                        ? row.scenario()
+                        : absl::StrCat(row.scenario(), " ", FormatNumber(row.duration_s()), " s"),
+                    Actuators(row.actuators()), row.variant_name(), FormatNumber(row.j()),
+                    FormatNumber(Worst(row.rms_error())), FormatNumber(Worst(row.max_error())),
+                    FormatNumber(Worst(row.peak_torque())),
+                    FormatNumber(100 * Worst(row.saturation_fraction())),
+                    FormatNumber(row.overshoot()), FormatNumber(row.settling_s()), extra,
+                    row.diverged() ? "diverged"
+                    : row.stiff()  ? "stiff"
+                                   : "ok"});
   }
-  return absl::StrCat(
-      table.Format(),
-      absl::StrFormat("%d runs: %d diverged or stiff, %d asking more than tau_max\n",
-                      validation.rows_size(), stopped, over_limit));
+  return rows;
+}
+
+std::string ValidationSummary(const v1::Validation& validation) {
+  int stopped = 0, over_limit = 0;
+  for (const v1::ValidationRow& row : validation.rows()) {
+    stopped += row.diverged() || row.stiff() ? 1 : 0;
+    over_limit += Worst(row.peak_torque()) > 1 ? 1 : 0;
+  }
+  return absl::StrFormat("%d runs: %d diverged or stiff, %d asking more than tau_max",
+                         validation.rows_size(), stopped, over_limit);
+}
+
+std::string ValidationTable(const v1::Validation& validation) {
+  TextTable table(ValidationHeader());
+  for (std::vector<std::string>& row : ValidationRows(validation)) table.AddRow(std::move(row));
+  return absl::StrCat(table.Format(), ValidationSummary(validation), "\n");
 }
 
 }  // namespace pumatune::cli

@@ -8,6 +8,7 @@
 #include "client/output/job_state.h"
 #include "client/output/proto_json.h"
 #include "client/output/text_table.h"
+#include "client/output/validation_table.h"
 #include "client/report/gnuplot.h"
 #include "client/report/mrac_report.h"
 #include "client/report/path_report.h"
@@ -69,8 +70,28 @@ absl::Status AddMrac(const Connection& connection, const ReportOptions& options,
                         "simulated with the job's best gains whatever it was tuned "
                         "on"});
   page.facts.push_back({"best fitness", FormatNumber(in.best.best().fitness())});
+  // The job's validation (server/jobs/job_manager.h ValidateBest): stored when it succeeded.
+  v1::GetValidationRequest validation_request;
+  validation_request.set_job_id(job.id());
+  v1::Validation validation;
+  const grpc::Status validated =
+      v1::Coordinator::NewStub(connection.channel())
+          ->GetValidation(connection.UnaryContext().get(), validation_request, &validation);
+  if (validated.ok()) {
+    page.facts.push_back({"validation", ValidationSummary(validation)});
+  } else if (validated.error_code() == grpc::StatusCode::FAILED_PRECONDITION) {
+    page.facts.push_back({"validation", "none stored (only a succeeded job has one)"});
+  } else {
+    return connection.Error(validated, std::to_string(job.id()));
+  }
   page.sections = std::move(report->sections);
   page.tables = std::move(report->tables);
+  if (validated.ok()) {
+    page.tables.push_back(
+        {"Validation: the best gains on the validation set (pumatune validate; "
+         "worst joint per run)",
+         ValidationHeader(), ValidationRows(validation)});
+  }
   Table genes{"The best genes", {"gene", "value"}, {}};
   for (int g = 0; g < in.best.gains_size(); ++g) {
     genes.rows.push_back({in.best.gene_names(g), FormatNumber(in.best.gains(g))});

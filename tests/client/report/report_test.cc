@@ -216,6 +216,13 @@ TEST_F(ReportTest, MracJobFiguresOnTheServiceAndLocallyAreTheSame) {
   EXPECT_TRUE(absl::StrContains(html, "tuned on")) << html;
   EXPECT_TRUE(absl::StrContains(html, "step, unlimited actuators, 1 s (weight 1)")) << html;
   EXPECT_TRUE(absl::StrContains(html, "re-simulated on the coordinator (TraceGenome)")) << html;
+  // The validation the coordinator stored when the job succeeded, and the tables per kind of run.
+  for (const char* text :
+       {"Validation: the best gains on the validation set", " runs: ", "asking more than tau_max",
+        "Step runs: diagnostics per joint", "Tracking runs: the tracking error",
+        "Disturbance runs: the load", "max |τcmd| / τmax"}) {
+    EXPECT_TRUE(absl::StrContains(html, text)) << text;
+  }
   EXPECT_TRUE(absl::StrContains(html, "Kp1")) << html;
   EXPECT_TRUE(absl::StrContains(html, "settling (s)")) << html;
 
