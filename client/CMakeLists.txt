@@ -56,6 +56,7 @@ add_library(pumatune_cli
   report/mrac_report.cc
   report/path_report.cc
   report/html.cc
+  report/comparison.cc
   report/report.cc)
 target_include_directories(pumatune_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pumatune_cli PUBLIC pumatune_sim pumatune_control pumatune_robot

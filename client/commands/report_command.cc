@@ -1,6 +1,7 @@
 // `pumatune report JOB -o DIR [--local] [--points 1,148]`: the paper's figures for a stored job
 // (client/report/report.h): PNG and SVG images drawn by gnuplot, their .gp scripts and .dat data,
-// and DIR/index.html with the figures, the diagnostics table, the spec, seed and best genes.
+// and DIR/index.html with the figures, the diagnostics tables, the spec, seed and best genes.
+// `pumatune report JOB1 JOB2 ... -o DIR`: up to 4 MRAC jobs compared (client/report/comparison.h).
 #include <iostream>
 #include <memory>
 #include <string>
@@ -16,7 +17,7 @@ namespace pumatune::cli {
 namespace {
 
 struct ReportCommandOptions {
-  std::string job;
+  std::vector<std::string> jobs;
   std::string dir;
   bool local = false;
   std::vector<uint32_t> points;
@@ -24,12 +25,20 @@ struct ReportCommandOptions {
 };
 
 absl::Status RunReport(const ReportCommandOptions& o) {
-  const absl::StatusOr<int64_t> id = ParseJobId(o.job);
-  if (!id.ok()) return id.status();
+  std::vector<int64_t> ids;
+  for (const std::string& job : o.jobs) {
+    const absl::StatusOr<int64_t> id = ParseJobId(job);
+    if (!id.ok()) return id.status();
+    ids.push_back(*id);
+  }
+  if (ids.size() > 1 && !o.points.empty()) {
+    return absl::InvalidArgumentError("--points: for the report of one path job, not a comparison");
+  }
   const absl::StatusOr<Connection> connection = Connection::Open(o.connection);
   if (!connection.ok()) return connection.status();
   report::ReportOptions options;
-  options.job_id = *id;
+  options.job_id = ids[0];
+  options.compare.assign(ids.begin() + 1, ids.end());
   options.dir = o.dir;
   options.local = o.local;
   options.points = o.points;
@@ -46,7 +55,9 @@ Command AddReportCommand(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "report", "The paper's figures for a job: images, gnuplot scripts, data and index.html");
   auto o = std::make_shared<ReportCommandOptions>();
-  sub->add_option("JOB", o->job, "Job id")->required();
+  sub->add_option("JOB", o->jobs, "Job id; 2 to 4 ids compare MRAC jobs side by side")
+      ->required()
+      ->expected(1, 4);
   sub->add_option("-o,--output", o->dir, "Directory to write the report in (created)")->required();
   sub->add_flag("--local", o->local,
                 "Re-simulate the best gains in process instead of on the coordinator "

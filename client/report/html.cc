@@ -68,8 +68,10 @@ std::string Html(const Page& page) {
   }
   if (!page.tables.empty()) absl::StrAppend(&out, "<h2>Tables</h2>\n");
   for (const Table& table : page.tables) absl::StrAppend(&out, TableHtml(table));
-  absl::StrAppend(&out, "<h2>The job's spec</h2>\n<pre>", EscapeHtml(page.spec_json),
-                  "</pre>\n</body></html>\n");
+  if (!page.spec_json.empty()) {
+    absl::StrAppend(&out, "<h2>The job's spec</h2>\n<pre>", EscapeHtml(page.spec_json), "</pre>\n");
+  }
+  absl::StrAppend(&out, "</body></html>\n");
   return out;
 }
 

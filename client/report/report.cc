@@ -5,10 +5,12 @@
 #include <system_error>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
 #include "client/output/job_state.h"
 #include "client/output/proto_json.h"
 #include "client/output/text_table.h"
 #include "client/output/validation_table.h"
+#include "client/report/comparison.h"
 #include "client/report/gnuplot.h"
 #include "client/report/mrac_report.h"
 #include "client/report/path_report.h"
@@ -122,6 +124,46 @@ absl::Status AddPath(const Connection& connection, const ReportOptions& options,
   return absl::OkStatus();
 }
 
+absl::StatusOr<std::vector<std::string>> WriteComparison(const Connection& connection,
+                                                         const ReportOptions& options,
+                                                         const std::string& gnuplot) {
+  std::vector<int64_t> ids = {options.job_id};
+  ids.insert(ids.end(), options.compare.begin(), options.compare.end());
+  if (ids.size() > kMaxCompared) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("JOB: at most ", kMaxCompared, " jobs are compared, got ", ids.size()));
+  }
+  std::vector<ComparedJob> jobs;
+  for (int64_t id : ids) {
+    ComparedJob& c = jobs.emplace_back();
+    v1::GetJobRequest get;
+    get.set_job_id(id);
+    if (absl::Status s = Call(connection, id, &v1::Coordinator::Stub::GetJob, get, &c.job);
+        !s.ok()) {
+      return s;
+    }
+    if (!c.job.spec().has_mrac()) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("JOB: job ", id, " is not an MRAC tuning job; a comparison is of those"));
+    }
+    v1::GetBestRequest best;
+    best.set_job_id(id);
+    if (absl::Status s = Call(connection, id, &v1::Coordinator::Stub::GetBest, best, &c.best);
+        !s.ok()) {
+      return s;
+    }
+    absl::StatusOr<v1::GetGenerationsResponse> generations = FetchGenerations(connection, id);
+    if (!generations.ok()) return generations.status();
+    c.generations = *std::move(generations);
+  }
+  Page page;
+  page.title = absl::StrCat("pumatune: jobs ", absl::StrJoin(ids, ", "), " compared");
+  page.facts = {{"jobs", absl::StrJoin(ids, ", ")},
+                {"figures", "every job's best gains re-simulated in process"}};
+  if (absl::Status s = AddComparison(jobs, options.dir, page); !s.ok()) return s;
+  return WritePage(page, options.dir, gnuplot);
+}
+
 }  // namespace
 
 absl::StatusOr<std::vector<std::string>> WriteReport(const Connection& connection,
@@ -129,6 +171,7 @@ absl::StatusOr<std::vector<std::string>> WriteReport(const Connection& connectio
   if (absl::Status s = PrepareDir(options.dir); !s.ok()) return s;
   absl::StatusOr<std::string> gnuplot = FindGnuplot();
   if (!gnuplot.ok()) return gnuplot.status();
+  if (!options.compare.empty()) return WriteComparison(connection, options, *gnuplot);
   v1::GetJobRequest get;
   get.set_job_id(options.job_id);
   v1::Job job;

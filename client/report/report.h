@@ -18,11 +18,14 @@ struct ReportOptions {
   std::string dir;               // created if missing
   bool local = false;            // re-simulate in process rather than with TraceGenome
   std::vector<uint32_t> points;  // of a path job's Fig. 20; empty: the first and the last
+  // More MRAC jobs: a comparison of job_id with these (comparison.h), at most kMaxCompared in all.
+  std::vector<int64_t> compare;
 };
 
 // Writes the report; returns the names of the files written in `dir`, index.html last.
 // INVALID_ARGUMENT (exit code 2): `dir` cannot be created or written in, no such job, a job of
-// a kind without figures (benchmark), --points outside the path; FAILED_PRECONDITION: gnuplot is
+// a kind without figures (benchmark), --points outside the path, more than kMaxCompared jobs or
+// a job compared that is not an MRAC tuning job; FAILED_PRECONDITION: gnuplot is
 // missing, or the job has no committed generation yet; otherwise the coordinator's errors.
 absl::StatusOr<std::vector<std::string>> WriteReport(const Connection& connection,
                                                      const ReportOptions& options);

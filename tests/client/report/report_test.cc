@@ -254,6 +254,50 @@ TEST_F(ReportTest, BadInputExitsTwo) {
 
   run = Run({"report", "x", "-o", (fs::path(dir()) / "r").string()});
   EXPECT_EQ(run.exit_code, 2) << run.err;
+  // A comparison is of at most 4 jobs, each of them MRAC tuning.
+  run = Run({"report", "1", "2", "3", "4", "5", "-o", (fs::path(dir()) / "r").string()});
+  EXPECT_EQ(run.exit_code, 2) << run.err;
+}
+
+// Two MRAC jobs of different seeds side by side: every figure, each job labelled, the J table.
+TEST_F(ReportTest, AComparisonOverlaysTheJobsLabelled) {
+  ASSERT_OK(StartCoordinator());
+  for (int w = 0; w < 2; ++w) ASSERT_OK(StartWorker().status());
+  std::vector<int64_t> ids;
+  for (uint64_t seed : {5, 6}) {
+    v1::JobSpec spec = MracJob(seed, /*generations=*/2, /*islands=*/1, /*population=*/6);
+    spec.set_name(absl::StrCat("seed-", seed));
+    spec.mutable_mrac()->mutable_scenarios(0)->set_duration_s(1.0);
+    ASSERT_OK_AND_ASSIGN(const v1::Job submitted, Client().Submit(spec));
+    ASSERT_OK_AND_ASSIGN(const v1::Job job, Client().WaitForEnd(submitted.id(), kJobTimeout));
+    ASSERT_EQ(job.state(), v1::JOB_STATE_SUCCEEDED) << job.reason();
+    ids.push_back(job.id());
+  }
+  const fs::path report = fs::path(dir()) / "compare";
+  CliRun run =
+      Run({"report", std::to_string(ids[0]), std::to_string(ids[1]), "-o", report.string()});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  ExpectReport(report,
+               {"compare_fitness", "compare_step", "compare_sinusoid", "compare_disturbance"});
+  const std::string html = Read(report / "index.html");
+  for (const std::string& text :
+       {absl::StrCat("job ", ids[0], " (seed-5)"), absl::StrCat("job ", ids[1], " (seed-6)"),
+        std::string("J of each job's best gains on the paper's scenarios")}) {
+    EXPECT_TRUE(absl::StrContains(html, text)) << text;
+  }
+  const std::string step = Read(report / "compare_step.gp");
+  EXPECT_TRUE(absl::StrContains(step, absl::StrCat("job", ids[0], "_step_unlimited.dat"))) << step;
+  EXPECT_TRUE(absl::StrContains(step, absl::StrCat("job", ids[1], "_step_unlimited.dat"))) << step;
+  ExpectOpensInChromium(report, "Comparison");
+
+  // A path job is not compared.
+  run = Run({"plan", "--path", "line", "--points", "2", "--generations", "2", "--population", "6",
+             "--hold", "0.2"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  run = Run({"report", std::to_string(ids[0]), std::to_string(ids[1] + 1), "-o",
+             (fs::path(dir()) / "mixed").string()});
+  EXPECT_EQ(run.exit_code, 2) << run.err;
+  EXPECT_TRUE(absl::StrContains(run.err, "is not an MRAC tuning job")) << run.err;
 }
 
 TEST_F(ReportTest, PathJobFiguresFromGetPath) {
