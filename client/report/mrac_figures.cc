@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
@@ -60,11 +61,26 @@ void Annotate(const Run& run, std::optional<std::pair<double, double>> zoom, Plo
   const sim::Diagnostics& d = run.trace.diagnostics;
   if (d.diverged || d.stiff) {
     plot.commands.push_back(absl::StrFormat(
-        "set label 1 \"%s at t = %.4g s\" at graph 0.5, graph 0.92 center tc rgb '#c00000' "
+        "set label 1 \"%s at t = %.4g s\" at graph 0.4, graph 0.08 center tc rgb '#c00000' "
         "front",
         d.diverged ? "diverged" : "stopped (stiff)", d.t_stop));
+    // Up to where it stopped, and every sample marked: there may be only a few.
+    if (!zoom) {
+      plot.commands.push_back(
+          absl::StrFormat("set xrange [0:%.17g]", std::max(d.t_stop, run.scenario.dt)));
+    }
+    for (Series& series : plot.series) {
+      if (absl::StartsWith(series.style, "lines ")) {
+        series.style.replace(0, 6, "linespoints pt 7 ps 0.6 ");
+      }
+    }
     plot.caption += absl::StrFormat(" The run %s at t = %.4g s and is drawn up to there.",
                                     d.diverged ? "diverged" : "was stopped as stiff", d.t_stop);
+  }
+  if (zoom && (d.diverged || d.stiff) && d.t_stop <= zoom->first) {
+    // Nothing in the window: the zoom shows the same width up to where the run stopped.
+    const double width = zoom->second - zoom->first;
+    zoom = std::make_pair(std::max(0.0, d.t_stop - width), d.t_stop);
   }
   if (zoom) {
     plot.commands.push_back(absl::StrFormat("set xrange [%.17g:%.17g]", zoom->first, zoom->second));

@@ -19,6 +19,8 @@ constexpr char kCoordinator[] = "re-simulated on the coordinator (TraceGenome)";
 constexpr char kInProcess[] = "re-simulated in process (--local)";
 constexpr char kNotTheJobs[] =
     "re-simulated in process: TraceGenome runs only the job's own scenarios";
+constexpr char kTooLong[] =
+    "re-simulated in process: its every sample would not fit in one TraceGenome reply";
 constexpr char kSameName[] =
     "re-simulated in process: TraceGenome finds a scenario by its name, and an earlier one of "
     "the job's has this name";
@@ -178,14 +180,15 @@ absl::StatusOr<MracReport> WriteMracData(const Connection& connection, const Mra
                  : absl::StrCat("scenario", k + 1, "_", ws.scenario.name, "_",
                                 sim::ActuatorModeName(ws.scenario.actuators.mode));
     const bool first_of_name = names.insert(ws.scenario.name).second;
+    const bool fits = FitsOneReply(ws.scenario);
     absl::StatusOr<Trace> trace =
-        local || !first_of_name
+        local || !first_of_name || !fits
             ? SimulateLocally(mrac->plants[0], ws.scenario, best->gains, options)
             : TraceOnCoordinator(connection, id, genome, ws.scenario.name,
                                  static_cast<int>(k) * sim::VariantCount(mrac->problem),
                                  in.best.best());
     if (!trace.ok()) return trace.status();
-    run.source = local ? kInProcess : first_of_name ? kCoordinator : kSameName;
+    run.source = local ? kInProcess : !first_of_name ? kSameName : !fits ? kTooLong : kCoordinator;
     run.trace = *std::move(trace);
     run.tau_max = mrac->model.tau_max;
     weighted_J += ws.weight * run.trace.J;

@@ -13,7 +13,7 @@ class RowCollector final : public sim::TraceSink {
  public:
   explicit RowCollector(std::vector<std::vector<double>>* rows) : rows_(rows) {}
   void Record(const sim::TraceRow& row) override {
-    if (count_++ % kStride != 0 || rows_->size() >= kMaxRows) return;
+    if (count_++ % kStride != 0 || rows_->size() >= kMaxLocalRows) return;
     const std::array<double, sim::kTraceColumns> values = sim::TraceValues(row);
     rows_->emplace_back(values.begin(), values.end());
   }
@@ -54,6 +54,10 @@ absl::StatusOr<sim::Diagnostics> StoredDiagnostics(const v1::Individual& best, i
 }
 
 }  // namespace
+
+bool FitsOneReply(const sim::Scenario& scenario) {
+  return scenario.duration / scenario.dt + 1 <= static_cast<double>(kMaxRows);
+}
 
 absl::StatusOr<Trace> SimulateLocally(const robot::Model& model, const sim::Scenario& scenario,
                                       const control::MracGains& gains,

@@ -17,10 +17,15 @@
 
 namespace pumatune::cli::report {
 
-// Every sample is kept, at the scenario's sample period dt (1 ms by default), up to kMaxRows
-// rows (what one TraceGenome reply holds).
+// Every sample is kept, at the scenario's sample period dt (1 ms by default): up to kMaxRows
+// rows from the coordinator (what one TraceGenome reply holds; it would thin out more), up to
+// kMaxLocalRows in process (200 s at 1 ms, about 80 MB).
 inline constexpr uint32_t kStride = 1;
 inline constexpr size_t kMaxRows = 5800;
+inline constexpr size_t kMaxLocalRows = 200000;
+
+// Whether TraceGenome returns every sample of `scenario`.
+bool FitsOneReply(const sim::Scenario& scenario);
 
 // Columns of a trace row, as TraceGenome and sim::CsvTraceWriter order them.
 inline constexpr int kT = 0, kThetaD = 1, kXm = 7, kQ = 13, kQd = 19, kTauCmd = 25, kTau = 31;

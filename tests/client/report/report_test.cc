@@ -259,6 +259,59 @@ TEST_F(ReportTest, BadInputExitsTwo) {
   EXPECT_EQ(run.exit_code, 2) << run.err;
 }
 
+// A job tuned on Table 4's actuators gets its own scenario's figures, the torques at the limits;
+// one whose every genome diverges names where its runs stopped.
+TEST_F(ReportTest, ATable4JobAndADivergingJob) {
+  ASSERT_OK(StartCoordinator());
+  ASSERT_OK(StartWorker().status());
+  v1::JobSpec table4 = MracJob(/*seed=*/7, /*generations=*/1, /*islands=*/1, /*population=*/4);
+  table4.mutable_mrac()->mutable_scenarios(0)->set_duration_s(0.5);
+  table4.mutable_mrac()->mutable_scenarios(0)->set_actuators(v1::ACTUATOR_MODE_TABLE4);
+  // As PenaltyTest: velocity gains of the wrong sign, adapted slowly, diverge whatever the rest.
+  v1::JobSpec diverging = MracJob(/*seed=*/4, /*generations=*/1, /*islands=*/1, /*population=*/4);
+  diverging.mutable_mrac()->mutable_scenarios(0)->set_duration_s(0.5);
+  for (int joint = 1; joint <= 6; ++joint) {
+    v1::GeneBound& bound = *diverging.mutable_mrac()->add_bounds();
+    bound.set_name(absl::StrCat("Kv", joint));
+    bound.set_lo(-2000);
+    bound.set_hi(-1000);
+  }
+  v1::GeneBound& beta = *diverging.mutable_mrac()->add_bounds();
+  beta.set_name("beta");
+  beta.set_lo(1);
+  beta.set_hi(10);
+  beta.set_log_scale(true);
+  std::vector<int64_t> ids;
+  for (const v1::JobSpec& spec : {table4, diverging}) {
+    ASSERT_OK_AND_ASSIGN(const v1::Job submitted, Client().Submit(spec));
+    ASSERT_OK_AND_ASSIGN(const v1::Job job, Client().WaitForEnd(submitted.id(), kJobTimeout));
+    ASSERT_EQ(job.state(), v1::JOB_STATE_SUCCEEDED) << job.reason();
+    ids.push_back(job.id());
+  }
+
+  const fs::path t4 = fs::path(dir()) / "table4";
+  CliRun run = Run({"report", std::to_string(ids[0]), "-o", t4.string()});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  std::vector<std::string> stems = MracStems();
+  for (std::string& stem : stems) {
+    if (absl::StartsWith(stem, "job_scenario1_step_unlimited")) {
+      stem.replace(0, std::string("job_scenario1_step_unlimited").size(),
+                   "job_scenario1_step_table4");
+    }
+  }
+  ExpectReport(t4, stems);
+  EXPECT_TRUE(absl::StrContains(Read(t4 / "job_scenario1_step_table4_torque_j13.gp"), "±τmax1"));
+
+  const fs::path bad = fs::path(dir()) / "diverging";
+  run = Run({"report", std::to_string(ids[1]), "-o", bad.string()});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const std::string html = Read(bad / "index.html");
+  EXPECT_TRUE(absl::StrContains(html, "yes, at t = ")) << "the runs table names no divergence";
+  EXPECT_TRUE(
+      absl::StrContains(Read(bad / "fig05_step_unlimited_error_j13.gp"), "diverged at t = "));
+  ExpectOpensInChromium(bad, "Diverging");
+}
+
 // Two MRAC jobs of different seeds side by side: every figure, each job labelled, the J table.
 TEST_F(ReportTest, AComparisonOverlaysTheJobsLabelled) {
   ASSERT_OK(StartCoordinator());
