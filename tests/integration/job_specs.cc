@@ -1,5 +1,6 @@
 #include "tests/integration/job_specs.h"
 
+#include "absl/strings/str_cat.h"
 #include "client/files/presets.h"
 
 namespace pumatune::integration {
@@ -57,6 +58,23 @@ v1::JobSpec Nsga2MracJob(uint64_t seed, uint32_t generations, uint32_t islands,
   v1::JobSpec spec = MracJob(seed, generations, islands, population);
   spec.set_name("mrac-nsga2");
   SetNsga2(spec, "J", "effort");
+  return spec;
+}
+
+v1::JobSpec DivergingMracJob(uint64_t seed, uint32_t generations, uint32_t islands,
+                             uint32_t population) {
+  v1::JobSpec spec = MracJob(seed, generations, islands, population);
+  for (int joint = 1; joint <= 6; ++joint) {
+    v1::GeneBound& bound = *spec.mutable_mrac()->add_bounds();
+    bound.set_name(absl::StrCat("Kv", joint));
+    bound.set_lo(-2000);
+    bound.set_hi(-1000);
+  }
+  v1::GeneBound& beta = *spec.mutable_mrac()->add_bounds();
+  beta.set_name("beta");
+  beta.set_lo(1);
+  beta.set_hi(10);
+  beta.set_log_scale(true);
   return spec;
 }
 

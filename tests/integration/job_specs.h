@@ -12,6 +12,13 @@ namespace pumatune::integration {
 // forward migration every 2 generations.
 v1::JobSpec MracJob(uint64_t seed, uint32_t generations, uint32_t islands, uint32_t population);
 
+// MracJob whose every genome diverges: strongly negative velocity gains on every joint, with a
+// slow adaptation of Kv (β in [1, 10]), give positive feedback that grows at |Kv|/M ≈ 5000 1/s
+// whatever the rest. (With fast adaptation, β up to 1e9, Kv(t) turns positive within
+// milliseconds and the true closed loop is stable.)
+v1::JobSpec DivergingMracJob(uint64_t seed, uint32_t generations, uint32_t islands,
+                             uint32_t population);
+
 // MracJob with 2 islands of 20: a GA island and a CMA-ES island (lambda 4 + floor(3 ln 35) = 14).
 v1::JobSpec MixedMracJob(uint64_t seed, uint32_t generations);
 

@@ -267,20 +267,9 @@ TEST_F(ReportTest, ATable4JobAndADivergingJob) {
   v1::JobSpec table4 = MracJob(/*seed=*/7, /*generations=*/1, /*islands=*/1, /*population=*/4);
   table4.mutable_mrac()->mutable_scenarios(0)->set_duration_s(0.5);
   table4.mutable_mrac()->mutable_scenarios(0)->set_actuators(v1::ACTUATOR_MODE_TABLE4);
-  // As PenaltyTest: velocity gains of the wrong sign, adapted slowly, diverge whatever the rest.
-  v1::JobSpec diverging = MracJob(/*seed=*/4, /*generations=*/1, /*islands=*/1, /*population=*/4);
+  v1::JobSpec diverging =
+      DivergingMracJob(/*seed=*/4, /*generations=*/1, /*islands=*/1, /*population=*/4);
   diverging.mutable_mrac()->mutable_scenarios(0)->set_duration_s(0.5);
-  for (int joint = 1; joint <= 6; ++joint) {
-    v1::GeneBound& bound = *diverging.mutable_mrac()->add_bounds();
-    bound.set_name(absl::StrCat("Kv", joint));
-    bound.set_lo(-2000);
-    bound.set_hi(-1000);
-  }
-  v1::GeneBound& beta = *diverging.mutable_mrac()->add_bounds();
-  beta.set_name("beta");
-  beta.set_lo(1);
-  beta.set_hi(10);
-  beta.set_log_scale(true);
   std::vector<int64_t> ids;
   for (const v1::JobSpec& spec : {table4, diverging}) {
     ASSERT_OK_AND_ASSIGN(const v1::Job submitted, Client().Submit(spec));
