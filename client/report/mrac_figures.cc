@@ -279,6 +279,7 @@ Plot ResponsePlot(const Run& run, const std::string& figure) {
     plot.series.push_back({run.dat(), absl::StrCat(kDatT, ":", kDatThetaD + j),
                            absl::StrCat("θd", j + 1), absl::StrCat("lines dt 2 lc ", j + 1)});
   }
+  plot.commands.push_back("set key outside right top box");  // twelve entries
   plot.caption = absl::StrCat("Joint angles q (solid) and θd (dashed) of ", run.label,
                               "; the load acts during the shaded interval.");
   Annotate(run, std::nullopt, plot);
