@@ -73,9 +73,10 @@ absl::Status AddComparison(const std::vector<ComparedJob>& jobs, const std::stri
     plot.log_y = true;
   }
   Table compared{"The jobs compared", {"job", "state", "seed", "best fitness", "generations"}, {}};
-  Table js{"J of each job's best gains on the paper's scenarios (unlimited actuators)",
-           {"job", "step J", "sinusoid J", "disturbance J", "max |τcmd| / τmax (step)"},
-           {}};
+  Table js{
+      "J of each job's best gains on the paper's scenarios (unlimited actuators)",
+      {"job", "J measures", "step J", "sinusoid J", "disturbance J", "max |τcmd| / τmax (step)"},
+      {}};
 
   for (size_t k = 0; k < jobs.size(); ++k) {
     const ComparedJob& c = jobs[k];
@@ -91,7 +92,10 @@ absl::Status AddComparison(const std::vector<ComparedJob>& jobs, const std::stri
     const std::string color = absl::StrCat(" lc ", k + 1);
     fitness.series.push_back(
         {FitnessDatName(id), "1:2", Label(c.job), "linespoints lw 2 pt 7 ps 0.5" + color});
-    std::vector<std::string> row = {Label(c.job)};
+    std::vector<std::string> row = {
+        Label(c.job), mrac->problem.options.fitness_reference == sim::FitnessReference::kDesired
+                          ? "θd − q"
+                          : "xm − q"};
     double step_ratio = 0;
     for (size_t s = 0; s < std::size(kScenarios); ++s) {
       Run run;
@@ -112,9 +116,9 @@ absl::Status AddComparison(const std::vector<ComparedJob>& jobs, const std::stri
       responses[s].series.push_back(
           {RunDatName(id, kScenarios[s]), kEpsNorm, Label(c.job), "lines lw 1.5" + color});
       const sim::Diagnostics& d = run.trace.diagnostics;
-      row.push_back(d.diverged || d.stiff ? absl::StrFormat("%s (diverged at t = %.4g s)",
-                                                            FormatNumber(run.trace.J), d.t_stop)
-                                          : FormatNumber(run.trace.J));
+      row.push_back(d.diverged || d.stiff
+                        ? absl::StrCat(FormatNumber(run.trace.J), " (", StopText(d), ")")
+                        : FormatNumber(run.trace.J));
       if (s == 0) {
         for (int j = 0; j < robot::kDof; ++j) {
           if (run.tau_max[j] > 0) step_ratio = std::max(step_ratio, d.max_tau[j] / run.tau_max[j]);

@@ -48,8 +48,20 @@ std::string ReferenceName(sim::FitnessReference reference) {
   return reference == sim::FitnessReference::kDesired ? "θd" : "xm";
 }
 
+// The window a zoom shows: `zoom`, or for a run that stopped before it, the same width up to
+// where it stopped (an empty window would leave gnuplot nothing to draw).
+std::optional<std::pair<double, double>> EffectiveZoom(
+    const Run& run, std::optional<std::pair<double, double>> zoom) {
+  const sim::Diagnostics& d = run.trace.diagnostics;
+  if (zoom && (d.diverged || d.stiff) && d.t_stop <= zoom->first) {
+    const double width = zoom->second - zoom->first;
+    return std::make_pair(std::max(0.0, d.t_stop - width), d.t_stop);
+  }
+  return zoom;
+}
+
 // Marks, on every figure of a run, what the reader must not miss: the load's interval shaded, a
-// run that stopped early named where it stopped, and the zoom's range.
+// run that stopped early named where it stopped, and the zoom's range (from EffectiveZoom).
 void Annotate(const Run& run, std::optional<std::pair<double, double>> zoom, Plot& plot) {
   for (size_t k = 0; k < run.scenario.disturbances.size(); ++k) {
     const sim::Disturbance& d = run.scenario.disturbances[k];
@@ -61,9 +73,7 @@ void Annotate(const Run& run, std::optional<std::pair<double, double>> zoom, Plo
   const sim::Diagnostics& d = run.trace.diagnostics;
   if (d.diverged || d.stiff) {
     plot.commands.push_back(absl::StrFormat(
-        "set label 1 \"%s at t = %.4g s\" at graph 0.4, graph 0.08 center tc rgb '#c00000' "
-        "front",
-        d.diverged ? "diverged" : "stopped (stiff)", d.t_stop));
+        "set label 1 \"%s\" at graph 0.4, graph 0.08 center tc rgb '#c00000' front", StopText(d)));
     // Up to where it stopped, and every sample marked: there may be only a few.
     if (!zoom) {
       plot.commands.push_back(
@@ -74,13 +84,7 @@ void Annotate(const Run& run, std::optional<std::pair<double, double>> zoom, Plo
         series.style.replace(0, 6, "linespoints pt 7 ps 0.6 ");
       }
     }
-    plot.caption += absl::StrFormat(" The run %s at t = %.4g s and is drawn up to there.",
-                                    d.diverged ? "diverged" : "was stopped as stiff", d.t_stop);
-  }
-  if (zoom && (d.diverged || d.stiff) && d.t_stop <= zoom->first) {
-    // Nothing in the window: the zoom shows the same width up to where the run stopped.
-    const double width = zoom->second - zoom->first;
-    zoom = std::make_pair(std::max(0.0, d.t_stop - width), d.t_stop);
+    plot.caption += absl::StrCat(" The run ", StopText(d), " and is drawn up to there.");
   }
   if (zoom) {
     plot.commands.push_back(absl::StrFormat("set xrange [%.17g:%.17g]", zoom->first, zoom->second));
@@ -100,6 +104,10 @@ std::vector<uint32_t> Islands(const v1::GetGenerationsResponse& generations) {
 }
 
 }  // namespace
+
+std::string StopText(const sim::Diagnostics& d) {
+  return absl::StrFormat("%s at t = %.4g s", d.diverged ? "diverged" : "stopped (stiff)", d.t_stop);
+}
 
 std::string RunDat(const Run& run, sim::FitnessReference reference) {
   std::vector<std::string> columns = {"t"};
@@ -165,6 +173,7 @@ std::string FitnessDat(const v1::GetGenerationsResponse& generations) {
 
 Plot ErrorPlot(const Run& run, const std::string& figure, int first,
                std::optional<std::pair<double, double>> zoom) {
+  zoom = EffectiveZoom(run, zoom);
   Plot plot =
       JointsPlot(run, absl::StrCat(Stem(figure), "_", run.id, "_error_j", first + 1, first + 3),
                  absl::StrCat(figure, ": tracking error ε = θd − q, ", Joints(first), " (",
@@ -194,6 +203,7 @@ Plot ModelErrorPlot(const Run& run, const std::string& figure, int first,
 
 Plot TorquePlot(const Run& run, const std::string& figure, int first,
                 std::optional<std::pair<double, double>> zoom) {
+  zoom = EffectiveZoom(run, zoom);
   Plot plot =
       JointsPlot(run, absl::StrCat(Stem(figure), "_", run.id, "_torque_j", first + 1, first + 3),
                  absl::StrCat(figure, ": control torque, ", Joints(first), " (", run.scenario.name,

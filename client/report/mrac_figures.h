@@ -27,6 +27,9 @@ struct Run {
   std::string dat() const { return id + ".dat"; }
 };
 
+// "diverged at t = 0.25 s", or "stopped (stiff) at t = ...", for a run that stopped early.
+std::string StopText(const sim::Diagnostics& d);
+
 // ID.dat, every sample: t (s), theta_d1..6 (rad), xm1..6 (rad), q1..6 (rad), eps1..6 =
 // theta_d − q (the tracking error, paper eq. 10, rad), em1..6 = xm − q (the model-following
 // error, rad), tau_cmd1..6 (N·m), tau1..6 (applied, N·m).

@@ -62,6 +62,13 @@ const PaperRun* PaperRunOf(const sim::Scenario& s, double g) {
   return nullptr;
 }
 
+// When the last load of a disturbed scenario ends, s.
+double LoadEnd(const sim::Scenario& scenario) {
+  double end = 0;
+  for (const sim::Disturbance& d : scenario.disturbances) end = std::max(end, d.t_end);
+  return end;
+}
+
 // max |τcmd| / τmax of one joint: shown for every run, unlimited actuators included.
 std::string TorqueRatio(const Run& run, int joint) {
   return run.tau_max[joint] > 0
@@ -111,12 +118,12 @@ std::vector<Table> DiagnosticsTables(const std::vector<Run>& runs,
       case RunKind::kDisturbance: {
         const auto twin = undisturbed.find(run.id);
         if (twin == undisturbed.end()) break;
-        const DisturbanceMetrics m =
-            Disturbance(run.trace, twin->second, run.scenario.disturbances.back().t_end);
+        const DisturbanceMetrics m = Disturbance(run.trace, twin->second, LoadEnd(run.scenario));
         for (int j = 0; j < robot::kDof; ++j) {
-          disturbance.rows.push_back({run.id, std::to_string(j + 1),
-                                      FormatNumber(m.peak_deviation[j]),
-                                      FormatNumber(m.recovery[j]), TorqueRatio(run, j)});
+          disturbance.rows.push_back(
+              {run.id, std::to_string(j + 1), FormatNumber(m.peak_deviation[j]),
+               m.recovered[j] ? FormatNumber(m.recovery[j]) : "not within 5 % by the end",
+               TorqueRatio(run, j)});
         }
         break;
       }
@@ -230,6 +237,13 @@ absl::StatusOr<MracReport> WriteMracData(const Connection& connection, const Mra
     undisturbed.emplace(runs[k].id, *std::move(trace));
   }
 
+  for (Run& run : runs) {
+    if (run.trace.cut) {
+      absl::StrAppend(&run.label, " (drawn for its first ", kMaxLocalRows,
+                      " samples; the diagnostics cover the whole run)");
+    }
+  }
+
   MracReport report;
   report.tuned_on = absl::StrJoin(tuned_on, "; ");
   for (const Run& run : runs) {
@@ -294,15 +308,14 @@ absl::StatusOr<MracReport> WriteMracData(const Connection& connection, const Mra
           TorquePlot(run, figure, 0), TorquePlot(run, figure, 3)}});
   }
 
-  Table run_table{
-      "Re-simulations of the best gains", {"run", "scenario", "J (rad·√s)", "diverged", "how"}, {}};
+  Table run_table{"Re-simulations of the best gains",
+                  {"run", "scenario", "J (rad·√s)", "stopped early", "how"},
+                  {}};
   std::vector<const Run*> all;
   for (const Run& run : runs) {
     const sim::Diagnostics& d = run.trace.diagnostics;
-    run_table.rows.push_back(
-        {run.id, run.label, FormatNumber(run.trace.J),
-         d.diverged || d.stiff ? absl::StrFormat("yes, at t = %.4g s", d.t_stop) : "no",
-         run.source});
+    run_table.rows.push_back({run.id, run.label, FormatNumber(run.trace.J),
+                              d.diverged || d.stiff ? StopText(d) : "no", run.source});
     all.push_back(&run);
   }
   report.tables = {run_table};

@@ -11,15 +11,20 @@ namespace {
 // The rows TraceGenome returns, from a simulation in process.
 class RowCollector final : public sim::TraceSink {
  public:
-  explicit RowCollector(std::vector<std::vector<double>>* rows) : rows_(rows) {}
+  RowCollector(std::vector<std::vector<double>>* rows, bool* cut) : rows_(rows), cut_(cut) {}
   void Record(const sim::TraceRow& row) override {
-    if (count_++ % kStride != 0 || rows_->size() >= kMaxLocalRows) return;
+    if (count_++ % kStride != 0) return;
+    if (rows_->size() >= kMaxLocalRows) {
+      *cut_ = true;
+      return;
+    }
     const std::array<double, sim::kTraceColumns> values = sim::TraceValues(row);
     rows_->emplace_back(values.begin(), values.end());
   }
 
  private:
   std::vector<std::vector<double>>* rows_;
+  bool* cut_;
   uint64_t count_ = 0;
 };
 
@@ -63,7 +68,7 @@ absl::StatusOr<Trace> SimulateLocally(const robot::Model& model, const sim::Scen
                                       const control::MracGains& gains,
                                       const sim::SimOptions& options) {
   Trace trace;
-  RowCollector rows(&trace.rows);
+  RowCollector rows(&trace.rows, &trace.cut);
   absl::StatusOr<sim::SimResult> result = sim::Simulate(model, scenario, gains, options, &rows);
   if (!result.ok()) return result.status();
   trace.J = result->J;

@@ -19,7 +19,7 @@ namespace pumatune::cli::report {
 
 // Every sample is kept, at the scenario's sample period dt (1 ms by default): up to kMaxRows
 // rows from the coordinator (what one TraceGenome reply holds; it would thin out more), up to
-// kMaxLocalRows in process (200 s at 1 ms, about 80 MB).
+// kMaxLocalRows in process (200 s at 1 ms, about 110 MB); Trace::cut says when that cap ended it.
 inline constexpr uint32_t kStride = 1;
 inline constexpr size_t kMaxRows = 5800;
 inline constexpr size_t kMaxLocalRows = 200000;
@@ -33,6 +33,7 @@ inline constexpr int kT = 0, kThetaD = 1, kXm = 7, kQ = 13, kQd = 19, kTauCmd = 
 struct Trace {
   std::vector<std::vector<double>> rows;  // t, theta_d1..6, xm1..6, q1..6, qd1..6, tau_cmd1..6,
                                           // tau1..6, then the adapted gain diagonals
+  bool cut = false;                       // rows stop at kMaxLocalRows before the run's end
   double J = 0;                           // of this scenario alone
   sim::Diagnostics diagnostics;           // over every integration step; wall_time left 0
 };

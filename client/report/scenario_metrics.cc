@@ -22,23 +22,29 @@ TrackingMetrics Tracking(const Trace& trace) {
   const size_t n = rows.size();
   if (n < 3) return m;
   const double dt = rows[1][kT] - rows[0][kT];
-  const double duration = rows.back()[kT] - rows.front()[kT];
   const size_t max_lag = std::min(static_cast<size_t>(std::lround(kMaxLag / dt)), n / 2);
   for (int j = 0; j < robot::kDof; ++j) {
-    double sum2 = 0, mean_d = 0;
+    double sum2 = 0, lo = INFINITY, hi = -INFINITY;
     for (const std::vector<double>& r : rows) {
       const double eps = r[kThetaD + j] - r[kQ + j];
       sum2 += eps * eps;
       m.max_eps[j] = std::max(m.max_eps[j], std::abs(eps));
-      mean_d += r[kThetaD + j];
+      lo = std::min(lo, r[kThetaD + j]);
+      hi = std::max(hi, r[kThetaD + j]);
     }
     m.rms_eps[j] = std::sqrt(sum2 / n);
-    mean_d /= n;
+    // Crossings of the mid-range (not the mean, which a part period biases): c crossings span
+    // c − 1 half periods between the first and the last.
+    const double mid = (lo + hi) / 2;
     int crossings = 0;
+    double first = 0, last = 0;
     for (size_t k = 1; k < n; ++k) {
-      if ((rows[k][kThetaD + j] > mean_d) != (rows[k - 1][kThetaD + j] > mean_d)) ++crossings;
+      if ((rows[k][kThetaD + j] > mid) != (rows[k - 1][kThetaD + j] > mid)) {
+        if (crossings++ == 0) first = rows[k][kT];
+        last = rows[k][kT];
+      }
     }
-    m.frequency[j] = crossings >= 2 ? crossings / (2 * duration) : 0;
+    m.frequency[j] = crossings >= 3 && hi > lo ? (crossings - 1) / (2 * (last - first)) : 0;
     // The correlation coefficient of θd(t) and q(t + d) over their overlap: 1 at a pure delay.
     double best = -INFINITY;
     for (size_t d = 0; d <= max_lag; ++d) {
@@ -74,13 +80,15 @@ DisturbanceMetrics Disturbance(const Trace& disturbed, const Trace& undisturbed,
       m.peak_deviation[j] = std::max(
           m.peak_deviation[j], std::abs(disturbed.rows[k][kQ + j] - undisturbed.rows[k][kQ + j]));
     }
+    const double band = std::max(kRecovered * m.peak_deviation[j], kRecoveryFloor);
     double last_outside = load_end;
+    bool outside_at_end = false;
     for (size_t k = 0; k < n; ++k) {
       const double deviation = std::abs(disturbed.rows[k][kQ + j] - undisturbed.rows[k][kQ + j]);
-      if (deviation > kRecovered * m.peak_deviation[j]) {
-        last_outside = std::max(last_outside, disturbed.rows[k][kT]);
-      }
+      outside_at_end = deviation > band;
+      if (outside_at_end) last_outside = std::max(last_outside, disturbed.rows[k][kT]);
     }
+    m.recovered[j] = !outside_at_end;
     m.recovery[j] = std::min(last_outside, t_end) - load_end;
   }
   return m;

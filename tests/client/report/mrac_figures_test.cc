@@ -130,6 +130,18 @@ TEST(MracFigures, ARunThatDivergedIsMarkedWhereItStopped) {
   EXPECT_TRUE(absl::StrContains(plot.caption, "diverged at t = 0.25 s and is drawn up to there"));
 }
 
+TEST(MracFigures, AZoomAfterARunStoppedShowsWhereItStoppedWithItsPeaks) {
+  FigureRun run = SyntheticRun(
+      1.0, [](double) { return 0.0; }, [](double t) { return t < 0.5 ? 10.0 : 5000.0; });
+  run.trace.diagnostics.diverged = true;
+  run.trace.diagnostics.t_stop = 1.0;
+  const Plot zoom = TorquePlot(run, "Fig. 18", 0, std::make_pair(2.5, 3.7));
+  const std::string script = GnuplotScript(zoom);
+  EXPECT_TRUE(absl::StrContains(script, "set xrange [0:1]")) << script;
+  EXPECT_TRUE(absl::StrContains(script, "τ1 peaks at 5000 N·m")) << script;
+  EXPECT_TRUE(absl::StrContains(zoom.title, "0–1 s")) << zoom.title;
+}
+
 TEST(MracFigures, TheDisturbanceIsShaded) {
   FigureRun run = SyntheticRun(
       3.0, [](double) { return 0.0; }, [](double) { return 0.0; });

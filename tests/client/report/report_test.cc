@@ -257,6 +257,7 @@ TEST_F(ReportTest, BadInputExitsTwo) {
   // A comparison is of at most 4 jobs, each of them MRAC tuning.
   run = Run({"report", "1", "2", "3", "4", "5", "-o", (fs::path(dir()) / "r").string()});
   EXPECT_EQ(run.exit_code, 2) << run.err;
+  EXPECT_TRUE(absl::StrContains(run.err, "JOB: At Most 4 required but received 5")) << run.err;
 }
 
 // A job tuned on Table 4's actuators gets its own scenario's figures, the torques at the limits;
@@ -295,7 +296,7 @@ TEST_F(ReportTest, ATable4JobAndADivergingJob) {
   run = Run({"report", std::to_string(ids[1]), "-o", bad.string()});
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const std::string html = Read(bad / "index.html");
-  EXPECT_TRUE(absl::StrContains(html, "yes, at t = ")) << "the runs table names no divergence";
+  EXPECT_TRUE(absl::StrContains(html, "<td>diverged at t = ")) << "the runs table names none";
   EXPECT_TRUE(
       absl::StrContains(Read(bad / "fig05_step_unlimited_error_j13.gp"), "diverged at t = "));
   ExpectOpensInChromium(bad, "Diverging");

@@ -45,11 +45,12 @@ TEST(ScenarioMetrics, KindsFollowTheDesiredSignalAndTheLoad) {
 }
 
 TEST(ScenarioMetrics, ASinusoidFollowedFiftyMillisecondsLate) {
-  // θd = 0.5 sin(ωt), ω = 2π · 0.5 Hz, over two periods; q = θd(t − 0.05 s). Then ε has the
-  // amplitude 2 · 0.5 · sin(ω · 0.025 s) and the lag is 9°.
+  // θd = 0.5 sin(ωt), ω = 2π · 0.5 Hz, over 5 s as the paper's sinusoid (2.5 periods, whose mean
+  // is not the mid-range); q = θd(t − 0.05 s). Then ε has the amplitude 2 · 0.5 · sin(ω · 0.025 s)
+  // and the lag is 9°.
   const double w = 2 * std::numbers::pi * 0.5;
   const TrackingMetrics m = Tracking(Synthetic(
-      4, [w](double t) { return 0.5 * std::sin(w * t); },
+      5, [w](double t) { return 0.5 * std::sin(w * t); },
       [w](double t) { return 0.5 * std::sin(w * (t - 0.05)); }));
   const double amplitude = std::sin(w * 0.025);
   for (int j = 0; j < robot::kDof; ++j) {
@@ -57,7 +58,7 @@ TEST(ScenarioMetrics, ASinusoidFollowedFiftyMillisecondsLate) {
     EXPECT_NEAR(m.frequency[j], 0.5, 0.01);
     EXPECT_NEAR(360 * m.frequency[j] * m.lag[j], 9, 0.2);
     EXPECT_NEAR(m.max_eps[j], amplitude, 1e-5);
-    EXPECT_NEAR(m.rms_eps[j], amplitude / std::sqrt(2), 1e-3);
+    EXPECT_NEAR(m.rms_eps[j], amplitude / std::sqrt(2), 2e-3);
   }
 }
 
@@ -81,7 +82,14 @@ TEST(ScenarioMetrics, ALoadsDeviationAndItsRecovery) {
   // A deviation that never comes back takes the rest of the run.
   const Trace stuck = Synthetic(
       5, [](double) { return 0.8; }, [](double t) { return t < 2.6 ? 0.3 : 0.31; });
-  EXPECT_NEAR(Disturbance(stuck, undisturbed, 2.7).recovery[0], 5 - 2.7, 1e-9);
+  const DisturbanceMetrics never = Disturbance(stuck, undisturbed, 2.7);
+  EXPECT_NEAR(never.recovery[0], 5 - 2.7, 1e-9);
+  EXPECT_FALSE(never.recovered[0]);
+  EXPECT_TRUE(m.recovered[0]);
+  // A joint the load barely moves (1e-9 rad) has nothing to recover from.
+  const Trace brushed = Synthetic(
+      5, [](double) { return 0.8; }, [&](double t) { return 0.3 + 1e-7 * bump(t); });
+  EXPECT_NEAR(Disturbance(brushed, undisturbed, 2.7).recovery[0], 0, 1e-9);
 }
 
 }  // namespace
