@@ -22,6 +22,7 @@ add_library(pumatune_cli
   output/job_summary.cc
   files/job_file.cc
   rpc/job_submission.cc
+  rpc/job_target.cc
   files/presets.cc
   output/proto_json.cc
   output/watch_view.cc

@@ -21,6 +21,7 @@ if [ "${1:-}" != --build ]; then
     gnuplot-nox  # pumatune report draws its figures with it
     chromium     # tests/client/report/report_test.cc opens the report's index.html headless
     libpagmo-dev  # bench_search only: the peer it is compared with
+    clang-format  # the CTest test clang_format (tests/lint.sh --format-only)
   )
 fi
 

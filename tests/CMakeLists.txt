@@ -24,3 +24,8 @@ add_subdirectory(server)
 add_subdirectory(client)
 add_subdirectory(bench)
 add_subdirectory(integration)
+
+# The house format on every tracked C++ file (the fast half of tests/lint.sh).
+add_test(NAME clang_format COMMAND bash ${PROJECT_SOURCE_DIR}/tests/lint.sh --format-only
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(clang_format PROPERTIES LABELS unit)

@@ -20,6 +20,7 @@ set(PUMATUNE_SIM_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/sim/simulator.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/sim/trace.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/sim/objective.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/sim/diagnostics_layout.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/sim/tuning.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/sim/validation.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/sim/portable_libm.cc
@@ -54,9 +55,16 @@ add_library(pumatune_problems
   problems/mrac_problem.cc
   problems/validation_runs.cc
   problems/path_point_problem.cc
-  problems/problem_registry.cc)
+  problems/problem_registry.cc
+  problems/spec_defaults.cc)
 target_include_directories(pumatune_problems PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pumatune_problems PUBLIC pumatune_sim pumatune_path pumatune_proto absl::synchronization)
+
+# Command lines on CLI11, header-only (no gRPC): a flag else its environment variable, named by
+# its source in errors, and the exit codes; the worker's, the coordinator's and the benchmarks'.
+add_library(pumatune_flags INTERFACE)
+target_include_directories(pumatune_flags INTERFACE ${PROJECT_SOURCE_DIR})
+target_link_libraries(pumatune_flags INTERFACE CLI11::CLI11 absl::status absl::strings)
 
 # The worker service: the gRPC client of the coordinator's WorkerPool.
 add_library(pumatune_worker_service
@@ -69,7 +77,8 @@ add_library(pumatune_worker_service
   service/worker_client.cc
   service/run_worker.cc)
 target_include_directories(pumatune_worker_service PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(pumatune_worker_service PUBLIC pumatune_problems gRPC::grpc++ CLI11::CLI11)
+target_link_libraries(pumatune_worker_service PUBLIC pumatune_problems pumatune_flags
+                      gRPC::grpc++ CLI11::CLI11)
 target_compile_definitions(pumatune_worker_service PRIVATE PUMATUNE_VERSION="${PROJECT_VERSION}")
 add_executable(pumatune-worker service/main.cc)
 target_link_libraries(pumatune-worker PRIVATE pumatune_worker_service)

@@ -8,7 +8,6 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
-#include "client/args/job_id.h"
 #include "client/args/pick_arg.h"
 #include "client/commands/registry.h"
 #include "client/files/gains_file.h"
@@ -16,6 +15,7 @@
 #include "client/output/text_table.h"
 #include "client/rpc/best_gains.h"
 #include "client/rpc/connection.h"
+#include "client/rpc/job_target.h"
 #include "pumatune/v1/coordinator.grpc.pb.h"
 
 namespace pumatune::cli {
@@ -86,28 +86,28 @@ void PrintBest(const nlohmann::ordered_json& document) {
 }
 
 absl::Status RunBest(const BestOptions& o) {
-  const absl::StatusOr<int64_t> id = ParseJobId(o.job);
-  if (!id.ok()) return id.status();
-  const absl::StatusOr<Connection> connection = Connection::Open(o.connection);
-  if (!connection.ok()) return connection.status();
+  const absl::StatusOr<JobTarget> target = OpenJobTarget(o.job, o.connection);
+  if (!target.ok()) return target.status();
+  const int64_t id = target->id;
+  const Connection& connection = target->connection;
   v1::GetBestResponse best;
   nlohmann::ordered_json picked;
   if (o.pick.empty()) {
     v1::GetBestRequest request;
-    request.set_job_id(*id);
-    const grpc::Status status = v1::Coordinator::NewStub(connection->channel())
-                                    ->GetBest(connection->UnaryContext().get(), request, &best);
-    if (!status.ok()) return connection->Error(status, o.job);
+    request.set_job_id(id);
+    const grpc::Status status = v1::Coordinator::NewStub(connection.channel())
+                                    ->GetBest(connection.UnaryContext().get(), request, &best);
+    if (!status.ok()) return connection.Error(status, o.job);
   } else {
-    absl::StatusOr<v1::GetBestResponse> point = PickedBest(*connection, *id, o, picked);
+    absl::StatusOr<v1::GetBestResponse> point = PickedBest(connection, id, o, picked);
     if (!point.ok()) return point.status();
     best = *std::move(point);
   }
-  absl::StatusOr<BestGains> gains = BestGainsOf(*id, best);
+  absl::StatusOr<BestGains> gains = BestGainsOf(id, best);
   if (!gains.ok()) return gains.status();
   if (!picked.is_null()) {
     gains->annotations["comment"] = absl::StrCat("The ", picked["pick"].get<std::string>(),
-                                                 " pick of pumatune job ", *id, "'s Pareto front");
+                                                 " pick of pumatune job ", id, "'s Pareto front");
     gains->annotations.update(picked);
   }
 

@@ -4,11 +4,11 @@
 #include <memory>
 #include <string>
 
-#include "client/args/job_id.h"
 #include "client/commands/registry.h"
 #include "client/output/job_state.h"
 #include "client/output/proto_json.h"
 #include "client/rpc/connection.h"
+#include "client/rpc/job_target.h"
 #include "pumatune/v1/coordinator.grpc.pb.h"
 
 namespace pumatune::cli {
@@ -22,17 +22,17 @@ struct CancelOptions {
 };
 
 absl::Status RunCancel(const CancelOptions& o) {
-  const absl::StatusOr<int64_t> id = ParseJobId(o.job);
-  if (!id.ok()) return id.status();
-  const absl::StatusOr<Connection> connection = Connection::Open(o.connection);
-  if (!connection.ok()) return connection.status();
+  const absl::StatusOr<JobTarget> target = OpenJobTarget(o.job, o.connection);
+  if (!target.ok()) return target.status();
+  const int64_t id = target->id;
+  const Connection& connection = target->connection;
   v1::CancelJobRequest request;
-  request.set_job_id(*id);
+  request.set_job_id(id);
   request.set_reason(o.reason);
   v1::Job job;
-  const grpc::Status status = v1::Coordinator::NewStub(connection->channel())
-                                  ->CancelJob(connection->UnaryContext().get(), request, &job);
-  if (!status.ok()) return connection->Error(status, o.job);
+  const grpc::Status status = v1::Coordinator::NewStub(connection.channel())
+                                  ->CancelJob(connection.UnaryContext().get(), request, &job);
+  if (!status.ok()) return connection.Error(status, o.job);
   if (o.json) {
     std::cout << ProtoToJson(job).dump(2) << "\n";
   } else {

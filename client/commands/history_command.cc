@@ -8,12 +8,12 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
-#include "client/args/job_id.h"
 #include "client/commands/registry.h"
 #include "client/output/history_rows.h"
 #include "client/output/path_history_rows.h"
 #include "client/rpc/connection.h"
 #include "client/rpc/generations.h"
+#include "client/rpc/job_target.h"
 #include "pumatune/v1/coordinator.grpc.pb.h"
 
 namespace pumatune::cli {
@@ -48,27 +48,21 @@ absl::Status PathHistory(const HistoryOptions& o, const Connection& connection, 
 }
 
 absl::Status RunHistory(const HistoryOptions& o) {
-  const absl::StatusOr<int64_t> id = ParseJobId(o.job);
-  if (!id.ok()) return id.status();
-  const absl::StatusOr<Connection> connection = Connection::Open(o.connection);
-  if (!connection.ok()) return connection.status();
-  v1::GetJobRequest get;
-  get.set_job_id(*id);
-  v1::Job job;
-  if (grpc::Status s = v1::Coordinator::NewStub(connection->channel())
-                           ->GetJob(connection->UnaryContext().get(), get, &job);
-      !s.ok()) {
-    return connection->Error(s, o.job);
-  }
-  if (job.spec().has_path()) return PathHistory(o, *connection, *id);
+  const absl::StatusOr<JobTarget> target = OpenJobTarget(o.job, o.connection);
+  if (!target.ok()) return target.status();
+  const int64_t id = target->id;
+  const Connection& connection = target->connection;
+  const absl::StatusOr<v1::Job> job = FetchJob(connection, id);
+  if (!job.ok()) return job.status();
+  if (job->spec().has_path()) return PathHistory(o, connection, id);
   if (!o.points.empty()) {
     return absl::InvalidArgumentError(
-        absl::StrCat("--point: job ", *id, " is a tuning job; --point is for path jobs"));
+        absl::StrCat("--point: job ", id, " is a tuning job; --point is for path jobs"));
   }
-  const absl::StatusOr<v1::GetGenerationsResponse> history = FetchGenerations(*connection, *id);
+  const absl::StatusOr<v1::GetGenerationsResponse> history = FetchGenerations(connection, id);
   if (!history.ok()) return history.status();
   if (o.json) {
-    std::cout << HistoryJson(*id, *history).dump(2) << "\n";
+    std::cout << HistoryJson(id, *history).dump(2) << "\n";
   } else {
     std::cout << (o.csv ? HistoryCsv(*history) : HistoryTable(*history));
   }

@@ -15,6 +15,7 @@
 #include "client/output/job_summary.h"
 #include "client/rpc/connection.h"
 #include "client/rpc/job_submission.h"
+#include "client/rpc/job_target.h"
 #include "client/rpc/job_watch.h"
 #include "pumatune/v1/coordinator.grpc.pb.h"
 #include "worker/problems/proto_mapping.h"
@@ -120,12 +121,8 @@ absl::Status RunPlan(const PlanOptions& o) {
   if (!o.watch) return absl::OkStatus();
   absl::Status watched = WatchJobToEnd(*connection, job.id(), ChooseWatchOutput(o.json), std::cout);
   if (!o.json) {
-    v1::GetJobRequest get;
-    get.set_job_id(job.id());
-    if (v1::Coordinator::NewStub(connection->channel())
-            ->GetJob(connection->UnaryContext().get(), get, &job)
-            .ok()) {
-      std::cout << "job " << job.id() << ": " << PathResultSummary(job.path()) << "\n";
+    if (absl::StatusOr<v1::Job> done = FetchJob(*connection, job.id()); done.ok()) {
+      std::cout << "job " << done->id() << ": " << PathResultSummary(done->path()) << "\n";
     }
   }
   return watched;

@@ -6,13 +6,13 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
-#include "client/args/job_id.h"
 #include "client/commands/registry.h"
 #include "client/output/best_runs.h"
 #include "client/output/job_state.h"
 #include "client/output/job_summary.h"
 #include "client/output/proto_json.h"
 #include "client/rpc/connection.h"
+#include "client/rpc/job_target.h"
 #include "pumatune/v1/coordinator.grpc.pb.h"
 #include "worker/sim/tuning.h"
 
@@ -66,22 +66,16 @@ void PrintJob(const v1::Job& job) {
 }
 
 absl::Status RunShow(const ShowOptions& o) {
-  const absl::StatusOr<int64_t> id = ParseJobId(o.job);
-  if (!id.ok()) return id.status();
-  const absl::StatusOr<Connection> connection = Connection::Open(o.connection);
-  if (!connection.ok()) return connection.status();
-  v1::GetJobRequest request;
-  request.set_job_id(*id);
-  v1::Job job;
-  const grpc::Status status = v1::Coordinator::NewStub(connection->channel())
-                                  ->GetJob(connection->UnaryContext().get(), request, &job);
-  if (!status.ok()) return connection->Error(status, o.job);
+  const absl::StatusOr<JobTarget> target = OpenJobTarget(o.job, o.connection);
+  if (!target.ok()) return target.status();
+  const absl::StatusOr<v1::Job> job = FetchJob(target->connection, target->id);
+  if (!job.ok()) return job.status();
   if (o.json) {
-    std::cout << ProtoToJson(job).dump(2) << "\n";
+    std::cout << ProtoToJson(*job).dump(2) << "\n";
   } else {
-    PrintJob(job);
-    if (job.spec().has_mrac() && job.has_generation()) {
-      std::cout << "best, run by run:\n" << BestRuns(job, *connection);
+    PrintJob(*job);
+    if (job->spec().has_mrac() && job->has_generation()) {
+      std::cout << "best, run by run:\n" << BestRuns(*job, target->connection);
     }
   }
   return absl::OkStatus();

@@ -67,7 +67,8 @@ absl::StatusOr<sim::Scenario> MakeScenario(const SimulateOptions& o, const CLI::
     scenario = sim::CustomScenario(
         std::make_shared<const sim::SplineTrajectory>(*std::move(spline)), duration);
   } else {
-    absl::StatusOr<sim::Scenario> builtin = sim::BuiltinScenario(o.scenario, model.gravity.norm());
+    absl::StatusOr<sim::Scenario> builtin =
+        sim::BuiltinScenario(o.scenario, model.gravity().norm());
     if (!builtin.ok()) {
       std::vector<std::string> names = sim::BuiltinScenarioNames();
       names.push_back(kCustom);

@@ -6,12 +6,12 @@
 #include <string>
 
 #include "absl/strings/str_cat.h"
-#include "client/args/job_id.h"
 #include "client/commands/registry.h"
 #include "client/files/gains_file.h"
 #include "client/output/proto_json.h"
 #include "client/output/validation_table.h"
 #include "client/rpc/connection.h"
+#include "client/rpc/job_target.h"
 #include "pumatune/v1/coordinator.grpc.pb.h"
 #include "worker/problems/validation_runs.h"
 #include "worker/robot/puma560.h"
@@ -41,17 +41,17 @@ absl::StatusOr<v1::Validation> InProcess(const ValidateOptions& o) {
 }
 
 absl::StatusOr<v1::Validation> OnCoordinator(const ValidateOptions& o) {
-  const absl::StatusOr<int64_t> id = ParseJobId(o.job);
-  if (!id.ok()) return id.status();
-  const absl::StatusOr<Connection> connection = Connection::Open(o.connection);
-  if (!connection.ok()) return connection.status();
+  const absl::StatusOr<JobTarget> target = OpenJobTarget(o.job, o.connection);
+  if (!target.ok()) return target.status();
+  const int64_t id = target->id;
+  const Connection& connection = target->connection;
   v1::GetValidationRequest request;
-  request.set_job_id(*id);
+  request.set_job_id(id);
   v1::Validation validation;
   const grpc::Status status =
-      v1::Coordinator::NewStub(connection->channel())
-          ->GetValidation(connection->UnaryContext().get(), request, &validation);
-  if (!status.ok()) return connection->Error(status, o.job);
+      v1::Coordinator::NewStub(connection.channel())
+          ->GetValidation(connection.UnaryContext().get(), request, &validation);
+  if (!status.ok()) return connection.Error(status, o.job);
   return validation;
 }
 

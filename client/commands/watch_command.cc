@@ -5,9 +5,9 @@
 #include <memory>
 #include <string>
 
-#include "client/args/job_id.h"
 #include "client/commands/registry.h"
 #include "client/rpc/connection.h"
+#include "client/rpc/job_target.h"
 #include "client/rpc/job_watch.h"
 
 namespace pumatune::cli {
@@ -20,11 +20,9 @@ struct WatchOptions {
 };
 
 absl::Status RunWatch(const WatchOptions& o) {
-  const absl::StatusOr<int64_t> id = ParseJobId(o.job);
-  if (!id.ok()) return id.status();
-  const absl::StatusOr<Connection> connection = Connection::Open(o.connection);
-  if (!connection.ok()) return connection.status();
-  return WatchJobToEnd(*connection, *id, ChooseWatchOutput(o.json), std::cout);
+  const absl::StatusOr<JobTarget> target = OpenJobTarget(o.job, o.connection);
+  if (!target.ok()) return target.status();
+  return WatchJobToEnd(target->connection, target->id, ChooseWatchOutput(o.json), std::cout);
 }
 
 }  // namespace

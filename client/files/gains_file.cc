@@ -62,7 +62,8 @@ absl::StatusOr<control::MracGains> GainsFromJson(const nlohmann::json& document)
         absl::StrCat("genes: expected an object of named genes, got ", genes_field->type_name()));
   }
   const std::vector<control::Gene> genes = control::DefaultGenes(*p);
-  for (const auto& [name, value] : genes_field->items()) {
+  for (const auto& item : genes_field->items()) {
+    const std::string& name = item.key();
     const bool known = std::any_of(genes.begin(), genes.end(),
                                    [&name](const control::Gene& g) { return g.name == name; });
     if (!known) {

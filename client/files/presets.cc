@@ -66,7 +66,7 @@ void AddTorqueScaledBounds(v1::MracTuning& mrac) {
     b.set_log_scale(log_scale);
   };
   for (int i = 0; i < robot::kDof; ++i) {
-    const double tau_max = model.tau_max[i];
+    const double tau_max = model.tau_max()[i];
     const std::string joint = std::to_string(i + 1);
     bound("Kp" + joint, 0, 2 * tau_max, false);
     bound("Kv" + joint, 0, tau_max / 2, false);

@@ -39,8 +39,10 @@ absl::StatusOr<std::string> BestRunsTable(const v1::MracTuning& mrac, const v1::
       table.AddRow(
           {absl::StrCat(ws.scenario.name, " [", k, "]"),
            tuning.variants.empty() ? "nominal" : robot::PlantVariantName(tuning.variants[v]),
-           FormatNumber(at(0)), FormatNumber(at(7)), FormatNumber(at(8)), FormatNumber(at(9)),
-           FormatNumber(at(10)), violations.empty() ? "-" : absl::StrJoin(violations, "; ")});
+           FormatNumber(at(sim::kRunJ)), FormatNumber(at(sim::kRunEffort)),
+           FormatNumber(at(sim::kRunTorqueRate)), FormatNumber(at(sim::kRunSaturationTime)),
+           FormatNumber(at(sim::kRunObjective)),
+           violations.empty() ? "-" : absl::StrJoin(violations, "; ")});
     }
   }
   return absl::StrCat(table.Format(), "objective ", FormatNumber(best.diagnostics(size - 2)),

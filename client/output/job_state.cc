@@ -30,10 +30,6 @@ absl::StatusOr<v1::JobState> ParseState(const std::string& text) {
   return state;
 }
 
-uint32_t TotalGenerations(const v1::JobSpec& spec) {
-  const uint32_t g = spec.stopping().generations();
-  if (g != 0) return g;
-  return spec.has_path() ? 30 : 20;
-}
+uint32_t TotalGenerations(const v1::JobSpec& spec) { return spec.stopping().generations(); }
 
 }  // namespace pumatune::cli

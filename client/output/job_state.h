@@ -16,8 +16,8 @@ std::string StateName(v1::JobState state);
 // INVALID_ARGUMENT "--state: ..." otherwise.
 absl::StatusOr<v1::JobState> ParseState(const std::string& text);
 
-// Generations the job runs to (Stopping.generations, 0 meaning 20; for a path job, per point,
-// 0 meaning 30).
+// Generations the job runs to, per point for a path job: Stopping.generations as the spec says
+// it (filled in by the coordinator, problems::FillDefaults).
 uint32_t TotalGenerations(const v1::JobSpec& spec);
 
 }  // namespace pumatune::cli

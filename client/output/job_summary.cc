@@ -5,6 +5,7 @@
 #include <utility>
 #include <vector>
 
+#include "absl/algorithm/container.h"
 #include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
@@ -18,11 +19,10 @@
 namespace pumatune::cli {
 namespace {
 
-// An enum value's name in lower case without its prefix, with UNSPECIFIED shown as the default
-// it stands for: Label("MIGRATION_DIRECTION_UNSPECIFIED", "MIGRATION_DIRECTION_", "forward").
-std::string Label(std::string name, absl::string_view prefix, absl::string_view unspecified) {
+// An enum value's name in lower case without its prefix: Label("MIGRATION_DIRECTION_FORWARD",
+// "MIGRATION_DIRECTION_") is "forward".
+std::string Label(std::string name, absl::string_view prefix) {
   if (absl::StartsWith(name, prefix)) name.erase(0, prefix.size());
-  if (name == "UNSPECIFIED") return std::string(unspecified);
   return absl::AsciiStrToLower(name);
 }
 
@@ -41,9 +41,8 @@ std::string TermsSummary(const v1::ObjectiveTerms& terms) {
 }
 
 std::string ScenarioSummary(const v1::WeightedScenario& s) {
-  std::string summary =
-      absl::StrCat(s.name(), " (weight ", FormatNumber(s.has_weight() ? s.weight() : 1), ", ",
-                   Label(v1::ActuatorMode_Name(s.actuators()), "ACTUATOR_MODE_", "unlimited"));
+  std::string summary = absl::StrCat(s.name(), " (weight ", FormatNumber(s.weight()), ", ",
+                                     Label(v1::ActuatorMode_Name(s.actuators()), "ACTUATOR_MODE_"));
   if (s.has_terms()) absl::StrAppend(&summary, ", ", TermsSummary(s.terms()));
   for (const v1::Requirement& r : s.requirements()) {
     absl::StatusOr<sim::Requirement> requirement = problems::RequirementFromProto(r);
@@ -109,25 +108,21 @@ std::string VerificationSummary(const v1::Verification& v) {
 std::string ProblemSummary(const v1::JobSpec& spec) {
   if (spec.has_benchmark()) {
     const v1::BenchmarkProblem& b = spec.benchmark();
-    const bool default_bounds = b.lo() == 0 && b.hi() == 0;
-    return absl::StrFormat(
-        "benchmark: %s, %d genes in [%s, %s]",
-        Label(v1::BenchmarkFunction_Name(b.function()), "BENCHMARK_FUNCTION_", "rastrigin"),
-        b.dimension() == 0 ? 10 : b.dimension(), default_bounds ? "-5.12" : FormatNumber(b.lo()),
-        default_bounds ? "5.12" : FormatNumber(b.hi()));
+    return absl::StrFormat("benchmark: %s, %d genes in [%s, %s]",
+                           Label(v1::BenchmarkFunction_Name(b.function()), "BENCHMARK_FUNCTION_"),
+                           b.dimension(), FormatNumber(b.lo()), FormatNumber(b.hi()));
   }
   if (spec.has_path()) {
     const v1::PathPlanning& p = spec.path();
     const std::string path =
         p.waypoints_size() > 0
             ? absl::StrCat(p.waypoints_size(), " given points")
-            : absl::StrCat(Label(v1::PathShape_Name(p.shape()), "PATH_SHAPE_", "circle"), " of ",
-                           p.points() == 0 ? 148 : p.points(), " points (",
-                           FormatNumber(p.size_m() == 0 ? 0.1 : p.size_m()), " m)");
+            : absl::StrCat(Label(v1::PathShape_Name(p.shape()), "PATH_SHAPE_"), " of ", p.points(),
+                           " points (", FormatNumber(p.size_m()), " m)");
     return absl::StrCat(
-        "path planning: ", path, ", ", p.model().empty() ? "puma560-akb" : p.model(),
-        ", tolerance ", FormatNumber(1e3 * (p.tolerance_m() == 0 ? 1e-3 : p.tolerance_m())),
-        " mm, ", Label(v1::TrackingMode_Name(p.mode()), "TRACKING_MODE_", "stepwise"),
+        "path planning: ", path, ", ", p.model(), ", tolerance ",
+        FormatNumber(1e3 * p.tolerance_m()), " mm, ",
+        Label(v1::TrackingMode_Name(p.mode()), "TRACKING_MODE_"),
         p.gains_size() > 0 ? absl::StrCat(", ", p.gains_size(), " gains") : ", hand-set gains",
         p.gains_from_job() != 0 ? absl::StrCat(" of job ", p.gains_from_job()) : "");
   }
@@ -135,11 +130,10 @@ std::string ProblemSummary(const v1::JobSpec& spec) {
   const v1::MracTuning& m = spec.mrac();
   std::vector<std::string> scenarios;
   for (const v1::WeightedScenario& s : m.scenarios()) scenarios.push_back(ScenarioSummary(s));
-  if (scenarios.empty()) scenarios.push_back("step (weight 1, unlimited)");
-  std::string summary = absl::StrCat(
-      "MRAC tuning: ", m.model().empty() ? "puma560-akb" : m.model(), ", ",
-      Label(v1::Parameterization_Name(m.parameterization()), "PARAMETERIZATION_", "diagonal"),
-      ", scenarios ", absl::StrJoin(scenarios, ", "));
+  std::string summary =
+      absl::StrCat("MRAC tuning: ", m.model(), ", ",
+                   Label(v1::Parameterization_Name(m.parameterization()), "PARAMETERIZATION_"),
+                   ", scenarios ", absl::StrJoin(scenarios, ", "));
   if (m.bounds_size() > 0) absl::StrAppend(&summary, ", ", m.bounds_size(), " bounds overridden");
   return summary + RobustnessSummary(m);
 }
@@ -147,46 +141,43 @@ std::string ProblemSummary(const v1::JobSpec& spec) {
 std::string GaSummary(const v1::JobSpec& spec) {
   const v1::GaOptions& ga = spec.ga();
   const v1::MigrationOptions& migration = ga.migration();
-  const uint32_t islands = ga.islands() != 0 ? ga.islands() : spec.has_path() ? 1 : 4;
-  const uint32_t population = ga.population_size() != 0 ? ga.population_size()
-                              : spec.has_path()         ? 40
-                                                        : 70;
-  // Clip, the default, is not shown: "gaussian mutation, reflect at bounds".
-  std::string mutation =
-      absl::StrCat(Label(v1::MutationKind_Name(ga.mutation().kind()), "MUTATION_KIND_", "gaussian"),
-                   " mutation");
+  const uint32_t islands = ga.islands();
+  // Clip, MATLAB's, is not shown: "gaussian mutation, reflect at bounds".
+  std::string mutation = absl::StrCat(
+      Label(v1::MutationKind_Name(ga.mutation().kind()), "MUTATION_KIND_"), " mutation");
   const std::string bounds =
-      Label(v1::BoundHandling_Name(ga.mutation().bounds()), "BOUND_HANDLING_", "clip");
+      Label(v1::BoundHandling_Name(ga.mutation().bounds()), "BOUND_HANDLING_");
   if (bounds != "clip") absl::StrAppend(&mutation, ", ", bounds, " at bounds");
   const bool nsga2 = ga.algorithms_size() > 0 && ga.algorithms(0) == v1::ISLAND_ALGORITHM_NSGA2;
   // NSGA-II has no elites, crossover fraction or gaussian mutation of its own.
   const std::string operators =
       nsga2 ? ""
-            : absl::StrFormat(
-                  ", %d elites, crossover %s, %s", ga.has_elite_count() ? ga.elite_count() : 10,
-                  FormatNumber(ga.has_crossover_fraction() ? ga.crossover_fraction() : 0.8),
-                  mutation);
+            : absl::StrFormat(", %d elites, crossover %s, %s", ga.elite_count(),
+                              FormatNumber(ga.crossover_fraction()), mutation);
   std::string summary = absl::StrFormat(
       "%d %s × %d%s, migration %s %s every %d", islands, islands == 1 ? "island" : "islands",
-      population, operators,
-      Label(v1::MigrationDirection_Name(migration.direction()), "MIGRATION_DIRECTION_", "forward"),
-      FormatNumber(migration.has_fraction() ? migration.fraction() : 0.2),
-      migration.interval() == 0 ? 5 : migration.interval());
+      ga.population_size(), operators,
+      Label(v1::MigrationDirection_Name(migration.direction()), "MIGRATION_DIRECTION_"),
+      FormatNumber(migration.fraction()), migration.interval());
   if (nsga2) {
     const v1::Nsga2Options& n = ga.nsga2();
     absl::StrAppend(&summary, "; NSGA-II islands on ", absl::StrJoin(ga.objectives(), ", "),
-                    " (SBX eta ", FormatNumber(n.has_eta_c() ? n.eta_c() : 15), ", mutation eta ",
-                    FormatNumber(n.has_eta_m() ? n.eta_m() : 20), ")");
+                    " (SBX eta ", FormatNumber(n.eta_c()), ", mutation eta ",
+                    FormatNumber(n.eta_m()), ")");
   } else if (ga.algorithms_size() > 0) {
     std::vector<std::string> algorithms;
     for (int a : ga.algorithms()) {
       algorithms.push_back(Label(v1::IslandAlgorithm_Name(static_cast<v1::IslandAlgorithm>(a)),
-                                 "ISLAND_ALGORITHM_", "ga"));
+                                 "ISLAND_ALGORITHM_"));
     }
+    absl::StrAppend(&summary, "; islands ", absl::StrJoin(algorithms, ", "));
     const v1::CmaesOptions& cmaes = ga.cmaes();
-    absl::StrAppend(&summary, "; islands ", absl::StrJoin(algorithms, ", "), " (CMA-ES lambda ",
-                    cmaes.lambda() == 0 ? "4 + 3 ln n" : absl::StrCat(cmaes.lambda()), ", sigma0 ",
-                    FormatNumber(cmaes.has_sigma0() ? cmaes.sigma0() : 0.5), ")");
+    // Lambda 0 stands for 4 + floor(3 ln n), derived from the genes: FillDefaults leaves it.
+    if (absl::c_linear_search(ga.algorithms(), v1::ISLAND_ALGORITHM_CMAES)) {
+      absl::StrAppend(&summary, " (CMA-ES lambda ",
+                      cmaes.lambda() == 0 ? "4 + 3 ln n" : absl::StrCat(cmaes.lambda()),
+                      ", sigma0 ", FormatNumber(cmaes.sigma0()), ")");
+    }
   }
   if (ga.polish().budget_fraction() > 0) {
     absl::StrAppend(&summary, "; then a pattern-search polish with ",
@@ -201,11 +192,10 @@ std::string GaSummary(const v1::JobSpec& spec) {
 
 std::string StoppingSummary(const v1::JobSpec& spec) {
   const v1::Stopping& stopping = spec.stopping();
-  std::string summary = absl::StrFormat(
-      "%d generations%s, stall %d, tolerance %s", TotalGenerations(spec),
-      spec.has_path() ? " per point" : "",
-      stopping.has_stall_generations() ? stopping.stall_generations() : 50,
-      FormatNumber(stopping.has_function_tolerance() ? stopping.function_tolerance() : 1e-6));
+  std::string summary =
+      absl::StrFormat("%d generations%s, stall %d, tolerance %s", TotalGenerations(spec),
+                      spec.has_path() ? " per point" : "", stopping.stall_generations(),
+                      FormatNumber(stopping.function_tolerance()));
   if (stopping.stall_test() == v1::STALL_TEST_RELATIVE) absl::StrAppend(&summary, " (relative)");
   if (stopping.has_fitness_limit()) {
     absl::StrAppend(&summary, ", fitness limit ", FormatNumber(stopping.fitness_limit()));

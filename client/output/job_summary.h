@@ -1,4 +1,7 @@
-// Short human-readable descriptions of a job for `pumatune jobs` and `pumatune show`.
+// Short human-readable descriptions of a job for `pumatune jobs` and `pumatune show`. They print
+// what the spec says: the coordinator stores specs with their defaults filled in, and a spec that
+// has not been through it is to be filled first (problems::FillDefaults,
+// worker/problems/spec_defaults.h).
 #pragma once
 
 #include <google/protobuf/timestamp.pb.h>
@@ -28,12 +31,12 @@ std::string VerificationSummary(const v1::Verification& v);
 // "path planning: circle of 148 points (0.1 m), puma560-akb, tolerance 1 mm, stepwise".
 std::string ProblemSummary(const v1::JobSpec& spec);
 
-// "4 islands × 70, 10 elites, crossover 0.8, gaussian mutation, migration forward 0.2 every 5",
-// with the proto's defaults for the job's kind filled in (a path job's per-point GA: 1 × 40).
+// "4 islands × 70, 10 elites, crossover 0.8, gaussian mutation, migration forward 0.2 every 5"
+// (a path job's per-point GA by default: 1 × 40).
 std::string GaSummary(const v1::JobSpec& spec);
 
-// "20 generations, stall 50, tolerance 1e-06", with the proto's defaults for the job's kind
-// filled in (a path job: 30 generations per point).
+// "20 generations, stall 50, tolerance 1e-06" (a path job by default: "30 generations per
+// point").
 std::string StoppingSummary(const v1::JobSpec& spec);
 
 // "seeded from job 3's final population (280 rows)" or "seeded from job 3's 10 best", with the

@@ -25,7 +25,8 @@ std::string SearchLabel(const v1::IslandStats& island) {
     absl::StatusOr<ga::PolishState> polish =
         n >= 1 ? ga::UnpackPolish(island.polish_state(), n)
                : absl::StatusOr<ga::PolishState>(absl::DataLossError("too short"));
-    return polish.ok() ? absl::StrCat("polish mesh ", FormatNumber(polish->search.mesh)) : "polish ?";
+    return polish.ok() ? absl::StrCat("polish mesh ", FormatNumber(polish->search.mesh))
+                       : "polish ?";
   }
   if (!island.cmaes_state().empty()) {
     const int n = CmaesGenes(island.cmaes_state());

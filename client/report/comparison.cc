@@ -102,8 +102,8 @@ absl::Status AddComparison(const std::vector<ComparedJob>& jobs, const std::stri
       run.id = absl::StrCat("job", id, "_", kScenarios[s], "_unlimited");
       run.label = absl::StrCat(Label(c.job), ": ", kScenarios[s], ", unlimited actuators");
       run.source = "re-simulated in process";
-      run.scenario = *sim::BuiltinScenario(kScenarios[s], mrac->model.gravity.norm());
-      run.tau_max = mrac->model.tau_max;
+      run.scenario = *sim::BuiltinScenario(kScenarios[s], mrac->model.gravity().norm());
+      run.tau_max = mrac->model.tau_max();
       absl::StatusOr<Trace> trace =
           SimulateLocally(mrac->model, run.scenario, best->gains, mrac->problem.options);
       if (!trace.ok()) return trace.status();

@@ -168,7 +168,7 @@ absl::StatusOr<MracReport> WriteMracData(const Connection& connection, const Mra
   const std::vector<double> genome(in.best.gains().begin(), in.best.gains().end());
   const sim::SimOptions& options = mrac->problem.options;
   const sim::FitnessReference reference = options.fitness_reference;
-  const double g = mrac->model.gravity.norm();
+  const double g = mrac->model.gravity().norm();
 
   // The job's own scenarios, then the paper's that are not among them.
   std::vector<Run> runs;
@@ -197,7 +197,7 @@ absl::StatusOr<MracReport> WriteMracData(const Connection& connection, const Mra
     if (!trace.ok()) return trace.status();
     run.source = local ? kInProcess : !first_of_name ? kSameName : !fits ? kTooLong : kCoordinator;
     run.trace = *std::move(trace);
-    run.tau_max = mrac->model.tau_max;
+    run.tau_max = mrac->model.tau_max();
     weighted_J += ws.weight * run.trace.J;
     ids.insert(run.id);
     runs.push_back(std::move(run));
@@ -214,7 +214,7 @@ absl::StatusOr<MracReport> WriteMracData(const Connection& connection, const Mra
     if (!trace.ok()) return trace.status();
     run.source = local ? kInProcess : kNotTheJobs;
     run.trace = *std::move(trace);
-    run.tau_max = mrac->model.tau_max;
+    run.tau_max = mrac->model.tau_max();
     ids.insert(run.id);
     runs.push_back(std::move(run));
   }

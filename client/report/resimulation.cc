@@ -2,33 +2,26 @@
 
 #include "absl/strings/str_cat.h"
 #include "pumatune/v1/coordinator.grpc.pb.h"
+#include "worker/sim/diagnostics_layout.h"
 #include "worker/sim/trace.h"
-#include "worker/sim/tuning.h"
 
 namespace pumatune::cli::report {
 namespace {
 
 // The rows TraceGenome returns, from a simulation in process.
-class RowCollector final : public sim::TraceSink {
+class RowCollector final : public sim::SampledRows {
  public:
-  RowCollector(std::vector<std::vector<double>>* rows, bool* cut) : rows_(rows), cut_(cut) {}
-  void Record(const sim::TraceRow& row) override {
-    if (count_++ % kStride != 0) return;
-    if (rows_->size() >= kMaxLocalRows) {
-      *cut_ = true;
-      return;
-    }
-    const std::array<double, sim::kTraceColumns> values = sim::TraceValues(row);
-    rows_->emplace_back(values.begin(), values.end());
-  }
+  explicit RowCollector(std::vector<std::vector<double>>* rows)
+      : SampledRows(kStride, kMaxLocalRows), rows_(rows) {}
 
  private:
+  void Append(const std::array<double, sim::kTraceColumns>& values) override {
+    rows_->emplace_back(values.begin(), values.end());
+  }
   std::vector<std::vector<double>>* rows_;
-  bool* cut_;
-  uint64_t count_ = 0;
 };
 
-// Run `run`'s block of a stored diagnostics vector (sim/tuning.h).
+// Run `run`'s block of a stored diagnostics vector (sim/diagnostics_layout.h).
 absl::StatusOr<sim::Diagnostics> StoredDiagnostics(const v1::Individual& best, int run) {
   const int start = run * sim::kDiagnosticsPerRun;
   if (best.diagnostics_size() < start + sim::kDiagnosticsPerRun) {
@@ -36,26 +29,8 @@ absl::StatusOr<sim::Diagnostics> StoredDiagnostics(const v1::Individual& best, i
                                                       best.diagnostics_size(),
                                                       " diagnostics, too few for run ", run + 1));
   }
-  const auto at = [&](int k) { return best.diagnostics(start + k); };
-  sim::Diagnostics d;
-  d.diverged = at(1) != 0;
-  d.stiff = at(2) != 0;
-  d.t_stop = at(3);
-  d.solver.steps_accepted = static_cast<long>(at(4));
-  d.solver.steps_rejected = static_cast<long>(at(5));
-  d.solver.min_step = at(6);
-  d.effort = at(7);
-  d.torque_rate = at(8);
-  d.saturation_time = at(9);
-  sim::Vector6* fields[sim::kJointFields] = {&d.rms_error,  &d.max_error, &d.settling_time,
-                                             &d.overshoot,  &d.max_tau,   &d.saturation_fraction,
-                                             &d.final_error};
-  for (int f = 0; f < sim::kJointFields; ++f) {
-    for (int i = 0; i < robot::kDof; ++i) {
-      (*fields[f])[i] = at(sim::kScenarioFields + f * robot::kDof + i);
-    }
-  }
-  return d;
+  return sim::DecodeRunDiagnostics(
+      absl::MakeConstSpan(best.diagnostics().data() + start, sim::kDiagnosticsPerRun));
 }
 
 }  // namespace
@@ -68,9 +43,10 @@ absl::StatusOr<Trace> SimulateLocally(const robot::Model& model, const sim::Scen
                                       const control::MracGains& gains,
                                       const sim::SimOptions& options) {
   Trace trace;
-  RowCollector rows(&trace.rows, &trace.cut);
+  RowCollector rows(&trace.rows);
   absl::StatusOr<sim::SimResult> result = sim::Simulate(model, scenario, gains, options, &rows);
   if (!result.ok()) return result.status();
+  trace.cut = rows.cut();
   trace.J = result->J;
   trace.diagnostics = result->diagnostics;
   trace.diagnostics.wall_time = 0;

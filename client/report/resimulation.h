@@ -14,6 +14,7 @@
 #include "worker/robot/model.h"
 #include "worker/sim/scenario.h"
 #include "worker/sim/simulator.h"
+#include "worker/sim/trace.h"
 
 namespace pumatune::cli::report {
 
@@ -27,8 +28,14 @@ inline constexpr size_t kMaxLocalRows = 200000;
 // Whether TraceGenome returns every sample of `scenario`.
 bool FitsOneReply(const sim::Scenario& scenario);
 
-// Columns of a trace row, as TraceGenome and sim::CsvTraceWriter order them.
-inline constexpr int kT = 0, kThetaD = 1, kXm = 7, kQ = 13, kQd = 19, kTauCmd = 25, kTau = 31;
+// Columns of a trace row, as TraceGenome and sim::CsvTraceWriter order them (sim/trace.h).
+using sim::trace_column::kQ;
+using sim::trace_column::kQd;
+using sim::trace_column::kT;
+using sim::trace_column::kTau;
+using sim::trace_column::kTauCmd;
+using sim::trace_column::kThetaD;
+using sim::trace_column::kXm;
 
 struct Trace {
   std::vector<std::vector<double>> rows;  // t, theta_d1..6, xm1..6, q1..6, qd1..6, tau_cmd1..6,

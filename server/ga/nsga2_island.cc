@@ -7,7 +7,6 @@
 
 #include "absl/container/flat_hash_set.h"
 #include "server/ga/fitness_cache.h"
-
 #include "server/ga/nsga2/nsga2.h"
 #include "server/ga/nsga2/sorting.h"
 #include "server/ga/population/ids.h"
@@ -32,8 +31,7 @@ IslandObjectives ComputeObjectives(const MultiObjective& multi_objective,
                        std::vector<double>(island.size())};
   for (int i = 0; i < island.size(); ++i) {
     ObjectiveVector(multi_objective, island.diagnostics[i],
-                    absl::MakeSpan(out.f).subspan(static_cast<size_t>(i) * m, m),
-                    out.violation[i]);
+                    absl::MakeSpan(out.f).subspan(static_cast<size_t>(i) * m, m), out.violation[i]);
   }
   return out;
 }
@@ -51,8 +49,7 @@ IslandState Nsga2Offspring(const Problem& problem, const Options& options, const
   IslandState next = EmptyIsland(2 * pop, n);
   next.best_history = cur.best_history;
   for (int i = 0; i < pop; ++i) CopyIndividual(cur, i, next, i, n);
-  std::copy(children.begin(), children.end(),
-            next.genomes.begin() + static_cast<size_t>(pop) * n);
+  std::copy(children.begin(), children.end(), next.genomes.begin() + static_cast<size_t>(pop) * n);
   for (int i = pop; i < 2 * pop; ++i) next.ids[i] = MakeId(island, generation, i - pop);
   return next;
 }

@@ -54,9 +54,9 @@ absl::Status ValidateMultiObjective(const Options& o) {
   const size_t nsga2 = std::count(o.algorithms.begin(), o.algorithms.end(), Algorithm::kNsga2);
   if (nsga2 == 0) return absl::OkStatus();
   if (nsga2 != o.algorithms.size()) {
-    return absl::InvalidArgumentError(absl::StrFormat(
-        "algorithms must be all nsga2 or have none, got %d nsga2 of %d", nsga2,
-        o.algorithms.size()));
+    return absl::InvalidArgumentError(
+        absl::StrFormat("algorithms must be all nsga2 or have none, got %d nsga2 of %d", nsga2,
+                        o.algorithms.size()));
   }
   if (o.multi_objective.count < 2 || !o.multi_objective.objectives) {
     return absl::InvalidArgumentError(absl::StrFormat(

@@ -3,24 +3,28 @@
 #include <algorithm>
 
 #include "absl/strings/str_cat.h"
-#include "absl/strings/str_format.h"
 #include "absl/time/clock.h"
 #include "pumatune/v1/job_states.h"
-#include "server/ga/engine.h"
-#include "server/ga/stopping.h"
-#include "server/jobs/attempt_records.h"
-#include "server/jobs/engine_state.h"
 #include "server/jobs/job_spec.h"
 #include "server/jobs/path_job.h"
 #include "server/jobs/printable_text.h"
-#include "server/jobs/remote_evaluator.h"
 #include "server/jobs/seed_from.h"
-#include "server/jobs/verification.h"
+#include "server/jobs/tuning_run.h"
 #include "server/store/sqlite/status.h"
 #include "worker/problems/proto_mapping.h"
-#include "worker/problems/validation_runs.h"
+#include "worker/problems/spec_defaults.h"
 
 namespace pumatune::server {
+namespace {
+
+// The job with its spec's defaults filled in, as Submit stores it (a job stored before Submit
+// filled them in lacks them).
+absl::StatusOr<v1::Job> Filled(absl::StatusOr<v1::Job> job) {
+  if (job.ok()) problems::FillDefaults(*job->mutable_spec());
+  return job;
+}
+
+}  // namespace
 
 JobManager::JobManager(store::JobStore* store, WorkerPool* pool, JobManagerOptions options)
     : store_(store), pool_(pool), options_(options) {}
@@ -61,21 +65,33 @@ absl::StatusOr<v1::Job> JobManager::Submit(const v1::JobSpec& submitted,
   }
   v1::JobSpec spec = submitted;
   if (spec.has_path()) {
-    *spec.mutable_path() = NormalizedPath(spec.path());
     if (absl::Status s = ResolveGains(*spec.mutable_path()); !s.ok()) return s;
   }
+  // What is stored is what runs: the spec with its defaults filled in. `unfilled` is the spec as a
+  // coordinator stored it before (path.points and seed_from.count set), for retries of those.
+  v1::JobSpec unfilled = spec;
+  problems::FillDefaults(spec);
+  if (spec.has_path()) unfilled.mutable_path()->set_points(spec.path().points());
   absl::StatusOr<CompiledJob> compiled = CompileJob(spec);
   if (!compiled.ok()) return compiled.status();
   if (spec.has_seed_from()) {
     absl::StatusOr<std::vector<double>> rows = SeedPopulation(*store_, *compiled, spec.seed_from());
     if (!rows.ok()) return rows.status();
     spec.mutable_seed_from()->set_count(rows->size() / compiled->problem.n_genes());
+    unfilled.mutable_seed_from()->set_count(spec.seed_from().count());
   }
   if (!request_id.empty()) {
     // A retry of a submission that was stored: its job, even when the queue is full now.
     absl::StatusOr<std::optional<int64_t>> known = store_->JobOfRequest(request_id, spec);
+    if (absl::IsAlreadyExists(known.status())) {
+      if (absl::StatusOr<std::optional<int64_t>> stored_unfilled =
+              store_->JobOfRequest(request_id, unfilled);
+          stored_unfilled.ok()) {
+        known = stored_unfilled;
+      }
+    }
     if (!known.ok()) return known.status();
-    if (known->has_value()) return store_->GetJob(**known);
+    if (known->has_value()) return Filled(store_->GetJob(**known));
   }
   {
     absl::MutexLock lock(&mu_);
@@ -99,7 +115,7 @@ absl::StatusOr<v1::Job> JobManager::Submit(const v1::JobSpec& submitted,
     absl::MutexLock lock(&mu_);
     queue_.push_back(*id);
   }
-  return store_->GetJob(*id);
+  return Filled(store_->GetJob(*id));
 }
 
 absl::Status JobManager::ResolveGains(v1::PathPlanning& path) {
@@ -274,160 +290,25 @@ void JobManager::RunJob(int64_t job_id) {
       return;
     }
   }
-  if (compiled->path.has_value()) {
-    RunPath(job_id, *compiled);
-  } else {
-    RunTuning(job_id, *compiled);
-  }
+  RunToEnd(job_id, *compiled);
 }
 
-void JobManager::RunPath(int64_t job_id, const CompiledJob& compiled) {
-  const auto stop = [this, job_id] { return Cancelled(job_id) || ShuttingDown(); };
-  absl::StatusOr<std::string> outcome =
-      RunPathJob(job_id, compiled, PathJobContext{store_, pool_, &hub_, stop});
+void JobManager::RunToEnd(int64_t job_id, const CompiledJob& compiled) {
+  const RunContext context{store_, pool_, &hub_,
+                           [this, job_id] { return Cancelled(job_id) || ShuttingDown(); }};
+  absl::StatusOr<std::string> outcome = compiled.path.has_value()
+                                            ? RunPathJob(job_id, compiled, context)
+                                            : RunTuningJob(job_id, compiled, context);
   if (Cancelled(job_id)) {
     Finish(job_id, v1::JOB_STATE_CANCELLED, CancelReason(job_id));
   } else if (ShuttingDown()) {
-    // Left RUNNING: the next coordinator resumes it after the last committed waypoint.
+    // Left RUNNING: the next coordinator resumes it from its last committed generation or
+    // waypoint.
   } else if (!outcome.ok()) {
     Fail(job_id, outcome.status());
   } else {
     Finish(job_id, v1::JOB_STATE_SUCCEEDED, *outcome);
   }
-}
-
-void JobManager::RunTuning(int64_t job_id, const CompiledJob& compiled) {
-  const auto stop = [this, job_id] { return Cancelled(job_id) || ShuttingDown(); };
-  v1::ProblemSpec problem = compiled.worker_problem;
-  problem.set_problem_id(absl::StrCat("job-", job_id));
-  RemoteEvaluator evaluator(pool_, job_id, problem, stop);
-  const int n_genes = compiled.problem.n_genes();
-
-  absl::StatusOr<ga::Engine> engine = absl::UnknownError("not created");
-  // Events that go into the next generation's transaction, ahead of its GENERATION event.
-  std::vector<v1::JobEvent> pending;
-  absl::StatusOr<std::optional<int>> last = store_->LastCommittedGeneration(job_id);
-  if (!last.ok()) {
-    Fail(job_id, last.status());
-    return;
-  }
-  if (last->has_value()) {
-    // Resume from the last committed generation (SPEC 7 Coordinator).
-    absl::StatusOr<std::vector<v1::GenerationRecord>> records = store_->GetGenerations(job_id);
-    absl::StatusOr<store::StoredGeneration> stored = store_->LoadGeneration(job_id, **last);
-    absl::StatusOr<ga::State> state =
-        !records.ok()  ? absl::StatusOr<ga::State>(records.status())
-        : !stored.ok() ? absl::StatusOr<ga::State>(stored.status())
-                       : FromRows(compiled.options, n_genes, *records, stored->individuals);
-    if (!state.ok()) {
-      Fail(job_id, state.status());
-      return;
-    }
-    engine = ga::Engine::Resume(compiled.problem, compiled.options, &evaluator, *std::move(state));
-    v1::JobEvent& resumed = pending.emplace_back();
-    resumed.set_kind(v1::JOB_EVENT_KIND_MESSAGE);
-    resumed.set_message(absl::StrCat("resumed from generation ", **last));
-  } else {
-    engine = ga::Engine::Create(compiled.problem, compiled.options, &evaluator);
-  }
-  if (!engine.ok()) {
-    Fail(job_id, engine.status());
-    return;
-  }
-
-  absl::Status commit_error = absl::OkStatus();
-  engine->set_cancel([&] { return stop() || !commit_error.ok(); });
-  engine->set_observer([&](const ga::GenerationEvent& event, const ga::State& state) {
-    GenerationRows rows = ToRows(job_id, event, state, n_genes);
-    const std::vector<Attempt> taken = pool_->TakeAttempts(job_id);
-    const std::vector<store::AttemptRow> attempts = AttemptRows(taken);
-    for (v1::JobEvent& e : AttemptEvents(taken)) pending.push_back(std::move(e));
-    for (v1::JobEvent& e : MessageEvents(evaluator.TakeNotes())) pending.push_back(std::move(e));
-    v1::JobEvent& generation_event = pending.emplace_back();
-    generation_event.set_kind(v1::JOB_EVENT_KIND_GENERATION);
-    generation_event.set_message(absl::StrCat("generation ", event.generation, " committed"));
-    *generation_event.mutable_generation() = rows.record;
-    absl::Status s =
-        store_->CommitGeneration(rows.record, rows.individuals, absl::MakeSpan(pending), attempts);
-    if (!s.ok()) {
-      commit_error = s;
-      return;
-    }
-    for (const v1::JobEvent& e : pending) hub_.Publish(e);
-    pending.clear();
-  });
-
-  absl::StatusOr<ga::Outcome> outcome = engine->Run();
-  if (!commit_error.ok()) {
-    Fail(job_id, commit_error, "recording failed: ");
-  } else if (Cancelled(job_id)) {
-    Finish(job_id, v1::JOB_STATE_CANCELLED, CancelReason(job_id));
-  } else if (ShuttingDown()) {
-    // Left RUNNING: the next coordinator resumes it from the last committed generation.
-  } else if (!outcome.ok()) {
-    Fail(job_id, outcome.status());
-  } else {
-    std::string reason =
-        absl::StrCat("stopped by ", std::string(ga::StopReasonName(outcome->reason)));
-    if (const std::optional<ga::PolishState>& polish = engine->state().polish) {
-      const ga::State& state = engine->state();
-      absl::StrAppend(
-          &reason,
-          absl::StrFormat("; polished in %d iterations of %d evaluations "
-                          "from %.6g",
-                          polish->search.iteration, polish->search.evaluations,
-                          state.best_history[state.generation - polish->search.iteration]));
-    }
-    if (compiled.options.verify != ga::VerifyPolicy::kNone) {
-      // Counted since this run began: a resumed job's earlier runs are not in it.
-      absl::StrAppend(
-          &reason, "; ", DescribeTally(evaluator.tally()),
-          last->has_value() ? absl::StrCat(" since resuming at generation ", **last) : "");
-    }
-    if (compiled.worker_problem.has_mrac()) {
-      absl::StatusOr<std::string> verified = VerifyBest(job_id, compiled, *outcome);
-      if (!verified.ok()) {
-        Fail(job_id, verified.status(), "verifying the best failed: ");
-        return;
-      }
-      absl::StrAppend(&reason, "; ", *verified);
-      absl::StatusOr<std::string> validated = ValidateBest(job_id, compiled, *outcome);
-      if (!validated.ok()) {
-        Fail(job_id, validated.status(), "validating the best failed: ");
-        return;
-      }
-      absl::StrAppend(&reason, "; ", *validated);
-    }
-    Finish(job_id, v1::JOB_STATE_SUCCEEDED, reason);
-  }
-}
-
-absl::StatusOr<std::string> JobManager::VerifyBest(int64_t job_id, const CompiledJob& compiled,
-                                                   const ga::Outcome& outcome) {
-  absl::StatusOr<double> J_verify = VerifyFitness(compiled.worker_problem.mrac(), outcome.genome);
-  if (!J_verify.ok()) return J_verify.status();
-  if (absl::Status s = store_->RecordVerification(job_id, outcome.fitness, *J_verify); !s.ok()) {
-    return s;
-  }
-  const v1::Verification v = store::MakeVerification(outcome.fitness, *J_verify);
-  return absl::StrFormat("%s: J = %.6g at tolerances %g times tighter, %.3g %% from %.6g",
-                         v.verified() ? "verified" : "unverified", *J_verify,
-                         kVerifyToleranceFactor, 100 * v.rel_diff(), outcome.fitness);
-}
-
-absl::StatusOr<std::string> JobManager::ValidateBest(int64_t job_id, const CompiledJob& compiled,
-                                                     const ga::Outcome& outcome) {
-  absl::StatusOr<v1::Validation> validation =
-      problems::ValidateGenome(compiled.worker_problem.mrac(), outcome.genome);
-  if (!validation.ok()) return validation.status();
-  if (absl::Status s = store_->RecordValidation(job_id, *validation); !s.ok()) return s;
-  int stopped = 0, over_limit = 0;
-  for (const v1::ValidationRow& row : validation->rows()) {
-    if (row.diverged() || row.stiff()) ++stopped;
-    if (*std::max_element(row.peak_torque().begin(), row.peak_torque().end()) > 1) ++over_limit;
-  }
-  return absl::StrFormat("validated on %d runs: %d diverged or stiff, %d asking more than tau_max",
-                         validation->rows_size(), stopped, over_limit);
 }
 
 }  // namespace pumatune::server

@@ -46,9 +46,11 @@ class JobManager {
   // Stops dispatching and joins the runners.
   void Shutdown();
 
-  // INVALID_ARGUMENT naming the field for a bad spec (nothing is stored then). A path spec is
-  // stored with its point count and the gains of gains_from_job filled in, a seed_from with the
-  // number of rows it takes (seed_from.h); RESOURCE_EXHAUSTED when the queue is full.
+  // INVALID_ARGUMENT naming the field for a bad spec (nothing is stored then). The spec is stored
+  // with its defaults filled in (problems::FillDefaults), a path spec with the gains of
+  // gains_from_job, a seed_from with the number of rows it takes (seed_from.h); RESOURCE_EXHAUSTED
+  // when the queue is full. With a request_id, a retry of a stored submission returns its job
+  // (filled in too), also one stored before specs were filled in.
   absl::StatusOr<v1::Job> Submit(const v1::JobSpec& spec, const std::string& request_id = "");
   // Marks a job in the queue (queued, held after a storage fault, or waiting to resume) CANCELLED
   // at once; a running one stops within one generation, and this
@@ -65,15 +67,9 @@ class JobManager {
  private:
   void RunnerLoop();
   void RunJob(int64_t job_id);
-  void RunTuning(int64_t job_id, const CompiledJob& compiled);
-  // Re-simulates an MRAC job's best at tolerances 100 times tighter, stores the verification
-  // and returns the part of the job's reason that tells it.
-  absl::StatusOr<std::string> VerifyBest(int64_t job_id, const CompiledJob& compiled,
-                                         const ga::Outcome& outcome);
-  // The best on the validation set (problems::ValidateGenome), stored; a one-line summary.
-  absl::StatusOr<std::string> ValidateBest(int64_t job_id, const CompiledJob& compiled,
-                                           const ga::Outcome& outcome);
-  void RunPath(int64_t job_id, const CompiledJob& compiled);
+  // Runs a compiled job (RunTuningJob or RunPathJob) and stores how it ended: CANCELLED once
+  // cancelled, left RUNNING on shutdown, else FAILED or SUCCEEDED with its reason.
+  void RunToEnd(int64_t job_id, const CompiledJob& compiled);
   // A path spec's gains_from_job: the best gains of that finished tuning job copied into gains,
   // so that the job stays the same whatever happens to the other one.
   absl::Status ResolveGains(v1::PathPlanning& path);

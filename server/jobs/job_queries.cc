@@ -5,6 +5,7 @@
 #include <cmath>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
@@ -18,6 +19,36 @@
 
 namespace pumatune::server {
 namespace {
+
+constexpr uint32_t kMaxPageSize = 1000;     // ListJobs
+constexpr size_t kMaxHistoryPoints = 1000;  // GetPath: points whose GA history one reply holds
+
+// Moves items[first..] into `reply` while the reply stays within kMaxReplyBytes (at least one
+// item, so that paging always advances); returns the index of the first item left, or nullopt
+// when none is left.
+template <typename T>
+std::optional<uint32_t> FillReply(std::vector<T>& items, size_t first,
+                                  google::protobuf::RepeatedPtrField<T>* reply) {
+  size_t bytes = 0;
+  for (size_t i = first; i < items.size(); ++i) {
+    bytes += items[i].ByteSizeLong();
+    if (bytes > kMaxReplyBytes && i > first) return static_cast<uint32_t>(i);
+    *reply->Add() = std::move(items[i]);
+  }
+  return std::nullopt;
+}
+
+// A job too large for one reply (stored before specs were limited to kMaxSpecBytes): what of it
+// fits, with Job.damage saying why the rest is missing.
+void FitReply(v1::Job& job) {
+  const size_t bytes = job.ByteSizeLong();
+  if (bytes <= kMaxReplyBytes) return;
+  job.clear_spec();
+  job.set_reason(job.reason().substr(0, kMaxReasonLength));
+  job.set_damage(absl::StrCat("job ", job.id(), " takes ", bytes,
+                              " bytes, more than one reply holds (", kMaxReplyBytes,
+                              "): its spec is left out"));
+}
 
 // The bytes of one TraceRow and one SolverStep in a reply (packed doubles, tags, lengths).
 constexpr size_t kTraceRowBytes = sim::kTraceColumns * sizeof(double) + 6;
@@ -65,6 +96,120 @@ class RowCollector final : public sim::TraceSink {
 };
 
 }  // namespace
+
+absl::StatusOr<v1::Job> JobQueries::Job(int64_t job_id) {
+  absl::StatusOr<v1::Job> job = store_->GetJob(job_id);
+  if (!job.ok()) return job.status();
+  FitReply(*job);
+  return job;
+}
+
+absl::StatusOr<v1::Job> JobQueries::StoredJob(int64_t job_id) { return store_->GetJob(job_id); }
+
+absl::StatusOr<v1::ListJobsResponse> JobQueries::ListJobs(const v1::ListJobsRequest& request) {
+  if (request.page_size() > kMaxPageSize) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("page_size: must be at most ", kMaxPageSize, ", got ", request.page_size()));
+  }
+  if (!v1::JobState_IsValid(request.state())) {
+    return absl::InvalidArgumentError(absl::StrCat("state: unknown value ", request.state()));
+  }
+  store::JobFilter filter{request.state(), request.name()};
+  store::PageRequest page{static_cast<int>(request.page_size()), request.page_token()};
+  absl::StatusOr<store::JobPage> result = store_->ListJobs(filter, page);
+  if (!result.ok()) return result.status();
+  // A page also ends before the reply outgrows what a client accepts by default; the next page
+  // starts after the last job sent (the store's token is that job's id).
+  for (v1::Job& job : result->jobs) FitReply(job);
+  v1::ListJobsResponse response;
+  response.set_next_page_token(result->next_page_token);
+  if (FillReply(result->jobs, 0, response.mutable_jobs())) {
+    response.set_next_page_token(absl::StrCat(response.jobs(response.jobs_size() - 1).id()));
+  }
+  return response;
+}
+
+absl::StatusOr<v1::GetGenerationsResponse> JobQueries::Generations(
+    const v1::GetGenerationsRequest& request) {
+  absl::StatusOr<std::vector<v1::GenerationRecord>> records =
+      store_->GetGenerations(request.job_id());
+  if (!records.ok()) return records.status();
+  v1::GetGenerationsResponse response;
+  if (std::optional<uint32_t> next =
+          FillReply(*records, request.from_generation(), response.mutable_generations())) {
+    response.set_next_generation(*next);
+  }
+  return response;
+}
+
+absl::StatusOr<v1::GetIndividualsResponse> JobQueries::Individuals(
+    const v1::GetIndividualsRequest& request) {
+  v1::GetIndividualsResponse response;
+  int generation = 0;
+  if (request.has_generation()) {
+    generation = static_cast<int>(request.generation());
+  } else {
+    absl::StatusOr<std::optional<int>> last = store_->LastCommittedGeneration(request.job_id());
+    if (!last.ok()) return last.status();
+    if (!last->has_value()) return response;
+    generation = **last;
+  }
+  absl::StatusOr<store::StoredGeneration> stored =
+      store_->LoadGeneration(request.job_id(), generation);
+  if (!stored.ok()) return stored.status();
+  std::vector<v1::Individual> selected;
+  for (v1::Individual& ind : stored->individuals) {
+    if (request.has_island() && ind.island() != request.island()) continue;
+    selected.push_back(std::move(ind));
+  }
+  if (std::optional<uint32_t> next =
+          FillReply(selected, request.from_index(), response.mutable_individuals())) {
+    response.set_next_index(*next);
+  }
+  return response;
+}
+
+absl::StatusOr<v1::GetPathResponse> JobQueries::Path(const v1::GetPathRequest& request) {
+  absl::StatusOr<v1::Job> job = store_->GetJob(request.job_id());
+  if (!job.ok()) return job.status();
+  if (!job->spec().has_path()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("job_id: job ", job->id(), " is not a path job"));
+  }
+  const uint32_t n = job->path().points();
+  if (request.history_points_size() > static_cast<int>(kMaxHistoryPoints)) {
+    return absl::InvalidArgumentError(absl::StrCat("history_points: at most ", kMaxHistoryPoints,
+                                                   ", got ", request.history_points_size()));
+  }
+  for (int i = 0; i < request.history_points_size(); ++i) {
+    const uint32_t k = request.history_points(i);
+    if (k < 1 || k > n) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("history_points[", i, "]: points are 1..", n, ", got ", k));
+    }
+  }
+  store::PathStore& paths = store_->paths();
+  absl::StatusOr<std::vector<v1::Waypoint>> waypoints = paths.GetWaypoints(job->id());
+  if (!waypoints.ok()) return waypoints.status();
+  absl::StatusOr<std::vector<v1::PathPointGeneration>> history = paths.GetPointHistory(
+      job->id(),
+      std::vector<uint32_t>(request.history_points().begin(), request.history_points().end()));
+  if (!history.ok()) return history.status();
+  absl::StatusOr<std::vector<v1::TrackedSample>> track = paths.GetTrack(job->id());
+  if (!track.ok()) return track.status();
+  v1::GetPathResponse response;
+  *response.mutable_summary() = job->path();
+  for (v1::Waypoint& w : *waypoints) {
+    if (w.index() == 0) {
+      *response.mutable_start() = std::move(w);
+    } else {
+      *response.add_waypoints() = std::move(w);
+    }
+  }
+  for (v1::PathPointGeneration& g : *history) *response.add_history() = std::move(g);
+  for (v1::TrackedSample& t : *track) *response.add_track() = std::move(t);
+  return response;
+}
 
 absl::StatusOr<v1::GetBestResponse> JobQueries::Best(int64_t job_id) {
   absl::StatusOr<v1::Job> job = store_->GetJob(job_id);

@@ -1,7 +1,10 @@
-// The read-only queries of the coordinator's client API that compute something from the store:
-// a job's best genome decoded to problem units (GetBest), and a genome re-simulated on one of
-// its job's scenarios (TraceGenome). No gRPC here: CoordinatorService adapts these to its RPCs.
-// Thread-safe (the store is).
+// Every read of the coordinator's client API: a job and the jobs listed (GetJob, ListJobs, and
+// WatchJob's snapshot), a job's generations and individuals, paged so that each reply stays
+// within kMaxReplyBytes, a path job's waypoints and track (GetPath), and what is computed from the
+// store: a job's best genome decoded to problem units (GetBest), a genome re-simulated on one of
+// its job's scenarios (TraceGenome), the validation and the Pareto front. Requests are validated
+// here, INVALID_ARGUMENT naming the field. No gRPC here: CoordinatorService adapts these to its
+// RPCs. Thread-safe (the store is).
 #pragma once
 
 #include <cstddef>
@@ -18,6 +21,33 @@ inline constexpr size_t kMaxReplyBytes = 3 << 20;
 class JobQueries {
  public:
   explicit JobQueries(store::JobStore* store) : store_(store) {}
+
+  // The job (GetJob). One too large for a reply (stored before specs were limited to
+  // kMaxSpecBytes) comes without its spec, Job.damage saying so. NOT_FOUND for an unknown job,
+  // DATA_LOSS for one whose row does not decode.
+  absl::StatusOr<v1::Job> Job(int64_t job_id);
+  // The job whole, as stored (WatchJob's snapshot, and its check for a final state).
+  absl::StatusOr<v1::Job> StoredJob(int64_t job_id);
+
+  // A page of jobs, newest first, filtered by state and name. A page also ends before the reply
+  // outgrows kMaxReplyBytes; next_page_token continues after its last job. A job too large for a
+  // reply is listed as Job returns it. INVALID_ARGUMENT naming page_size, state or page_token.
+  absl::StatusOr<v1::ListJobsResponse> ListJobs(const v1::ListJobsRequest& request);
+
+  // The committed generations from `from_generation`, in order, as many as fit one reply (at
+  // least one); next_generation is set when more follow. NOT_FOUND for an unknown job.
+  absl::StatusOr<v1::GetGenerationsResponse> Generations(const v1::GetGenerationsRequest& request);
+
+  // The individuals of a generation (unset: the last committed; none before the first), of one
+  // island or all, from `from_index`, as many as fit one reply (at least one); next_index is set
+  // when more follow. NOT_FOUND for an unknown job or generation.
+  absl::StatusOr<v1::GetIndividualsResponse> Individuals(const v1::GetIndividualsRequest& request);
+
+  // A path job's summary, start configuration, waypoints, tracked path, and the GA history of
+  // `history_points`. NOT_FOUND for an unknown job; INVALID_ARGUMENT naming job_id for a job that
+  // is not a path job, history_points for more than 1000 of them, and history_points[i] for a
+  // point outside 1..N.
+  absl::StatusOr<v1::GetPathResponse> Path(const v1::GetPathRequest& request);
 
   // The best individual of every committed generation, its genome in problem units with the
   // gene names, and the job's verification. NOT_FOUND for an unknown job, INVALID_ARGUMENT

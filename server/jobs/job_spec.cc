@@ -10,10 +10,10 @@
 #include "server/jobs/printable_text.h"
 #include "server/jobs/search_spec.h"
 #include "server/jobs/spec_errors.h"
-#include "server/path/point_planner.h"
 #include "worker/control/gains.h"
 #include "worker/problems/mrac_problem.h"
 #include "worker/problems/problem_registry.h"
+#include "worker/problems/spec_defaults.h"
 #include "worker/sim/simulator.h"
 #include "worker/sim/tuning.h"
 
@@ -63,8 +63,8 @@ absl::Status CheckMracSteps(const v1::MracTuning& mrac) {
   constexpr double kDopri5StepsPerRk4Step = 6.0 / 4.0;
   double steps = 0;
   for (const v1::WeightedScenario& ws : mrac.scenarios()) {
-    const double duration = ws.duration_s() == 0 ? 5.0 : ws.duration_s();
-    const double samples = duration / (ws.dt_s() == 0 ? 1e-3 : ws.dt_s());
+    const double duration = ws.duration_s();
+    const double samples = duration / ws.dt_s();
     steps += ws.solver() == v1::SOLVER_RK4
                  ? samples
                  : samples + kDopri5StepsPerRk4Step * sim::kMaxStepsPerSecond * duration;
@@ -117,17 +117,13 @@ absl::StatusOr<std::vector<ga::Gene>> MracGenes(const v1::MracTuning& mrac) {
 }
 
 absl::StatusOr<std::vector<ga::Gene>> BenchmarkGenes(const v1::BenchmarkProblem& benchmark) {
-  const int n = benchmark.dimension() == 0 ? 10 : static_cast<int>(benchmark.dimension());
+  const int n = static_cast<int>(benchmark.dimension());
   if (n > kMaxBenchmarkDimension) {
     return Invalid("benchmark.dimension",
                    absl::StrFormat("must be at most %d, got %d", kMaxBenchmarkDimension, n));
   }
   const bool zdt1 = benchmark.function() == v1::BENCHMARK_FUNCTION_ZDT1;
-  double lo = benchmark.lo(), hi = benchmark.hi();
-  if (lo == 0 && hi == 0) {
-    lo = zdt1 ? 0.0 : -5.12;
-    hi = zdt1 ? 1.0 : 5.12;
-  }
+  const double lo = benchmark.lo(), hi = benchmark.hi();
   if (!std::isfinite(lo) || !std::isfinite(hi) || lo > hi) {
     return Invalid("benchmark", absl::StrFormat("needs finite lo <= hi, got [%g, %g]", lo, hi));
   }
@@ -142,42 +138,27 @@ absl::StatusOr<std::vector<ga::Gene>> BenchmarkGenes(const v1::BenchmarkProblem&
   return genes;
 }
 
-// The defaults of GaOptions and Stopping fields left at 0: a tuning job's (SPEC 5), or a path
-// job's per-point GA (SPEC 6).
-struct GaDefaults {
-  int islands = 4;
-  int population_size = 70;
-  int generations = 20;
-  double mutation_scale = 1.0;
-};
-// A path point's GA, as path::DefaultPointOptions() (1 island of 40, 30 generations, mutation
-// scale 0.1).
-GaDefaults PathGaDefaults() {
-  const ga::Options o = path::DefaultPointOptions();
-  return {o.islands, o.population_size, o.stopping.generations, o.mutation.scale};
-}
-
 // θ1..θ6 within the model's joint limits, rad: a path point's genes before its step bounds.
 std::vector<ga::Gene> JointGenes(const robot::Model& model) {
   std::vector<ga::Gene> genes;
   for (int i = 0; i < robot::kDof; ++i) {
-    genes.push_back({absl::StrCat("theta", i + 1), model.q_min[i], model.q_max[i], false});
+    genes.push_back({absl::StrCat("theta", i + 1), model.q_min()[i], model.q_max()[i], false});
   }
   return genes;
 }
 
-absl::StatusOr<ga::Options> GaOptions(const v1::JobSpec& spec, const GaDefaults& defaults) {
+// GaOptions and Stopping of a filled spec (problems::FillDefaults): every field with a default
+// is set.
+absl::StatusOr<ga::Options> GaOptions(const v1::JobSpec& spec) {
   const v1::GaOptions& ga = spec.ga();
   ga::Options o;
   o.seed = spec.seed();
-  o.mutation.scale = defaults.mutation_scale;
-  o.islands = ga.islands() == 0 ? defaults.islands : static_cast<int>(ga.islands());
+  o.islands = static_cast<int>(ga.islands());
   if (o.islands > kMaxIslands) {
     return Invalid("ga.islands",
                    absl::StrFormat("must be at most %d, got %d", kMaxIslands, o.islands));
   }
-  o.population_size =
-      ga.population_size() == 0 ? defaults.population_size : static_cast<int>(ga.population_size());
+  o.population_size = static_cast<int>(ga.population_size());
   if (o.population_size < 2 || o.population_size > kMaxPopulation) {
     return Invalid("ga.population_size", absl::StrFormat("must be in [2, %d], got %d",
                                                          kMaxPopulation, o.population_size));
@@ -187,22 +168,16 @@ absl::StatusOr<ga::Options> GaOptions(const v1::JobSpec& spec, const GaDefaults&
                    absl::StrFormat("islands × population_size must be at most %d, got %d",
                                    kMaxCandidatesPerGeneration, o.islands * o.population_size));
   }
-  if (ga.has_elite_count()) {
-    if (static_cast<int>(ga.elite_count()) >= o.population_size) {
-      return Invalid("ga.elite_count", absl::StrFormat("must be below population_size %d, got %d",
-                                                       o.population_size, ga.elite_count()));
-    }
-    o.elite_count = static_cast<int>(ga.elite_count());
-  } else if (o.elite_count >= o.population_size) {
-    o.elite_count = o.population_size - 1;
+  if (static_cast<int>(ga.elite_count()) >= o.population_size) {
+    return Invalid("ga.elite_count", absl::StrFormat("must be below population_size %d, got %d",
+                                                     o.population_size, ga.elite_count()));
   }
-  if (ga.has_crossover_fraction()) {
-    if (absl::Status s = CheckRange("ga.crossover_fraction", ga.crossover_fraction(), 0, 1);
-        !s.ok()) {
-      return s;
-    }
-    o.crossover_fraction = ga.crossover_fraction();
+  o.elite_count = static_cast<int>(ga.elite_count());
+  if (absl::Status s = CheckRange("ga.crossover_fraction", ga.crossover_fraction(), 0, 1);
+      !s.ok()) {
+    return s;
   }
+  o.crossover_fraction = ga.crossover_fraction();
   switch (ga.mutation().kind()) {
     case v1::MUTATION_KIND_UNSPECIFIED:
     case v1::MUTATION_KIND_GAUSSIAN:
@@ -236,18 +211,14 @@ absl::StatusOr<ga::Options> GaOptions(const v1::JobSpec& spec, const GaDefaults&
                                 "got ",
                                 v1::BoundHandling_Name(ga.mutation().bounds())));
   }
-  if (ga.mutation().has_scale()) {
-    if (absl::Status s = CheckRange("ga.mutation.scale", ga.mutation().scale(), 0, 1e3); !s.ok()) {
-      return s;
-    }
-    o.mutation.scale = ga.mutation().scale();
+  if (absl::Status s = CheckRange("ga.mutation.scale", ga.mutation().scale(), 0, 1e3); !s.ok()) {
+    return s;
   }
-  if (ga.mutation().has_shrink()) {
-    if (absl::Status s = CheckRange("ga.mutation.shrink", ga.mutation().shrink(), 0, 1); !s.ok()) {
-      return s;
-    }
-    o.mutation.shrink = ga.mutation().shrink();
+  o.mutation.scale = ga.mutation().scale();
+  if (absl::Status s = CheckRange("ga.mutation.shrink", ga.mutation().shrink(), 0, 1); !s.ok()) {
+    return s;
   }
+  o.mutation.shrink = ga.mutation().shrink();
   switch (ga.migration().direction()) {
     case v1::MIGRATION_DIRECTION_UNSPECIFIED:
     case v1::MIGRATION_DIRECTION_FORWARD:
@@ -265,38 +236,31 @@ absl::StatusOr<ga::Options> GaOptions(const v1::JobSpec& spec, const GaDefaults&
         "ga.migration.interval",
         absl::StrFormat("must be at most %d, got %d", kMaxGenerations, ga.migration().interval()));
   }
-  if (ga.migration().interval() != 0) o.migration.interval = ga.migration().interval();
-  if (ga.migration().has_fraction()) {
-    if (absl::Status s = CheckRange("ga.migration.fraction", ga.migration().fraction(), 0, 1);
-        !s.ok()) {
-      return s;
-    }
-    o.migration.fraction = ga.migration().fraction();
+  o.migration.interval = static_cast<int>(ga.migration().interval());
+  if (absl::Status s = CheckRange("ga.migration.fraction", ga.migration().fraction(), 0, 1);
+      !s.ok()) {
+    return s;
   }
+  o.migration.fraction = ga.migration().fraction();
 
   const v1::Stopping& stop = spec.stopping();
   if (stop.generations() > static_cast<uint32_t>(kMaxGenerations)) {
     return Invalid("stopping.generations", absl::StrFormat("must be at most %d, got %d",
                                                            kMaxGenerations, stop.generations()));
   }
-  o.stopping.generations =
-      stop.generations() != 0 ? static_cast<int>(stop.generations()) : defaults.generations;
-  if (stop.has_stall_generations()) {
-    if (stop.stall_generations() < 1 ||
-        stop.stall_generations() > static_cast<uint32_t>(kMaxGenerations)) {
-      return Invalid(
-          "stopping.stall_generations",
-          absl::StrFormat("must be in [1, %d], got %d", kMaxGenerations, stop.stall_generations()));
-    }
-    o.stopping.stall_generations = static_cast<int>(stop.stall_generations());
+  o.stopping.generations = static_cast<int>(stop.generations());
+  if (stop.stall_generations() < 1 ||
+      stop.stall_generations() > static_cast<uint32_t>(kMaxGenerations)) {
+    return Invalid(
+        "stopping.stall_generations",
+        absl::StrFormat("must be in [1, %d], got %d", kMaxGenerations, stop.stall_generations()));
   }
-  if (stop.has_function_tolerance()) {
-    if (absl::Status s = CheckRange("stopping.function_tolerance", stop.function_tolerance(), 0, 1);
-        !s.ok()) {
-      return s;
-    }
-    o.stopping.function_tolerance = stop.function_tolerance();
+  o.stopping.stall_generations = static_cast<int>(stop.stall_generations());
+  if (absl::Status s = CheckRange("stopping.function_tolerance", stop.function_tolerance(), 0, 1);
+      !s.ok()) {
+    return s;
   }
+  o.stopping.function_tolerance = stop.function_tolerance();
   switch (stop.stall_test()) {
     case v1::STALL_TEST_UNSPECIFIED:
     case v1::STALL_TEST_MATLAB:
@@ -325,18 +289,19 @@ absl::StatusOr<ga::Options> GaOptions(const v1::JobSpec& spec, const GaDefaults&
 
 }  // namespace
 
-absl::StatusOr<CompiledJob> CompileJob(const v1::JobSpec& spec) {
-  if (const size_t bytes = spec.ByteSizeLong(); bytes > kMaxSpecBytes) {
+absl::StatusOr<CompiledJob> CompileJob(const v1::JobSpec& given) {
+  if (const size_t bytes = given.ByteSizeLong(); bytes > kMaxSpecBytes) {
     return absl::InvalidArgumentError(
         absl::StrFormat("spec: must be at most %d bytes encoded, got %d", kMaxSpecBytes, bytes));
   }
+  // The spec as the coordinator stores it: below, every field with a default is read as it is.
+  const v1::JobSpec spec = problems::WithDefaults(given);
   if (const std::string why = WhyNotPrintable(spec.name(), kMaxNameLength); !why.empty()) {
     return Invalid("name", why);
   }
   absl::StatusOr<std::vector<ga::Gene>> genes;
   v1::ProblemSpec worker_problem;
   std::optional<CompiledPath> path;
-  GaDefaults defaults;
   switch (spec.problem_case()) {
     case v1::JobSpec::kMrac: {
       if (absl::Status sizes = CheckMracSizes(spec.mrac()); !sizes.ok()) return sizes;
@@ -365,7 +330,6 @@ absl::StatusOr<CompiledJob> CompileJob(const v1::JobSpec& spec) {
       if (!compiled.ok()) return compiled.status();
       genes = JointGenes(compiled->model);
       path = *std::move(compiled);
-      defaults = PathGaDefaults();
       break;
     }
     case v1::JobSpec::PROBLEM_NOT_SET:
@@ -374,7 +338,7 @@ absl::StatusOr<CompiledJob> CompileJob(const v1::JobSpec& spec) {
   if (!genes.ok()) return genes.status();
   absl::StatusOr<ga::Problem> problem = ga::Problem::Create(*std::move(genes));
   if (!problem.ok()) return Invalid("problem", problem.status().message());
-  absl::StatusOr<ga::Options> options = GaOptions(spec, defaults);
+  absl::StatusOr<ga::Options> options = GaOptions(spec);
   if (!options.ok()) return options.status();
   if (absl::Status s = SearchOptionsFromProto(spec.ga(), problem->n_genes(), *options); !s.ok()) {
     return s;

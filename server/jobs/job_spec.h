@@ -1,5 +1,7 @@
 // A submitted pumatune.v1.JobSpec checked and compiled into what the GA engine and the workers
-// need (SPEC 7 Job, Limits). Every defaulted field takes the default its proto comment states.
+// need (SPEC 7 Job, Limits). Every defaulted field takes the default its proto comment states, as
+// problems::FillDefaults (worker/problems/spec_defaults.h) writes it: CompileJob compiles the
+// filled spec, so that a spec compiles to the same job filled or not.
 #pragma once
 
 #include <optional>
@@ -52,7 +54,7 @@ struct CompiledJob {
 };
 
 // INVALID_ARGUMENT naming the field below the spec ("spec.ga.population_size: ...") for anything
-// out of range or unknown.
+// out of range or unknown. worker_problem carries the filled problem.
 absl::StatusOr<CompiledJob> CompileJob(const v1::JobSpec& spec);
 
 }  // namespace pumatune::server

@@ -9,8 +9,8 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "server/jobs/attempt_records.h"
-#include "server/jobs/remote_evaluator.h"
 #include "server/path/point_planner.h"
+#include "server/pool/remote_evaluator.h"
 #include "worker/path/point_fitness.h"
 #include "worker/path/tracking.h"
 #include "worker/robot/kinematics.h"
@@ -41,7 +41,7 @@ void SetPoint(const robot::Vector3& p, v1::Point3* out) {
 
 v1::PathPointProblem PointProto(const CompiledPath& path, int k, const robot::Vector6& previous) {
   v1::PathPointProblem p;
-  p.set_model(path.model.name);
+  p.set_model(path.model.name());
   SetPoint(path.path[k], p.mutable_target());
   p.mutable_previous()->Add(previous.data(), previous.data() + 6);
   p.set_tolerance_m(path.point.tolerance);
@@ -89,31 +89,22 @@ v1::Waypoint StartWaypoint(const CompiledPath& path) {
   return w;
 }
 
-// Keeps the payloads, so that JobManager still tells a storage fault (sqlite::IsStorageFault).
-absl::Status Recording(const absl::Status& status) {
-  absl::Status recording(status.code(), absl::StrCat("recording failed: ", status.message()));
-  status.ForEachPayload([&](absl::string_view type_url, const absl::Cord& payload) {
-    recording.SetPayload(type_url, payload);
-  });
-  return recording;
-}
-
 // Commits `waypoint` with its history, the `pending` events and a WAYPOINT event, and publishes
 // them; `pending` is cleared.
 absl::Status CommitAndPublish(int64_t job_id, const v1::Waypoint& waypoint,
                               absl::Span<const v1::PathPointGeneration> history,
                               const std::string& message, std::vector<v1::JobEvent>& pending,
-                              const PathJobContext& context) {
+                              const RunContext& context) {
   const std::vector<Attempt> attempts = context.pool->TakeAttempts(job_id);
   for (v1::JobEvent& e : AttemptEvents(attempts)) pending.push_back(std::move(e));
   v1::JobEvent& event = pending.emplace_back();
   event.set_kind(v1::JOB_EVENT_KIND_WAYPOINT);
   event.set_message(message);
   *event.mutable_waypoint() = waypoint;
-  if (absl::Status s = context.store->CommitWaypoint(
+  if (absl::Status s = context.store->paths().CommitWaypoint(
           job_id, waypoint, history, absl::MakeSpan(pending), AttemptRows(attempts));
       !s.ok()) {
-    return Recording(s);
+    return WithContext("recording failed: ", s);
   }
   for (const v1::JobEvent& e : pending) context.hub->Publish(e);
   pending.clear();
@@ -124,23 +115,24 @@ absl::Status CommitAndPublish(int64_t job_id, const v1::Waypoint& waypoint,
 absl::StatusOr<v1::Waypoint> PlanAndCommit(int64_t job_id, const CompiledJob& compiled, int k,
                                            const std::vector<v1::Waypoint>& done,
                                            std::vector<v1::JobEvent>& pending,
-                                           const PathJobContext& context) {
+                                           const RunContext& context) {
   const CompiledPath& path = *compiled.path;
   const robot::Vector6 previous = ThetaOf(done[k - 1]);
-  path::PointSearch search;
+  planner::PointSearch search;
   search.index = k;
   search.previous = ToArray(previous);
   if (k >= 2) search.before_previous = ToArray(ThetaOf(done[k - 2]));
   search.step_bound = ToArray(path.point.step_bound);
-  search.q_min = ToArray(path.model.q_min);
-  search.q_max = ToArray(path.model.q_max);
+  search.q_min = ToArray(path.model.q_min());
+  search.q_max = ToArray(path.model.q_max());
   search.options = compiled.options;
 
   v1::ProblemSpec problem;
   problem.set_problem_id(absl::StrCat("job-", job_id, "-point-", k));
   *problem.mutable_path_point() = PointProto(path, k, previous);
   RemoteEvaluator evaluator(context.pool, job_id, problem, context.stop);
-  absl::StatusOr<path::PointResult> result = path::PlanPoint(search, &evaluator, context.stop);
+  absl::StatusOr<planner::PointResult> result =
+      planner::PlanPoint(search, &evaluator, context.stop);
   context.pool->Forget(problem.problem_id());
   for (v1::JobEvent& e : MessageEvents(evaluator.TakeNotes())) pending.push_back(std::move(e));
   if (!result.ok()) return result.status();
@@ -152,7 +144,7 @@ absl::StatusOr<v1::Waypoint> PlanAndCommit(int64_t job_id, const CompiledJob& co
   waypoint.set_evaluations(static_cast<uint32_t>(result->evaluations));
   waypoint.set_wall_time_s(result->wall_time_s);
   std::vector<v1::PathPointGeneration> history;
-  for (const path::PointGeneration& g : result->history) {
+  for (const planner::PointGeneration& g : result->history) {
     v1::PathPointGeneration& row = history.emplace_back();
     row.set_point(k);
     row.set_generation(g.generation);
@@ -172,7 +164,7 @@ absl::StatusOr<v1::Waypoint> PlanAndCommit(int64_t job_id, const CompiledJob& co
 // The closed loop along θ_0..θ_N; returns its summary line.
 absl::StatusOr<std::string> TrackAndCommit(int64_t job_id, const CompiledPath& path,
                                            const std::vector<v1::Waypoint>& waypoints,
-                                           const PathJobContext& context) {
+                                           const RunContext& context) {
   std::vector<robot::Vector6> theta;
   for (const v1::Waypoint& w : waypoints) theta.push_back(ThetaOf(w));
   absl::StatusOr<control::MracGains> gains =
@@ -200,10 +192,10 @@ absl::StatusOr<std::string> TrackAndCommit(int64_t job_id, const CompiledPath& p
   v1::JobEvent event;
   event.set_kind(v1::JOB_EVENT_KIND_MESSAGE);
   event.set_message(line);
-  if (absl::Status s = context.store->CommitTrack(job_id, samples, tracked->diverged,
-                                                  tracked->t_stop, absl::MakeSpan(&event, 1));
+  if (absl::Status s = context.store->paths().CommitTrack(
+          job_id, samples, tracked->diverged, tracked->t_stop, absl::MakeSpan(&event, 1));
       !s.ok()) {
-    return Recording(s);
+    return WithContext("recording failed: ", s);
   }
   context.hub->Publish(event);
   return line;
@@ -212,9 +204,9 @@ absl::StatusOr<std::string> TrackAndCommit(int64_t job_id, const CompiledPath& p
 }  // namespace
 
 absl::StatusOr<std::string> RunPathJob(int64_t job_id, const CompiledJob& compiled,
-                                       const PathJobContext& context) {
+                                       const RunContext& context) {
   const CompiledPath& path = *compiled.path;
-  absl::StatusOr<std::vector<v1::Waypoint>> done = context.store->GetWaypoints(job_id);
+  absl::StatusOr<std::vector<v1::Waypoint>> done = context.store->paths().GetWaypoints(job_id);
   if (!done.ok()) return done.status();
   const int n = static_cast<int>(path.path.size()) - 1;
   // Events that go into the next waypoint's transaction, ahead of its WAYPOINT event.

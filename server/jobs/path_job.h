@@ -6,27 +6,17 @@
 #pragma once
 
 #include <cstdint>
-#include <functional>
 #include <string>
 
 #include "absl/status/statusor.h"
-#include "server/jobs/event_hub.h"
 #include "server/jobs/job_spec.h"
-#include "server/pool/worker_pool.h"
-#include "server/store/job_store.h"
+#include "server/jobs/run_context.h"
 
 namespace pumatune::server {
-
-struct PathJobContext {
-  store::JobStore* store;
-  WorkerPool* pool;
-  EventHub* hub;
-  std::function<bool()> stop;  // cancelled or shutting down: checked between and inside GAs
-};
 
 // The reason of the job's success ("planned 148 points, ..."); CANCELLED once `stop` turns true;
 // otherwise the error of the store ("recording failed: ...") or of an evaluation.
 absl::StatusOr<std::string> RunPathJob(int64_t job_id, const CompiledJob& compiled,
-                                       const PathJobContext& context);
+                                       const RunContext& context);
 
 }  // namespace pumatune::server

@@ -1,5 +1,6 @@
 #include "server/jobs/path_spec.h"
 
+#include <cassert>
 #include <cmath>
 #include <utility>
 
@@ -14,16 +15,8 @@
 namespace pumatune::server {
 namespace {
 
-// Defaults of PathPlanning fields left at 0 (job.proto).
-constexpr double kDefaultSize = 0.1;         // m
-constexpr double kDefaultTolerance = 1e-3;   // m
-constexpr double kDefaultLambda = 1.0;       // 1/J
-constexpr double kDefaultStepBound = 0.05;   // rad
-constexpr double kDefaultSegmentTime = 0.1;  // s
-constexpr double kDefaultHold = 0.5;         // s
-constexpr double kDefaultDt = 1e-3;          // s
-constexpr double kMaxCoordinate = 10.0;      // m, |x|, |y|, |z| of a given point
-constexpr double kMaxTime = 100.0;           // s, a segment or a hold
+constexpr double kMaxCoordinate = 10.0;  // m, |x|, |y|, |z| of a given point
+constexpr double kMaxTime = 100.0;       // s, a segment or a hold
 
 absl::Status Invalid(absl::string_view field, absl::string_view reason) {
   return absl::InvalidArgumentError(absl::StrCat("spec.path.", field, ": ", reason));
@@ -85,11 +78,11 @@ absl::StatusOr<std::vector<robot::Vector3>> DesiredPoints(const v1::PathPlanning
     default:
       return Invalid("shape", absl::StrCat("unknown value ", path.shape()));
   }
-  const int n = path.points() == 0 ? kDefaultPathPoints : static_cast<int>(path.points());
+  const int n = static_cast<int>(path.points());
   if (n < 1 || n > kMaxPathPoints) {
     return Invalid("points", absl::StrFormat("must be in [1, %d], got %d", kMaxPathPoints, n));
   }
-  const double size = path.size_m() == 0 ? kDefaultSize : path.size_m();
+  const double size = path.size_m();
   if (absl::Status s = CheckPositive("size_m", size, 1.0); !s.ok()) return s;
   return path::BuiltinPath(shape, p0, size, n);
 }
@@ -107,9 +100,9 @@ absl::Status TrackingFromProto(const v1::PathPlanning& path, int n_points,
     default:
       return Invalid("mode", absl::StrCat("unknown value ", path.mode()));
   }
-  out.hold = path.hold_s() == 0 ? kDefaultHold : path.hold_s();
+  out.hold = path.hold_s();
   if (absl::Status s = CheckPositive("hold_s", out.hold, kMaxTime); !s.ok()) return s;
-  out.dt = path.dt_s() == 0 ? kDefaultDt : path.dt_s();
+  out.dt = path.dt_s();
   if (absl::Status s = CheckPositive("dt_s", out.dt, 0.01); !s.ok()) return s;
   absl::StatusOr<sim::Actuators> actuators =
       problems::ActuatorsFromProto(path.actuators(), path.tau_limit());
@@ -139,9 +132,9 @@ absl::Status TrackingFromProto(const v1::PathPlanning& path, int n_points,
 }  // namespace
 
 absl::StatusOr<CompiledPath> CompilePath(const v1::PathPlanning& path) {
+  assert(path.has_lambda());  // filled, as every field with a default
   CompiledPath out;
-  const std::string model_name =
-      path.model().empty() ? std::string(robot::kPuma560Akb) : path.model();
+  const std::string& model_name = path.model();
   absl::StatusOr<robot::Model> model = robot::MakeModel(model_name);
   if (!model.ok()) {
     return Invalid("model", absl::StrCat("unknown '", model_name, "'; expected one of ",
@@ -157,7 +150,7 @@ absl::StatusOr<CompiledPath> CompilePath(const v1::PathPlanning& path) {
     absl::StatusOr<robot::Vector6> start = SixValues("start", path.start(), "rad");
     if (!start.ok()) return start.status();
     for (int i = 0; i < robot::kDof; ++i) {
-      const double lo = out.model.q_min[i], hi = out.model.q_max[i];
+      const double lo = out.model.q_min()[i], hi = out.model.q_max()[i];
       if ((*start)[i] < lo || (*start)[i] > hi) {
         return Invalid(absl::StrCat("start[", i, "]"),
                        absl::StrFormat("joint %d limits are [%g, %g] rad, got %g", i + 1, lo, hi,
@@ -172,26 +165,22 @@ absl::StatusOr<CompiledPath> CompilePath(const v1::PathPlanning& path) {
   out.path.push_back(p0);
   out.path.insert(out.path.end(), points->begin(), points->end());
 
-  out.point.tolerance = path.tolerance_m() == 0 ? kDefaultTolerance : path.tolerance_m();
+  out.point.tolerance = path.tolerance_m();
   if (absl::Status s = CheckPositive("tolerance_m", out.point.tolerance, 1.0); !s.ok()) return s;
-  out.point.lambda = path.has_lambda() ? path.lambda() : kDefaultLambda;
+  out.point.lambda = path.lambda();
   if (!std::isfinite(out.point.lambda) || out.point.lambda < 0) {
     return Invalid("lambda", absl::StrFormat("must be finite and >= 0, got %g", out.point.lambda));
   }
-  if (path.step_bound_size() == 0) {
-    out.point.step_bound = robot::Vector6::Constant(kDefaultStepBound);
-  } else {
-    absl::StatusOr<robot::Vector6> epsilon = SixValues("step_bound", path.step_bound(), "rad");
-    if (!epsilon.ok()) return epsilon.status();
-    for (int i = 0; i < robot::kDof; ++i) {
-      if (absl::Status s = CheckPositive(absl::StrCat("step_bound[", i, "]"), (*epsilon)[i], 3.2);
-          !s.ok()) {
-        return s;
-      }
+  absl::StatusOr<robot::Vector6> epsilon = SixValues("step_bound", path.step_bound(), "rad");
+  if (!epsilon.ok()) return epsilon.status();
+  for (int i = 0; i < robot::kDof; ++i) {
+    if (absl::Status s = CheckPositive(absl::StrCat("step_bound[", i, "]"), (*epsilon)[i], 3.2);
+        !s.ok()) {
+      return s;
     }
-    out.point.step_bound = *epsilon;
   }
-  out.point.segment_time = path.segment_time_s() == 0 ? kDefaultSegmentTime : path.segment_time_s();
+  out.point.step_bound = *epsilon;
+  out.point.segment_time = path.segment_time_s();
   if (absl::Status s = CheckPositive("segment_time_s", out.point.segment_time, kMaxTime); !s.ok()) {
     return s;
   }
@@ -221,15 +210,6 @@ absl::StatusOr<CompiledPath> CompilePath(const v1::PathPlanning& path) {
     }
   }
   return out;
-}
-
-v1::PathPlanning NormalizedPath(v1::PathPlanning path) {
-  if (path.waypoints_size() > 0) {
-    path.set_points(path.waypoints_size());
-  } else if (path.points() == 0) {
-    path.set_points(kDefaultPathPoints);
-  }
-  return path;
 }
 
 }  // namespace pumatune::server

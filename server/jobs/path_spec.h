@@ -1,7 +1,7 @@
 // A path job's pumatune.v1.PathPlanning checked and compiled into what its runner needs
 // (SPEC 6): the model, the start configuration, the desired points, each point's GA fitness
-// settings and the tracking simulation. Every defaulted field takes the default its proto
-// comment states.
+// settings and the tracking simulation, from a PathPlanning with its defaults filled in
+// (problems::FillDefaults, as CompileJob does).
 #pragma once
 
 #include <string>
@@ -16,7 +16,6 @@
 
 namespace pumatune::server {
 
-inline constexpr int kDefaultPathPoints = 148;  // the paper's §V
 inline constexpr int kMaxPathPoints = 10000;
 // Integration steps of the tracking simulation: 1e7 is 10^4 s of simulated time at 1 ms, about
 // 30 s of the coordinator's CPU.
@@ -32,11 +31,9 @@ struct CompiledPath {
   std::vector<double> gains;  // problem units; empty: the hand-set gains
 };
 
-// INVALID_ARGUMENT naming the field below the spec ("spec.path.tolerance_m: ..."). A spec whose
-// gains_from_job has not been resolved into gains yet compiles with the hand-set gains.
+// `path` filled by problems::FillDefaults; INVALID_ARGUMENT naming the field below the spec
+// ("spec.path.tolerance_m: ..."). A spec whose gains_from_job has not been resolved into gains yet
+// compiles with the hand-set gains.
 absl::StatusOr<CompiledPath> CompilePath(const v1::PathPlanning& path);
-
-// The spec as stored: `points` set to N.
-v1::PathPlanning NormalizedPath(v1::PathPlanning path);
 
 }  // namespace pumatune::server

@@ -11,8 +11,9 @@
 #include "server/ga/engine.h"
 #include "server/ga/problem.h"
 #include "server/ga/random.h"
+#include "worker/problems/spec_defaults.h"
 
-namespace pumatune::path {
+namespace pumatune::planner {
 namespace {
 
 constexpr int kJoints = 6;
@@ -75,10 +76,10 @@ std::vector<double> SeedRows(const PointSearch& s, const std::vector<ga::Gene>& 
 
 ga::Options DefaultPointOptions() {
   ga::Options options;
-  options.islands = 1;
-  options.population_size = 40;
-  options.stopping.generations = 30;
-  options.mutation.scale = 0.1;
+  options.islands = problems::defaults::kPathIslands;
+  options.population_size = problems::defaults::kPathPopulation;
+  options.stopping.generations = problems::defaults::kPathGenerations;
+  options.mutation.scale = problems::defaults::kPathMutationScale;
   return options;
 }
 
@@ -126,4 +127,4 @@ absl::StatusOr<PointResult> PlanPoint(const PointSearch& search, ga::BatchEvalua
   return result;
 }
 
-}  // namespace pumatune::path
+}  // namespace pumatune::planner

@@ -14,7 +14,7 @@
 #include "server/ga/evaluator.h"
 #include "server/ga/options.h"
 
-namespace pumatune::path {
+namespace pumatune::planner {
 
 struct PointSearch {
   int index = 1;                                         // k, 1..N
@@ -26,10 +26,11 @@ struct PointSearch {
 };
 
 // The GA options of a path job's points when the job leaves them unset (PathPlanning in
-// job.proto): one island of 40 for 30 generations, Gaussian mutation of scale 0.1, Table 5's
-// operators otherwise. Scale 0.1 (σ = 0.1 · 2ε = 10 mrad at first, shrinking to 0) rather than
-// the tuning default 1: with 1, σ spans the whole box and 2 of the 148 points of the circle (12
-// of the figure-eight) end outside 1 mm; with 0.1 the worst of the three shapes is 0.4 mm.
+// job.proto, problems::defaults in worker/problems/spec_defaults.h): one island of 40 for 30
+// generations, Gaussian mutation of scale 0.1, Table 5's operators otherwise. Scale 0.1 (σ = 0.1 ·
+// 2ε = 10 mrad at first, shrinking to 0) rather than the tuning default 1: with 1, σ spans the
+// whole box and 2 of the 148 points of the circle (12 of the figure-eight) end outside 1 mm; with
+// 0.1 the worst of the three shapes is 0.4 mm.
 ga::Options DefaultPointOptions();
 
 struct PointGeneration {
@@ -68,4 +69,4 @@ uint64_t PointSeed(uint64_t job_seed, int k);
 inline constexpr int kSeedNeighbours = 3;
 inline constexpr std::array<double, 3> kSeedScales = {1e-1, 1e-2, 1e-3};
 
-}  // namespace pumatune::path
+}  // namespace pumatune::planner

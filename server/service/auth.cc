@@ -14,7 +14,7 @@ namespace pumatune::server {
 namespace {
 
 // Compares every byte whatever the first difference, so that timing tells nothing of the token.
-bool ConstantTimeEquals(grpc::string_ref a, const std::string& b) {
+bool ConstantTimeEquals(const grpc::string_ref& a, const std::string& b) {
   unsigned char diff = a.size() == b.size() ? 0 : 1;
   for (size_t i = 0; i < b.size(); ++i) {
     diff |= static_cast<unsigned char>(b[i]) ^
@@ -25,7 +25,7 @@ bool ConstantTimeEquals(grpc::string_ref a, const std::string& b) {
 
 }  // namespace
 
-grpc::Status TokenCheck::Check(const grpc::ServerContext& context) const {
+grpc::Status TokenCheck::Check(const grpc::ServerContextBase& context) const {
   if (expected_.empty()) return grpc::Status::OK;
   const auto& metadata = context.client_metadata();
   auto it = metadata.find("authorization");

@@ -17,10 +17,11 @@ namespace pumatune::server {
 class TokenCheck {
  public:
   // An empty token accepts every call.
-  explicit TokenCheck(std::string token) : expected_(token.empty() ? "" : "Bearer " + token) {}
+  explicit TokenCheck(const std::string& token)
+      : expected_(token.empty() ? "" : "Bearer " + token) {}
 
-  // OK, or UNAUTHENTICATED without saying what was expected.
-  grpc::Status Check(const grpc::ServerContext& context) const;
+  // OK, or UNAUTHENTICATED without saying what was expected. For sync and callback calls alike.
+  grpc::Status Check(const grpc::ServerContextBase& context) const;
 
  private:
   std::string expected_;

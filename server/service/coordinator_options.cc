@@ -1,130 +1,182 @@
 #include "server/service/coordinator_options.h"
 
-#include <algorithm>
-#include <cstdlib>
 #include <fstream>
-#include <vector>
 
-#include "absl/flags/flag.h"
-#include "absl/flags/parse.h"
-#include "absl/flags/usage.h"
+#include "CLI/CLI.hpp"
+#include "absl/status/status.h"
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
-
-ABSL_FLAG(std::string, listen, "0.0.0.0:50051",
-          "HOST:PORT for clients (Coordinator service); env PUMATUNE_LISTEN");
-ABSL_FLAG(std::string, worker_listen, "0.0.0.0:50052",
-          "HOST:PORT for workers (WorkerPool service); env PUMATUNE_WORKER_LISTEN");
-ABSL_FLAG(std::string, db, "pumatune.db", "SQLite file of the run history; env PUMATUNE_DB");
-ABSL_FLAG(std::string, token, "",
-          "shared token that every call must carry as 'authorization: Bearer TOKEN'; empty: "
-          "none; env PUMATUNE_TOKEN");
-ABSL_FLAG(std::string, tls_cert, "", "PEM certificate chain for TLS; env PUMATUNE_TLS_CERT");
-ABSL_FLAG(std::string, tls_key, "", "PEM private key for TLS; env PUMATUNE_TLS_KEY");
-ABSL_FLAG(absl::Duration, task_deadline, absl::Seconds(30),
-          "time a worker has for a task before it goes to another; env PUMATUNE_TASK_DEADLINE");
-ABSL_FLAG(int, max_running_jobs, 4, "jobs run at once; env PUMATUNE_MAX_RUNNING_JOBS");
-ABSL_FLAG(int, max_worker_streams, 1024,
-          "worker streams served at once; env PUMATUNE_MAX_WORKER_STREAMS");
-ABSL_FLAG(std::string, token_file, "",
-          "file whose first line is the shared token, kept out of ps; env PUMATUNE_TOKEN_FILE");
-ABSL_FLAG(std::string, worker_tokens, "",
-          "file of per-worker tokens, lines 'NAME TOKEN': a worker stream must carry one, and "
-          "the worker is named as its token says (instead of the shared token); env "
-          "PUMATUNE_WORKER_TOKENS_FILE");
+#include "worker/flags/flag_or_env.h"
 
 namespace pumatune::server {
 namespace {
 
-// Sets `flag` from the environment variable `name` when it is there: the command line, parsed
-// afterwards, overrides it.
-template <typename T>
-absl::Status FromEnvironment(absl::Flag<T>& flag, const char* name, const char* flag_name) {
-  const char* value = std::getenv(name);
-  if (value == nullptr) return absl::OkStatus();
-  T parsed;
-  std::string error;
-  if (!absl::ParseFlag(absl::string_view(value), &parsed, &error)) {
-    return absl::InvalidArgumentError(absl::StrCat(name, " (--", flag_name, "): ", error));
+using flags::BadValue;
+using flags::Lookup;
+using flags::Raw;
+using flags::SourceNote;
+
+// The command line's values, as text, each resolved with its variable below.
+struct Given {
+  std::string listen, worker_listen, db, token, token_file, worker_tokens, tls_cert, tls_key,
+      task_deadline, max_running_jobs, max_worker_streams;
+};
+
+// A string that must not be empty, from `flag` or `variable`, into `out`.
+absl::Status NonEmpty(const CLI::App& app, const std::string& flag, const std::string& value,
+                      const char* variable, std::string& out) {
+  const std::optional<Raw> raw = Lookup(app, flag, value, variable);
+  if (!raw.has_value()) return absl::OkStatus();
+  if (raw->value.empty()) {
+    return absl::InvalidArgumentError(absl::StrCat(flag, ": must not be empty", SourceNote(*raw)));
   }
-  absl::SetFlag(&flag, parsed);
+  out = raw->value;
+  return absl::OkStatus();
+}
+
+// An integer in [lo, hi] from `flag` or `variable`, into `out`.
+absl::Status IntegerIn(const CLI::App& app, const std::string& flag, const std::string& value,
+                       const char* variable, int lo, int hi, int& out) {
+  const std::optional<Raw> raw = Lookup(app, flag, value, variable);
+  if (!raw.has_value()) return absl::OkStatus();
+  int n = 0;
+  if (!absl::SimpleAtoi(raw->value, &n) || n < lo || n > hi) {
+    return BadValue(flag, *raw, absl::StrCat("must be an integer in [", lo, ", ", hi, "]"));
+  }
+  out = n;
+  return absl::OkStatus();
+}
+
+absl::Status Resolve(const CLI::App& app, const Given& given, CoordinatorOptions& o) {
+  for (absl::Status s : {
+           NonEmpty(app, "--listen", given.listen, "PUMATUNE_LISTEN", o.listen),
+           NonEmpty(app, "--worker-listen", given.worker_listen, "PUMATUNE_WORKER_LISTEN",
+                    o.worker_listen),
+           NonEmpty(app, "--db", given.db, "PUMATUNE_DB", o.db),
+       }) {
+    if (!s.ok()) return s;
+  }
+
+  // The shared token, given or read from the first line of a file (kept out of ps); not both.
+  const std::optional<Raw> token = Lookup(app, "--token", given.token, "PUMATUNE_TOKEN");
+  if (token.has_value()) o.token = token->value;
+  const std::optional<Raw> token_file =
+      Lookup(app, "--token-file", given.token_file, "PUMATUNE_TOKEN_FILE");
+  if (token_file.has_value() && !token_file->value.empty()) {
+    if (!o.token.empty()) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("--token", token.has_value() ? SourceNote(*token) : "", " and --token-file",
+                       SourceNote(*token_file), ": give one or neither"));
+    }
+    std::ifstream in(token_file->value);
+    if (!in || !std::getline(in, o.token) || o.token.empty()) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("--token-file: cannot read a token from the first line of '",
+                       token_file->value, "'", SourceNote(*token_file)));
+    }
+  }
+  if (std::optional<Raw> raw =
+          Lookup(app, "--worker-tokens", given.worker_tokens, "PUMATUNE_WORKER_TOKENS_FILE")) {
+    o.worker_tokens = raw->value;  // read and checked when the coordinator starts (auth.h)
+  }
+
+  const std::optional<Raw> cert = Lookup(app, "--tls-cert", given.tls_cert, "PUMATUNE_TLS_CERT");
+  const std::optional<Raw> key = Lookup(app, "--tls-key", given.tls_key, "PUMATUNE_TLS_KEY");
+  if (cert.has_value()) o.tls_cert = cert->value;
+  if (key.has_value()) o.tls_key = key->value;
+  if (o.tls_cert.empty() != o.tls_key.empty()) {
+    const std::optional<Raw>& one = o.tls_cert.empty() ? key : cert;
+    return absl::InvalidArgumentError(absl::StrCat(
+        o.tls_cert.empty() ? "--tls-key" : "--tls-cert", one.has_value() ? SourceNote(*one) : "",
+        " and ", o.tls_cert.empty() ? "--tls-cert" : "--tls-key", ": give both or neither"));
+  }
+
+  if (std::optional<Raw> raw =
+          Lookup(app, "--task-deadline", given.task_deadline, "PUMATUNE_TASK_DEADLINE")) {
+    absl::Duration deadline;
+    if (!absl::ParseDuration(raw->value, &deadline)) {
+      return BadValue("--task-deadline", *raw, "expected a duration such as 30s, 500ms or 2m");
+    }
+    if (deadline <= absl::ZeroDuration() || deadline > absl::Hours(24)) {
+      return BadValue("--task-deadline", *raw, "must be in (0, 24h]");
+    }
+    o.task_deadline = deadline;
+  }
+  for (absl::Status s : {
+           IntegerIn(app, "--max-running-jobs", given.max_running_jobs, "PUMATUNE_MAX_RUNNING_JOBS",
+                     1, 256, o.max_running_jobs),
+           IntegerIn(app, "--max-worker-streams", given.max_worker_streams,
+                     "PUMATUNE_MAX_WORKER_STREAMS", 1, 65536, o.max_worker_streams),
+       }) {
+    if (!s.ok()) return s;
+  }
   return absl::OkStatus();
 }
 
 }  // namespace
 
-absl::StatusOr<CoordinatorOptions> ParseCoordinatorOptions(int argc, char** argv) {
-  absl::SetProgramUsageMessage(
-      "pumatune-coordinator: runs MRAC tuning jobs on connected workers and records them in "
-      "SQLite.\nUsage: pumatune-coordinator [--listen HOST:PORT] [--worker-listen HOST:PORT] "
-      "[--db PATH] [--token TOKEN | --token-file FILE] [--worker-tokens FILE] "
-      "[--tls-cert FILE --tls-key FILE]");
-  for (absl::Status s :
-       {FromEnvironment(FLAGS_listen, "PUMATUNE_LISTEN", "listen"),
-        FromEnvironment(FLAGS_worker_listen, "PUMATUNE_WORKER_LISTEN", "worker-listen"),
-        FromEnvironment(FLAGS_db, "PUMATUNE_DB", "db"),
-        FromEnvironment(FLAGS_token, "PUMATUNE_TOKEN", "token"),
-        FromEnvironment(FLAGS_tls_cert, "PUMATUNE_TLS_CERT", "tls-cert"),
-        FromEnvironment(FLAGS_tls_key, "PUMATUNE_TLS_KEY", "tls-key"),
-        FromEnvironment(FLAGS_task_deadline, "PUMATUNE_TASK_DEADLINE", "task-deadline"),
-        FromEnvironment(FLAGS_max_running_jobs, "PUMATUNE_MAX_RUNNING_JOBS", "max-running-jobs"),
-        FromEnvironment(FLAGS_max_worker_streams, "PUMATUNE_MAX_WORKER_STREAMS",
-                        "max-worker-streams"),
-        FromEnvironment(FLAGS_token_file, "PUMATUNE_TOKEN_FILE", "token-file"),
-        FromEnvironment(FLAGS_worker_tokens, "PUMATUNE_WORKER_TOKENS_FILE", "worker-tokens")}) {
-    if (!s.ok()) return s;
+std::optional<int> ParseCoordinatorOptions(int argc, const char* const* argv,
+                                           CoordinatorOptions& options, std::ostream& out,
+                                           std::ostream& err) {
+  CLI::App app(
+      "Runs MRAC tuning jobs on connected workers and records them in SQLite. Every flag has an "
+      "environment variable; the flag beats it.",
+      "pumatune-coordinator");
+  app.set_version_flag("--version", PUMATUNE_VERSION);
+  // A flag given twice takes its last value, as it did under Abseil's flags.
+  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  const CoordinatorOptions defaults;
+  Given given;
+  app.add_option("--listen", given.listen,
+                 absl::StrCat("HOST:PORT for clients (Coordinator service) [env PUMATUNE_LISTEN, ",
+                              "default ", defaults.listen, "]"))
+      ->type_name("HOST:PORT");
+  app.add_option("--worker-listen", given.worker_listen,
+                 absl::StrCat("HOST:PORT for workers (WorkerPool service) ",
+                              "[env PUMATUNE_WORKER_LISTEN, default ", defaults.worker_listen, "]"))
+      ->type_name("HOST:PORT");
+  app.add_option("--db", given.db,
+                 absl::StrCat("SQLite file of the run history [env PUMATUNE_DB, default ",
+                              defaults.db, "]"))
+      ->type_name("PATH");
+  app.add_option("--token", given.token,
+                 "Shared token that every call must carry as 'authorization: Bearer TOKEN'; "
+                 "empty: none [env PUMATUNE_TOKEN]")
+      ->type_name("TOKEN");
+  app.add_option("--token-file", given.token_file,
+                 "File whose first line is the shared token, kept out of ps "
+                 "[env PUMATUNE_TOKEN_FILE]")
+      ->type_name("FILE");
+  app.add_option("--worker-tokens", given.worker_tokens,
+                 "File of per-worker tokens, lines 'NAME TOKEN': a worker stream must carry one, "
+                 "and the worker is named as its token says (instead of the shared token) "
+                 "[env PUMATUNE_WORKER_TOKENS_FILE]")
+      ->type_name("FILE");
+  app.add_option("--tls-cert", given.tls_cert,
+                 "PEM certificate chain for TLS, with --tls-key [env PUMATUNE_TLS_CERT]")
+      ->type_name("FILE");
+  app.add_option("--tls-key", given.tls_key, "PEM private key for TLS [env PUMATUNE_TLS_KEY]")
+      ->type_name("FILE");
+  app.add_option("--task-deadline", given.task_deadline,
+                 absl::StrCat("Time a worker has for a task before it goes to another, e.g. 30s, ",
+                              "500ms, 2m; in (0, 24h] [env PUMATUNE_TASK_DEADLINE, default ",
+                              absl::FormatDuration(defaults.task_deadline), "]"))
+      ->type_name("DURATION");
+  app.add_option("--max-running-jobs", given.max_running_jobs,
+                 absl::StrCat("Jobs run at once, in [1, 256] [env PUMATUNE_MAX_RUNNING_JOBS, ",
+                              "default ", defaults.max_running_jobs, "]"))
+      ->type_name("N");
+  app.add_option("--max-worker-streams", given.max_worker_streams,
+                 absl::StrCat("Worker streams served at once, in [1, 65536] ",
+                              "[env PUMATUNE_MAX_WORKER_STREAMS, default ",
+                              defaults.max_worker_streams, "]"))
+      ->type_name("N");
+  if (std::optional<int> exit_code = flags::Parse(app, argc, argv, out, err)) return exit_code;
+  if (absl::Status status = Resolve(app, given, options); !status.ok()) {
+    err << "pumatune-coordinator: " << status.message() << "\n";
+    return flags::kExitUsage;
   }
-  // Abseil flag names are identifiers; the documented spellings use dashes (--worker-listen).
-  std::vector<std::string> args(argv, argv + argc);
-  std::vector<char*> rewritten;
-  for (std::string& arg : args) {
-    if (arg.rfind("--", 0) == 0) {
-      const size_t end = std::min(arg.find('='), arg.size());
-      std::replace(arg.begin() + 2, arg.begin() + end, '-', '_');
-    }
-    rewritten.push_back(arg.data());
-  }
-  absl::ParseCommandLine(static_cast<int>(rewritten.size()), rewritten.data());
-  CoordinatorOptions o;
-  o.listen = absl::GetFlag(FLAGS_listen);
-  o.worker_listen = absl::GetFlag(FLAGS_worker_listen);
-  o.db = absl::GetFlag(FLAGS_db);
-  o.token = absl::GetFlag(FLAGS_token);
-  o.tls_cert = absl::GetFlag(FLAGS_tls_cert);
-  o.tls_key = absl::GetFlag(FLAGS_tls_key);
-  o.task_deadline = absl::GetFlag(FLAGS_task_deadline);
-  o.max_running_jobs = absl::GetFlag(FLAGS_max_running_jobs);
-  o.max_worker_streams = absl::GetFlag(FLAGS_max_worker_streams);
-  o.worker_tokens = absl::GetFlag(FLAGS_worker_tokens);
-  if (const std::string file = absl::GetFlag(FLAGS_token_file); !file.empty()) {
-    if (!o.token.empty()) {
-      return absl::InvalidArgumentError("--token and --token-file: give one or neither");
-    }
-    std::ifstream in(file);
-    if (!in || !std::getline(in, o.token) || o.token.empty()) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("--token-file: cannot read a token from the first line of '", file, "'"));
-    }
-  }
-  if (o.listen.empty()) return absl::InvalidArgumentError("--listen: must not be empty");
-  if (o.worker_listen.empty()) {
-    return absl::InvalidArgumentError("--worker-listen: must not be empty");
-  }
-  if (o.db.empty()) return absl::InvalidArgumentError("--db: must not be empty");
-  if (o.tls_cert.empty() != o.tls_key.empty()) {
-    return absl::InvalidArgumentError("--tls-cert and --tls-key: give both or neither");
-  }
-  if (o.task_deadline <= absl::ZeroDuration() || o.task_deadline > absl::Hours(24)) {
-    return absl::InvalidArgumentError("--task-deadline: must be in (0, 24h]");
-  }
-  if (o.max_worker_streams < 1 || o.max_worker_streams > 65536) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("--max-worker-streams: must be in [1, 65536], got ", o.max_worker_streams));
-  }
-  if (o.max_running_jobs < 1 || o.max_running_jobs > 256) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("--max-running-jobs: must be in [1, 256], got ", o.max_running_jobs));
-  }
-  return o;
+  return std::nullopt;
 }
 
 }  // namespace pumatune::server

@@ -2,9 +2,10 @@
 // environment).
 #pragma once
 
+#include <iostream>
+#include <optional>
 #include <string>
 
-#include "absl/status/statusor.h"
 #include "absl/time/time.h"
 
 namespace pumatune::server {
@@ -21,7 +22,13 @@ struct CoordinatorOptions {
   std::string worker_tokens;  // per-worker tokens file (PUMATUNE_WORKER_TOKENS_FILE); empty: none
 };
 
-// Parses argv (Abseil flags); INVALID_ARGUMENT naming the flag for a bad value.
-absl::StatusOr<CoordinatorOptions> ParseCoordinatorOptions(int argc, char** argv);
+// Parses argv (CLI11) and the environment into `options`, whose fields keep their values where
+// neither sets them. Returns the exit code when the process should exit now: 0 after --help or
+// --version (printed on `out`), 2 for a bad flag or value, with a message naming the flag (and
+// the variable, when the value came from it) on `err`.
+std::optional<int> ParseCoordinatorOptions(int argc, const char* const* argv,
+                                           CoordinatorOptions& options,
+                                           std::ostream& out = std::cout,
+                                           std::ostream& err = std::cerr);
 
 }  // namespace pumatune::server

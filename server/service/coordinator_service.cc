@@ -1,7 +1,6 @@
 #include "server/service/coordinator_service.h"
 
 #include <optional>
-#include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "pumatune/v1/job_states.h"
@@ -10,43 +9,6 @@
 #include "server/service/status.h"
 
 namespace pumatune::server {
-namespace {
-
-constexpr uint32_t kMaxPageSize = 1000;
-constexpr size_t kMaxHistoryPoints = 1000;  // GetPath: points whose GA history one reply holds
-
-grpc::Status Invalid(const std::string& message) {
-  return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, message);
-}
-
-// Moves items[first..] into `reply` while the reply stays within kMaxReplyBytes (at least one
-// item, so that paging always advances); returns the index of the first item left, or nullopt
-// when none is left.
-template <typename T>
-std::optional<uint32_t> FillReply(std::vector<T>& items, size_t first,
-                                  google::protobuf::RepeatedPtrField<T>* reply) {
-  size_t bytes = 0;
-  for (size_t i = first; i < items.size(); ++i) {
-    bytes += items[i].ByteSizeLong();
-    if (bytes > kMaxReplyBytes && i > first) return static_cast<uint32_t>(i);
-    *reply->Add() = std::move(items[i]);
-  }
-  return std::nullopt;
-}
-
-// A job too large for one reply (stored before specs were limited to kMaxSpecBytes): what of it
-// fits, with Job.damage saying why the rest is missing.
-void FitReply(v1::Job& job) {
-  const size_t bytes = job.ByteSizeLong();
-  if (bytes <= kMaxReplyBytes) return;
-  job.clear_spec();
-  job.set_reason(job.reason().substr(0, kMaxReasonLength));
-  job.set_damage(absl::StrCat("job ", job.id(), " takes ", bytes,
-                              " bytes, more than one reply holds (", kMaxReplyBytes,
-                              "): its spec is left out"));
-}
-
-}  // namespace
 
 grpc::Status CoordinatorService::SubmitJob(grpc::ServerContext* context,
                                            const v1::SubmitJobRequest* request, v1::Job* response) {
@@ -60,9 +22,8 @@ grpc::Status CoordinatorService::SubmitJob(grpc::ServerContext* context,
 grpc::Status CoordinatorService::GetJob(grpc::ServerContext* context,
                                         const v1::GetJobRequest* request, v1::Job* response) {
   if (grpc::Status s = token_.Check(*context); !s.ok()) return s;
-  absl::StatusOr<v1::Job> job = jobs_->store()->GetJob(request->job_id());
+  absl::StatusOr<v1::Job> job = queries_.Job(request->job_id());
   if (!job.ok()) return ToGrpc(job.status());
-  FitReply(*job);
   *response = *std::move(job);
   return grpc::Status::OK;
 }
@@ -71,24 +32,9 @@ grpc::Status CoordinatorService::ListJobs(grpc::ServerContext* context,
                                           const v1::ListJobsRequest* request,
                                           v1::ListJobsResponse* response) {
   if (grpc::Status s = token_.Check(*context); !s.ok()) return s;
-  if (request->page_size() > kMaxPageSize) {
-    return Invalid(
-        absl::StrCat("page_size: must be at most ", kMaxPageSize, ", got ", request->page_size()));
-  }
-  if (!v1::JobState_IsValid(request->state())) {
-    return Invalid(absl::StrCat("state: unknown value ", request->state()));
-  }
-  store::JobFilter filter{request->state(), request->name()};
-  store::PageRequest page{static_cast<int>(request->page_size()), request->page_token()};
-  absl::StatusOr<store::JobPage> result = jobs_->store()->ListJobs(filter, page);
-  if (!result.ok()) return ToGrpc(result.status());
-  // A page also ends before the reply outgrows what a client accepts by default; the next page
-  // starts after the last job sent (the store's token is that job's id).
-  for (v1::Job& job : result->jobs) FitReply(job);
-  response->set_next_page_token(result->next_page_token);
-  if (FillReply(result->jobs, 0, response->mutable_jobs())) {
-    response->set_next_page_token(absl::StrCat(response->jobs(response->jobs_size() - 1).id()));
-  }
+  absl::StatusOr<v1::ListJobsResponse> jobs = queries_.ListJobs(*request);
+  if (!jobs.ok()) return ToGrpc(jobs.status());
+  *response = *std::move(jobs);
   return grpc::Status::OK;
 }
 
@@ -98,7 +44,7 @@ grpc::Status CoordinatorService::WatchJob(grpc::ServerContext* context,
   if (grpc::Status s = token_.Check(*context); !s.ok()) return s;
   // Subscribed before the snapshot, so that no event falls between the two.
   std::shared_ptr<EventHub::Subscription> events = jobs_->Subscribe(request->job_id());
-  absl::StatusOr<v1::Job> job = jobs_->store()->GetJob(request->job_id());
+  absl::StatusOr<v1::Job> job = queries_.StoredJob(request->job_id());
   if (!job.ok()) return ToGrpc(job.status());
   v1::WatchJobResponse snapshot;
   *snapshot.mutable_snapshot() = *job;
@@ -108,7 +54,7 @@ grpc::Status CoordinatorService::WatchJob(grpc::ServerContext* context,
     if (!event) {
       // A final state stored without its event reaching us yet (it is published just after the
       // commit) ends the stream all the same, with that state, so the watcher sees the end.
-      absl::StatusOr<v1::Job> now = jobs_->store()->GetJob(request->job_id());
+      absl::StatusOr<v1::Job> now = queries_.StoredJob(request->job_id());
       if (now.ok() && v1::IsFinal(now->state())) {
         v1::WatchJobResponse message;
         v1::JobEvent& end = *message.mutable_event();
@@ -146,13 +92,9 @@ grpc::Status CoordinatorService::GetGenerations(grpc::ServerContext* context,
                                                 const v1::GetGenerationsRequest* request,
                                                 v1::GetGenerationsResponse* response) {
   if (grpc::Status s = token_.Check(*context); !s.ok()) return s;
-  absl::StatusOr<std::vector<v1::GenerationRecord>> records =
-      jobs_->store()->GetGenerations(request->job_id());
-  if (!records.ok()) return ToGrpc(records.status());
-  if (std::optional<uint32_t> next =
-          FillReply(*records, request->from_generation(), response->mutable_generations())) {
-    response->set_next_generation(*next);
-  }
+  absl::StatusOr<v1::GetGenerationsResponse> generations = queries_.Generations(*request);
+  if (!generations.ok()) return ToGrpc(generations.status());
+  *response = *std::move(generations);
   return grpc::Status::OK;
 }
 
@@ -160,28 +102,9 @@ grpc::Status CoordinatorService::GetIndividuals(grpc::ServerContext* context,
                                                 const v1::GetIndividualsRequest* request,
                                                 v1::GetIndividualsResponse* response) {
   if (grpc::Status s = token_.Check(*context); !s.ok()) return s;
-  store::JobStore* store = jobs_->store();
-  int generation = 0;
-  if (request->has_generation()) {
-    generation = static_cast<int>(request->generation());
-  } else {
-    absl::StatusOr<std::optional<int>> last = store->LastCommittedGeneration(request->job_id());
-    if (!last.ok()) return ToGrpc(last.status());
-    if (!last->has_value()) return grpc::Status::OK;
-    generation = **last;
-  }
-  absl::StatusOr<store::StoredGeneration> stored =
-      store->LoadGeneration(request->job_id(), generation);
-  if (!stored.ok()) return ToGrpc(stored.status());
-  std::vector<v1::Individual> selected;
-  for (v1::Individual& ind : stored->individuals) {
-    if (request->has_island() && ind.island() != request->island()) continue;
-    selected.push_back(std::move(ind));
-  }
-  if (std::optional<uint32_t> next =
-          FillReply(selected, request->from_index(), response->mutable_individuals())) {
-    response->set_next_index(*next);
-  }
+  absl::StatusOr<v1::GetIndividualsResponse> individuals = queries_.Individuals(*request);
+  if (!individuals.ok()) return ToGrpc(individuals.status());
+  *response = *std::move(individuals);
   return grpc::Status::OK;
 }
 
@@ -195,20 +118,32 @@ grpc::Status CoordinatorService::GetBest(grpc::ServerContext* context,
   return grpc::Status::OK;
 }
 
-grpc::Status CoordinatorService::TraceGenome(grpc::ServerContext* context,
-                                             const v1::TraceGenomeRequest* request,
-                                             v1::TraceGenomeResponse* response) {
-  if (grpc::Status s = token_.Check(*context); !s.ok()) return s;
-  const CallLimit::Slot slot(traces_);
-  if (!slot.entered()) {
-    return grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
-                        absl::StrCat("at most ", traces_.max(),
-                                     " TraceGenome calls run at once; try again when one ends"));
+grpc::ServerUnaryReactor* CoordinatorService::TraceGenome(grpc::CallbackServerContext* context,
+                                                          const v1::TraceGenomeRequest* request,
+                                                          v1::TraceGenomeResponse* response) {
+  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+  if (grpc::Status s = token_.Check(*context); !s.ok()) {
+    reactor->Finish(s);
+    return reactor;
   }
-  absl::StatusOr<v1::TraceGenomeResponse> trace = queries_.Trace(*request);
-  if (!trace.ok()) return ToGrpc(trace.status());
-  *response = *std::move(trace);
-  return grpc::Status::OK;
+  // The request, the response and the reactor stay valid until Finish, which the task calls
+  // whether or not the client has cancelled meanwhile.
+  const bool submitted = traces_.TrySubmit([this, request, response, reactor] {
+    absl::StatusOr<v1::TraceGenomeResponse> trace = queries_.Trace(*request);
+    if (!trace.ok()) {
+      reactor->Finish(ToGrpc(trace.status()));
+      return;
+    }
+    *response = *std::move(trace);
+    reactor->Finish(grpc::Status::OK);
+  });
+  if (!submitted) {
+    reactor->Finish(
+        grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                     absl::StrCat("at most ", traces_.max(),
+                                  " TraceGenome calls run at once; try again when one ends")));
+  }
+  return reactor;
 }
 
 grpc::Status CoordinatorService::GetValidation(grpc::ServerContext* context,
@@ -235,41 +170,9 @@ grpc::Status CoordinatorService::GetPath(grpc::ServerContext* context,
                                          const v1::GetPathRequest* request,
                                          v1::GetPathResponse* response) {
   if (grpc::Status s = token_.Check(*context); !s.ok()) return s;
-  store::JobStore* store = jobs_->store();
-  absl::StatusOr<v1::Job> job = store->GetJob(request->job_id());
-  if (!job.ok()) return ToGrpc(job.status());
-  if (!job->spec().has_path()) {
-    return Invalid(absl::StrCat("job_id: job ", job->id(), " is not a path job"));
-  }
-  const uint32_t n = job->path().points();
-  if (request->history_points_size() > static_cast<int>(kMaxHistoryPoints)) {
-    return Invalid(absl::StrCat("history_points: at most ", kMaxHistoryPoints, ", got ",
-                                request->history_points_size()));
-  }
-  for (int i = 0; i < request->history_points_size(); ++i) {
-    const uint32_t k = request->history_points(i);
-    if (k < 1 || k > n) {
-      return Invalid(absl::StrCat("history_points[", i, "]: points are 1..", n, ", got ", k));
-    }
-  }
-  absl::StatusOr<std::vector<v1::Waypoint>> waypoints = store->GetWaypoints(job->id());
-  if (!waypoints.ok()) return ToGrpc(waypoints.status());
-  absl::StatusOr<std::vector<v1::PathPointGeneration>> history = store->GetPointHistory(
-      job->id(),
-      std::vector<uint32_t>(request->history_points().begin(), request->history_points().end()));
-  if (!history.ok()) return ToGrpc(history.status());
-  absl::StatusOr<std::vector<v1::TrackedSample>> track = store->GetTrack(job->id());
-  if (!track.ok()) return ToGrpc(track.status());
-  *response->mutable_summary() = job->path();
-  for (v1::Waypoint& w : *waypoints) {
-    if (w.index() == 0) {
-      *response->mutable_start() = std::move(w);
-    } else {
-      *response->add_waypoints() = std::move(w);
-    }
-  }
-  for (v1::PathPointGeneration& g : *history) *response->add_history() = std::move(g);
-  for (v1::TrackedSample& t : *track) *response->add_track() = std::move(t);
+  absl::StatusOr<v1::GetPathResponse> path = queries_.Path(*request);
+  if (!path.ok()) return ToGrpc(path.status());
+  *response = *std::move(path);
   return grpc::Status::OK;
 }
 

@@ -1,16 +1,20 @@
 // The client-facing gRPC service (proto/pumatune/v1/coordinator.proto): a thin adapter over the
-// JobManager and the JobStore. Every call checks the token first.
+// JobManager (writes) and JobQueries (reads). Every call checks the token first. TraceGenome uses
+// gRPC's callback API: its simulation runs on traces_, off the gRPC threads, and the server's
+// Shutdown waits for it to finish; the service must outlive the server (coordinator_server.cc).
 #pragma once
 
 #include "pumatune/v1/coordinator.grpc.pb.h"
 #include "server/jobs/job_manager.h"
 #include "server/jobs/job_queries.h"
 #include "server/service/auth.h"
+#include "server/service/bounded_executor.h"
 #include "server/service/call_limit.h"
 
 namespace pumatune::server {
 
-class CoordinatorService final : public v1::Coordinator::Service {
+class CoordinatorService final
+    : public v1::Coordinator::WithCallbackMethod_TraceGenome<v1::Coordinator::Service> {
  public:
   // `db` is the store's file, which Backup copies.
   CoordinatorService(JobManager* jobs, TokenCheck token, std::string db)
@@ -39,8 +43,10 @@ class CoordinatorService final : public v1::Coordinator::Service {
   grpc::Status GetParetoFront(grpc::ServerContext* context,
                               const v1::GetParetoFrontRequest* request,
                               v1::GetParetoFrontResponse* response) override;
-  grpc::Status TraceGenome(grpc::ServerContext* context, const v1::TraceGenomeRequest* request,
-                           v1::TraceGenomeResponse* response) override;
+  // Finished once, from traces_ or at once when refused (token, RESOURCE_EXHAUSTED).
+  grpc::ServerUnaryReactor* TraceGenome(grpc::CallbackServerContext* context,
+                                        const v1::TraceGenomeRequest* request,
+                                        v1::TraceGenomeResponse* response) override;
   grpc::Status GetPath(grpc::ServerContext* context, const v1::GetPathRequest* request,
                        v1::GetPathResponse* response) override;
   grpc::Status Backup(grpc::ServerContext* context, const v1::BackupRequest* request,
@@ -51,8 +57,10 @@ class CoordinatorService final : public v1::Coordinator::Service {
   JobQueries queries_;
   TokenCheck token_;
   const std::string db_;
-  CallLimit traces_{2};   // TraceGenome calls at once, each a simulation on this machine
   CallLimit backups_{1};  // Backup calls at once, each a copy of the file in the temp folder
+  // TraceGenome calls at once, each a simulation on this machine. Last, so that its destructor,
+  // which waits for the simulations running, comes before that of what they use.
+  BoundedExecutor traces_{2};
 };
 
 }  // namespace pumatune::server

@@ -2,6 +2,7 @@
 #include <signal.h>
 
 #include <cstdio>
+#include <optional>
 
 #include "server/service/coordinator_options.h"
 #include "server/service/coordinator_server.h"
@@ -17,14 +18,12 @@ int main(int argc, char** argv) {
   sigaddset(&signals, SIGHUP);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
-  absl::StatusOr<pumatune::server::CoordinatorOptions> options =
-      pumatune::server::ParseCoordinatorOptions(argc, argv);
-  if (!options.ok()) {
-    std::fprintf(stderr, "pumatune-coordinator: %s\n",
-                 std::string(options.status().message()).c_str());
-    return 2;
+  pumatune::server::CoordinatorOptions options;
+  if (std::optional<int> exit_code =
+          pumatune::server::ParseCoordinatorOptions(argc, argv, options)) {
+    return *exit_code;
   }
-  if (absl::Status s = pumatune::server::RunCoordinator(*options); !s.ok()) {
+  if (absl::Status s = pumatune::server::RunCoordinator(options); !s.ok()) {
     std::fprintf(stderr, "pumatune-coordinator: %s\n", std::string(s.message()).c_str());
     return s.code() == absl::StatusCode::kInvalidArgument ? 2 : 1;
   }

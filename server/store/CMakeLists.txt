@@ -1,5 +1,5 @@
 # The coordinator's SQLite history (SPEC 7 Storage): RAII wrappers over the SQLite C API in
-# sqlite/, and the JobStore that owns the schema (SCHEMA.md).
+# sqlite/, and the JobStore that owns the schema (SCHEMA.md), with its PathStore for path jobs.
 add_library(pumatune_store
   sqlite/status.cc
   sqlite/database.cc
@@ -11,7 +11,7 @@ add_library(pumatune_store
   schema.cc
   job_store.cc
   store_writes.cc
-  path_records.cc
+  path_store.cc
   validation_records.cc)
 target_include_directories(pumatune_store PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pumatune_store

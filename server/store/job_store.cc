@@ -13,7 +13,6 @@
 #include "absl/time/time.h"
 #include "pumatune/v1/job_states.h"
 #include "server/store/doubles_blob.h"
-#include "server/store/path_statements.h"
 #include "server/store/schema.h"
 #include "server/store/sqlite/transaction.h"
 
@@ -261,18 +260,16 @@ absl::StatusOr<std::unique_ptr<JobStore>> JobStore::Open(const std::string& path
   if (absl::Status status = Migrate(*db); !status.ok()) return status;
   absl::StatusOr<std::unique_ptr<Statements>> statements = Statements::Prepare(*db);
   if (!statements.ok()) return statements.status();
-  absl::StatusOr<std::unique_ptr<PathStatements>> path_statements = PreparePath(*db);
-  if (!path_statements.ok()) return path_statements.status();
-  return std::unique_ptr<JobStore>(
-      new JobStore(path, *std::move(db), *std::move(statements), *std::move(path_statements)));
+  std::unique_ptr<JobStore> store(new JobStore(path, *std::move(db), *std::move(statements)));
+  if (absl::Status status = store->paths_.Prepare(); !status.ok()) return status;
+  return store;
 }
 
-JobStore::JobStore(std::string path, sqlite::Database db, std::unique_ptr<Statements> statements,
-                   std::unique_ptr<PathStatements> path_statements)
+JobStore::JobStore(std::string path, sqlite::Database db, std::unique_ptr<Statements> statements)
     : path_(std::move(path)),
       db_(std::move(db)),
       statements_(std::move(statements)),
-      path_statements_(std::move(path_statements)) {}
+      paths_(&mu_, &db_, this) {}
 
 JobStore::~JobStore() = default;
 
@@ -661,7 +658,7 @@ absl::StatusOr<v1::Job> JobStore::ReadJob(Statement& row) {
   if (!row.ColumnIsNull(7))
     *job.mutable_verification() = MakeVerification(row.ColumnDouble(7), row.ColumnDouble(8));
   if (job.spec().has_path()) {
-    if (absl::Status status = ReadPathSummary(job); !status.ok()) return status;
+    if (absl::Status status = paths_.ReadSummary(job); !status.ok()) return status;
   }
   if (row.ColumnIsNull(6)) return job;
   job.set_generation(static_cast<uint32_t>(row.ColumnInt64(6)));
@@ -714,6 +711,8 @@ absl::Status JobStore::CheckRunning(int64_t job_id) {
   return absl::FailedPreconditionError(absl::StrCat(
       "job ", job_id, " is ", v1::JobState_Name(*state), ", not RUNNING: nothing is committed"));
 }
+
+absl::Status JobStore::CheckExists(int64_t job_id) { return StateOf(job_id).status(); }
 
 absl::StatusOr<v1::JobState> JobStore::StateOf(int64_t job_id) {
   Statement& select = (*statements_)[kJobState];

@@ -16,6 +16,8 @@
 #include "absl/types/span.h"
 #include "pumatune/v1/ga.pb.h"
 #include "pumatune/v1/job.pb.h"
+#include "server/store/attempt_row.h"
+#include "server/store/path_store.h"
 #include "server/store/sqlite/database.h"
 #include "server/store/sqlite/statement.h"
 
@@ -46,18 +48,6 @@ struct StoredGeneration {
   std::vector<v1::Individual> individuals;
 };
 
-// One dispatch of one task, for the evaluation_attempts table. outcome is one of OK, ERROR,
-// DEADLINE, DISCONNECTED, LATE; a LATE row replaces the row of the attempt it answers.
-struct AttemptRow {
-  int64_t job_id = 0;
-  uint64_t task_id = 0;
-  uint32_t attempt = 0;
-  std::string worker_id;  // of a worker recorded with RecordWorker
-  absl::Time started_at;
-  absl::Time finished_at;
-  std::string outcome;
-};
-
 // The connection's settings, as SQLite reports them.
 struct StoreSettings {
   std::string journal_mode;  // "wal".
@@ -67,20 +57,23 @@ struct StoreSettings {
 };
 
 // The coordinator's SQLite history (SPEC 7 Storage; SCHEMA.md): jobs, their events, and each
-// generation's stats, individuals and migrations. WAL mode, foreign keys on, busy_timeout 5 s,
+// generation's stats, individuals and migrations; a path job's waypoints and track through
+// paths() (path_store.h), on the same connection. WAL mode, foreign keys on, busy_timeout 5 s,
 // synchronous NORMAL (a committed generation survives the process being killed; a power cut may
 // lose the last few).
 //
-// Thread safety: every method may be called from any thread; a mutex inside serialises them on
-// the one connection, which owns its prepared statements. A JobStore must be the file's only
-// writer (SPEC 7: one writer); readers such as the sqlite3 shell may open the file meanwhile.
+// Thread safety: every method may be called from any thread; a mutex inside serialises them, and
+// those of paths(), on the one connection, which owns its prepared statements. A JobStore must be
+// the file's only writer (SPEC 7: one writer); readers such as the sqlite3 shell may open the file
+// meanwhile.
 //
 // Errors: NOT_FOUND for an unknown job or generation, INVALID_ARGUMENT for malformed input,
 // FAILED_PRECONDITION for a forbidden state transition, ALREADY_EXISTS for a generation
 // committed twice; SQLite failures carry their code (sqlite::SqliteCode) and never the SQL text. A
 // failed write changes nothing. A storage fault (sqlite::IsStorageFault: disk full, read-only,
-// I/O error) is UNAVAILABLE and makes writable() false until ProbeWrite succeeds.
-class JobStore {
+// I/O error) is UNAVAILABLE and makes writable() false until ProbeWrite succeeds, whether the write
+// was the JobStore's or its PathStore's.
+class JobStore final : private PathStore::Jobs {
  public:
   // Opens or creates `path` and applies the migrations it lacks (schema.h). DATA_LOSS for a file
   // that fails PRAGMA quick_check.
@@ -169,33 +162,14 @@ class JobStore {
   // unwritable until ProbeWrite succeeds. Other statuses are ignored.
   void ReportFault(const absl::Status& status);
 
-  // Path jobs (SPEC 6; path_records.cc). A path job's Job carries its PathSummary.
-
-  // In one transaction: `waypoint` (its index must be the job's next: 0 for the start
-  // configuration, then the last committed + 1; ALREADY_EXISTS, changing nothing, for one
-  // committed before), the generations of its GA, `events` (numbered and stamped as stored) and
-  // the evaluation attempts that served it. FAILED_PRECONDITION unless the job is RUNNING.
-  absl::Status CommitWaypoint(int64_t job_id, const v1::Waypoint& waypoint,
-                              absl::Span<const v1::PathPointGeneration> history,
-                              absl::Span<v1::JobEvent> events,
-                              absl::Span<const AttemptRow> attempts = {});
-  // The committed waypoints, start configuration (index 0) first.
-  absl::StatusOr<std::vector<v1::Waypoint>> GetWaypoints(int64_t job_id);
-  // The GA history of `points`, by point then generation.
-  absl::StatusOr<std::vector<v1::PathPointGeneration>> GetPointHistory(
-      int64_t job_id, absl::Span<const uint32_t> points);
-  // Replaces the job's tracked flange path, whether the closed loop diverged and where it stopped
-  // (s), and stores `events`, in one transaction.
-  absl::Status CommitTrack(int64_t job_id, absl::Span<const v1::TrackedSample> track, bool diverged,
-                           double t_stop, absl::Span<v1::JobEvent> events);
-  absl::StatusOr<std::vector<v1::TrackedSample>> GetTrack(int64_t job_id);
+  // The path-job half (SPEC 6; path_store.h): waypoints, their GA history and the tracked path.
+  // A path job's Job carries its PathSummary.
+  PathStore& paths() { return paths_; }
 
  private:
   struct Statements;
-  struct PathStatements;
 
-  JobStore(std::string path, sqlite::Database db, std::unique_ptr<Statements> statements,
-           std::unique_ptr<PathStatements> path_statements);
+  JobStore(std::string path, sqlite::Database db, std::unique_ptr<Statements> statements);
 
   // The bodies of the public writes, which take the lock and pass their status to Noted.
   absl::StatusOr<int64_t> CreateJobLocked(const v1::JobSpec& spec, const std::string& request_id,
@@ -213,16 +187,8 @@ class JobStore {
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   absl::Status RecordValidationLocked(int64_t job_id, const v1::Validation& validation)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
-  absl::Status CommitWaypointLocked(int64_t job_id, const v1::Waypoint& waypoint,
-                                    absl::Span<const v1::PathPointGeneration> history,
-                                    absl::Span<v1::JobEvent> events,
-                                    absl::Span<const AttemptRow> attempts)
-      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
-  absl::Status CommitTrackLocked(int64_t job_id, absl::Span<const v1::TrackedSample> track,
-                                 bool diverged, double t_stop, absl::Span<v1::JobEvent> events)
-      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   // Returns `status`; a storage fault makes the store unwritable and is logged once.
-  absl::Status Noted(absl::Status status) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  absl::Status Noted(absl::Status status) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) override;
 
   absl::StatusOr<v1::Job> ReadJob(sqlite::Statement& row) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   // The rows' jobs; a row that does not decode (DATA_LOSS) gives a DamagedJob.
@@ -233,7 +199,9 @@ class JobStore {
   absl::StatusOr<v1::JobState> StateOf(int64_t job_id) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   // FAILED_PRECONDITION unless the job is RUNNING: a commit into a job that another coordinator
   // or a cancellation ended changes nothing.
-  absl::Status CheckRunning(int64_t job_id) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  absl::Status CheckRunning(int64_t job_id) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) override;
+  // NOT_FOUND for an unknown job.
+  absl::Status CheckExists(int64_t job_id) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) override;
   absl::StatusOr<std::optional<int64_t>> JobOfRequestLocked(const std::string& request_id,
                                                             const std::string& spec)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
@@ -241,24 +209,23 @@ class JobStore {
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   // As AppendEvent for each, all stamped `time_ms`.
   absl::Status AppendEvents(int64_t job_id, int64_t time_ms, absl::Span<v1::JobEvent> events)
-      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) override;
   absl::StatusOr<std::vector<v1::GenerationRecord>> ReadGenerations(int64_t job_id,
                                                                     std::optional<int> generation)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   absl::Status InsertAttempts(absl::Span<const AttemptRow> attempts)
-      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) override;
   // Sets the job's updated_at.
-  absl::Status TouchJob(int64_t job_id, int64_t time_ms) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
-  // Fills job.path from the path tables (path_records.cc).
-  absl::Status ReadPathSummary(v1::Job& job) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
-  static absl::StatusOr<std::unique_ptr<PathStatements>> PreparePath(sqlite::Database& db);
+  absl::Status TouchJob(int64_t job_id, int64_t time_ms)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) override;
 
   const std::string path_;
   absl::Mutex mu_;
   sqlite::Database db_ ABSL_GUARDED_BY(mu_);
   // Declared after db_, so finalized before it closes.
   std::unique_ptr<Statements> statements_ ABSL_GUARDED_BY(mu_);
-  std::unique_ptr<PathStatements> path_statements_ ABSL_GUARDED_BY(mu_);
+  // On db_ under mu_, with this store as its PathStore::Jobs; declared after db_ too.
+  PathStore paths_;
   absl::Status write_fault_ ABSL_GUARDED_BY(mu_);
   std::atomic<bool> writable_{true};
 };

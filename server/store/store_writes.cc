@@ -1,6 +1,7 @@
 // JobStore's write entry points: each takes the lock, runs its body (the *Locked methods in
-// job_store.cc, path_records.cc and validation_records.cc) and notes a storage fault, so that
-// writable() tells whether the file could take the last write.
+// job_store.cc and validation_records.cc) and notes a storage fault, so that writable() tells
+// whether the file could take the last write. PathStore's writes (path_store.cc) note theirs
+// through the same Noted.
 #include <sqlite3.h>
 
 #include <cstdio>
@@ -102,20 +103,6 @@ absl::Status JobStore::RecordVerification(int64_t job_id, double fitness, double
 absl::Status JobStore::RecordValidation(int64_t job_id, const v1::Validation& validation) {
   absl::MutexLock lock(&mu_);
   return Noted(RecordValidationLocked(job_id, validation));
-}
-
-absl::Status JobStore::CommitWaypoint(int64_t job_id, const v1::Waypoint& waypoint,
-                                      absl::Span<const v1::PathPointGeneration> history,
-                                      absl::Span<v1::JobEvent> events,
-                                      absl::Span<const AttemptRow> attempts) {
-  absl::MutexLock lock(&mu_);
-  return Noted(CommitWaypointLocked(job_id, waypoint, history, events, attempts));
-}
-
-absl::Status JobStore::CommitTrack(int64_t job_id, absl::Span<const v1::TrackedSample> track,
-                                   bool diverged, double t_stop, absl::Span<v1::JobEvent> events) {
-  absl::MutexLock lock(&mu_);
-  return Noted(CommitTrackLocked(job_id, track, diverged, t_stop, events));
 }
 
 }  // namespace pumatune::store

@@ -9,12 +9,13 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
 #include <limits>
+#include <optional>
 #include <string>
 
+#include "CLI/CLI.hpp"
 #include "absl/strings/str_format.h"
+#include "worker/flags/flag_or_env.h"
 #include "worker/robot/dynamics.h"
 #include "worker/robot/puma560.h"
 #include "worker/robot/variant.h"
@@ -58,16 +59,18 @@ int main(int argc, char** argv) {
   pumatune::sim::UsePortableLibm(argv);  // libm as on every other machine (portable_libm.h)
   int calls = 2000000;
   bool json = false;
-  for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--json") == 0) {
-      json = true;
-    } else if (std::strcmp(argv[i], "--calls") == 0 && i + 1 < argc) {
-      calls = std::atoi(argv[++i]);
-    } else {
-      std::fprintf(stderr, "usage: bench_dynamics [--calls N] [--json]\n");
-      return 2;
-    }
-  }
+  CLI::App app(
+      "ns per ForwardDynamics call (friction on) for the plant variants, on both PUMA 560 "
+      "tables.",
+      "bench_dynamics");
+  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  app.add_option("--calls", calls,
+                 "Calls timed per model, in 5 rounds of which the fastest is printed")
+      ->type_name("N")
+      ->capture_default_str()
+      ->transform(pumatune::flags::IntegerAtLeast(1));
+  app.add_flag("--json", json, "Print one JSON object");
+  if (std::optional<int> exit_code = pumatune::flags::Parse(app, argc, argv)) return *exit_code;
 
   const robot::PlantVariant variants[] = {
       {},

@@ -5,15 +5,16 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "CLI/CLI.hpp"
 #include "absl/strings/str_format.h"
 #include "server/ga/engine.h"
 #include "server/ga/thread_pool_evaluator.h"
 #include "tests/server/ga/test_support.h"
+#include "worker/flags/flag_or_env.h"
 
 namespace {
 
@@ -48,18 +49,21 @@ int main(int argc, char** argv) {
   bool json = false;
   int seeds = 10;
   int generations = 200;
-  for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--json") == 0) {
-      json = true;
-    } else if (std::strcmp(argv[i], "--seeds") == 0 && i + 1 < argc) {
-      seeds = std::atoi(argv[++i]);
-    } else if (std::strcmp(argv[i], "--generations") == 0 && i + 1 < argc) {
-      generations = std::atoi(argv[++i]);
-    } else {
-      std::fprintf(stderr, "usage: %s [--json] [--seeds S] [--generations G]\n", argv[0]);
-      return 2;
-    }
-  }
+  CLI::App app(
+      "Islands with migration (4 x N) against one population of 4N at equal evaluation "
+      "budgets, on Rastrigin-10 and Sphere-30.",
+      "bench_ga_functions");
+  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  app.add_flag("--json", json, "Print one JSON object");
+  app.add_option("--seeds", seeds, "Seeds 1..S per function and configuration")
+      ->type_name("S")
+      ->capture_default_str()
+      ->transform(pumatune::flags::IntegerAtLeast(1));
+  app.add_option("--generations", generations, "Generations of every run")
+      ->type_name("G")
+      ->capture_default_str()
+      ->transform(pumatune::flags::IntegerAtLeast(1));
+  if (std::optional<int> exit_code = pumatune::flags::Parse(app, argc, argv)) return *exit_code;
   const Function functions[] = {{"rastrigin10", pumatune::ga::testing::Rastrigin, 10, 5.12},
                                 {"sphere30", pumatune::ga::testing::Sphere, 30, 5.12}};
   const Config configs[] = {{"islands_4x70", 4, 70, 10}, {"single_280", 1, 280, 40}};

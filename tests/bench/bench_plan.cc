@@ -1,5 +1,5 @@
 // bench_plan: plans a built-in path of SPEC 6 in process (puma560-akb from its default start,
-// size 0.1 m, the default PointProblem, path::DefaultPointOptions per point, seed 1 by default),
+// size 0.1 m, the default PointProblem, planner::DefaultPointOptions per point, seed 1 by default),
 // then tracks it with the hand-set MRAC gains. Prints the mean GA time per point, the total
 // planning time, the maximum and RMS waypoint position error, the points outside the tolerance,
 // and the maximum and RMS deviation of the tracked flange path from the desired polyline.
@@ -11,14 +11,15 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
-#include "absl/strings/numbers.h"
-#include "absl/strings/str_cat.h"
+#include "CLI/CLI.hpp"
 #include "nlohmann/json.hpp"
 #include "server/ga/thread_pool_evaluator.h"
 #include "server/path/point_planner.h"
+#include "worker/flags/flag_or_env.h"
 #include "worker/path/point_fitness.h"
 #include "worker/path/shapes.h"
 #include "worker/path/tracking.h"
@@ -39,48 +40,38 @@ struct Flags {
   bool json = false;
 };
 
-constexpr char kUsage[] =
-    "usage: bench_plan [--shape circle|line|figure8] [--points N] [--threads T] "
-    "[--mode stepwise|smooth] [--seed N] [--json]\n";
-
-absl::StatusOr<Flags> ParseFlags(int argc, char** argv) {
-  Flags flags;
-  for (int i = 1; i < argc; ++i) {
-    const std::string flag = argv[i];
-    if (flag == "--json") {
-      flags.json = true;
-      continue;
-    }
-    if (i + 1 >= argc) return absl::InvalidArgumentError(absl::StrCat(flag, ": missing value"));
-    const std::string value = argv[++i];
-    const std::string bad = absl::StrCat(flag, ": bad value '", value, "'");
-    if (flag == "--shape") {
-      absl::StatusOr<path::Shape> shape = path::ParseShape(value);
-      if (!shape.ok()) return absl::InvalidArgumentError(bad);
-      flags.shape = *shape;
-    } else if (flag == "--points") {
-      if (!absl::SimpleAtoi(value, &flags.points) || flags.points < 1) {
-        return absl::InvalidArgumentError(bad);
-      }
-    } else if (flag == "--seed") {
-      if (!absl::SimpleAtoi(value, &flags.seed)) return absl::InvalidArgumentError(bad);
-    } else if (flag == "--threads") {
-      if (!absl::SimpleAtoi(value, &flags.threads) || flags.threads < 1) {
-        return absl::InvalidArgumentError(bad);
-      }
-    } else if (flag == "--mode") {
-      if (value == "stepwise") {
-        flags.mode = path::TrackingMode::kStepwise;
-      } else if (value == "smooth") {
-        flags.mode = path::TrackingMode::kSmooth;
-      } else {
-        return absl::InvalidArgumentError(bad);
-      }
-    } else {
-      return absl::InvalidArgumentError(absl::StrCat(flag, ": unknown flag"));
-    }
-  }
-  return flags;
+// Flags from argv into `flags`; the exit code when the process should exit now (2 for a bad flag
+// or value, with a message naming it).
+std::optional<int> ParseFlags(int argc, char** argv, Flags& flags) {
+  CLI::App app(
+      "Plans a built-in path of SPEC 6 in process, then tracks it with the hand-set MRAC "
+      "gains.",
+      "bench_plan");
+  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  std::string shape = path::ShapeName(flags.shape), mode = "stepwise";
+  app.add_option("--shape", shape, "Built-in path (size 0.1 m) from the default start")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"circle", "line", "figure8"}));
+  app.add_option("--points", flags.points, "Path points, each planned by its own GA")
+      ->type_name("N")
+      ->capture_default_str()
+      ->transform(pumatune::flags::IntegerAtLeast(1));
+  app.add_option("--threads", flags.threads, "Threads evaluating each point's GA")
+      ->type_name("T")
+      ->capture_default_str()
+      ->transform(pumatune::flags::IntegerAtLeast(1));
+  app.add_option("--mode", mode, "Tracking along the waypoints")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"stepwise", "smooth"}));
+  app.add_option("--seed", flags.seed, "Seed of every point's GA")
+      ->type_name("N")
+      ->capture_default_str()
+      ->transform(pumatune::flags::IntegerAtLeast<uint64_t>(0));
+  app.add_flag("--json", flags.json, "Print one JSON object");
+  if (std::optional<int> exit_code = pumatune::flags::Parse(app, argc, argv)) return exit_code;
+  flags.shape = *path::ParseShape(shape);
+  flags.mode = mode == "smooth" ? path::TrackingMode::kSmooth : path::TrackingMode::kStepwise;
+  return std::nullopt;
 }
 
 double WallSeconds() {
@@ -122,16 +113,16 @@ int Run(const Flags& flags) {
   for (int k = 1; k <= flags.points; ++k) {
     point.target = targets[k];
     point.previous = waypoints[k - 1];
-    path::PointSearch search;
+    planner::PointSearch search;
     search.index = k;
     search.previous = ToArray(waypoints[k - 1]);
     if (k >= 2) search.before_previous = ToArray(waypoints[k - 2]);
     search.step_bound = ToArray(point.step_bound);
-    search.q_min = ToArray(model.q_min);
-    search.q_max = ToArray(model.q_max);
-    search.options = path::DefaultPointOptions();
+    search.q_min = ToArray(model.q_min());
+    search.q_max = ToArray(model.q_max());
+    search.options = planner::DefaultPointOptions();
     search.options.seed = flags.seed;
-    absl::StatusOr<path::PointResult> result = path::PlanPoint(search, &*evaluator, nullptr);
+    absl::StatusOr<planner::PointResult> result = planner::PlanPoint(search, &*evaluator, nullptr);
     if (!result.ok()) {
       std::fprintf(stderr, "bench_plan: %s\n", result.status().ToString().c_str());
       return 1;
@@ -201,11 +192,7 @@ int Run(const Flags& flags) {
 
 int main(int argc, char** argv) {
   pumatune::sim::UsePortableLibm(argv);  // libm as on every other machine (portable_libm.h)
-  absl::StatusOr<Flags> flags = ParseFlags(argc, argv);
-  if (!flags.ok()) {
-    std::fprintf(stderr, "bench_plan: %s\n%s", std::string(flags.status().message()).c_str(),
-                 kUsage);
-    return 2;
-  }
-  return Run(*flags);
+  Flags flags;
+  if (std::optional<int> exit_code = ParseFlags(argc, argv, flags)) return *exit_code;
+  return Run(flags);
 }

@@ -10,13 +10,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
-#include "absl/strings/numbers.h"
+#include "CLI/CLI.hpp"
 #include "absl/strings/str_cat.h"
 #include "tests/bench/preset_run.h"
+#include "worker/flags/flag_or_env.h"
 #include "worker/problems/validation_runs.h"
 #include "worker/sim/portable_libm.h"
 #include "worker/sim/tuning.h"
@@ -98,26 +100,24 @@ int main(int argc, char** argv) {
   int seeds = 5;
   int threads = std::max(1u, std::thread::hardware_concurrency());
   std::vector<std::string> presets = {"paper", "default"};
-  for (int i = 1; i < argc; ++i) {
-    const std::string flag = argv[i];
-    bool ok = i + 1 < argc;
-    if (ok && flag == "--seeds") {
-      ok = absl::SimpleAtoi(argv[i + 1], &seeds) && seeds >= 1;
-    } else if (ok && flag == "--threads") {
-      ok = absl::SimpleAtoi(argv[i + 1], &threads) && threads >= 1;
-    } else if (ok && flag == "--preset") {
-      presets = {argv[i + 1]};
-      ok = presets[0] == "paper" || presets[0] == "default";
-    } else {
-      ok = false;
-    }
-    if (!ok) {
-      std::fprintf(stderr,
-                   "usage: bench_presets [--seeds N] [--threads N] [--preset paper|default]\n");
-      return 2;
-    }
-    ++i;
-  }
+  std::string preset;
+  CLI::App app(
+      "The paper and default presets side by side: each preset's job in process for seeds "
+      "1..N, its best simulated on the validation set and summarised, then the medians.",
+      "bench_presets");
+  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  app.add_option("--seeds", seeds, "Seeds 1..N per preset")
+      ->type_name("N")
+      ->capture_default_str()
+      ->transform(pumatune::flags::IntegerAtLeast(1));
+  app.add_option("--threads", threads,
+                 "Threads evaluating the GA's candidates [default: one per core]")
+      ->type_name("N")
+      ->transform(pumatune::flags::IntegerAtLeast(1));
+  app.add_option("--preset", preset, "Only this preset [default: both]")
+      ->check(CLI::IsMember({"paper", "default"}));
+  if (std::optional<int> exit_code = pumatune::flags::Parse(app, argc, argv)) return *exit_code;
+  if (!preset.empty()) presets = {preset};
   std::printf("%-16s %12s %8s %6s %10s %8s %9s %9s %11s %12s %8s\n", "preset/seed", "fitness",
               "feasible", "bound", ">tau_max", "stopped", "growth_u", "growth_t4", "recovery_s",
               "J_t4_median", "wall_s");

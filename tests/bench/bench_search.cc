@@ -15,19 +15,24 @@
 // and the summary as one JSON document instead of the tables. Progress goes to stderr.
 #include <algorithm>
 #include <cstdio>
+#include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "CLI/CLI.hpp"
 #include "absl/status/statusor.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "client/files/presets.h"
 #include "nlohmann/json.hpp"
 #include "tests/bench/preset_run.h"
 #include "tests/bench/search_runs.h"
+#include "worker/flags/flag_or_env.h"
 #include "worker/sim/portable_libm.h"
 
 namespace {
@@ -43,60 +48,106 @@ struct Flags {
   bool json = false;
 };
 
-constexpr char kUsage[] =
-    "usage: bench_search [--budgets B,...] [--seeds N] [--objectives paper,default] "
-    "[--algorithms NAME,...] [--threads N] [--json]\n";
-
 int SeedsFor(const Flags& flags, int64_t budget) {
   return flags.seeds.value_or(budget >= 20000 ? 5 : 10);
 }
 
-absl::StatusOr<Flags> ParseFlags(int argc, char** argv) {
-  Flags flags;
-  for (const bench::SearchAlgorithm& a : bench::SearchAlgorithms()) flags.algorithms.push_back(&a);
-  for (int i = 1; i < argc; ++i) {
-    const std::string flag = argv[i];
-    if (flag == "--json") {
-      flags.json = true;
-      continue;
-    }
-    if (i + 1 >= argc) return absl::InvalidArgumentError(absl::StrCat(flag, ": missing value"));
-    const std::string value = argv[++i];
-    const std::vector<std::string> items = absl::StrSplit(value, ',');
-    const absl::Status bad =
-        absl::InvalidArgumentError(absl::StrCat(flag, ": bad value '", value, "'"));
-    if (flag == "--budgets") {
-      flags.budgets.clear();
-      for (const std::string& item : items) {
-        int64_t budget = 0;
-        if (!absl::SimpleAtoi(item, &budget) || budget < 1) return bad;
-        flags.budgets.push_back(budget);
-      }
-    } else if (flag == "--seeds") {
-      int seeds = 0;
-      if (!absl::SimpleAtoi(value, &seeds) || seeds < 1) return bad;
-      flags.seeds = seeds;
-    } else if (flag == "--objectives") {
-      const std::vector<std::string> names = cli::PresetNames();
-      for (const std::string& item : items) {
-        if (std::find(names.begin(), names.end(), item) == names.end()) return bad;
-      }
-      flags.objectives = items;
-    } else if (flag == "--algorithms") {
-      flags.algorithms.clear();
-      for (const bench::SearchAlgorithm& a : bench::SearchAlgorithms()) {
-        if (std::find(items.begin(), items.end(), a.name) != items.end()) {
-          flags.algorithms.push_back(&a);
+// A CLI11 check that a comma-separated list's every item passes `item_ok` (and that no item is
+// given twice, if `distinct`); `expected` says what an item must be.
+CLI::Validator ListOf(std::function<bool(const std::string&)> item_ok, std::string expected,
+                      bool distinct) {
+  return CLI::Validator(
+      [item_ok, expected, distinct](std::string& value) {
+        const std::vector<std::string> items = absl::StrSplit(value, ',');
+        for (size_t k = 0; k < items.size(); ++k) {
+          const bool repeated = distinct && std::find(items.begin(), items.begin() + k, items[k]) !=
+                                                items.begin() + k;
+          if (!item_ok(items[k]) || repeated) {
+            return absl::StrCat("expected a comma-separated list of ", expected,
+                                distinct ? ", each once" : "", ", got '", value, "'");
+          }
         }
-      }
-      if (flags.algorithms.size() != items.size()) return bad;
-    } else if (flag == "--threads") {
-      if (!absl::SimpleAtoi(value, &flags.threads) || flags.threads < 1) return bad;
-    } else {
-      return absl::InvalidArgumentError(absl::StrCat(flag, ": unknown flag"));
+        return std::string();
+      },
+      "");
+}
+
+// Flags from argv into `flags`; the exit code when the process should exit now (2 for a bad flag
+// or value, with a message naming it).
+std::optional<int> ParseFlags(int argc, char** argv, Flags& flags) {
+  CLI::App app(
+      "The project's search algorithms against pagmo2's on the paper and default presets' "
+      "fitness, at equal budgets of evaluations. Progress goes to stderr.",
+      "bench_search");
+  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  std::vector<std::string> algorithm_names;
+  for (const bench::SearchAlgorithm& a : bench::SearchAlgorithms()) {
+    algorithm_names.push_back(a.name);
+  }
+  const std::vector<std::string> preset_names = cli::PresetNames();
+  std::string budgets, objectives, algorithms;
+  int seeds = 0;
+  app.add_option("--budgets", budgets, "Budgets of evaluations [default: 1236,4963,20000]")
+      ->type_name("B,...")
+      ->check(ListOf(
+          [](const std::string& item) {
+            int64_t budget = 0;
+            return absl::SimpleAtoi(item, &budget) && budget >= 1;
+          },
+          "integers >= 1", false));
+  app.add_option("--seeds", seeds,
+                 "Seeds 1..N at every budget [default: 1..10, 1..5 from a budget of 20000 up]")
+      ->type_name("N")
+      ->transform(pumatune::flags::IntegerAtLeast(1));
+  app.add_option("--objectives", objectives, "Presets whose fitness is searched [default: both]")
+      ->type_name("paper,default")
+      ->check(ListOf(
+          [&](const std::string& item) {
+            return std::find(preset_names.begin(), preset_names.end(), item) != preset_names.end();
+          },
+          absl::StrCat("presets (", absl::StrJoin(preset_names, ", "), ")"), false));
+  app.add_option("--algorithms", algorithms,
+                 absl::StrCat("Algorithms run, listed in the tables' order: ",
+                              absl::StrJoin(algorithm_names, ","), " [default: all]"))
+      ->type_name("NAME,...")
+      ->check(ListOf(
+          [&](const std::string& item) {
+            return std::find(algorithm_names.begin(), algorithm_names.end(), item) !=
+                   algorithm_names.end();
+          },
+          "algorithm names", true));
+  app.add_option("--threads", flags.threads, "Threads simulating the project's batches")
+      ->type_name("N")
+      ->capture_default_str()
+      ->transform(pumatune::flags::IntegerAtLeast(1));
+  app.add_flag("--json", flags.json,
+               "Print every run and the summary as one JSON document instead of the tables");
+  if (std::optional<int> exit_code = pumatune::flags::Parse(app, argc, argv)) return exit_code;
+
+  if (app.count("--budgets") > 0) {
+    flags.budgets.clear();
+    for (absl::string_view item : absl::StrSplit(budgets, ',')) {
+      int64_t budget = 0;
+      (void)absl::SimpleAtoi(item, &budget);  // checked above
+      flags.budgets.push_back(budget);
     }
   }
-  return flags;
+  if (app.count("--seeds") > 0) flags.seeds = seeds;
+  if (app.count("--objectives") > 0) {
+    std::vector<std::string> items = absl::StrSplit(objectives, ',');
+    flags.objectives = std::move(items);
+  }
+  std::vector<std::string> chosen = algorithm_names;
+  if (app.count("--algorithms") > 0) {
+    std::vector<std::string> items = absl::StrSplit(algorithms, ',');
+    chosen = std::move(items);
+  }
+  for (const bench::SearchAlgorithm& a : bench::SearchAlgorithms()) {
+    if (std::find(chosen.begin(), chosen.end(), a.name) != chosen.end()) {
+      flags.algorithms.push_back(&a);
+    }
+  }
+  return std::nullopt;
 }
 
 double Median(std::vector<double> values) {
@@ -308,11 +359,7 @@ int Run(const Flags& flags) {
 
 int main(int argc, char** argv) {
   pumatune::sim::UsePortableLibm(argv);  // libm as on every other machine (portable_libm.h)
-  const absl::StatusOr<Flags> flags = ParseFlags(argc, argv);
-  if (!flags.ok()) {
-    std::fprintf(stderr, "bench_search: %s\n%s", std::string(flags.status().message()).c_str(),
-                 kUsage);
-    return 2;
-  }
-  return Run(*flags);
+  Flags flags;
+  if (std::optional<int> exit_code = ParseFlags(argc, argv, flags)) return *exit_code;
+  return Run(flags);
 }

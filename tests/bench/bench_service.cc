@@ -8,19 +8,22 @@
 #include <unistd.h>
 
 #include <cstdio>
-#include <cstring>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "CLI/CLI.hpp"
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
 #include "tests/integration/coordinator_client.h"
 #include "tests/integration/process.h"
+#include "worker/flags/flag_or_env.h"
 
 namespace {
 
@@ -174,19 +177,19 @@ int main(int argc, char** argv) {
   std::string only;
   uint64_t seed = 1;
   bool json = false;
-  for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--json") == 0) {
-      json = true;
-    } else if (std::strcmp(argv[i], "--only") == 0 && i + 1 < argc) {
-      only = argv[++i];
-    } else if (std::strcmp(argv[i], "--seed") == 0 && i + 1 < argc) {
-      seed = std::strtoull(argv[++i], nullptr, 10);
-    } else {
-      std::fprintf(
-          stderr, "usage: bench_service [--only capacity|efficiency|memory] [--seed N] [--json]\n");
-      return 2;
-    }
-  }
+  CLI::App app(
+      "The service's figures on this machine (dispatch capacity, efficiency against "
+      "bench_tune, the coordinator's memory), each from real processes on 127.0.0.1.",
+      "bench_service");
+  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  app.add_option("--only", only, "Measure only this figure [default: all three]")
+      ->check(CLI::IsMember({"capacity", "efficiency", "memory"}));
+  app.add_option("--seed", seed, "Seed of the efficiency run's paper preset")
+      ->type_name("N")
+      ->capture_default_str()
+      ->transform(pumatune::flags::IntegerAtLeast<uint64_t>(0));
+  app.add_flag("--json", json, "Print the figures on one line");
+  if (std::optional<int> exit_code = pumatune::flags::Parse(app, argc, argv)) return *exit_code;
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / ("bench_service_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);

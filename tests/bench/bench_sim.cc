@@ -18,14 +18,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "CLI/CLI.hpp"
 #include "absl/strings/str_format.h"
 #include "tests/data/tuned_gains.h"
+#include "worker/flags/flag_or_env.h"
 #include "worker/robot/dynamics.h"
 #include "worker/robot/puma560.h"
 #include "worker/sim/portable_libm.h"
@@ -149,20 +150,28 @@ int main(int argc, char** argv) {
   int calls = 2000000;
   int genomes = 0;
   bool json = false;
-  for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--json") == 0) {
-      json = true;
-    } else if (std::strcmp(argv[i], "--runs") == 0 && i + 1 < argc) {
-      runs = std::atoi(argv[++i]);
-    } else if (std::strcmp(argv[i], "--calls") == 0 && i + 1 < argc) {
-      calls = std::atoi(argv[++i]);
-    } else if (std::strcmp(argv[i], "--genomes") == 0 && i + 1 < argc) {
-      genomes = std::atoi(argv[++i]);
-    } else {
-      std::fprintf(stderr, "usage: bench_sim [--runs N] [--calls N] [--genomes N] [--json]\n");
-      return 2;
-    }
-  }
+  CLI::App app(
+      "The default step scenario on one core for the hand-set and tuned gains, dopri5 and "
+      "RK4; then ns per forward-dynamics call for each method.",
+      "bench_sim");
+  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  app.add_option("--runs", runs, "Simulations timed per row")
+      ->type_name("N")
+      ->capture_default_str()
+      ->transform(pumatune::flags::IntegerAtLeast(1));
+  app.add_option("--calls", calls,
+                 "Forward-dynamics calls timed per method (a quarter of it for the RNEA columns)")
+      ->type_name("N")
+      ->capture_default_str()
+      ->transform(pumatune::flags::IntegerAtLeast(4));
+  app.add_option("--genomes", genomes,
+                 "Random genomes also simulated on the step and sinusoid, both actuator modes, "
+                 "against the reference; 0: none")
+      ->type_name("N")
+      ->capture_default_str()
+      ->transform(pumatune::flags::IntegerAtLeast(0));
+  app.add_flag("--json", json, "Print one JSON object");
+  if (std::optional<int> exit_code = pumatune::flags::Parse(app, argc, argv)) return *exit_code;
   const robot::Model model = *robot::MakeModel(robot::kPuma560Akb);
   robot::Data data;
   const control::ReferenceModel ref;
@@ -219,8 +228,7 @@ int main(int argc, char** argv) {
         return robot::ForwardDynamics(model, data, q, qd, tau);
       },
       calls);
-  robot::Model generic = model;
-  generic.closed_form = nullptr;
+  const robot::Model generic = model.WithGenericDynamics();
   const double ns_crba = NsPerCall(
       [&](const robot::Vector6& q, const robot::Vector6& qd, const robot::Vector6& tau) {
         return robot::ForwardDynamics(generic, data, q, qd, tau);

@@ -5,27 +5,30 @@
 #include <unistd.h>
 
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "CLI/CLI.hpp"
 #include "absl/time/clock.h"
 #include "server/store/job_store.h"
+#include "worker/flags/flag_or_env.h"
 
 int main(int argc, char** argv) {
   int generations = 200;
   bool json = false;
-  for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--json") == 0) {
-      json = true;
-    } else if (std::strcmp(argv[i], "--generations") == 0 && i + 1 < argc) {
-      generations = std::atoi(argv[++i]);
-    } else {
-      std::fprintf(stderr, "usage: bench_store [--generations N] [--json]\n");
-      return 2;
-    }
-  }
+  CLI::App app(
+      "The time SQLite takes to commit one generation of the paper preset, against a real "
+      "file in WAL mode.",
+      "bench_store");
+  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  app.add_option("--generations", generations, "Generations committed")
+      ->type_name("N")
+      ->capture_default_str()
+      ->transform(pumatune::flags::IntegerAtLeast(1));
+  app.add_flag("--json", json, "Print one JSON object");
+  if (std::optional<int> exit_code = pumatune::flags::Parse(app, argc, argv)) return *exit_code;
   using namespace pumatune;
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / ("bench_store_" + std::to_string(::getpid()));
@@ -39,6 +42,11 @@ int main(int argc, char** argv) {
   spec.set_name("bench");
   spec.mutable_mrac();
   const int64_t job = *(*store)->CreateJob(spec);
+  // Generations are committed into RUNNING jobs only.
+  if (absl::Status s = (*store)->SetState(job, v1::JOB_STATE_RUNNING, "started"); !s.ok()) {
+    std::fprintf(stderr, "%s\n", std::string(s.message()).c_str());
+    return 1;
+  }
   const std::string worker = "w1-bench";
   (void)(*store)->RecordWorker(worker, "ipv4:127.0.0.1:1", 2, absl::Now());
 

@@ -12,10 +12,10 @@
 #include <thread>
 #include <vector>
 
-#include "absl/strings/numbers.h"
-#include "absl/strings/str_cat.h"
+#include "CLI/CLI.hpp"
 #include "nlohmann/json.hpp"
 #include "tests/bench/preset_run.h"
+#include "worker/flags/flag_or_env.h"
 #include "worker/sim/portable_libm.h"
 #include "worker/sim/tuning.h"
 
@@ -32,48 +32,39 @@ struct Flags {
   bool json = false;
 };
 
-constexpr char kUsage[] =
-    "usage: bench_tune [--preset paper|default] [--seed N] [--actuators unlimited|table4] "
-    "[--generations N] [--threads N] [--json]\n";
-
-// Flags from argv; an error message for a bad one.
-absl::StatusOr<Flags> ParseFlags(int argc, char** argv) {
-  Flags flags;
-  for (int i = 1; i < argc; ++i) {
-    const std::string flag = argv[i];
-    if (flag == "--json") {
-      flags.json = true;
-      continue;
-    }
-    if (i + 1 >= argc) return absl::InvalidArgumentError(absl::StrCat(flag, ": missing value"));
-    const std::string value = argv[++i];
-    const std::string bad = absl::StrCat(flag, ": bad value '", value, "'");
-    if (flag == "--preset") {
-      if (value != "paper" && value != "default") return absl::InvalidArgumentError(bad);
-      flags.preset = value;
-    } else if (flag == "--seed") {
-      if (!absl::SimpleAtoi(value, &flags.seed)) return absl::InvalidArgumentError(bad);
-    } else if (flag == "--actuators") {
-      if (value == "unlimited") {
-        flags.actuators = v1::ACTUATOR_MODE_UNLIMITED;
-      } else if (value == "table4") {
-        flags.actuators = v1::ACTUATOR_MODE_TABLE4;
-      } else {
-        return absl::InvalidArgumentError(bad);
-      }
-    } else if (flag == "--generations") {
-      if (!absl::SimpleAtoi(value, &flags.generations) || flags.generations < 1) {
-        return absl::InvalidArgumentError(bad);
-      }
-    } else if (flag == "--threads") {
-      if (!absl::SimpleAtoi(value, &flags.threads) || flags.threads < 1) {
-        return absl::InvalidArgumentError(bad);
-      }
-    } else {
-      return absl::InvalidArgumentError(absl::StrCat(flag, ": unknown flag"));
-    }
+// Flags from argv into `flags`; the exit code when the process should exit now (2 for a bad flag
+// or value, with a message naming it).
+std::optional<int> ParseFlags(int argc, char** argv, Flags& flags) {
+  CLI::App app(
+      "Runs a preset's tuning job as the coordinator compiles it, with the island GA in "
+      "process on a thread pool instead of workers.",
+      "bench_tune");
+  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  std::string actuators;
+  app.add_option("--preset", flags.preset, "The preset (client/files/presets.h)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"paper", "default"}));
+  app.add_option("--seed", flags.seed, "The job's seed")
+      ->type_name("N")
+      ->capture_default_str()
+      ->transform(pumatune::flags::IntegerAtLeast<uint64_t>(0));
+  app.add_option("--actuators", actuators,
+                 "Overrides every scenario's actuators [default: the preset's]")
+      ->check(CLI::IsMember({"unlimited", "table4"}));
+  app.add_option("--generations", flags.generations, "Overrides the preset's budget of generations")
+      ->type_name("N")
+      ->transform(pumatune::flags::IntegerAtLeast<uint32_t>(1));
+  app.add_option("--threads", flags.threads,
+                 "Threads evaluating the GA's candidates [default: one per core]")
+      ->type_name("N")
+      ->transform(pumatune::flags::IntegerAtLeast(1));
+  app.add_flag("--json", flags.json, "Print one JSON object");
+  if (std::optional<int> exit_code = pumatune::flags::Parse(app, argc, argv)) return exit_code;
+  if (!actuators.empty()) {
+    flags.actuators =
+        actuators == "table4" ? v1::ACTUATOR_MODE_TABLE4 : v1::ACTUATOR_MODE_UNLIMITED;
   }
-  return flags;
+  return std::nullopt;
 }
 
 int Run(const Flags& flags) {
@@ -146,11 +137,7 @@ int Run(const Flags& flags) {
 
 int main(int argc, char** argv) {
   pumatune::sim::UsePortableLibm(argv);  // libm as on every other machine (portable_libm.h)
-  absl::StatusOr<Flags> flags = ParseFlags(argc, argv);
-  if (!flags.ok()) {
-    std::fprintf(stderr, "bench_tune: %s\n%s", std::string(flags.status().message()).c_str(),
-                 kUsage);
-    return 2;
-  }
-  return Run(*flags);
+  Flags flags;
+  if (std::optional<int> exit_code = ParseFlags(argc, argv, flags)) return *exit_code;
+  return Run(flags);
 }

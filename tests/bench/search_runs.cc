@@ -165,7 +165,7 @@ absl::Status SearchPagmo(const PagmoAlgorithm& a, const CompiledPreset& objectiv
   try {
     pagmo::population population(PagmoProblem(&objective.problem, &evaluator), a.population,
                                  population_seed);
-    a.make(generations, algorithm_seed).evolve(std::move(population));
+    a.make(generations, algorithm_seed).evolve(population);
   } catch (const std::exception& e) {
     return absl::InternalError(absl::StrCat("pagmo ", a.name, ": ", e.what()));
   }

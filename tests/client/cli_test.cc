@@ -269,7 +269,7 @@ TEST_P(BadInputTest, ExitsTwoNamingTheField) {
   }
   std::vector<std::string> args = GetParam().args;
   for (std::string& arg : args) {
-    if (arg.rfind("@", 0) == 0) arg = TempPath(arg.substr(1));
+    if (arg.rfind('@', 0) == 0) arg = TempPath(arg.substr(1));
   }
   const Completed c = Pumatune(args);
   EXPECT_EQ(c.exit_code, 2);

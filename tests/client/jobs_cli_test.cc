@@ -172,7 +172,7 @@ class JobCommands : public ClusterTest {
   }
 
   std::string Write(const std::string& name, const std::string& text) {
-    const std::string path = absl::StrCat(dir(), "/", name);
+    std::string path = absl::StrCat(dir(), "/", name);
     std::ofstream(path) << text;
     return path;
   }

@@ -15,9 +15,12 @@
     ASSERT_TRUE(status_.ok()) << status_; \
   } while (false)
 
+// NOLINTBEGIN(bugprone-macro-parentheses): lhs is a declaration ("auto x") and tmp a name, which
+// parentheses would break.
 #define ASSERT_OK_AND_ASSIGN(lhs, expr) \
   ASSERT_OK_AND_ASSIGN_IMPL(PUMATUNE_CONCAT(status_or_, __LINE__), lhs, expr)
 #define ASSERT_OK_AND_ASSIGN_IMPL(tmp, lhs, expr) \
   auto tmp = (expr);                              \
   ASSERT_TRUE(tmp.ok()) << tmp.status();          \
   lhs = *std::move(tmp)
+// NOLINTEND(bugprone-macro-parentheses)

@@ -51,7 +51,7 @@ class StorageFaultTest : public ClusterTest {
 
   // Writes a file on the disk until it is full; its path.
   std::string FillDisk() {
-    const std::string path = disk_ + "/filler";
+    std::string path = disk_ + "/filler";
     std::ofstream out(path, std::ios::binary);
     const std::vector<char> chunk(64 << 10, 'x');
     while (out.write(chunk.data(), chunk.size()) && out.flush()) {

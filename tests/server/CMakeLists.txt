@@ -27,10 +27,17 @@ pumatune_add_test(point_planner_test SOURCES path/point_planner_test.cc
                   LIBS pumatune_path_planner pumatune_path)
 pumatune_add_test(job_queries_test SOURCES jobs/job_queries_test.cc LIBS pumatune_jobs)
 pumatune_add_test(seed_from_test SOURCES jobs/seed_from_test.cc LIBS pumatune_jobs)
+pumatune_add_test(job_spec_test SOURCES jobs/job_spec_test.cc LIBS pumatune_jobs)
+pumatune_add_test(job_manager_test SOURCES jobs/job_manager_test.cc LIBS pumatune_jobs)
 pumatune_add_test(objectives_spec_test SOURCES jobs/objectives_spec_test.cc LIBS pumatune_jobs)
 pumatune_add_test(printable_text_test SOURCES jobs/printable_text_test.cc LIBS pumatune_jobs)
 pumatune_add_test(event_hub_test SOURCES jobs/event_hub_test.cc LIBS pumatune_jobs)
 pumatune_add_test(call_limit_test SOURCES service/call_limit_test.cc LIBS Threads::Threads)
+pumatune_add_test(bounded_executor_test SOURCES service/bounded_executor_test.cc
+  LIBS pumatune_bounded_executor)
 pumatune_add_test(worker_tokens_test SOURCES service/worker_tokens_test.cc
   LIBS pumatune_coordinator_service)
+pumatune_add_test(coordinator_options_test SOURCES service/coordinator_options_test.cc
+  LIBS pumatune_coordinator_service)
+target_compile_definitions(coordinator_options_test PRIVATE PUMATUNE_VERSION="${PROJECT_VERSION}")
 target_include_directories(call_limit_test PRIVATE ${PROJECT_SOURCE_DIR})

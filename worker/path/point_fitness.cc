@@ -16,9 +16,7 @@ absl::Status Invalid(absl::string_view field, absl::string_view reason) {
 }
 
 // Σ_i max(0, ratio_i − 1)².
-double ExcessSquared(const Vector6& ratio) {
-  return (ratio.array() - 1.0).max(0.0).square().sum();
-}
+double ExcessSquared(const Vector6& ratio) { return (ratio.array() - 1.0).max(0.0).square().sum(); }
 
 }  // namespace
 
@@ -61,14 +59,14 @@ PointEvaluation EvaluatePoint(const robot::Model& model, const PointProblem& pro
   const Vector6 qdd_start = 6.0 * dtheta / (dt * dt);
   const Vector6 zero = Vector6::Zero();
   const Vector6 mid = problem.previous + 0.5 * dtheta;
-  Vector6 tau_ratio =
-      robot::Rnea(model, data, problem.previous, zero, qdd_start).cwiseAbs().cwiseQuotient(
-          model.tau_max);
+  Vector6 tau_ratio = robot::Rnea(model, data, problem.previous, zero, qdd_start)
+                          .cwiseAbs()
+                          .cwiseQuotient(model.tau_max());
   tau_ratio = tau_ratio.cwiseMax(robot::Rnea(model, data, mid, 1.5 * dtheta / dt, zero)
                                      .cwiseAbs()
-                                     .cwiseQuotient(model.tau_max));
+                                     .cwiseQuotient(model.tau_max()));
   tau_ratio = tau_ratio.cwiseMax(
-      robot::Rnea(model, data, theta, zero, -qdd_start).cwiseAbs().cwiseQuotient(model.tau_max));
+      robot::Rnea(model, data, theta, zero, -qdd_start).cwiseAbs().cwiseQuotient(model.tau_max()));
   const Vector6 step_ratio = dtheta.cwiseAbs().cwiseQuotient(problem.step_bound);
   e.max_torque_ratio = tau_ratio.maxCoeff();
   e.max_step_ratio = step_ratio.maxCoeff();

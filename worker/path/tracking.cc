@@ -127,7 +127,8 @@ absl::StatusOr<control::MracGains> TrackingGains(const robot::Model& model,
 double PolylineDistance(absl::Span<const Vector3> path, const Vector3& point) {
   double d2 = (point - path.front()).squaredNorm();
   for (size_t k = 1; k < path.size(); ++k) {
-    const Vector3 a = path[k - 1], ab = path[k] - a;
+    const Vector3& a = path[k - 1];
+    const Vector3 ab = path[k] - a;
     const double length2 = ab.squaredNorm();
     const double s = length2 > 0 ? std::clamp((point - a).dot(ab) / length2, 0.0, 1.0) : 0.0;
     d2 = std::min(d2, (point - (a + s * ab)).squaredNorm());

@@ -13,15 +13,13 @@
 #include "absl/strings/str_join.h"
 #include "absl/strings/string_view.h"
 #include "absl/strings/strip.h"
+#include "worker/problems/spec_defaults.h"
 #include "worker/robot/puma560.h"
 #include "worker/sim/trajectory.h"
 
 namespace pumatune::problems {
 namespace {
 
-// Defaults of WeightedScenario fields left at 0 (job.proto).
-constexpr double kDefaultDuration = 5.0;  // s
-constexpr double kDefaultDt = 1e-3;       // s
 constexpr char kCustom[] = "custom";
 
 // The proto field for each field sim::ValidateScenario names in its messages.
@@ -94,9 +92,9 @@ absl::StatusOr<std::shared_ptr<const sim::Trajectory>> CustomTrajectory(
 absl::StatusOr<sim::WeightedScenario> ScenarioFromProto(const v1::WeightedScenario& ws, int k,
                                                         const robot::Model& model) {
   const std::string prefix = absl::StrCat("scenarios[", k, "].");
-  const std::string name = ws.name();
+  const std::string& name = ws.name();
   sim::WeightedScenario out;
-  const double duration = ws.duration_s() == 0 ? kDefaultDuration : ws.duration_s();
+  const double duration = ws.duration_s() == 0 ? defaults::kScenarioDuration : ws.duration_s();
   if (name == kCustom) {
     absl::StatusOr<std::shared_ptr<const sim::Trajectory>> trajectory =
         CustomTrajectory(ws, prefix);
@@ -104,7 +102,7 @@ absl::StatusOr<sim::WeightedScenario> ScenarioFromProto(const v1::WeightedScenar
     out.scenario = sim::CustomScenario(*std::move(trajectory), duration);
   } else {
     // The built-in scenarios' load weighs m·g with the model's g, as in `pumatune simulate`.
-    absl::StatusOr<sim::Scenario> builtin = sim::BuiltinScenario(name, model.gravity.norm());
+    absl::StatusOr<sim::Scenario> builtin = sim::BuiltinScenario(name, model.gravity().norm());
     if (!builtin.ok()) {
       std::vector<std::string> names = sim::BuiltinScenarioNames();
       names.push_back(kCustom);
@@ -116,7 +114,7 @@ absl::StatusOr<sim::WeightedScenario> ScenarioFromProto(const v1::WeightedScenar
     out.scenario = *std::move(builtin);
     out.scenario.duration = duration;
   }
-  out.scenario.dt = ws.dt_s() == 0 ? kDefaultDt : ws.dt_s();
+  out.scenario.dt = ws.dt_s() == 0 ? defaults::kScenarioDt : ws.dt_s();
   absl::StatusOr<sim::SolverOptions> solver = SolverFromProto(ws);
   if (!solver.ok()) {
     return absl::InvalidArgumentError(absl::StrCat("mrac.", prefix, solver.status().message()));
@@ -129,7 +127,7 @@ absl::StatusOr<sim::WeightedScenario> ScenarioFromProto(const v1::WeightedScenar
   }
   out.scenario.actuators = *actuators;
 
-  out.weight = ws.has_weight() ? ws.weight() : 1.0;
+  out.weight = ws.has_weight() ? ws.weight() : defaults::kScenarioWeight;
   if (!(std::isfinite(out.weight) && out.weight > 0)) {
     return FieldError(prefix + "weight",
                       absl::StrFormat("must be finite and > 0, got %g", out.weight));
@@ -175,7 +173,7 @@ absl::StatusOr<MracProblem> MracProblemFromProto(const v1::MracTuning& mrac) {
 
   if (mrac.scenarios().empty()) {
     v1::WeightedScenario step;
-    step.set_name("step");
+    step.set_name(std::string(defaults::kScenario));
     absl::StatusOr<sim::WeightedScenario> scenario = ScenarioFromProto(step, 0, *model);
     if (!scenario.ok()) return scenario.status();
     problem.scenarios.push_back(*std::move(scenario));

@@ -12,11 +12,10 @@
 #include "worker/problems/benchmark.h"
 #include "worker/problems/mrac_problem.h"
 #include "worker/problems/path_point_problem.h"
+#include "worker/problems/spec_defaults.h"
 
 namespace pumatune::problems {
 namespace {
-
-constexpr uint32_t kDefaultDimension = 10;  // BenchmarkProblem.dimension 0 (job.proto)
 
 class MracTuningProblem final : public Problem {
  public:
@@ -122,7 +121,7 @@ absl::StatusOr<std::shared_ptr<const Problem>> BuildBenchmark(const v1::Benchmar
           absl::StrCat("benchmark.function: unknown value ", b.function()));
   }
   // The job's bounds (lo, hi) are the GA's business: the worker evaluates given genomes.
-  const uint32_t dimension = b.dimension() == 0 ? kDefaultDimension : b.dimension();
+  const uint32_t dimension = b.dimension() == 0 ? defaults::kBenchmarkDimension : b.dimension();
   if (b.function() == v1::BENCHMARK_FUNCTION_ZDT1 && dimension < 2) {
     return absl::InvalidArgumentError(
         absl::StrFormat("benchmark.dimension: ZDT1 needs at least 2 genes, got %d", dimension));

@@ -21,7 +21,7 @@ void NewtonEuler(const Model& model, Data& data, const Vector6& qd, const Vector
   // Forward pass: body velocities and accelerations, and the wrench each body needs.
   Vector3 w_parent = Vector3::Zero(), wd_parent = Vector3::Zero();
   Vector3 a_parent =
-      with_gravity ? Vector3(-(model.base.R.transpose() * model.gravity)) : Vector3::Zero();
+      with_gravity ? Vector3(-(model.base().R.transpose() * model.gravity())) : Vector3::Zero();
   for (int i = 0; i < kDof; ++i) {
     const Matrix3& R = data.X[i].R;
     const Vector3& p = data.X[i].p;
@@ -33,9 +33,9 @@ void NewtonEuler(const Model& model, Data& data, const Vector6& qd, const Vector
     wd = R.transpose() * wd_parent - qd[i] * ZCross(w_in) + AlongZ(qdd[i]);
     a = R.transpose() * (a_parent + wd_parent.cross(p) + w_parent.cross(w_parent.cross(p)));
     // Newton–Euler about the body origin, with h = m c and I_O the inertia about the origin.
-    const Vector3& h = model.h[i];
-    const Matrix3& I = model.I_O[i];
-    data.f[i] = model.mass[i] * a + wd.cross(h) + w.cross(w.cross(h));
+    const Vector3& h = model.h()[i];
+    const Matrix3& I = model.I_O()[i];
+    data.f[i] = model.mass()[i] * a + wd.cross(h) + w.cross(w.cross(h));
     data.n[i] = I * wd + w.cross(I * w) + h.cross(a);
     w_parent = w;
     wd_parent = wd;
@@ -45,11 +45,11 @@ void NewtonEuler(const Model& model, Data& data, const Vector6& qd, const Vector
   // Backward pass. Beyond the flange, body 6 pushes on the environment with −F_ext.
   Vector3 f_child = Vector3::Zero(), n_child = Vector3::Zero();
   if (!f_ext.force.isZero() || !f_ext.moment.isZero()) {
-    Matrix3 oR6 = model.base.R;
+    Matrix3 oR6 = model.base().R;
     for (int i = 0; i < kDof; ++i) oR6 = oR6 * data.X[i].R;
     const Vector3 force_6 = oR6.transpose() * f_ext.force;
     f_child = -force_6;
-    n_child = -(oR6.transpose() * f_ext.moment + model.tool.p.cross(force_6));
+    n_child = -(oR6.transpose() * f_ext.moment + model.tool().p.cross(force_6));
   }
   for (int i = kDof - 1; i >= 0; --i) {
     data.f[i] += f_child;
@@ -67,15 +67,15 @@ void NewtonEuler(const Model& model, Data& data, const Vector6& qd, const Vector
 // The composite rigid body algorithm over the placements already in data.X.
 void CompositeRigidBody(const Model& model, Data& data) {
   for (int i = 0; i < kDof; ++i) {
-    data.mc[i] = model.mass[i];
-    data.hc[i] = model.h[i];
-    data.Ic[i] = model.I_O[i];
+    data.mc[i] = model.mass()[i];
+    data.hc[i] = model.h()[i];
+    data.Ic[i] = model.I_O()[i];
   }
   for (int j = kDof - 1; j >= 0; --j) {
     // Force about body j's origin that a unit qdd_j needs: n = I_c z, f = z × h_c.
     Vector3 n = data.Ic[j].col(2);
     Vector3 f = ZCross(data.hc[j]);
-    data.M(j, j) = n.z() + model.Im[j];
+    data.M(j, j) = n.z() + model.Im()[j];
     for (int i = j; i > 0; --i) {
       const Matrix3& R = data.X[i].R;
       const Vector3& p = data.X[i].p;
@@ -114,10 +114,10 @@ void CompositeRigidBody(const Model& model, Data& data) {
 Vector6 Friction(const Model& model, const Vector6& qd) {
   Vector6 tau_f;
   for (int i = 0; i < kDof; ++i) {
-    const double s = model.w_s > 0 ? std::tanh(qd[i] / model.w_s)
-                                   : static_cast<double>((qd[i] > 0) - (qd[i] < 0));
-    const double tau_c = s >= 0 ? model.tau_c_pos[i] : -model.tau_c_neg[i];
-    tau_f[i] = model.b[i] * qd[i] + tau_c * s;
+    const double s = model.w_s() > 0 ? std::tanh(qd[i] / model.w_s())
+                                     : static_cast<double>((qd[i] > 0) - (qd[i] < 0));
+    const double tau_c = s >= 0 ? model.tau_c_pos()[i] : -model.tau_c_neg()[i];
+    tau_f[i] = model.b()[i] * qd[i] + tau_c * s;
   }
   return tau_f;
 }
@@ -126,7 +126,7 @@ const Vector6& Rnea(const Model& model, Data& data, const Vector6& q, const Vect
                     const Vector6& qdd, const Wrench& f_ext) {
   ComputeJointPlacements(model, data, q);
   NewtonEuler(model, data, qd, qdd, /*with_gravity=*/true, f_ext);
-  data.tau += model.Im.cwiseProduct(qdd) + Friction(model, qd);
+  data.tau += model.Im().cwiseProduct(qdd) + Friction(model, qd);
   return data.tau;
 }
 
@@ -154,7 +154,7 @@ Matrix6 MassMatrixByRnea(const Model& model, Data& data, const Vector6& q) {
   for (int j = 0; j < kDof; ++j) {
     NewtonEuler(model, data, Vector6::Zero(), Vector6::Unit(j), /*with_gravity=*/false, {});
     M.col(j) = data.tau;
-    M(j, j) += model.Im[j];
+    M(j, j) += model.Im()[j];
   }
   return M;
 }
@@ -162,15 +162,15 @@ Matrix6 MassMatrixByRnea(const Model& model, Data& data, const Vector6& q) {
 const Vector6& ForwardDynamics(const Model& model, Data& data, const Vector6& q, const Vector6& qd,
                                const Vector6& tau, const Wrench& f_ext) {
   Vector6 rhs;
-  if (model.closed_form != nullptr) {
+  if (model.closed_form() != nullptr) {
     // M and C qd + g in closed form, times rigid_body_scale (linear in the inertias); the
     // armature on M's diagonal and + Jᵀ F_ext (SPEC 1.3).
-    model.closed_form(q, qd, data.M, data.tau);
-    if (model.rigid_body_scale != 1) {
-      data.M *= model.rigid_body_scale;
-      data.tau *= model.rigid_body_scale;
+    model.closed_form()(q, qd, data.M, data.tau);
+    if (model.rigid_body_scale() != 1) {
+      data.M *= model.rigid_body_scale();
+      data.tau *= model.rigid_body_scale();
     }
-    data.M.diagonal() += model.Im;
+    data.M.diagonal() += model.Im();
     rhs = tau - data.tau - Friction(model, qd);
     if (!f_ext.force.isZero() || !f_ext.moment.isZero()) {
       Eigen::Matrix<double, 6, 1> F;
@@ -201,8 +201,8 @@ double PotentialEnergy(const Model& model, Data& data, const Vector6& q) {
   double U = 0;
   for (int i = 0; i < kDof; ++i) {
     // World first moment m c_world = R h + m p.
-    const Vector3 mc = data.oMi[i].R * model.h[i] + model.mass[i] * data.oMi[i].p;
-    U -= model.gravity.dot(mc);
+    const Vector3 mc = data.oMi[i].R * model.h()[i] + model.mass()[i] * data.oMi[i].p;
+    U -= model.gravity().dot(mc);
   }
   return U;
 }

@@ -35,7 +35,8 @@ const Matrix6& Crba(const Model& model, Data& data, const Vector6& q);
 Matrix6 MassMatrixByRnea(const Model& model, Data& data, const Vector6& q);
 
 // Forward dynamics qdd = M⁻¹ (tau − C qd − g − tau_f + Jᵀ F_ext), with M from Crba and a
-// L D Lᵀ solve, or M and C qd + g from model.closed_form (times model.rigid_body_scale) when set.
+// L D Lᵀ solve, or M and C qd + g from model.closed_form() (times model.rigid_body_scale()) when
+// the model has one (model.h; Model::WithGenericDynamics drops it).
 // Result in data.qdd; NaN if M is not positive definite.
 const Vector6& ForwardDynamics(const Model& model, Data& data, const Vector6& q, const Vector6& qd,
                                const Vector6& tau, const Wrench& f_ext = {});

@@ -13,13 +13,14 @@ Transform StandardPost(const LinkDescription& l) { return {RotX(l.alpha), Vector
 
 }  // namespace
 
-Model BuildModel(const ModelDescription& description, const Features& features) {
+Model BuildModel(const ModelDescription& description, const Features& features,
+                 RigidBodyTerms closed_form) {
   Model model;
-  model.name = description.name;
-  model.base = TransXZ(0, description.base_height);
-  model.gravity = Vector3(0, 0, -description.g);
-  model.w_s = description.w_s;
-  model.features = features;
+  model.name_ = description.name;
+  model.base_ = TransXZ(0, description.base_height);
+  model.gravity_ = Vector3(0, 0, -description.g);
+  model.w_s_ = description.w_s;
+  model.features_ = features;
 
   for (int i = 0; i < kDof; ++i) {
     const LinkDescription& l = description.links[i];
@@ -29,32 +30,40 @@ Model BuildModel(const ModelDescription& description, const Features& features) 
     if (description.convention == DhConvention::kModified) {
       // RotZ(q) and TransZ(d) commute, so body frame i is DH frame i:
       // X_tree = RotX(alpha[i-1]) · TransX(a[i-1]) · TransZ(d[i]).
-      model.X_tree[i] = Transform{RotX(l.alpha), Vector3(l.a, 0, 0)} * TransXZ(0, l.d);
+      model.X_tree_[i] = Transform{RotX(l.alpha), Vector3(l.a, 0, 0)} * TransXZ(0, l.d);
     } else {
       // Body frame i is DH frame i-1 turned by q[i]; X_tree is the previous row's constant part.
-      model.X_tree[i] = i == 0 ? Transform{} : StandardPost(description.links[i - 1]);
+      model.X_tree_[i] = i == 0 ? Transform{} : StandardPost(description.links[i - 1]);
       link_in_body = StandardPost(l);
     }
 
     const Vector3 c = link_in_body.R * l.r + link_in_body.p;
     const Matrix3 I_c = link_in_body.R * l.I.asDiagonal() * link_in_body.R.transpose();
-    model.mass[i] = l.m;
-    model.h[i] = l.m * c;
+    model.mass_[i] = l.m;
+    model.h_[i] = l.m * c;
     // Parallel-axis theorem: I_O = I_c − m [c]× [c]×.
-    model.I_O[i] = I_c - l.m * Skew(c) * Skew(c);
+    model.I_O_[i] = I_c - l.m * Skew(c) * Skew(c);
 
-    model.Im[i] = features.armature ? l.Jm * l.G * l.G : 0.0;
-    model.b[i] = features.friction ? l.b : 0.0;
-    model.tau_c_pos[i] = features.friction ? l.tau_c_pos : 0.0;
-    model.tau_c_neg[i] = features.friction ? l.tau_c_neg : 0.0;
-    model.tau_max[i] = l.tau_max;
-    model.q_min[i] = l.q_min;
-    model.q_max[i] = l.q_max;
+    model.Im_[i] = features.armature ? l.Jm * l.G * l.G : 0.0;
+    model.b_[i] = features.friction ? l.b : 0.0;
+    model.tau_c_pos_[i] = features.friction ? l.tau_c_pos : 0.0;
+    model.tau_c_neg_[i] = features.friction ? l.tau_c_neg : 0.0;
+    model.tau_max_[i] = l.tau_max;
+    model.q_min_[i] = l.q_min;
+    model.q_max_[i] = l.q_max;
   }
   if (description.convention == DhConvention::kStandard) {
-    model.tool = StandardPost(description.links[kDof - 1]);
+    model.tool_ = StandardPost(description.links[kDof - 1]);
   }
+  model.closed_form_ = closed_form;
   return model;
+}
+
+Model Model::WithGenericDynamics() const {
+  Model generic = *this;
+  generic.closed_form_ = nullptr;
+  generic.rigid_body_scale_ = 1;
+  return generic;
 }
 
 }  // namespace pumatune::robot

@@ -16,6 +16,25 @@ constexpr double kDeg = kPi / 180.0;
 constexpr std::array<double, kDof> kGearTable4 = {62.61, 107.36, 53.69, 76.01, 71.91, 76.73};
 constexpr std::array<double, kDof> kTauMaxTable4 = {97.6, 180.4, 30, 24.2, 20.1, 21.3};
 
+// A table row's geometry and link inertia: DH a, alpha, d (m, rad), mass (kg), COM (m) and
+// principal inertias (kg·m²).
+template <typename Row>
+void SetLink(const Row& r, LinkDescription& l) {
+  l.a = r.a;
+  l.alpha = r.alpha;
+  l.d = r.d;
+  l.m = r.m;
+  l.r = Vector3(r.rx, r.ry, r.rz);
+  l.I = Vector3(r.Ixx, r.Iyy, r.Izz);
+}
+
+// Joint j's limits: Table 4's torque (N·m) and the joint range given in degrees.
+void SetLimits(int j, double q_min_deg, double q_max_deg, LinkDescription& l) {
+  l.tau_max = kTauMaxTable4[j];
+  l.q_min = q_min_deg * kDeg;
+  l.q_max = q_max_deg * kDeg;
+}
+
 }  // namespace
 
 ModelDescription Puma560Akb() {
@@ -44,22 +63,14 @@ ModelDescription Puma560Akb() {
   constexpr std::array<double, kDof> q_min = {-160, -225, -45, -110, -100, -266};
   constexpr std::array<double, kDof> q_max = {160, 45, 225, 170, 100, 266};
   for (int j = 0; j < kDof; ++j) {
-    const Row& r = rows[j];
     LinkDescription& l = d.links[j];
-    l.a = r.a;
-    l.alpha = r.alpha;
-    l.d = r.d;
-    l.m = r.m;
-    l.r = Vector3(r.rx, r.ry, r.rz);
-    l.I = Vector3(r.Ixx, r.Iyy, r.Izz);
+    SetLink(rows[j], l);
     l.Jm = Jm[j];
     l.G = kGearTable4[j];
     l.b = b[j];
     l.tau_c_pos = tau_c[j];
     l.tau_c_neg = -tau_c[j];
-    l.tau_max = kTauMaxTable4[j];
-    l.q_min = q_min[j] * kDeg;
-    l.q_max = q_max[j] * kDeg;
+    SetLimits(j, q_min[j], q_max[j], l);
   }
   return d;
 }
@@ -90,23 +101,16 @@ ModelDescription Puma560Rtb() {
   constexpr std::array<double, kDof> q_min = {-160, -45, -225, -110, -100, -266};
   constexpr std::array<double, kDof> q_max = {160, 225, 45, 170, 100, 266};
   for (int j = 0; j < kDof; ++j) {
-    const Row& r = rows[j];
     LinkDescription& l = d.links[j];
-    l.a = r.a;
-    l.alpha = r.alpha;
-    l.d = r.d;
-    l.m = r.m;
-    l.r = Vector3(r.rx, r.ry, r.rz);
-    l.I = Vector3(r.Ixx, r.Iyy, r.Izz);
+    SetLink(rows[j], l);
+    const Row& r = rows[j];
     l.Jm = r.Jm;
     l.G = r.G;
     // RTB's link-side conventions: viscous G²·B, Coulomb |G|·Tc±.
     l.b = r.G * r.G * r.B;
     l.tau_c_pos = std::abs(r.G) * r.Tc_pos;
     l.tau_c_neg = std::abs(r.G) * r.Tc_neg;
-    l.tau_max = kTauMaxTable4[j];
-    l.q_min = q_min[j] * kDeg;
-    l.q_max = q_max[j] * kDeg;
+    SetLimits(j, q_min[j], q_max[j], l);
   }
   return d;
 }
@@ -114,14 +118,10 @@ ModelDescription Puma560Rtb() {
 absl::StatusOr<Model> MakeModel(absl::string_view name, const Features& features) {
   // Each table with its closed-form dynamics, generated from the same numbers (closed_form/).
   if (name == kPuma560Akb) {
-    Model model = BuildModel(Puma560Akb(), features);
-    model.closed_form = &Puma560AkbRigidBody;
-    return model;
+    return BuildModel(Puma560Akb(), features, &Puma560AkbRigidBody);
   }
   if (name == kPuma560Rtb) {
-    Model model = BuildModel(Puma560Rtb(), features);
-    model.closed_form = &Puma560RtbRigidBody;
-    return model;
+    return BuildModel(Puma560Rtb(), features, &Puma560RtbRigidBody);
   }
   return absl::InvalidArgumentError(absl::StrCat(
       "model: unknown model '", name, "'; expected one of ", absl::StrJoin(ModelNames(), ", ")));

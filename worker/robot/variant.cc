@@ -48,31 +48,31 @@ Model ApplyVariant(const Model& nominal, const PlantVariant& v) {
   const double s = v.inertia_scale;
   if (s != 1) {
     for (int i = 0; i < kDof; ++i) {
-      model.mass[i] *= s;
-      model.h[i] *= s;
-      model.I_O[i] *= s;
+      model.mass_[i] *= s;
+      model.h_[i] *= s;
+      model.I_O_[i] *= s;
     }
-    model.rigid_body_scale *= s;
+    model.rigid_body_scale_ *= s;
   }
 
   const double k = v.friction_scale;
   if (k != 1) {
-    model.b *= k;
-    model.tau_c_pos *= k;
-    model.tau_c_neg *= k;
+    model.b_ *= k;
+    model.tau_c_pos_ *= k;
+    model.tau_c_neg_ *= k;
   }
 
   if (v.payload_kg > 0) {
     // A point mass m at c in body 6's frame: first moment m c, and about body 6's origin the
     // inertia −m [c]×[c]× = m (cᵀc 1 − c cᵀ) (parallel-axis theorem, no inertia about its COM).
     const double m = v.payload_kg;
-    const Vector3 c = model.tool.R * v.payload_offset + model.tool.p;
-    model.mass[kDof - 1] += m;
-    model.h[kDof - 1] += m * c;
-    model.I_O[kDof - 1] += m * (c.squaredNorm() * Matrix3::Identity() - c * c.transpose());
+    const Vector3 c = model.tool_.R * v.payload_offset + model.tool_.p;
+    model.mass_[kDof - 1] += m;
+    model.h_[kDof - 1] += m * c;
+    model.I_O_[kDof - 1] += m * (c.squaredNorm() * Matrix3::Identity() - c * c.transpose());
     // Body 6's inertia no longer a multiple of the table's: the generic CRBA and RNEA.
-    model.closed_form = nullptr;
-    model.rigid_body_scale = 1;
+    model.closed_form_ = nullptr;
+    model.rigid_body_scale_ = 1;
   }
   return model;
 }

@@ -26,10 +26,11 @@ absl::Status ValidatePlantVariant(const PlantVariant& v);
 // mass, h and I_O are multiplied by s, then the payload m at c = tool · payload_offset in body 6's
 // frame is added as a point mass:
 //   mass_6 += m,  h_6 += m c,  I_O6 += m (cᵀc 1 − c cᵀ)   (parallel axis about body 6's origin);
-// b, tau_c_pos and tau_c_neg are multiplied by friction_scale. Without a payload the closed form
-// is kept, with rigid_body_scale multiplied by s (M and C qd + g are linear in the inertias); with
-// one, closed_form is reset to nullptr and ForwardDynamics runs the generic CRBA and RNEA. The
-// name stays the table's. The nominal variant returns `nominal` unchanged.
+// b, tau_c_pos and tau_c_neg are multiplied by friction_scale. Without a payload the varied model
+// keeps the nominal's closed form, with rigid_body_scale multiplied by s (M and C qd + g are
+// linear in the inertias); with one it has none, and ForwardDynamics runs the generic CRBA and
+// RNEA. The name stays the table's. The nominal variant returns `nominal` unchanged. With
+// BuildModel, ApplyVariant is the only writer of a Model's state (model.h).
 Model ApplyVariant(const Model& nominal, const PlantVariant& v);
 
 // A short label for tables: "nominal", or the parts that differ from it, e.g. "payload 2.5 kg",

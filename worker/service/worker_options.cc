@@ -2,7 +2,6 @@
 
 #include <unistd.h>
 
-#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -13,29 +12,13 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/string_view.h"
+#include "worker/flags/flag_or_env.h"
 
 namespace pumatune::worker {
 namespace {
 
-// A flag's raw value and where it came from.
-struct Raw {
-  std::string value;
-  std::string source;  // "" for the command line, else the environment variable
-};
-
-// The flag's value if given, else the variable's if set, else nullopt.
-std::optional<Raw> Lookup(const CLI::App& app, const std::string& flag, const std::string& value,
-                          const char* variable) {
-  if (app.count(flag) > 0) return Raw{value, ""};
-  if (const char* env = std::getenv(variable)) return Raw{env, variable};
-  return std::nullopt;
-}
-
-absl::Status BadValue(const std::string& flag, const Raw& raw, absl::string_view reason) {
-  return absl::InvalidArgumentError(
-      absl::StrCat(flag, ": ", reason, ", got '", raw.value, "'",
-                   raw.source.empty() ? "" : absl::StrCat(" (from ", raw.source, ")")));
-}
+using flags::BadValue;
+using flags::Lookup;
 
 // HOST:PORT with a non-empty host and a port in [min_port, 65535]; IPv6 hosts in brackets.
 bool IsHostPort(const std::string& value, int min_port) {
@@ -137,15 +120,12 @@ std::optional<int> ParseWorkerOptions(int argc, char** argv, WorkerOptions& opti
                  "default hostname:pid]");
   app.add_option("--tls-ca", tls_ca,
                  "PEM root certificates: dial with TLS [env PUMATUNE_TLS_CA; default insecure]");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
+  if (std::optional<int> exit_code = pumatune::flags::Parse(app, argc, argv)) {
+    return exit_code;
   }
   if (absl::Status status = Resolve(app, flags, threads, tls_ca, options); !status.ok()) {
     std::cerr << "pumatune-worker: " << status.message() << "\n";
-    return 2;
+    return pumatune::flags::kExitUsage;
   }
   return std::nullopt;
 }

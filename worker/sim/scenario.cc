@@ -56,7 +56,7 @@ std::string ActuatorModeName(ActuatorMode mode) {
 Vector6 Actuators::Limits(const robot::Model& model) const {
   switch (mode) {
     case ActuatorMode::kTable4:
-      return model.tau_max;
+      return model.tau_max();
     case ActuatorMode::kPerJoint:
       return tau_limit;
     case ActuatorMode::kUnlimited:
@@ -66,7 +66,7 @@ Vector6 Actuators::Limits(const robot::Model& model) const {
 }
 
 Vector6 Actuators::Scale(const robot::Model& model) const {
-  return mode == ActuatorMode::kPerJoint ? tau_limit : model.tau_max;
+  return mode == ActuatorMode::kPerJoint ? tau_limit : model.tau_max();
 }
 
 Vector6 StepTarget() { return (Vector6() << 0.8, -0.5, 0.6, 0.5, 0.5, 0.5).finished(); }

@@ -16,18 +16,32 @@ void AppendColumns(std::string& line, const char* name) {
 }  // namespace
 
 std::array<double, kTraceColumns> TraceValues(const TraceRow& row) {
+  namespace c = trace_column;
   std::array<double, kTraceColumns> values;
-  double* out = values.data();
-  *out++ = row.t;
-  const auto add = [&out](const Vector6& v) { out = std::copy(v.begin(), v.end(), out); };
-  add(row.signals.desired.theta);
-  add(row.xm);
-  add(row.q);
-  add(row.qd);
-  add(row.signals.tau_cmd);
-  add(row.signals.tau);
-  for (const Vector6& g : row.signals.gain_diag) add(g);
+  const auto put = [&values](int column, const Vector6& v) {
+    std::copy(v.begin(), v.end(), values.begin() + column);
+  };
+  values[c::kT] = row.t;
+  put(c::kThetaD, row.signals.desired.theta);
+  put(c::kXm, row.xm);
+  put(c::kQ, row.q);
+  put(c::kQd, row.qd);
+  put(c::kTauCmd, row.signals.tau_cmd);
+  put(c::kTau, row.signals.tau);
+  for (int g = 0; g < control::kGainCount; ++g) {
+    put(c::kGains + g * robot::kDof, row.signals.gain_diag[g]);
+  }
   return values;
+}
+
+void SampledRows::Record(const TraceRow& row) {
+  if (samples_++ % stride_ != 0) return;
+  if (rows_ >= max_rows_) {
+    cut_ = true;
+    return;
+  }
+  ++rows_;
+  Append(TraceValues(row));
 }
 
 std::string CsvTraceWriter::Header() {

@@ -11,29 +11,6 @@
 namespace pumatune::sim {
 namespace {
 
-constexpr std::array<const char*, kScenarioFields> kScenarioFieldNames = {
-    "J",        "diverged", "stiff",       "t_stop",          "steps_accepted", "steps_rejected",
-    "min_step", "effort",   "torque_rate", "saturation_time", "objective"};
-constexpr std::array<const char*, kJointFields> kJointFieldNames = {
-    "rms_error", "max_error",           "settling_time", "overshoot",
-    "max_tau",   "saturation_fraction", "final_error"};
-
-// Appends one run's block of the layout in tuning.h.
-void AppendDiagnostics(const SimResult& result, double objective, std::vector<double>& out) {
-  const Diagnostics& d = result.diagnostics;
-  for (double value :
-       {result.J, d.diverged ? 1.0 : 0.0, d.stiff ? 1.0 : 0.0, d.t_stop,
-        static_cast<double>(d.solver.steps_accepted), static_cast<double>(d.solver.steps_rejected),
-        std::isfinite(d.solver.min_step) ? d.solver.min_step : 0.0, d.effort, d.torque_rate,
-        d.saturation_time, objective}) {
-    out.push_back(value);
-  }
-  for (const Vector6* field : {&d.rms_error, &d.max_error, &d.settling_time, &d.overshoot,
-                               &d.max_tau, &d.saturation_fraction, &d.final_error}) {
-    out.insert(out.end(), field->data(), field->data() + robot::kDof);
-  }
-}
-
 // The prefix of run (k, v)'s names.
 std::string RunPrefix(const TuningProblem& problem, size_t k, int v) {
   std::string prefix = absl::StrCat(problem.scenarios[k].scenario.name, "[", k, "].");
@@ -189,7 +166,7 @@ absl::StatusOr<TuningEvaluation> Evaluate(const TuningProblem& problem,
       aggregate = problem.aggregation == Aggregation::kWorst ? std::max(aggregate, run)
                                                              : aggregate + run / plants.size();
       evaluation.wall_time += result->diagnostics.wall_time;
-      AppendDiagnostics(*result, run, evaluation.diagnostics);
+      AppendRunDiagnostics(*result, run, evaluation.diagnostics);
     }
     objective += ws.weight * aggregate;
   }

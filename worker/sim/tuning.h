@@ -14,6 +14,7 @@
 #include "worker/robot/model.h"
 #include "worker/robot/puma560.h"
 #include "worker/robot/variant.h"
+#include "worker/sim/diagnostics_layout.h"
 #include "worker/sim/objective.h"
 #include "worker/sim/scenario.h"
 #include "worker/sim/simulator.h"
@@ -67,24 +68,12 @@ inline constexpr double kInfeasible = 1e9;
 // hard violation is 0.
 double Fitness(double objective, double hard_violation);
 
-// Diagnostics layout. One block per run (scenario k, variant v), k-major, of kScenarioFields +
-// kJointFields · 6 values:
-//   J, diverged (0 or 1), stiff (0 or 1), t_stop (s), steps_accepted, steps_rejected,
-//   min_step (s; 0 when no step was accepted), effort (s), torque_rate (1/s),
-//   saturation_time (s), objective (of this run, its soft penalties included),
-//   then for each field, joints 1..6: rms_error (rad), max_error (rad), settling_time (s),
-//   overshoot (%), max_tau (N·m), saturation_fraction, final_error (rad);
-// then each requirement's violation, per run in block order; then the totals: objective (the
-// fitness before the feasibility rule) and hard_violation.
-inline constexpr int kScenarioFields = 11;
-inline constexpr int kJointFields = 7;
-inline constexpr int kDiagnosticsPerRun = kScenarioFields + kJointFields * robot::kDof;
-
 // Variants in the problem: its variants' count, or 1.
 int VariantCount(const TuningProblem& problem);
 
-// Names of the diagnostics in layout order: "<scenario name>[k].J" ("<name>[k].v<v>.J" with
-// variants), "step[0].rms_error1", ..., "step[0].overshoot<=5%", "objective", "hard_violation".
+// Names of the diagnostics in layout order (diagnostics_layout.h): "<scenario name>[k].J"
+// ("<name>[k].v<v>.J" with variants), "step[0].rms_error1", ..., "step[0].overshoot<=5%",
+// "objective", "hard_violation".
 std::vector<std::string> DiagnosticNames(const TuningProblem& problem);
 
 struct TuningEvaluation {

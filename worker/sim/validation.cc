@@ -82,7 +82,7 @@ absl::StatusOr<std::vector<ValidationRow>> Validate(const robot::Model& nominal,
                                                     const SimOptions& options) {
   SimOptions against_xm = options;
   against_xm.fitness_reference = FitnessReference::kReferenceModel;
-  const double g = nominal.gravity.norm();
+  const double g = nominal.gravity().norm();
   // The step runs' traces, by actuators and plant, for the disturbance runs' recovery.
   std::map<std::tuple<ActuatorMode, double, double>, ErrorTrace> steps;
   std::vector<ValidationRow> rows;

@@ -5,6 +5,7 @@
 #include "client/args/job_id.h"
 #include "client/files/presets.h"
 #include "client/output/job_summary.h"
+#include "worker/problems/spec_defaults.h"
 
 namespace pumatune::cli {
 namespace {
@@ -34,7 +35,7 @@ TEST(JobId, PositiveIntegersOnly) {
 
 TEST(JobSummary, DescribesThePaperPreset) {
   v1::Job job;
-  *job.mutable_spec() = *Preset("paper");
+  *job.mutable_spec() = problems::WithDefaults(*Preset("paper"));  // as the coordinator stores it
   EXPECT_EQ(ProblemSummary(job.spec()),
             "MRAC tuning: puma560-akb, diagonal, scenarios step (weight 1, unlimited)");
   EXPECT_EQ(GaSummary(job.spec()),
@@ -52,7 +53,8 @@ TEST(JobSummary, DescribesThePaperPreset) {
 TEST(JobSummary, BenchmarkAndTimes) {
   v1::JobSpec spec;
   spec.mutable_benchmark()->set_dimension(3);
-  EXPECT_EQ(ProblemSummary(spec), "benchmark: rastrigin, 3 genes in [-5.12, 5.12]");
+  EXPECT_EQ(ProblemSummary(problems::WithDefaults(spec)),
+            "benchmark: rastrigin, 3 genes in [-5.12, 5.12]");
   google::protobuf::Timestamp t;
   EXPECT_EQ(FormatTimestamp(t), "-");
   t.set_seconds(1'800'000'000);

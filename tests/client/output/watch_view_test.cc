@@ -57,7 +57,7 @@ TEST(WatchView, EtaFromTheGenerationTimes) {
 }
 
 TEST(WatchView, StateAndMessageEventsAreLines) {
-  WatchView view(Running(0));  // 0: 20 generations
+  WatchView view(Running(20));
   v1::JobEvent message;
   message.set_kind(v1::JOB_EVENT_KIND_MESSAGE);
   message.set_message("resumed from generation 3");

@@ -253,7 +253,9 @@ TEST(CmaesState, UnpackRejectsCorruptData) {
   for (int g = 0; g < 4; ++g) run.Step();
   const std::vector<double> good = Pack(run.state());
   ASSERT_TRUE(Unpack(good, 3).ok());
-  auto code = [](std::vector<double> packed, int n) { return Unpack(packed, n).status().code(); };
+  auto code = [](const std::vector<double>& packed, int n) {
+    return Unpack(packed, n).status().code();
+  };
   std::vector<double> bad(good.begin(), good.end() - 1);
   EXPECT_EQ(code(bad, 3), absl::StatusCode::kDataLoss);
   bad = good;

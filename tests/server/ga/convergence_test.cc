@@ -8,7 +8,8 @@
 namespace pumatune::ga {
 namespace {
 
-double BestAfterRun(double (*f)(absl::Span<const double>), int n_genes, double bound, Options o) {
+double BestAfterRun(double (*f)(absl::Span<const double>), int n_genes, double bound,
+                    const Options& o) {
   ThreadPoolEvaluator pool = *ThreadPoolEvaluator::Create(2, [f](absl::Span<const double> g) {
     return Evaluation{f(g), {}};
   });

@@ -201,7 +201,8 @@ TEST(Nsga2Engine, OptionsThatDoNotFitAreRejected) {
             "polish.budget_fraction must be 0 with nsga2 islands, got 0.1");
   Options eta = Nsga2(1, 10, 5, 1);
   eta.multi_objective.nsga2.eta_c = -1;
-  EXPECT_EQ(Options::Validate(eta, problem).message(), "nsga2.eta_c must be finite and > 0, got -1");
+  EXPECT_EQ(Options::Validate(eta, problem).message(),
+            "nsga2.eta_c must be finite and > 0, got -1");
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 // built-in path planned to the 1 mm tolerance within the step and torque constraints, a point out
 // of reach reported by its error, results independent of the evaluator's threads, cancellation,
 // and the hand-set gains tracking the planned circle.
+#include "server/path/point_planner.h"
+
 #include <gtest/gtest.h>
 
 #include <array>
@@ -10,7 +12,6 @@
 #include <vector>
 
 #include "server/ga/thread_pool_evaluator.h"
-#include "server/path/point_planner.h"
 #include "worker/path/point_fitness.h"
 #include "worker/path/shapes.h"
 #include "worker/path/tracking.h"
@@ -19,6 +20,12 @@
 
 namespace pumatune::path {
 namespace {
+
+using planner::DefaultPointOptions;
+using planner::PlanPoint;
+using planner::PointResult;
+using planner::PointSearch;
+using planner::PointSeed;
 
 // The tracking bound of the hand-set gains on the 148-point circle, m: measured 0.047 m stepwise
 // and smooth, the static gravity sag of gains without a gravity term (tracking.h).
@@ -42,8 +49,8 @@ class PointPlanner {
       : evaluator_(*ga::ThreadPoolEvaluator::Create(threads, [this](absl::Span<const double> x) {
           const PointEvaluation e = EvaluatePoint(Akb(), problem_, Vector6(x.data()));
           return ga::Evaluation{
-              e.fitness, {e.position_error, e.kinetic_energy, e.max_torque_ratio,
-                          e.max_step_ratio}};
+              e.fitness,
+              {e.position_error, e.kinetic_energy, e.max_torque_ratio, e.max_step_ratio}};
         })) {}
 
   // θ_k for `target` from θ_{k−1} (and θ_{k−2}), with the default options and seed 7.
@@ -57,8 +64,8 @@ class PointPlanner {
     search.previous = ToArray(previous);
     if (before_previous != nullptr) search.before_previous = ToArray(*before_previous);
     search.step_bound = ToArray(problem_.step_bound);
-    search.q_min = ToArray(Akb().q_min);
-    search.q_max = ToArray(Akb().q_max);
+    search.q_min = ToArray(Akb().q_min());
+    search.q_max = ToArray(Akb().q_max());
     search.options = DefaultPointOptions();
     search.options.seed = 7;
     return PlanPoint(search, &evaluator_, std::move(cancelled));
@@ -106,9 +113,8 @@ TEST(PointPlannerTest, EveryBuiltinPathIsPlannedWithinToleranceAndConstraints) {
       const PointResult& result = planned.results[k - 1];
       const double error = (robot::FlangePose(Akb(), theta).p - planned.targets[k]).norm();
       EXPECT_LE(error, defaults.tolerance) << ShapeName(shape) << " point " << k;
-      EXPECT_TRUE(((theta - planned.waypoints[k - 1]).array().abs() <=
-                   defaults.step_bound.array())
-                      .all())
+      EXPECT_TRUE(
+          ((theta - planned.waypoints[k - 1]).array().abs() <= defaults.step_bound.array()).all())
           << ShapeName(shape) << " point " << k;
       ASSERT_EQ(result.diagnostics.size(), static_cast<size_t>(kPointDiagnostics));
       EXPECT_EQ(result.diagnostics[0], error);
@@ -162,15 +168,15 @@ TEST(PointPlannerTest, CancellationStopsThePoint) {
 TEST(PointPlannerTest, EmptyBoundsAreRejected) {
   PointPlanner planner(1);
   Vector6 outside = *DefaultStart(robot::kPuma560Akb);
-  outside[2] = Akb().q_max[2] + 0.1;  // more than ε beyond joint 3's limit
+  outside[2] = Akb().q_max()[2] + 0.1;  // more than ε beyond joint 3's limit
   EXPECT_EQ(planner.Plan(1, Vector3::Zero(), outside, nullptr).status().code(),
             absl::StatusCode::kInvalidArgument);
 }
 
 TEST(PointPlannerTest, TheHandSetGainsTrackThePlannedCircle) {
   const PlannedPath planned = PlanPath(Shape::kCircle, 148, 2);
-  const control::MracGains gains = *TrackingGains(Akb(), control::Parameterization::kDiagonal, {},
-                                                  planned.waypoints[0]);
+  const control::MracGains gains =
+      *TrackingGains(Akb(), control::Parameterization::kDiagonal, {}, planned.waypoints[0]);
   for (TrackingMode mode : {TrackingMode::kStepwise, TrackingMode::kSmooth}) {
     TrackingOptions options;
     options.mode = mode;

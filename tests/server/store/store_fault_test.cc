@@ -1,5 +1,6 @@
-// JobStore facing a damaged row and a file it cannot write (issue 15), against a real SQLite file:
-// a second connection stands in for whatever keeps the file from taking a write.
+// JobStore facing a damaged row and a file it cannot write (issue 15), against a real SQLite file
+// (its PathStore's writes too): a second connection stands in for whatever keeps the file from
+// taking a write.
 #include <unistd.h>
 
 #include <filesystem>
@@ -106,6 +107,45 @@ TEST_F(StoreFaultTest, AWriteTheFileCannotTakeMakesTheStoreUnwritableUntilAProbe
   EXPECT_TRUE(store_->writable());
   EXPECT_TRUE(store_->write_fault().ok());
   EXPECT_TRUE(store_->SetState(job, v1::JOB_STATE_RUNNING, "started").ok());
+}
+
+TEST_F(StoreFaultTest, APathWriteTheFileCannotTakeMakesTheStoreUnwritableToo) {
+  v1::JobSpec spec;
+  spec.set_name("path");
+  spec.mutable_path()->set_points(1);
+  const int64_t job = *store_->CreateJob(spec);
+  ASSERT_TRUE(store_->SetState(job, v1::JOB_STATE_RUNNING, "started").ok());
+  v1::Waypoint start;
+  start.mutable_theta()->Resize(6, 0.0);
+  {
+    absl::StatusOr<sqlite::Database> other = sqlite::Database::Open(path_);
+    ASSERT_TRUE(other.ok()) << other.status();
+    ASSERT_TRUE(other->Exec("BEGIN EXCLUSIVE").ok());
+    const absl::Status s = store_->paths().CommitWaypoint(job, start, {}, {});
+    EXPECT_EQ(s.code(), absl::StatusCode::kUnavailable) << s;
+    EXPECT_TRUE(sqlite::IsStorageFault(s)) << s;
+    EXPECT_FALSE(store_->writable());
+    EXPECT_EQ(store_->write_fault().message(), s.message());
+    ASSERT_TRUE(other->Exec("ROLLBACK").ok());
+  }
+  EXPECT_TRUE(store_->ProbeWrite().ok());
+  EXPECT_TRUE(store_->writable());
+  ASSERT_TRUE(store_->paths().CommitWaypoint(job, start, {}, {}).ok());
+  {
+    absl::StatusOr<sqlite::Database> other = sqlite::Database::Open(path_);
+    ASSERT_TRUE(other.ok()) << other.status();
+    ASSERT_TRUE(other->Exec("BEGIN EXCLUSIVE").ok());
+    const absl::Status s = store_->paths().CommitTrack(job, {}, false, 0.0, {});
+    EXPECT_EQ(s.code(), absl::StatusCode::kUnavailable) << s;
+    EXPECT_FALSE(store_->writable());
+    // Reads go on.
+    absl::StatusOr<std::vector<v1::Waypoint>> waypoints = store_->paths().GetWaypoints(job);
+    ASSERT_TRUE(waypoints.ok()) << waypoints.status();
+    EXPECT_EQ(waypoints->size(), 1u);
+    ASSERT_TRUE(other->Exec("ROLLBACK").ok());
+  }
+  EXPECT_TRUE(store_->ProbeWrite().ok());
+  EXPECT_TRUE(store_->writable());
 }
 
 TEST(SqliteErrorTest, KeepsTheSqlOutOfTheMessageAndTellsStorageFaults) {

@@ -512,22 +512,24 @@ TEST_F(StoreTest, WaypointsCommitInOrderWithTheirHistoryAndEvents) {
   event.set_kind(v1::JOB_EVENT_KIND_WAYPOINT);
   event.set_message("point 1/2");
   // Waypoint 0 (the start) first: 1 is refused until it is in.
-  EXPECT_EQ(store->CommitWaypoint(id, MakeWaypoint(1, 1e-4, true), {}, {}).code(),
+  EXPECT_EQ(store->paths().CommitWaypoint(id, MakeWaypoint(1, 1e-4, true), {}, {}).code(),
             absl::StatusCode::kFailedPrecondition);
-  ASSERT_TRUE(store->CommitWaypoint(id, MakeWaypoint(0, 0, true), {}, {}).ok());
-  ASSERT_TRUE(store
-                  ->CommitWaypoint(id, MakeWaypoint(1, 3e-4, true), MakeHistory(1, 31),
-                                   absl::MakeSpan(&event, 1))
+  ASSERT_TRUE(store->paths().CommitWaypoint(id, MakeWaypoint(0, 0, true), {}, {}).ok());
+  ASSERT_TRUE(store->paths()
+                  .CommitWaypoint(id, MakeWaypoint(1, 3e-4, true), MakeHistory(1, 31),
+                                  absl::MakeSpan(&event, 1))
                   .ok());
   EXPECT_EQ(event.seq(), 3u);  // after the QUEUED and RUNNING events
-  EXPECT_EQ(store->CommitWaypoint(id, MakeWaypoint(1, 3e-4, true), {}, {}).code(),
+  EXPECT_EQ(store->paths().CommitWaypoint(id, MakeWaypoint(1, 3e-4, true), {}, {}).code(),
             absl::StatusCode::kAlreadyExists);
   // A history row of another point changes nothing.
-  EXPECT_EQ(store->CommitWaypoint(id, MakeWaypoint(2, 4e-3, false), MakeHistory(1, 1), {}).code(),
-            absl::StatusCode::kInvalidArgument);
-  ASSERT_TRUE(store->CommitWaypoint(id, MakeWaypoint(2, 4e-3, false), MakeHistory(2, 5), {}).ok());
+  EXPECT_EQ(
+      store->paths().CommitWaypoint(id, MakeWaypoint(2, 4e-3, false), MakeHistory(1, 1), {}).code(),
+      absl::StatusCode::kInvalidArgument);
+  ASSERT_TRUE(
+      store->paths().CommitWaypoint(id, MakeWaypoint(2, 4e-3, false), MakeHistory(2, 5), {}).ok());
 
-  absl::StatusOr<std::vector<v1::Waypoint>> waypoints = store->GetWaypoints(id);
+  absl::StatusOr<std::vector<v1::Waypoint>> waypoints = store->paths().GetWaypoints(id);
   ASSERT_TRUE(waypoints.ok()) << waypoints.status();
   ASSERT_EQ(waypoints->size(), 3u);
   for (uint32_t k = 0; k < 3; ++k) {
@@ -535,7 +537,8 @@ TEST_F(StoreTest, WaypointsCommitInOrderWithTheirHistoryAndEvents) {
     EXPECT_EQ((*waypoints)[k].SerializeAsString(), expected.SerializeAsString()) << k;
   }
   const std::vector<uint32_t> points = {2, 1};
-  absl::StatusOr<std::vector<v1::PathPointGeneration>> history = store->GetPointHistory(id, points);
+  absl::StatusOr<std::vector<v1::PathPointGeneration>> history =
+      store->paths().GetPointHistory(id, points);
   ASSERT_TRUE(history.ok());
   ASSERT_EQ(history->size(), 36u);
   EXPECT_EQ((*history)[0].point(), 2u);
@@ -568,12 +571,13 @@ TEST_F(StoreTest, ATrackReplacesTheLastOne) {
     }
     return samples;
   };
-  ASSERT_TRUE(store->CommitTrack(id, track(5, 0.1), true, 0.04, {}).ok());
+  ASSERT_TRUE(store->paths().CommitTrack(id, track(5, 0.1), true, 0.04, {}).ok());
   v1::JobEvent event;
   event.set_kind(v1::JOB_EVENT_KIND_MESSAGE);
   event.set_message("tracked");
-  ASSERT_TRUE(store->CommitTrack(id, track(3, 0.002), false, 0.02, absl::MakeSpan(&event, 1)).ok());
-  absl::StatusOr<std::vector<v1::TrackedSample>> stored = store->GetTrack(id);
+  ASSERT_TRUE(
+      store->paths().CommitTrack(id, track(3, 0.002), false, 0.02, absl::MakeSpan(&event, 1)).ok());
+  absl::StatusOr<std::vector<v1::TrackedSample>> stored = store->paths().GetTrack(id);
   ASSERT_TRUE(stored.ok());
   ASSERT_EQ(stored->size(), 3u);
   EXPECT_EQ((*stored)[2].SerializeAsString(), track(3, 0.002)[2].SerializeAsString());
@@ -583,7 +587,7 @@ TEST_F(StoreTest, ATrackReplacesTheLastOne) {
   EXPECT_EQ(job->path().tracked_s(), 0.02);
   EXPECT_EQ(job->path().max_deviation_m(), 0.002);
   EXPECT_DOUBLE_EQ(job->path().rms_deviation_m(), std::sqrt(2 * 0.002 * 0.002 / 3));
-  EXPECT_EQ(store->CommitTrack(id + 1, track(1, 0), false, 0, {}).code(),
+  EXPECT_EQ(store->paths().CommitTrack(id + 1, track(1, 0), false, 0, {}).code(),
             absl::StatusCode::kNotFound);
 }
 
@@ -617,7 +621,7 @@ TEST_F(StoreTest, AFileOfSchemaOneGainsThePathTablesAndKeepsItsEvents) {
   EXPECT_EQ(event.seq(), 3u);  // QUEUED and RUNNING were kept
   const int64_t path = *store->CreateJob(PathSpec(1));
   ASSERT_TRUE(store->SetState(path, v1::JOB_STATE_RUNNING, "").ok());
-  EXPECT_TRUE(store->CommitWaypoint(path, MakeWaypoint(0, 0, true), {}, {}).ok());
+  EXPECT_TRUE(store->paths().CommitWaypoint(path, MakeWaypoint(0, 0, true), {}, {}).ok());
 }
 
 TEST_F(StoreTest, AVerificationIsStoredWithItsJobAndSurvivesAnUpgradeFromSchemaTwo) {

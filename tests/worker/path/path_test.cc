@@ -71,8 +71,8 @@ TEST(ShapesTest, TheShapesAreReachableFromTheDefaultStart) {
                          Arm{robot::kPuma560Rtb, 0.4318, std::hypot(0.4318, 0.0203), 0.15005}}) {
     const robot::Model model = *robot::MakeModel(arm.model);
     const Vector6 start = *DefaultStart(arm.model);
-    EXPECT_TRUE((start.array() >= model.q_min.array()).all()) << arm.model;
-    EXPECT_TRUE((start.array() <= model.q_max.array()).all()) << arm.model;
+    EXPECT_TRUE((start.array() >= model.q_min().array()).all()) << arm.model;
+    EXPECT_TRUE((start.array() <= model.q_max().array()).all()) << arm.model;
     robot::Data data;
     robot::ForwardKinematics(model, data, start);
     const Vector3 shoulder = data.oMi[0].p;  // on joint 1's axis, at joint 2's height
@@ -138,7 +138,7 @@ TEST(PointFitnessTest, TermsMatchIndependentComputations) {
   for (const auto& [q, qd, qdd] : {std::tuple{start, zero, a}, std::tuple{mid, qd_mid, zero},
                                    std::tuple{theta, zero, a_end}}) {
     ratio = ratio.cwiseMax(
-        robot::Rnea(Akb(), data, q, qd, qdd).cwiseAbs().cwiseQuotient(Akb().tau_max));
+        robot::Rnea(Akb(), data, q, qd, qdd).cwiseAbs().cwiseQuotient(Akb().tau_max()));
   }
   EXPECT_DOUBLE_EQ(e.max_torque_ratio, ratio.maxCoeff());
   EXPECT_DOUBLE_EQ(e.max_step_ratio, 0.03 / 0.05);

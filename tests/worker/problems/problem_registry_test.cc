@@ -51,7 +51,7 @@ TEST(MracProblemTest, AnEmptySpecTakesTheDocumentedDefaults) {
   const MracProblem mrac = *MracProblemFromProto(v1::MracTuning());
   const sim::TuningProblem& p = mrac.problem;
   EXPECT_EQ(p.model, robot::kPuma560Akb);
-  EXPECT_EQ(mrac.model.name, p.model);
+  EXPECT_EQ(mrac.model.name(), p.model);
   EXPECT_EQ(p.parameterization, control::Parameterization::kDiagonal);
   EXPECT_EQ(p.options.fitness_reference, sim::FitnessReference::kReferenceModel);
   ASSERT_EQ(p.scenarios.size(), 1u);
@@ -96,7 +96,7 @@ TEST(MracProblemTest, FieldsAreCarriedOver) {
   EXPECT_EQ(d.actuators.mode, sim::ActuatorMode::kPerJoint);
   EXPECT_EQ(d.actuators.tau_limit, (robot::Vector6() << 1, 2, 3, 4, 5, 6).finished());
   ASSERT_EQ(d.disturbances.size(), 1u);
-  EXPECT_EQ(d.disturbances[0].wrench.force.z(), -10.0 * mrac.model.gravity.norm());
+  EXPECT_EQ(d.disturbances[0].wrench.force.z(), -10.0 * mrac.model.gravity().norm());
   const sim::Scenario& c = p.scenarios[1].scenario;
   EXPECT_EQ(c.name, "custom");
   EXPECT_EQ(c.actuators.mode, sim::ActuatorMode::kTable4);
@@ -294,7 +294,7 @@ v1::ProblemSpec PathPointSpec(const std::string& problem_id) {
 TEST(PathPointProblemTest, AGenomeScoresAsEvaluatePoint) {
   const v1::ProblemSpec spec = PathPointSpec("p");
   const PathPoint point = *PathPointProblemFromProto(spec.path_point());
-  EXPECT_EQ(point.model.name, robot::kPuma560Akb);
+  EXPECT_EQ(point.model.name(), robot::kPuma560Akb);
   ProblemRegistry registry;
   ASSERT_TRUE(registry.Add(spec).ok());
   const robot::Vector6 theta = point.problem.previous + robot::Vector6::Constant(0.01);

@@ -141,14 +141,14 @@ TEST_P(ModelIdentities, ClosedFormEqualsGenericRneaAndCrba) {
   for (const bool friction : {false, true}) {
     for (const bool armature : {false, true}) {
       const Model model = Make({.friction = friction, .armature = armature});
-      ASSERT_NE(model.closed_form, nullptr);
+      ASSERT_NE(model.closed_form(), nullptr);
       for (int n = 0; n < kStates; ++n) {
         const Vector6 q = RandomVector(rng_, 3.14);
         const Vector6 qd = RandomVector(rng_, 2.0);
         Matrix6 M;
         Vector6 bias;
-        model.closed_form(q, qd, M, bias);
-        M.diagonal() += model.Im;
+        model.closed_form()(q, qd, M, bias);
+        M.diagonal() += model.Im();
         const Matrix6 M_generic = Crba(model, data_, q);
         const Vector6 bias_generic =
             Rnea(model, data_, q, qd, Vector6::Zero()) - Friction(model, qd);
@@ -163,8 +163,8 @@ TEST_P(ModelIdentities, ClosedFormEqualsGenericRneaAndCrba) {
 // ForwardDynamics through the closed form equals the generic chain's, with a flange wrench.
 TEST_P(ModelIdentities, ClosedFormForwardDynamicsEqualsGenericChain) {
   const Model model = Make();
-  Model generic = model;
-  generic.closed_form = nullptr;
+  const Model generic = model.WithGenericDynamics();
+  ASSERT_EQ(generic.closed_form(), nullptr);
   Data data_generic;
   for (int n = 0; n < kStates; ++n) {
     const Vector6 q = RandomVector(rng_, 3.14);

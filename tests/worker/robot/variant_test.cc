@@ -5,7 +5,6 @@
 
 #include <gtest/gtest.h>
 
-#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -56,43 +55,45 @@ Vector3 PayloadVelocityAcceleration(const Model& model, const Vector6& q, const 
 }
 
 void ExpectModelsEqual(const Model& a, const Model& b) {
-  EXPECT_EQ(a.name, b.name);
-  EXPECT_EQ(a.base.R, b.base.R);
-  EXPECT_EQ(a.base.p, b.base.p);
+  EXPECT_EQ(a.name(), b.name());
+  EXPECT_EQ(a.base().R, b.base().R);
+  EXPECT_EQ(a.base().p, b.base().p);
   for (int i = 0; i < kDof; ++i) {
-    EXPECT_EQ(a.X_tree[i].R, b.X_tree[i].R) << "body " << i;
-    EXPECT_EQ(a.X_tree[i].p, b.X_tree[i].p) << "body " << i;
-    EXPECT_EQ(a.h[i], b.h[i]) << "body " << i;
-    EXPECT_EQ(a.I_O[i], b.I_O[i]) << "body " << i;
+    EXPECT_EQ(a.X_tree()[i].R, b.X_tree()[i].R) << "body " << i;
+    EXPECT_EQ(a.X_tree()[i].p, b.X_tree()[i].p) << "body " << i;
+    EXPECT_EQ(a.h()[i], b.h()[i]) << "body " << i;
+    EXPECT_EQ(a.I_O()[i], b.I_O()[i]) << "body " << i;
   }
-  EXPECT_EQ(a.tool.R, b.tool.R);
-  EXPECT_EQ(a.tool.p, b.tool.p);
-  EXPECT_EQ(a.gravity, b.gravity);
-  EXPECT_EQ(a.mass, b.mass);
-  EXPECT_EQ(a.Im, b.Im);
-  EXPECT_EQ(a.b, b.b);
-  EXPECT_EQ(a.tau_c_pos, b.tau_c_pos);
-  EXPECT_EQ(a.tau_c_neg, b.tau_c_neg);
-  EXPECT_EQ(a.w_s, b.w_s);
-  EXPECT_EQ(a.tau_max, b.tau_max);
-  EXPECT_EQ(a.q_min, b.q_min);
-  EXPECT_EQ(a.q_max, b.q_max);
-  EXPECT_EQ(a.features.friction, b.features.friction);
-  EXPECT_EQ(a.features.armature, b.features.armature);
-  EXPECT_EQ(a.closed_form, b.closed_form);
-  EXPECT_EQ(a.rigid_body_scale, b.rigid_body_scale);
+  EXPECT_EQ(a.tool().R, b.tool().R);
+  EXPECT_EQ(a.tool().p, b.tool().p);
+  EXPECT_EQ(a.gravity(), b.gravity());
+  EXPECT_EQ(a.mass(), b.mass());
+  EXPECT_EQ(a.Im(), b.Im());
+  EXPECT_EQ(a.b(), b.b());
+  EXPECT_EQ(a.tau_c_pos(), b.tau_c_pos());
+  EXPECT_EQ(a.tau_c_neg(), b.tau_c_neg());
+  EXPECT_EQ(a.w_s(), b.w_s());
+  EXPECT_EQ(a.tau_max(), b.tau_max());
+  EXPECT_EQ(a.q_min(), b.q_min());
+  EXPECT_EQ(a.q_max(), b.q_max());
+  EXPECT_EQ(a.features().friction, b.features().friction);
+  EXPECT_EQ(a.features().armature, b.features().armature);
+  EXPECT_EQ(a.closed_form(), b.closed_form());
+  EXPECT_EQ(a.rigid_body_scale(), b.rigid_body_scale());
 }
 
 class Variants : public ::testing::TestWithParam<std::string> {
  protected:
   Model Make(Features features = {}) const { return *MakeModel(GetParam(), features); }
-  // The table's model, and the same with a turned and shifted tool: both tables' tool rotation is
-  // the identity, and the payload offset must be taken in the flange frame.
+  // The table's model, and one with a turned and shifted tool: both tables' tool rotation is the
+  // identity, and the payload offset must be taken in the flange frame. In standard DH the last
+  // row places the flange, tool = TransZ(d) · TransX(a) · RotX(alpha): RTB's with that row changed.
   std::array<Model, 2> Nominals() const {
-    Model tooled = Make();
-    tooled.tool = {Eigen::AngleAxisd(0.7, Vector3(1, 2, 3).normalized()).toRotationMatrix(),
-                   Vector3(0.01, -0.02, 0.1)};
-    return {Make(), tooled};
+    ModelDescription tooled = Puma560Rtb();
+    tooled.links[kDof - 1].alpha = 0.7;
+    tooled.links[kDof - 1].a = 0.01;
+    tooled.links[kDof - 1].d = 0.1;
+    return {Make(), BuildModel(tooled)};
   }
   std::mt19937_64 rng_{20260407};
   Data data_;
@@ -108,11 +109,11 @@ TEST_P(Variants, PayloadGravityIsPointMassOnTheFlange) {
     for (int n = 0; n < kStates; ++n) {
       const Vector6 q = RandomVector(rng_, 3.14);
       const auto Jv = PayloadJacobian(nominal, q, kPayload.payload_offset);
-      const Vector6 expected = -m * Jv.transpose() * nominal.gravity;
+      const Vector6 expected = -m * Jv.transpose() * nominal.gravity();
       const Vector6 dg = Gravity(variant, data_, q) - Gravity(nominal, data_, q);
       EXPECT_LT((dg - expected).cwiseAbs().maxCoeff(), 1e-7) << "q = " << q.transpose();
       const double dU = PotentialEnergy(variant, data_, q) - PotentialEnergy(nominal, data_, q);
-      EXPECT_NEAR(dU, -m * nominal.gravity.dot(PayloadPoint(nominal, q, kPayload.payload_offset)),
+      EXPECT_NEAR(dU, -m * nominal.gravity().dot(PayloadPoint(nominal, q, kPayload.payload_offset)),
                   1e-10);
     }
   }
@@ -140,8 +141,8 @@ TEST_P(Variants, PayloadMassMatrixIsPointMassOnTheFlange) {
 TEST_P(Variants, PayloadInverseAndForwardDynamics) {
   const Model nominal = Make();
   const Model variant = ApplyVariant(nominal, kPayload);
-  ASSERT_NE(nominal.closed_form, nullptr);
-  EXPECT_EQ(variant.closed_form, nullptr);
+  ASSERT_NE(nominal.closed_form(), nullptr);
+  EXPECT_EQ(variant.closed_form(), nullptr);
   const double m = kPayload.payload_kg;
   const Vector3& offset = kPayload.payload_offset;
   for (int n = 0; n < kStates; ++n) {
@@ -150,7 +151,7 @@ TEST_P(Variants, PayloadInverseAndForwardDynamics) {
     const Vector6 qdd = RandomVector(rng_, 5.0);
     const auto Jv = PayloadJacobian(nominal, q, offset);
     const Vector3 a =
-        Jv * qdd + PayloadVelocityAcceleration(nominal, q, qd, offset) - nominal.gravity;
+        Jv * qdd + PayloadVelocityAcceleration(nominal, q, qd, offset) - nominal.gravity();
     const Vector6 expected = m * Jv.transpose() * a;
     const Vector6 tau = Rnea(variant, data_, q, qd, qdd);
     const Vector6 dtau = tau - Rnea(nominal, data_, q, qd, qdd);
@@ -171,12 +172,14 @@ TEST_P(Variants, InertiaScaleKeepsTheClosedFormScaled) {
   const Model nominal = Make();
   for (const double s : {0.7, 1.1, 2.5}) {
     const Model variant = ApplyVariant(nominal, {.inertia_scale = s});
-    ASSERT_NE(variant.closed_form, nullptr);
-    EXPECT_EQ(variant.rigid_body_scale, s);
-    EXPECT_EQ(variant.Im, nominal.Im);
-    EXPECT_EQ(variant.mass[1], s * nominal.mass[1]);
-    Model generic = variant;
-    generic.closed_form = nullptr;
+    ASSERT_NE(variant.closed_form(), nullptr);
+    EXPECT_EQ(variant.rigid_body_scale(), s);
+    EXPECT_EQ(variant.Im(), nominal.Im());
+    EXPECT_EQ(variant.mass()[1], s * nominal.mass()[1]);
+    const Model generic = variant.WithGenericDynamics();
+    ASSERT_EQ(generic.closed_form(), nullptr);
+    EXPECT_EQ(generic.rigid_body_scale(), 1);
+    EXPECT_EQ(generic.mass(), variant.mass());
     Data data_generic;
     for (int n = 0; n < kStates; ++n) {
       const Vector6 q = RandomVector(rng_, 3.14);
@@ -194,9 +197,9 @@ TEST_P(Variants, InertiaScaleKeepsTheClosedFormScaled) {
 
       Matrix6 M;
       Vector6 bias;
-      variant.closed_form(q, qd, M, bias);
+      variant.closed_form()(q, qd, M, bias);
       M = s * M;
-      M.diagonal() += variant.Im;
+      M.diagonal() += variant.Im();
       const Matrix6 M_generic = Crba(generic, data_generic, q);
       const Vector6 bias_generic =
           Rnea(generic, data_generic, q, qd, Vector6::Zero()) - Friction(generic, qd);
@@ -230,16 +233,16 @@ TEST_P(Variants, CombinedVariantScalesTheLinksNotThePayload) {
   v.inertia_scale = 1.3;
   v.friction_scale = 0.5;
   const Model variant = ApplyVariant(nominal, v);
-  EXPECT_EQ(variant.closed_form, nullptr);
+  EXPECT_EQ(variant.closed_form(), nullptr);
   for (int n = 0; n < kStates; ++n) {
     const Vector6 q = RandomVector(rng_, 3.14);
     const auto Jv = PayloadJacobian(nominal, q, v.payload_offset);
     const Vector6 expected = v.inertia_scale * Gravity(nominal, data_, q) -
-                             v.payload_kg * Jv.transpose() * nominal.gravity;
+                             v.payload_kg * Jv.transpose() * nominal.gravity();
     EXPECT_LT((Gravity(variant, data_, q) - expected).cwiseAbs().maxCoeff(), 1e-7);
     const Matrix6 M_expected =
-        v.inertia_scale * (Crba(nominal, data_, q) - Matrix6(nominal.Im.asDiagonal())) +
-        Matrix6(nominal.Im.asDiagonal()) + v.payload_kg * Jv.transpose() * Jv;
+        v.inertia_scale * (Crba(nominal, data_, q) - Matrix6(nominal.Im().asDiagonal())) +
+        Matrix6(nominal.Im().asDiagonal()) + v.payload_kg * Jv.transpose() * Jv;
     EXPECT_LT((Crba(variant, data_, q) - M_expected).cwiseAbs().maxCoeff(), 1e-8);
   }
 }
@@ -248,9 +251,9 @@ TEST_P(Variants, FrictionScaleScalesFriction) {
   const Model nominal = Make();
   for (const double k : {0.8, 2.0}) {
     const Model variant = ApplyVariant(nominal, {.friction_scale = k});
-    EXPECT_EQ(variant.closed_form, nominal.closed_form);
-    EXPECT_EQ(variant.rigid_body_scale, 1);
-    EXPECT_EQ(variant.mass, nominal.mass);
+    EXPECT_EQ(variant.closed_form(), nominal.closed_form());
+    EXPECT_EQ(variant.rigid_body_scale(), 1);
+    EXPECT_EQ(variant.mass(), nominal.mass());
     for (int n = 0; n < kStates; ++n) {
       const Vector6 qd = RandomVector(rng_, 2.0);
       const Vector6 expected = k * Friction(nominal, qd);
@@ -266,7 +269,7 @@ TEST_P(Variants, NominalVariantIsTheNominalModel) {
   ExpectModelsEqual(ApplyVariant(nominal, {}), nominal);
   // A massless payload is no payload, wherever it sits.
   ExpectModelsEqual(ApplyVariant(nominal, {.payload_offset = Vector3(0, 0, 0.5)}), nominal);
-  EXPECT_NE(ApplyVariant(nominal, {}).closed_form, nullptr);
+  EXPECT_NE(ApplyVariant(nominal, {}).closed_form(), nullptr);
 }
 
 // RK4 on (q, qd) with tau = 0 and no friction: T + U is conserved with the payload, too. (A
@@ -276,7 +279,7 @@ TEST_P(Variants, PayloadConservesEnergyWithoutFriction) {
   const Model variant = ApplyVariant(
       Make({.friction = false, .armature = true}),
       {.payload_kg = 5, .payload_offset = Vector3(0.05, 0, 0.1), .inertia_scale = 1.2});
-  ASSERT_EQ(variant.closed_form, nullptr);
+  ASSERT_EQ(variant.closed_form(), nullptr);
   constexpr double dt = 1e-4;
   constexpr int steps = 10000;  // 1 s
   for (int n = 0; n < 2; ++n) {

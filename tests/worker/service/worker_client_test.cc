@@ -1,6 +1,8 @@
 // The worker's wiring over a real channel, against a scripted in-process WorkerPool: Hello with
 // the threads and token, results for a batch, heartbeats when idle, a worker started before its
 // coordinator, reconnection after the coordinator goes away, and the drain on Stop.
+#include "worker/service/worker_client.h"
+
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -13,7 +15,6 @@
 #include "grpcpp/server.h"
 #include "grpcpp/server_builder.h"
 #include "worker/problems/benchmark.h"
-#include "worker/service/worker_client.h"
 
 namespace pumatune::worker {
 namespace {

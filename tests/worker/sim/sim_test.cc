@@ -89,7 +89,7 @@ TEST_F(ClosedLoopTest, Table4SaturatesAndUnlimitedDoesNot) {
   Scenario scenario = *BuiltinScenario("step");
   const SimResult unlimited = *Simulate(model_, scenario, HandTuned());
   EXPECT_EQ(unlimited.diagnostics.saturation_fraction.maxCoeff(), 0.0);
-  EXPECT_GT(unlimited.diagnostics.max_tau[0], model_.tau_max[0]);
+  EXPECT_GT(unlimited.diagnostics.max_tau[0], model_.tau_max()[0]);
   scenario.actuators.mode = ActuatorMode::kTable4;
   const SimResult table4 = *Simulate(model_, scenario, HandTuned());
   EXPECT_GT(table4.diagnostics.saturation_fraction[0], 0.0);

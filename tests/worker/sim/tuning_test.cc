@@ -163,7 +163,7 @@ TEST_F(TuningTest, HardRequirementsRankEveryFeasibleGenomeFirst) {
 TEST_F(TuningTest, SoftRequirementsAddTheirWeightedViolation) {
   problem_.scenarios.resize(1);
   const SimResult step = *Simulate(model_, problem_.scenarios[0].scenario, gains_);
-  const Vector6 peak = step.diagnostics.max_tau.cwiseQuotient(model_.tau_max);
+  const Vector6 peak = step.diagnostics.max_tau.cwiseQuotient(model_.tau_max());
   ASSERT_GT(peak.maxCoeff(), 1.0);  // the hand-set gains ask for more than Table 4 at t = 0
   problem_.scenarios[0].requirements = {{RequirementKind::kPeakTorque, 1.0, false, 0.25}};
   const TuningEvaluation evaluation = *Evaluate(problem_, plants_, genome_);

@@ -65,7 +65,7 @@ TEST_F(ValidationTest, EachRowIsItsCaseSimulatedDirectly) {
     }
     EXPECT_TRUE(row.rms_error.isApprox((sum / samples.rows.size()).cwiseSqrt(), 1e-12)) << n;
     EXPECT_EQ(row.max_error, max) << n;
-    EXPECT_EQ(row.peak_torque, direct.diagnostics.max_tau.cwiseQuotient(model_.tau_max)) << n;
+    EXPECT_EQ(row.peak_torque, direct.diagnostics.max_tau.cwiseQuotient(model_.tau_max())) << n;
   }
   // The paper's best asks far more than Table 4's torque (issue "Tuning a control engineer
   // would deploy": tau(0) up to 42 tau_max).

@@ -1,4 +1,4 @@
-#include "server/jobs/remote_evaluator.h"
+#include "server/pool/remote_evaluator.h"
 
 #include <bit>
 #include <map>

@@ -1,13 +1,15 @@
-// The path-job half of JobStore (SPEC 6; SCHEMA.md tables path_waypoints, path_generations,
-// path_track): waypoints with their GA history, and the tracked flange path.
+// PathStore (path_store.h): the path tables' statements, the waypoint and track commits, and
+// the PathSummary of a path job.
+#include "server/store/path_store.h"
+
 #include <cmath>
+#include <string>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
 #include "server/store/doubles_blob.h"
-#include "server/store/job_store.h"
-#include "server/store/path_statements.h"
+#include "server/store/sqlite/statement.h"
 #include "server/store/sqlite/transaction.h"
 
 namespace pumatune::store {
@@ -26,10 +28,36 @@ double Rms(const Statement& row, int column) {
   return row.ColumnIsNull(column) ? 0.0 : std::sqrt(row.ColumnDouble(column));
 }
 
+enum PathQuery : int {
+  kLastWaypoint,
+  kInsertWaypoint,
+  kInsertPointGeneration,
+  kSelectWaypoints,
+  kSelectPointHistory,
+  kDeleteTrack,
+  kUpsertTracking,
+  kInsertTrackSample,
+  kSelectTrack,
+  kWaypointSummary,
+  kTrackSummary,
+  kPathQueryCount,
+};
+
 }  // namespace
 
-absl::StatusOr<std::unique_ptr<JobStore::PathStatements>> JobStore::PreparePath(
-    sqlite::Database& db) {
+// The prepared statements of the path tables, indexed by PathQuery.
+struct PathStore::Statements {
+  std::vector<Statement> prepared;
+  Statement& operator[](PathQuery query) { return prepared[query]; }
+};
+
+PathStore::PathStore(absl::Mutex* mu, sqlite::Database* db, Jobs* jobs)
+    : mu_(mu), db_(db), jobs_(jobs) {}
+
+PathStore::~PathStore() = default;
+
+absl::Status PathStore::Prepare() {
+  absl::MutexLock lock(mu_);
   // In PathQuery order.
   const std::string sql[kPathQueryCount] = {
       // kLastWaypoint
@@ -69,19 +97,34 @@ absl::StatusOr<std::unique_ptr<JobStore::PathStatements>> JobStore::PreparePath(
       "(SELECT t_stop FROM path_tracking WHERE job_id = ?1) "
       "FROM path_track WHERE job_id = ?1",
   };
-  auto statements = std::make_unique<PathStatements>();
+  auto statements = std::make_unique<Statements>();
   for (const std::string& text : sql) {
-    absl::StatusOr<Statement> statement = Statement::Prepare(db, text);
+    absl::StatusOr<Statement> statement = Statement::Prepare(*db_, text);
     if (!statement.ok()) return statement.status();
     statements->prepared.push_back(*std::move(statement));
   }
-  return statements;
+  statements_ = std::move(statements);
+  return absl::OkStatus();
 }
 
-absl::Status JobStore::CommitWaypointLocked(int64_t job_id, const v1::Waypoint& waypoint,
-                                            absl::Span<const v1::PathPointGeneration> history,
-                                            absl::Span<v1::JobEvent> events,
-                                            absl::Span<const AttemptRow> attempts) {
+absl::Status PathStore::CommitWaypoint(int64_t job_id, const v1::Waypoint& waypoint,
+                                       absl::Span<const v1::PathPointGeneration> history,
+                                       absl::Span<v1::JobEvent> events,
+                                       absl::Span<const AttemptRow> attempts) {
+  absl::MutexLock lock(mu_);
+  return jobs_->Noted(CommitWaypointLocked(job_id, waypoint, history, events, attempts));
+}
+
+absl::Status PathStore::CommitTrack(int64_t job_id, absl::Span<const v1::TrackedSample> track,
+                                    bool diverged, double t_stop, absl::Span<v1::JobEvent> events) {
+  absl::MutexLock lock(mu_);
+  return jobs_->Noted(CommitTrackLocked(job_id, track, diverged, t_stop, events));
+}
+
+absl::Status PathStore::CommitWaypointLocked(int64_t job_id, const v1::Waypoint& waypoint,
+                                             absl::Span<const v1::PathPointGeneration> history,
+                                             absl::Span<v1::JobEvent> events,
+                                             absl::Span<const AttemptRow> attempts) {
   if (waypoint.theta_size() != 6) {
     return absl::InvalidArgumentError(
         absl::StrCat("waypoint.theta has 6 values, got ", waypoint.theta_size()));
@@ -92,11 +135,11 @@ absl::Status JobStore::CommitWaypointLocked(int64_t job_id, const v1::Waypoint& 
           "history[", i, "].point must be ", waypoint.index(), ", got ", history[i].point()));
     }
   }
-  absl::StatusOr<sqlite::Transaction> transaction = sqlite::Transaction::Begin(db_);
+  absl::StatusOr<sqlite::Transaction> transaction = sqlite::Transaction::Begin(*db_);
   if (!transaction.ok()) return transaction.status();
-  if (absl::Status s = CheckRunning(job_id); !s.ok()) return s;
+  if (absl::Status s = jobs_->CheckRunning(job_id); !s.ok()) return s;
   {
-    Statement& last = (*path_statements_)[kLastWaypoint];
+    Statement& last = (*statements_)[kLastWaypoint];
     Statement::Scope scope(last);
     absl::StatusOr<bool> row = last.Bind(1, job_id).Step();
     if (!row.ok()) return row.status();
@@ -112,7 +155,7 @@ absl::Status JobStore::CommitWaypointLocked(int64_t job_id, const v1::Waypoint& 
     }
   }
   {
-    Statement& insert = (*path_statements_)[kInsertWaypoint];
+    Statement& insert = (*statements_)[kInsertWaypoint];
     Statement::Scope scope(insert);
     const v1::Point3& p = waypoint.target();
     const v1::Point3& r = waypoint.reached();
@@ -139,7 +182,7 @@ absl::Status JobStore::CommitWaypointLocked(int64_t job_id, const v1::Waypoint& 
     }
   }
   for (const v1::PathPointGeneration& g : history) {
-    Statement& insert = (*path_statements_)[kInsertPointGeneration];
+    Statement& insert = (*statements_)[kInsertPointGeneration];
     Statement::Scope scope(insert);
     if (absl::Status status = insert.Bind(1, job_id)
                                   .Bind(2, static_cast<int64_t>(g.point()))
@@ -152,17 +195,17 @@ absl::Status JobStore::CommitWaypointLocked(int64_t job_id, const v1::Waypoint& 
       return status;
     }
   }
-  if (absl::Status status = InsertAttempts(attempts); !status.ok()) return status;
+  if (absl::Status status = jobs_->InsertAttempts(attempts); !status.ok()) return status;
   const int64_t now = absl::ToUnixMillis(absl::Now());
-  if (absl::Status status = AppendEvents(job_id, now, events); !status.ok()) return status;
-  if (absl::Status status = TouchJob(job_id, now); !status.ok()) return status;
+  if (absl::Status status = jobs_->AppendEvents(job_id, now, events); !status.ok()) return status;
+  if (absl::Status status = jobs_->TouchJob(job_id, now); !status.ok()) return status;
   return transaction->Commit();
 }
 
-absl::StatusOr<std::vector<v1::Waypoint>> JobStore::GetWaypoints(int64_t job_id) {
-  absl::MutexLock lock(&mu_);
-  if (absl::StatusOr<v1::JobState> state = StateOf(job_id); !state.ok()) return state.status();
-  Statement& select = (*path_statements_)[kSelectWaypoints];
+absl::StatusOr<std::vector<v1::Waypoint>> PathStore::GetWaypoints(int64_t job_id) {
+  absl::MutexLock lock(mu_);
+  if (absl::Status s = jobs_->CheckExists(job_id); !s.ok()) return s;
+  Statement& select = (*statements_)[kSelectWaypoints];
   Statement::Scope scope(select);
   select.Bind(1, job_id);
   std::vector<v1::Waypoint> waypoints;
@@ -189,13 +232,13 @@ absl::StatusOr<std::vector<v1::Waypoint>> JobStore::GetWaypoints(int64_t job_id)
   return waypoints;
 }
 
-absl::StatusOr<std::vector<v1::PathPointGeneration>> JobStore::GetPointHistory(
+absl::StatusOr<std::vector<v1::PathPointGeneration>> PathStore::GetPointHistory(
     int64_t job_id, absl::Span<const uint32_t> points) {
-  absl::MutexLock lock(&mu_);
-  if (absl::StatusOr<v1::JobState> state = StateOf(job_id); !state.ok()) return state.status();
+  absl::MutexLock lock(mu_);
+  if (absl::Status s = jobs_->CheckExists(job_id); !s.ok()) return s;
   std::vector<v1::PathPointGeneration> history;
   for (uint32_t point : points) {
-    Statement& select = (*path_statements_)[kSelectPointHistory];
+    Statement& select = (*statements_)[kSelectPointHistory];
     Statement::Scope scope(select);
     select.Bind(1, job_id).Bind(2, static_cast<int64_t>(point));
     while (true) {
@@ -213,19 +256,19 @@ absl::StatusOr<std::vector<v1::PathPointGeneration>> JobStore::GetPointHistory(
   return history;
 }
 
-absl::Status JobStore::CommitTrackLocked(int64_t job_id, absl::Span<const v1::TrackedSample> track,
-                                         bool diverged, double t_stop,
-                                         absl::Span<v1::JobEvent> events) {
-  absl::StatusOr<sqlite::Transaction> transaction = sqlite::Transaction::Begin(db_);
+absl::Status PathStore::CommitTrackLocked(int64_t job_id, absl::Span<const v1::TrackedSample> track,
+                                          bool diverged, double t_stop,
+                                          absl::Span<v1::JobEvent> events) {
+  absl::StatusOr<sqlite::Transaction> transaction = sqlite::Transaction::Begin(*db_);
   if (!transaction.ok()) return transaction.status();
-  if (absl::StatusOr<v1::JobState> state = StateOf(job_id); !state.ok()) return state.status();
+  if (absl::Status s = jobs_->CheckExists(job_id); !s.ok()) return s;
   {
-    Statement& clear = (*path_statements_)[kDeleteTrack];
+    Statement& clear = (*statements_)[kDeleteTrack];
     Statement::Scope scope(clear);
     if (absl::Status status = clear.Bind(1, job_id).Run(); !status.ok()) return status;
   }
   {
-    Statement& upsert = (*path_statements_)[kUpsertTracking];
+    Statement& upsert = (*statements_)[kUpsertTracking];
     Statement::Scope scope(upsert);
     if (absl::Status status =
             upsert.Bind(1, job_id).Bind(2, static_cast<int64_t>(diverged)).Bind(3, t_stop).Run();
@@ -235,7 +278,7 @@ absl::Status JobStore::CommitTrackLocked(int64_t job_id, absl::Span<const v1::Tr
   }
   for (size_t i = 0; i < track.size(); ++i) {
     const v1::TrackedSample& s = track[i];
-    Statement& insert = (*path_statements_)[kInsertTrackSample];
+    Statement& insert = (*statements_)[kInsertTrackSample];
     Statement::Scope scope(insert);
     if (absl::Status status = insert.Bind(1, job_id)
                                   .Bind(2, static_cast<int64_t>(i))
@@ -253,15 +296,15 @@ absl::Status JobStore::CommitTrackLocked(int64_t job_id, absl::Span<const v1::Tr
     }
   }
   const int64_t now = absl::ToUnixMillis(absl::Now());
-  if (absl::Status status = AppendEvents(job_id, now, events); !status.ok()) return status;
-  if (absl::Status status = TouchJob(job_id, now); !status.ok()) return status;
+  if (absl::Status status = jobs_->AppendEvents(job_id, now, events); !status.ok()) return status;
+  if (absl::Status status = jobs_->TouchJob(job_id, now); !status.ok()) return status;
   return transaction->Commit();
 }
 
-absl::StatusOr<std::vector<v1::TrackedSample>> JobStore::GetTrack(int64_t job_id) {
-  absl::MutexLock lock(&mu_);
-  if (absl::StatusOr<v1::JobState> state = StateOf(job_id); !state.ok()) return state.status();
-  Statement& select = (*path_statements_)[kSelectTrack];
+absl::StatusOr<std::vector<v1::TrackedSample>> PathStore::GetTrack(int64_t job_id) {
+  absl::MutexLock lock(mu_);
+  if (absl::Status s = jobs_->CheckExists(job_id); !s.ok()) return s;
+  Statement& select = (*statements_)[kSelectTrack];
   Statement::Scope scope(select);
   select.Bind(1, job_id);
   std::vector<v1::TrackedSample> track;
@@ -278,12 +321,12 @@ absl::StatusOr<std::vector<v1::TrackedSample>> JobStore::GetTrack(int64_t job_id
   return track;
 }
 
-absl::Status JobStore::ReadPathSummary(v1::Job& job) {
+absl::Status PathStore::ReadSummary(v1::Job& job) {
   const v1::PathPlanning& path = job.spec().path();
   v1::PathSummary* summary = job.mutable_path();
   summary->set_points(path.waypoints_size() > 0 ? path.waypoints_size() : path.points());
   {
-    Statement& select = (*path_statements_)[kWaypointSummary];
+    Statement& select = (*statements_)[kWaypointSummary];
     Statement::Scope scope(select);
     absl::StatusOr<bool> row = select.Bind(1, job.id()).Step();
     if (!row.ok()) return row.status();
@@ -293,7 +336,7 @@ absl::Status JobStore::ReadPathSummary(v1::Job& job) {
     summary->set_rms_position_error_m(Rms(select, 3));
     summary->set_planning_time_s(select.ColumnDouble(4));
   }
-  Statement& select = (*path_statements_)[kTrackSummary];
+  Statement& select = (*statements_)[kTrackSummary];
   Statement::Scope scope(select);
   absl::StatusOr<bool> row = select.Bind(1, job.id()).Step();
   if (!row.ok()) return row.status();

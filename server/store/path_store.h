@@ -1,0 +1,110 @@
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "absl/base/thread_annotations.h"
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "absl/synchronization/mutex.h"
+#include "absl/types/span.h"
+#include "pumatune/v1/job.pb.h"
+#include "server/store/attempt_row.h"
+#include "server/store/sqlite/database.h"
+
+namespace pumatune::store {
+
+// The path-job half of the coordinator's SQLite history (SPEC 6; SCHEMA.md tables
+// path_waypoints, path_generations, path_tracking, path_track): each planned waypoint with its
+// point's GA history, and the flange path that the closed loop tracked along the waypoints. A
+// path job's Job (JobStore::GetJob, ListJobs) carries the PathSummary read from these tables.
+//
+// A PathStore belongs to a JobStore (JobStore::paths()) and works on its connection under its
+// mutex: the file keeps one connection and one writer (SPEC 7), and a path commit is one
+// transaction with the job's events, evaluation attempts and updated_at, as a generation's is.
+//
+// Thread safety: every method may be called from any thread; the JobStore's mutex serialises
+// them with the JobStore's own.
+//
+// Errors: as JobStore's. NOT_FOUND for an unknown job; a storage fault on a path write is
+// UNAVAILABLE and makes the JobStore unwritable (JobStore::writable) as one on any write does.
+class PathStore {
+ public:
+  // What a PathStore uses of the JobStore that owns it, and nothing more: the job rows that a path
+  // commit shares with every other commit, and the store's write-fault tracking. JobStore
+  // implements it on the shared connection; each method is called with the store's mutex held.
+  class Jobs {
+   public:
+    // NOT_FOUND for an unknown job.
+    virtual absl::Status CheckExists(int64_t job_id) = 0;
+    // NOT_FOUND for an unknown job; FAILED_PRECONDITION unless it is RUNNING.
+    virtual absl::Status CheckRunning(int64_t job_id) = 0;
+    // Stores `events` (their kind, message and state), numbered (seq) and stamped `time_ms`.
+    virtual absl::Status AppendEvents(int64_t job_id, int64_t time_ms,
+                                      absl::Span<v1::JobEvent> events) = 0;
+    virtual absl::Status InsertAttempts(absl::Span<const AttemptRow> attempts) = 0;
+    // Sets the job's updated_at.
+    virtual absl::Status TouchJob(int64_t job_id, int64_t time_ms) = 0;
+    // Returns `status`; a storage fault makes the store unwritable and is logged once.
+    virtual absl::Status Noted(absl::Status status) = 0;
+
+   protected:
+    ~Jobs() = default;
+  };
+
+  PathStore(const PathStore&) = delete;
+  PathStore& operator=(const PathStore&) = delete;
+  ~PathStore();
+
+  // In one transaction: `waypoint` (its index must be the job's next: 0 for the start
+  // configuration, then the last committed + 1; ALREADY_EXISTS, changing nothing, for one
+  // committed before), the generations of its GA, `events` (numbered and stamped as stored) and
+  // the evaluation attempts that served it. FAILED_PRECONDITION unless the job is RUNNING.
+  absl::Status CommitWaypoint(int64_t job_id, const v1::Waypoint& waypoint,
+                              absl::Span<const v1::PathPointGeneration> history,
+                              absl::Span<v1::JobEvent> events,
+                              absl::Span<const AttemptRow> attempts = {});
+  // The committed waypoints, start configuration (index 0) first.
+  absl::StatusOr<std::vector<v1::Waypoint>> GetWaypoints(int64_t job_id);
+  // The GA history of `points`, by point then generation.
+  absl::StatusOr<std::vector<v1::PathPointGeneration>> GetPointHistory(
+      int64_t job_id, absl::Span<const uint32_t> points);
+  // Replaces the job's tracked flange path, whether the closed loop diverged and where it stopped
+  // (s), and stores `events`, in one transaction.
+  absl::Status CommitTrack(int64_t job_id, absl::Span<const v1::TrackedSample> track, bool diverged,
+                           double t_stop, absl::Span<v1::JobEvent> events);
+  absl::StatusOr<std::vector<v1::TrackedSample>> GetTrack(int64_t job_id);
+
+ private:
+  friend class JobStore;  // which prepares and owns it, and reads the summary into its jobs
+
+  struct Statements;
+
+  // `mu` and `db` are the JobStore's mutex and connection, `jobs` the JobStore.
+  PathStore(absl::Mutex* mu, sqlite::Database* db, Jobs* jobs);
+
+  // Prepares the path statements on the connection: once, by JobStore::Open, before any other
+  // method is called.
+  absl::Status Prepare();
+
+  // Fills job.path from the path tables.
+  absl::Status ReadSummary(v1::Job& job) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+
+  // The bodies of the writes, which take the lock and pass their status to Jobs::Noted.
+  absl::Status CommitWaypointLocked(int64_t job_id, const v1::Waypoint& waypoint,
+                                    absl::Span<const v1::PathPointGeneration> history,
+                                    absl::Span<v1::JobEvent> events,
+                                    absl::Span<const AttemptRow> attempts)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  absl::Status CommitTrackLocked(int64_t job_id, absl::Span<const v1::TrackedSample> track,
+                                 bool diverged, double t_stop, absl::Span<v1::JobEvent> events)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+
+  absl::Mutex* const mu_;
+  sqlite::Database* const db_ ABSL_PT_GUARDED_BY(mu_);
+  Jobs* const jobs_ ABSL_PT_GUARDED_BY(mu_);
+  std::unique_ptr<Statements> statements_ ABSL_GUARDED_BY(mu_);
+};
+
+}  // namespace pumatune::store
