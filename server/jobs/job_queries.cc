@@ -14,6 +14,7 @@
 #include "worker/control/gains.h"
 #include "worker/problems/mrac_problem.h"
 #include "worker/problems/proto_mapping.h"
+#include "worker/problems/spec_defaults.h"
 #include "worker/sim/simulator.h"
 #include "worker/sim/trace.h"
 
@@ -98,13 +99,18 @@ class RowCollector final : public sim::TraceSink {
 }  // namespace
 
 absl::StatusOr<v1::Job> JobQueries::Job(int64_t job_id) {
-  absl::StatusOr<v1::Job> job = store_->GetJob(job_id);
+  absl::StatusOr<v1::Job> job = StoredJob(job_id);
   if (!job.ok()) return job.status();
   FitReply(*job);
   return job;
 }
 
-absl::StatusOr<v1::Job> JobQueries::StoredJob(int64_t job_id) { return store_->GetJob(job_id); }
+absl::StatusOr<v1::Job> JobQueries::StoredJob(int64_t job_id) {
+  absl::StatusOr<v1::Job> job = store_->GetJob(job_id);
+  // A job stored before specs were stored filled (spec_defaults.h) is served filled too.
+  if (job.ok()) problems::FillDefaults(*job->mutable_spec());
+  return job;
+}
 
 absl::StatusOr<v1::ListJobsResponse> JobQueries::ListJobs(const v1::ListJobsRequest& request) {
   if (request.page_size() > kMaxPageSize) {
@@ -120,7 +126,10 @@ absl::StatusOr<v1::ListJobsResponse> JobQueries::ListJobs(const v1::ListJobsRequ
   if (!result.ok()) return result.status();
   // A page also ends before the reply outgrows what a client accepts by default; the next page
   // starts after the last job sent (the store's token is that job's id).
-  for (v1::Job& job : result->jobs) FitReply(job);
+  for (v1::Job& job : result->jobs) {
+    problems::FillDefaults(*job.mutable_spec());
+    FitReply(job);
+  }
   v1::ListJobsResponse response;
   response.set_next_page_token(result->next_page_token);
   if (FillReply(result->jobs, 0, response.mutable_jobs())) {

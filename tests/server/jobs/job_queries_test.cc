@@ -15,6 +15,7 @@
 #include "absl/strings/str_cat.h"
 #include "server/jobs/job_spec.h"
 #include "worker/control/gains.h"
+#include "worker/problems/spec_defaults.h"
 #include "worker/robot/dynamics.h"
 #include "worker/robot/puma560.h"
 #include "worker/sim/simulator.h"
@@ -213,7 +214,15 @@ TEST_F(JobQueriesTest, AJobTooLargeForOneReplyComesWithoutItsSpec) {
   small.set_name("small");
   small.mutable_benchmark();
   const int64_t whole = *store_->CreateJob(small);
-  EXPECT_EQ(queries.Job(whole)->spec().SerializeAsString(), small.SerializeAsString());
+  // Stored as an older coordinator stored it, without its defaults; served with them.
+  EXPECT_EQ(queries.Job(whole)->spec().SerializeAsString(),
+            problems::WithDefaults(small).SerializeAsString());
+  EXPECT_EQ(queries.Job(whole)->spec().ga().islands(), problems::defaults::kIslands);
+  EXPECT_EQ(queries.StoredJob(whole)->spec().benchmark().dimension(),
+            problems::defaults::kBenchmarkDimension);
+  v1::ListJobsRequest list;
+  EXPECT_EQ(queries.ListJobs(list)->jobs(0).spec().ga().population_size(),
+            problems::defaults::kPopulation);
 
   v1::JobSpec large = small;
   large.set_name(std::string(kMaxReplyBytes, 'x'));  // stored before specs were limited
