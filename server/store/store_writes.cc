@@ -36,7 +36,9 @@ absl::Status JobStore::write_fault() {
 
 void JobStore::ReportFault(const absl::Status& status) {
   absl::MutexLock lock(&mu_);
-  Noted(status);
+  // A write's fault was noted when it happened, in the store's own words, which the status that
+  // reached the caller may have wrapped ("recording failed: ..."); a read's fault is noted here.
+  if (write_fault_.ok()) Noted(status);
 }
 
 absl::Status JobStore::ProbeWrite() {
