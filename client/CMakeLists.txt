@@ -62,7 +62,7 @@ add_library(pumatune_cli
 target_include_directories(pumatune_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pumatune_cli PUBLIC pumatune_sim pumatune_control pumatune_robot
                       pumatune_proto pumatune_health_proto gRPC::grpc++
-                      pumatune_problems  # report/: MracProblemFromProto, as the worker
+                      pumatune_problems  # report/: TuningFromProto, as the worker
                       pumatune_ga  # output/search_label.cc: the stored CMA-ES and polish states
                       CLI11::CLI11 nlohmann_json::nlohmann_json absl::status absl::statusor
                       absl::strings absl::str_format absl::random_random absl::time

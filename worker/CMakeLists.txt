@@ -52,9 +52,9 @@ add_library(pumatune_problems
   problems/benchmark.cc
   problems/proto_mapping.cc
   problems/tuning_mapping.cc
-  problems/mrac_problem.cc
+  problems/tuning_from_proto.cc
   problems/validation_runs.cc
-  problems/path_point_problem.cc
+  problems/path_point_from_proto.cc
   problems/problem_registry.cc
   problems/spec_defaults.cc)
 target_include_directories(pumatune_problems PUBLIC ${PROJECT_SOURCE_DIR})

@@ -5,13 +5,13 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "client/output/text_table.h"
-#include "worker/problems/mrac_problem.h"
+#include "worker/problems/tuning_from_proto.h"
 #include "worker/sim/tuning.h"
 
 namespace pumatune::cli {
 
 absl::StatusOr<std::string> BestRunsTable(const v1::MracTuning& mrac, const v1::Individual& best) {
-  absl::StatusOr<problems::MracProblem> problem = problems::MracProblemFromProto(mrac);
+  absl::StatusOr<problems::Tuning> problem = problems::TuningFromProto(mrac);
   if (!problem.ok()) return problem.status();
   const sim::TuningProblem& tuning = problem->problem;
   const size_t size = sim::DiagnosticNames(tuning).size();

@@ -11,7 +11,7 @@
 #include "client/report/mrac_figures.h"
 #include "client/report/resimulation.h"
 #include "client/rpc/best_gains.h"
-#include "worker/problems/mrac_problem.h"
+#include "worker/problems/tuning_from_proto.h"
 
 namespace pumatune::cli::report {
 namespace {
@@ -81,8 +81,7 @@ absl::Status AddComparison(const std::vector<ComparedJob>& jobs, const std::stri
   for (size_t k = 0; k < jobs.size(); ++k) {
     const ComparedJob& c = jobs[k];
     const int64_t id = c.job.id();
-    absl::StatusOr<problems::MracProblem> mrac =
-        problems::MracProblemFromProto(c.job.spec().mrac());
+    absl::StatusOr<problems::Tuning> mrac = problems::TuningFromProto(c.job.spec().mrac());
     if (!mrac.ok()) return mrac.status();
     const absl::StatusOr<BestGains> best = BestGainsOf(id, c.best);
     if (!best.ok()) return best.status();

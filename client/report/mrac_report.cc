@@ -10,7 +10,7 @@
 #include "client/output/text_table.h"
 #include "client/report/scenario_metrics.h"
 #include "client/rpc/best_gains.h"
-#include "worker/problems/mrac_problem.h"
+#include "worker/problems/tuning_from_proto.h"
 
 namespace pumatune::cli::report {
 namespace {
@@ -161,7 +161,7 @@ std::string DiagnosticsDat(const std::vector<const Run*>& runs) {
 absl::StatusOr<MracReport> WriteMracData(const Connection& connection, const MracJob& in,
                                          bool local, const std::string& dir) {
   const int64_t id = in.job.id();
-  absl::StatusOr<problems::MracProblem> mrac = problems::MracProblemFromProto(in.job.spec().mrac());
+  absl::StatusOr<problems::Tuning> mrac = problems::TuningFromProto(in.job.spec().mrac());
   if (!mrac.ok()) return mrac.status();
   const absl::StatusOr<BestGains> best = BestGainsOf(id, in.best);
   if (!best.ok()) return best.status();

@@ -1,5 +1,3 @@
-#include "server/jobs/job_queries.h"
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -10,11 +8,12 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
+#include "server/jobs/job_queries.h"
 #include "server/jobs/job_spec.h"
 #include "worker/control/gains.h"
-#include "worker/problems/mrac_problem.h"
 #include "worker/problems/proto_mapping.h"
 #include "worker/problems/spec_defaults.h"
+#include "worker/problems/tuning_from_proto.h"
 #include "worker/sim/simulator.h"
 #include "worker/sim/trace.h"
 
@@ -259,7 +258,7 @@ absl::StatusOr<v1::TraceGenomeResponse> JobQueries::Trace(const v1::TraceGenomeR
   if (!job->spec().has_mrac()) {
     return absl::InvalidArgumentError("job_id: TraceGenome needs an MRAC tuning job");
   }
-  absl::StatusOr<problems::MracProblem> mrac = problems::MracProblemFromProto(job->spec().mrac());
+  absl::StatusOr<problems::Tuning> mrac = problems::TuningFromProto(job->spec().mrac());
   if (!mrac.ok()) return mrac.status();
   std::vector<double> genome(request.genome().begin(), request.genome().end());
   if (genome.empty()) {

@@ -11,9 +11,9 @@
 #include "server/jobs/search_spec.h"
 #include "server/jobs/spec_errors.h"
 #include "worker/control/gains.h"
-#include "worker/problems/mrac_problem.h"
 #include "worker/problems/problem_registry.h"
 #include "worker/problems/spec_defaults.h"
+#include "worker/problems/tuning_from_proto.h"
 #include "worker/sim/simulator.h"
 #include "worker/sim/tuning.h"
 
@@ -305,7 +305,7 @@ absl::StatusOr<CompiledJob> CompileJob(const v1::JobSpec& given) {
   switch (spec.problem_case()) {
     case v1::JobSpec::kMrac: {
       if (absl::Status sizes = CheckMracSizes(spec.mrac()); !sizes.ok()) return sizes;
-      if (absl::StatusOr<problems::MracProblem> mrac = problems::MracProblemFromProto(spec.mrac());
+      if (absl::StatusOr<problems::Tuning> mrac = problems::TuningFromProto(spec.mrac());
           !mrac.ok()) {
         return absl::InvalidArgumentError(absl::StrCat("spec.", mrac.status().message()));
       }

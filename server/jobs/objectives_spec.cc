@@ -11,7 +11,7 @@
 #include "absl/strings/str_join.h"
 #include "server/jobs/spec_errors.h"
 #include "worker/problems/benchmark.h"
-#include "worker/problems/mrac_problem.h"
+#include "worker/problems/tuning_from_proto.h"
 #include "worker/sim/tuning.h"
 
 namespace pumatune::server {
@@ -70,7 +70,7 @@ absl::Status CheckNames(const v1::GaOptions& ga) {
 }
 
 absl::StatusOr<JobObjectives> MracObjectives(const v1::JobSpec& spec) {
-  absl::StatusOr<problems::MracProblem> mrac = problems::MracProblemFromProto(spec.mrac());
+  absl::StatusOr<problems::Tuning> mrac = problems::TuningFromProto(spec.mrac());
   if (!mrac.ok()) return absl::InvalidArgumentError(absl::StrCat("spec.", mrac.status().message()));
   const sim::TuningProblem& problem = mrac->problem;
   const std::vector<std::string> names = sim::DiagnosticNames(problem);

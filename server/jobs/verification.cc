@@ -1,8 +1,7 @@
-#include "server/jobs/verification.h"
-
 #include <algorithm>
 
-#include "worker/problems/mrac_problem.h"
+#include "server/jobs/verification.h"
+#include "worker/problems/tuning_from_proto.h"
 #include "worker/sim/scenario.h"
 #include "worker/sim/tuning.h"
 
@@ -24,8 +23,7 @@ v1::MracTuning TightenedTolerances(const v1::MracTuning& mrac) {
 
 absl::StatusOr<double> VerifyFitness(const v1::MracTuning& mrac,
                                      const std::vector<double>& genome) {
-  absl::StatusOr<problems::MracProblem> problem =
-      problems::MracProblemFromProto(TightenedTolerances(mrac));
+  absl::StatusOr<problems::Tuning> problem = problems::TuningFromProto(TightenedTolerances(mrac));
   if (!problem.ok()) return problem.status();
   absl::StatusOr<sim::TuningEvaluation> evaluation =
       sim::Evaluate(problem->problem, problem->plants, genome);

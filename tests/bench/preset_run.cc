@@ -36,12 +36,12 @@ absl::StatusOr<v1::JobSpec> Spec(const PresetRunOptions& o) {
 absl::StatusOr<CompiledPreset> CompilePreset(const v1::JobSpec& spec) {
   absl::StatusOr<server::CompiledJob> job = server::CompileJob(spec);
   if (!job.ok()) return job.status();
-  absl::StatusOr<problems::MracProblem> mrac = problems::MracProblemFromProto(spec.mrac());
+  absl::StatusOr<problems::Tuning> mrac = problems::TuningFromProto(spec.mrac());
   if (!mrac.ok()) return mrac.status();
   return CompiledPreset{spec, std::move(job->problem), std::move(job->options), *std::move(mrac)};
 }
 
-ga::ThreadPoolEvaluator::Fitness MracFitness(const problems::MracProblem& mrac) {
+ga::ThreadPoolEvaluator::Fitness MracFitness(const problems::Tuning& mrac) {
   return [&mrac](absl::Span<const double> genome) {
     absl::StatusOr<sim::TuningEvaluation> e = sim::Evaluate(mrac.problem, mrac.plants, genome);
     if (!e.ok()) throw std::runtime_error(e.status().ToString());

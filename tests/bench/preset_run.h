@@ -15,7 +15,7 @@
 #include "server/ga/options.h"
 #include "server/ga/problem.h"
 #include "server/ga/thread_pool_evaluator.h"
-#include "worker/problems/mrac_problem.h"
+#include "worker/problems/tuning_from_proto.h"
 
 namespace pumatune::bench {
 
@@ -25,14 +25,14 @@ struct CompiledPreset {
   v1::JobSpec spec;
   ga::Problem problem;  // genes in search space: log10 for log-scale genes
   ga::Options options;
-  problems::MracProblem mrac;
+  problems::Tuning mrac;
 };
 
 absl::StatusOr<CompiledPreset> CompilePreset(const v1::JobSpec& spec);
 
 // The fitness a worker computes for a genome in problem units, sim::Evaluate's, for a
 // ThreadPoolEvaluator: a failed evaluation throws std::runtime_error. `mrac` must outlive it.
-ga::ThreadPoolEvaluator::Fitness MracFitness(const problems::MracProblem& mrac);
+ga::ThreadPoolEvaluator::Fitness MracFitness(const problems::Tuning& mrac);
 
 struct PresetRunOptions {
   std::string preset = "paper";
@@ -45,7 +45,7 @@ struct PresetRunOptions {
 struct PresetRun {
   v1::JobSpec spec;
   ga::Problem problem;
-  problems::MracProblem mrac;
+  problems::Tuning mrac;
   ga::Outcome outcome;  // its genome in problem units
   std::vector<double> best_per_generation;
   std::vector<int64_t> evaluations_per_generation;

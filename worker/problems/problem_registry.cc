@@ -10,16 +10,16 @@
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
 #include "worker/problems/benchmark.h"
-#include "worker/problems/mrac_problem.h"
-#include "worker/problems/path_point_problem.h"
+#include "worker/problems/path_point_from_proto.h"
 #include "worker/problems/spec_defaults.h"
+#include "worker/problems/tuning_from_proto.h"
 
 namespace pumatune::problems {
 namespace {
 
-class MracTuningProblem final : public Problem {
+class TuningFitness final : public Problem {
  public:
-  explicit MracTuningProblem(MracProblem mrac)
+  explicit TuningFitness(Tuning mrac)
       : mrac_(std::move(mrac)),
         diagnostics_size_(static_cast<int>(sim::DiagnosticNames(mrac_.problem).size())) {}
   int diagnostics_size() const override { return diagnostics_size_; }
@@ -31,15 +31,15 @@ class MracTuningProblem final : public Problem {
   }
 
  private:
-  const MracProblem mrac_;
+  const Tuning mrac_;
   const int diagnostics_size_;
 };
 
 // Genome θ (6 joint angles, rad); diagnostics position_error, kinetic_energy, max_torque_ratio,
 // max_step_ratio (path::kPointDiagnostics).
-class PathPointEvaluation final : public Problem {
+class PathPointFitness final : public Problem {
  public:
-  explicit PathPointEvaluation(PathPoint point) : point_(std::move(point)) {}
+  explicit PathPointFitness(PathPoint point) : point_(std::move(point)) {}
   int diagnostics_size() const override { return path::kPointDiagnostics; }
 
   absl::StatusOr<Evaluation> Evaluate(absl::Span<const double> genome) const override {
@@ -66,12 +66,11 @@ Evaluation Zdt1Evaluation(absl::Span<const double> x) {
   return {f[0] + f[1], {f[0], f[1]}};
 }
 
-class BenchmarkFunctionProblem final : public Problem {
+class BenchmarkFitness final : public Problem {
  public:
   using Function = Evaluation (*)(absl::Span<const double>);
   // Genes outside [lo, hi] are an error (ZDT1 is undefined outside [0, 1]).
-  BenchmarkFunctionProblem(Function f, uint32_t dimension, double lo, double hi,
-                           int diagnostics_size)
+  BenchmarkFitness(Function f, uint32_t dimension, double lo, double hi, int diagnostics_size)
       : f_(f), dimension_(dimension), lo_(lo), hi_(hi), diagnostics_size_(diagnostics_size) {}
   int diagnostics_size() const override { return diagnostics_size_; }
 
@@ -100,7 +99,7 @@ class BenchmarkFunctionProblem final : public Problem {
 };
 
 absl::StatusOr<std::shared_ptr<const Problem>> BuildBenchmark(const v1::BenchmarkProblem& b) {
-  BenchmarkFunctionProblem::Function f = nullptr;
+  BenchmarkFitness::Function f = nullptr;
   constexpr double kInf = std::numeric_limits<double>::infinity();
   double lo = -kInf, hi = kInf;
   switch (b.function()) {
@@ -128,7 +127,7 @@ absl::StatusOr<std::shared_ptr<const Problem>> BuildBenchmark(const v1::Benchmar
   }
   const int diagnostics =
       b.function() == v1::BENCHMARK_FUNCTION_ZDT1 ? static_cast<int>(kZdt1Objectives.size()) : 0;
-  return std::make_shared<const BenchmarkFunctionProblem>(f, dimension, lo, hi, diagnostics);
+  return std::make_shared<const BenchmarkFitness>(f, dimension, lo, hi, diagnostics);
 }
 
 }  // namespace
@@ -136,16 +135,16 @@ absl::StatusOr<std::shared_ptr<const Problem>> BuildBenchmark(const v1::Benchmar
 absl::StatusOr<std::shared_ptr<const Problem>> BuildProblem(const v1::ProblemSpec& spec) {
   switch (spec.problem_case()) {
     case v1::ProblemSpec::kMrac: {
-      absl::StatusOr<MracProblem> mrac = MracProblemFromProto(spec.mrac());
+      absl::StatusOr<Tuning> mrac = TuningFromProto(spec.mrac());
       if (!mrac.ok()) return mrac.status();
-      return std::make_shared<const MracTuningProblem>(*std::move(mrac));
+      return std::make_shared<const TuningFitness>(*std::move(mrac));
     }
     case v1::ProblemSpec::kBenchmark:
       return BuildBenchmark(spec.benchmark());
     case v1::ProblemSpec::kPathPoint: {
-      absl::StatusOr<PathPoint> point = PathPointProblemFromProto(spec.path_point());
+      absl::StatusOr<PathPoint> point = PathPointFromProto(spec.path_point());
       if (!point.ok()) return point.status();
-      return std::make_shared<const PathPointEvaluation>(*std::move(point));
+      return std::make_shared<const PathPointFitness>(*std::move(point));
     }
     case v1::ProblemSpec::PROBLEM_NOT_SET:
       break;

@@ -36,7 +36,7 @@ class Problem {
 };
 
 // The problem of `spec`. Defaults: benchmark function UNSPECIFIED is Rastrigin, dimension 0 is
-// 10; for mrac see MracProblemFromProto, for path_point PathPointProblemFromProto.
+// 10; for mrac see TuningFromProto, for path_point PathPointFromProto.
 // INVALID_ARGUMENT names the field, e.g. "benchmark.function: unknown value 7" or
 // "mrac.scenarios[0].weight: ...".
 absl::StatusOr<std::shared_ptr<const Problem>> BuildProblem(const v1::ProblemSpec& spec);

@@ -1,7 +1,7 @@
 #include "worker/problems/validation_runs.h"
 
-#include "worker/problems/mrac_problem.h"
 #include "worker/problems/proto_mapping.h"
+#include "worker/problems/tuning_from_proto.h"
 #include "worker/problems/tuning_mapping.h"
 
 namespace pumatune::problems {
@@ -47,7 +47,7 @@ absl::StatusOr<v1::Validation> ValidateGains(const robot::Model& model,
 
 absl::StatusOr<v1::Validation> ValidateGenome(const v1::MracTuning& mrac,
                                               const std::vector<double>& genome) {
-  absl::StatusOr<MracProblem> problem = MracProblemFromProto(mrac);
+  absl::StatusOr<Tuning> problem = TuningFromProto(mrac);
   if (!problem.ok()) return problem.status();
   absl::StatusOr<control::MracGains> gains =
       control::GainsFromGenome(problem->problem.parameterization, genome);

@@ -22,7 +22,7 @@ absl::StatusOr<v1::Validation> ValidateGains(const robot::Model& model,
                                              const sim::SimOptions& options);
 
 // `genome` (problem units of mrac's parameterization) on mrac's nominal model with its
-// adaptation; errors as MracProblemFromProto and control::GainsFromGenome.
+// adaptation; errors as TuningFromProto and control::GainsFromGenome.
 absl::StatusOr<v1::Validation> ValidateGenome(const v1::MracTuning& mrac,
                                               const std::vector<double>& genome);
 

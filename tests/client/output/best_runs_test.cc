@@ -6,7 +6,7 @@
 
 #include "absl/strings/match.h"
 #include "client/output/text_table.h"
-#include "worker/problems/mrac_problem.h"
+#include "worker/problems/tuning_from_proto.h"
 #include "worker/robot/dynamics.h"
 #include "worker/sim/tuning.h"
 
@@ -30,7 +30,7 @@ v1::MracTuning Problem() {
 }
 
 v1::Individual EvaluatedBest(const v1::MracTuning& mrac) {
-  const problems::MracProblem problem = *problems::MracProblemFromProto(mrac);
+  const problems::Tuning problem = *problems::TuningFromProto(mrac);
   robot::Data data;
   const control::ReferenceModel reference;
   const std::vector<double> genome = control::GenomeFromGains(control::HandTunedGains(

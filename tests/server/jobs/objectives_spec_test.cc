@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "worker/problems/mrac_problem.h"
+#include "worker/problems/tuning_from_proto.h"
 #include "worker/sim/tuning.h"
 
 namespace pumatune::server {
@@ -40,7 +40,7 @@ v1::JobSpec TwoScenariosTwoPlants(v1::Aggregation aggregation) {
 
 // Diagnostics d_i = i + 1 in the layout of the spec's problem, and the names of that layout.
 std::vector<std::string> Names(const v1::JobSpec& spec) {
-  return sim::DiagnosticNames(problems::MracProblemFromProto(spec.mrac())->problem);
+  return sim::DiagnosticNames(problems::TuningFromProto(spec.mrac())->problem);
 }
 
 std::vector<double> Ramp(size_t n) {

@@ -18,8 +18,8 @@
 #include "worker/path/point_fitness.h"
 #include "worker/path/shapes.h"
 #include "worker/problems/benchmark.h"
-#include "worker/problems/mrac_problem.h"
-#include "worker/problems/path_point_problem.h"
+#include "worker/problems/path_point_from_proto.h"
+#include "worker/problems/tuning_from_proto.h"
 #include "worker/robot/dynamics.h"
 #include "worker/robot/kinematics.h"
 #include "worker/robot/puma560.h"
@@ -47,8 +47,8 @@ v1::Task TaskFor(const std::string& problem_id, const std::vector<double>& genom
   return task;
 }
 
-TEST(MracProblemTest, AnEmptySpecTakesTheDocumentedDefaults) {
-  const MracProblem mrac = *MracProblemFromProto(v1::MracTuning());
+TEST(TuningFromProtoTest, AnEmptySpecTakesTheDocumentedDefaults) {
+  const Tuning mrac = *TuningFromProto(v1::MracTuning());
   const sim::TuningProblem& p = mrac.problem;
   EXPECT_EQ(p.model, robot::kPuma560Akb);
   EXPECT_EQ(mrac.model.name(), p.model);
@@ -62,7 +62,7 @@ TEST(MracProblemTest, AnEmptySpecTakesTheDocumentedDefaults) {
   EXPECT_EQ(p.scenarios[0].scenario.actuators.mode, sim::ActuatorMode::kUnlimited);
 }
 
-TEST(MracProblemTest, FieldsAreCarriedOver) {
+TEST(TuningFromProtoTest, FieldsAreCarriedOver) {
   v1::MracTuning spec;
   spec.set_model("puma560-rtb");
   spec.set_parameterization(v1::PARAMETERIZATION_FULL);
@@ -83,7 +83,7 @@ TEST(MracProblemTest, FieldsAreCarriedOver) {
     for (int i = 0; i < 6; ++i) sample->add_theta(0.1 * t + 0.01 * i);
   }
 
-  const MracProblem mrac = *MracProblemFromProto(spec);
+  const Tuning mrac = *TuningFromProto(spec);
   const sim::TuningProblem& p = mrac.problem;
   EXPECT_EQ(p.model, "puma560-rtb");
   EXPECT_EQ(p.parameterization, control::Parameterization::kFull);
@@ -194,8 +194,8 @@ TEST(ProblemRegistryTest, MracEvaluationIsSimEvaluateBitForBit) {
   sinusoid->set_duration_s(0.5);
 
   sim::TuningProblem expected;
-  expected.scenarios = {{*sim::BuiltinScenario("step"), 2.0},
-                        {*sim::BuiltinScenario("sinusoid"), 0.5}};
+  expected.scenarios = {{*sim::BuiltinScenario("step"), 2.0, {}, {}},
+                        {*sim::BuiltinScenario("sinusoid"), 0.5, {}, {}}};
   for (sim::WeightedScenario& ws : expected.scenarios) ws.scenario.duration = 0.5;
   expected.scenarios[0].scenario.actuators.mode = sim::ActuatorMode::kTable4;
   const robot::Model model = *robot::MakeModel(expected.model);
@@ -293,7 +293,7 @@ v1::ProblemSpec PathPointSpec(const std::string& problem_id) {
 
 TEST(PathPointProblemTest, AGenomeScoresAsEvaluatePoint) {
   const v1::ProblemSpec spec = PathPointSpec("p");
-  const PathPoint point = *PathPointProblemFromProto(spec.path_point());
+  const PathPoint point = *PathPointFromProto(spec.path_point());
   EXPECT_EQ(point.model.name(), robot::kPuma560Akb);
   ProblemRegistry registry;
   ASSERT_TRUE(registry.Add(spec).ok());
@@ -333,7 +333,7 @@ TEST(PathPointProblemTest, EachBadFieldIsNamed) {
   for (const Case& c : cases) {
     v1::ProblemSpec spec = PathPointSpec("bad");
     c.spoil(*spec.mutable_path_point());
-    absl::StatusOr<PathPoint> point = PathPointProblemFromProto(spec.path_point());
+    absl::StatusOr<PathPoint> point = PathPointFromProto(spec.path_point());
     ASSERT_FALSE(point.ok()) << c.expected;
     EXPECT_EQ(point.status().code(), absl::StatusCode::kInvalidArgument);
     EXPECT_TRUE(absl::StartsWith(point.status().message(), c.expected)) << point.status();

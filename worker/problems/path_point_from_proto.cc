@@ -1,4 +1,4 @@
-#include "worker/problems/path_point_problem.h"
+#include "worker/problems/path_point_from_proto.h"
 
 #include <string>
 #include <utility>
@@ -27,7 +27,7 @@ absl::StatusOr<robot::Vector6> Six(const google::protobuf::RepeatedField<double>
 
 }  // namespace
 
-absl::StatusOr<PathPoint> PathPointProblemFromProto(const v1::PathPointProblem& point) {
+absl::StatusOr<PathPoint> PathPointFromProto(const v1::PathPointProblem& point) {
   const std::string name = point.model().empty() ? std::string(robot::kPuma560Akb) : point.model();
   // The features of sim::TuningProblem: friction and armature on.
   absl::StatusOr<robot::Model> model = robot::MakeModel(name, robot::Features{});

@@ -1,4 +1,4 @@
-#include "worker/problems/mrac_problem.h"
+#include "worker/problems/tuning_from_proto.h"
 
 #include <array>
 #include <cmath>
@@ -151,7 +151,7 @@ absl::StatusOr<sim::WeightedScenario> ScenarioFromProto(const v1::WeightedScenar
 
 }  // namespace
 
-absl::StatusOr<MracProblem> MracProblemFromProto(const v1::MracTuning& mrac) {
+absl::StatusOr<Tuning> TuningFromProto(const v1::MracTuning& mrac) {
   sim::TuningProblem problem;
   if (!mrac.model().empty()) problem.model = mrac.model();
   absl::StatusOr<robot::Model> model = robot::MakeModel(problem.model, problem.features);
@@ -214,7 +214,7 @@ absl::StatusOr<MracProblem> MracProblemFromProto(const v1::MracTuning& mrac) {
     return absl::InvalidArgumentError(absl::StrCat("mrac.", status.message()));
   }
   std::vector<robot::Model> plants = sim::PlantModels(problem, *model);
-  return MracProblem{std::move(problem), *std::move(model), std::move(plants)};
+  return Tuning{std::move(problem), *std::move(model), std::move(plants)};
 }
 
 }  // namespace pumatune::problems

@@ -14,7 +14,8 @@
 
 namespace pumatune::problems {
 
-struct MracProblem {
+// The MRAC tuning problem with the robot models it runs on, built once per spec.
+struct Tuning {
   sim::TuningProblem problem;        // passed sim::ValidateTuningProblem
   robot::Model model;                // robot::MakeModel(problem.model, problem.features)
   std::vector<robot::Model> plants;  // sim::PlantModels(problem, model)
@@ -26,6 +27,6 @@ struct MracProblem {
 // variants: the nominal plant; the mean over variants; eq. 26's adaptation. Gene bounds are the
 // GA's business and are ignored. INVALID_ARGUMENT names the field as a path below the spec, e.g.
 // "mrac.scenarios[1].dt_s: ...".
-absl::StatusOr<MracProblem> MracProblemFromProto(const v1::MracTuning& mrac);
+absl::StatusOr<Tuning> TuningFromProto(const v1::MracTuning& mrac);
 
 }  // namespace pumatune::problems

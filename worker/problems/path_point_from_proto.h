@@ -17,6 +17,6 @@ struct PathPoint {
 // Model "" is "puma560-akb"; previous and step_bound need 6 values; every other field is taken
 // as given (the coordinator fills the PathPlanning defaults). INVALID_ARGUMENT names the field
 // below the spec, e.g. "path_point.tolerance_m: must be > 0, got 0".
-absl::StatusOr<PathPoint> PathPointProblemFromProto(const v1::PathPointProblem& point);
+absl::StatusOr<PathPoint> PathPointFromProto(const v1::PathPointProblem& point);
 
 }  // namespace pumatune::problems
