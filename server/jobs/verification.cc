@@ -1,6 +1,7 @@
+#include "server/jobs/verification.h"
+
 #include <algorithm>
 
-#include "server/jobs/verification.h"
 #include "worker/problems/tuning_from_proto.h"
 #include "worker/sim/scenario.h"
 #include "worker/sim/tuning.h"
@@ -25,6 +26,9 @@ absl::StatusOr<double> VerifyFitness(const v1::MracTuning& mrac,
                                      const std::vector<double>& genome) {
   absl::StatusOr<problems::Tuning> problem = problems::TuningFromProto(TightenedTolerances(mrac));
   if (!problem.ok()) return problem.status();
+  for (sim::WeightedScenario& ws : problem->problem.scenarios) {
+    ws.scenario.solver.max_steps_per_second *= kVerifyStepBudgetFactor;
+  }
   absl::StatusOr<sim::TuningEvaluation> evaluation =
       sim::Evaluate(problem->problem, problem->plants, genome);
   if (!evaluation.ok()) return evaluation.status();

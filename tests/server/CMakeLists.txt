@@ -29,6 +29,7 @@ pumatune_add_test(job_queries_test SOURCES jobs/job_queries_test.cc LIBS pumatun
 pumatune_add_test(seed_from_test SOURCES jobs/seed_from_test.cc LIBS pumatune_jobs)
 pumatune_add_test(job_spec_test SOURCES jobs/job_spec_test.cc LIBS pumatune_jobs)
 pumatune_add_test(job_manager_test SOURCES jobs/job_manager_test.cc LIBS pumatune_jobs)
+pumatune_add_test(verification_test SOURCES jobs/verification_test.cc LIBS pumatune_jobs)
 pumatune_add_test(objectives_spec_test SOURCES jobs/objectives_spec_test.cc LIBS pumatune_jobs)
 pumatune_add_test(printable_text_test SOURCES jobs/printable_text_test.cc LIBS pumatune_jobs)
 pumatune_add_test(event_hub_test SOURCES jobs/event_hub_test.cc LIBS pumatune_jobs)

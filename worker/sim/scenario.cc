@@ -116,6 +116,10 @@ absl::Status ValidateSolverOptions(const SolverOptions& solver, double duration)
     return absl::InvalidArgumentError(
         absl::StrFormat("atol: must be in (0, %g], got %g", kMaxAtol, solver.atol));
   }
+  if (!(solver.max_steps_per_second > 0 && std::isfinite(solver.max_steps_per_second))) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "max_steps_per_second: must be finite and > 0, got %g", solver.max_steps_per_second));
+  }
   if (!(solver.max_step >= 0 && solver.max_step <= duration)) {
     return absl::InvalidArgumentError(
         absl::StrFormat("max_step: must be in [0, %g] s (the duration; 0: duration / 50), got %g",

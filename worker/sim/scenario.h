@@ -57,12 +57,18 @@ inline constexpr double kDefaultRtol = 1e-8;
 // units of round-off in a state of order 1.
 inline constexpr double kMinRtol = 1e-14;
 inline constexpr double kDefaultAtol = 1e-10;
+// dopri5's step budget per simulated second: an average step of 50 µs, about 30 times the
+// evaluations of RK4 at 1 ms (simulator.h stops a run that needs more as stiff).
+inline constexpr double kMaxStepsPerSecond = 2e4;  // 1/s
 
 struct SolverOptions {
   SolverKind kind = SolverKind::kDopri5;
   double rtol = kDefaultRtol;  // relative tolerance, dopri5
   double atol = kDefaultAtol;  // absolute tolerance of angles (rad) and rates (rad/s), dopri5
   double max_step = 0;         // s, dopri5; 0: duration / 50 (Simulink's default)
+  // Steps tried per simulated second before the run stops as stiff, 1/s, dopri5; > 0. Not in the
+  // job spec: only the verification (server/jobs/verification.h) raises it.
+  double max_steps_per_second = kMaxStepsPerSecond;
 };
 
 struct Scenario {

@@ -56,7 +56,8 @@ Simulator::Simulator(const robot::Model& model, const Scenario& scenario,
 
   if (scenario_.solver.kind == SolverKind::kDopri5) {
     breaks_ = BreakPoints(scenario_);
-    max_attempts_ = std::lround(std::ceil(kMaxStepsPerSecond * scenario_.duration));
+    max_attempts_ =
+        std::lround(std::ceil(scenario_.solver.max_steps_per_second * scenario_.duration));
     const double atol = scenario_.solver.atol;
     atol_ = State::Constant(loop_.size(), atol);
     atol_[kCost] = atol * atol;

@@ -28,11 +28,10 @@ namespace pumatune::sim {
 
 // dopri5's guard against stiffness and cost (issue "A simulation the GA cannot fool"): a run
 // stops as `stiff` when the error control asks for a step below kMinStep, or when it has tried
-// more than kMaxStepsPerSecond steps per simulated second (an average step of 50 µs: about 30
-// times the evaluations of RK4 at 1 ms). It scores the divergence penalty.
-inline constexpr double kMinStep = 1e-10;          // s
-inline constexpr double kMaxStepsPerSecond = 2e4;  // 1/s
-inline constexpr double kGainAtol = 1e5;           // gain units per rad of atol
+// more than SolverOptions::max_steps_per_second steps per simulated second (kMaxStepsPerSecond
+// by default, scenario.h). It scores the divergence penalty.
+inline constexpr double kMinStep = 1e-10;  // s
+inline constexpr double kGainAtol = 1e5;   // gain units per rad of atol
 
 struct SolverStats {
   long steps_accepted = 0;
