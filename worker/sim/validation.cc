@@ -1,7 +1,10 @@
 #include "worker/sim/validation.h"
 
+#include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <map>
+#include <thread>
 #include <tuple>
 #include <utility>
 
@@ -77,50 +80,94 @@ std::vector<ValidationCase> ValidationSet() {
   return set;
 }
 
+namespace {
+
+// One case's row, without its recovery, and the trace a step or disturbance run keeps for it.
+struct CaseRun {
+  ValidationRow row;
+  Scenario scenario;
+  ErrorTrace trace;
+};
+
+absl::StatusOr<CaseRun> RunCase(const robot::Model& nominal, const control::MracGains& gains,
+                                const SimOptions& against_xm, const ValidationCase& c) {
+  absl::StatusOr<Scenario> scenario = BuiltinScenario(c.scenario, nominal.gravity().norm());
+  if (!scenario.ok()) return scenario.status();
+  scenario->duration = c.duration;
+  scenario->actuators.mode = c.actuators;
+  const robot::Model plant = robot::ApplyVariant(nominal, c.variant);
+  ErrorTrace trace;
+  absl::StatusOr<SimResult> result = Simulate(plant, *scenario, gains, against_xm, &trace);
+  if (!result.ok()) return result.status();
+  CaseRun run;
+  run.scenario = *std::move(scenario);
+  run.trace = std::move(trace);
+  const Diagnostics& d = result->diagnostics;
+  ValidationRow& row = run.row;
+  row.run = c;
+  row.J = result->J;
+  for (const Vector6& e : run.trace.error) {
+    row.rms_error += e.cwiseAbs2();
+    row.max_error = row.max_error.cwiseMax(e.cwiseAbs());
+  }
+  row.rms_error = (row.rms_error / std::max<size_t>(1, run.trace.error.size())).cwiseSqrt();
+  row.peak_torque = d.max_tau.cwiseQuotient(run.scenario.actuators.Scale(plant));
+  row.saturation_fraction = d.saturation_fraction;
+  row.overshoot = d.overshoot.maxCoeff();
+  row.settling = d.settling_time.maxCoeff();
+  row.diverged = d.diverged;
+  row.stiff = d.stiff;
+  if (c.duration >= 3 * kGrowthWindow) {
+    const double early = WindowRms(run.trace, 0, kGrowthWindow);
+    row.growth =
+        early > 0 ? WindowRms(run.trace, c.duration - kGrowthWindow, c.duration + 1) / early : 0.0;
+  }
+  if (c.scenario != "step" && c.scenario != "disturbance") run.trace = ErrorTrace();
+  return run;
+}
+
+}  // namespace
+
 absl::StatusOr<std::vector<ValidationRow>> Validate(const robot::Model& nominal,
                                                     const control::MracGains& gains,
-                                                    const SimOptions& options) {
+                                                    const SimOptions& options, int threads) {
   SimOptions against_xm = options;
   against_xm.fitness_reference = FitnessReference::kReferenceModel;
-  const double g = nominal.gravity().norm();
-  // The step runs' traces, by actuators and plant, for the disturbance runs' recovery.
-  std::map<std::tuple<ActuatorMode, double, double>, ErrorTrace> steps;
+  // The cases are independent: one thread per core takes the next until none is left, each
+  // writing its own slot, so the rows are the same whatever the number of threads.
+  const std::vector<ValidationCase> set = ValidationSet();
+  std::vector<absl::StatusOr<CaseRun>> runs(set.size());
+  std::atomic<size_t> next{0};
+  const auto work = [&] {
+    for (size_t k = next++; k < set.size(); k = next++) {
+      runs[k] = RunCase(nominal, gains, against_xm, set[k]);
+    }
+  };
+  const size_t n = std::clamp<size_t>(threads > 0 ? threads : std::thread::hardware_concurrency(),
+                                      1, set.size());
+  std::vector<std::thread> helpers;
+  for (size_t i = 1; i < n; ++i) helpers.emplace_back(work);
+  work();
+  for (std::thread& helper : helpers) helper.join();
+
+  // A disturbance run's recovery is measured against the step run on the same actuators and plant.
+  std::map<std::tuple<ActuatorMode, double, double>, const CaseRun*> steps;
+  for (const absl::StatusOr<CaseRun>& run : runs) {
+    if (!run.ok()) return run.status();
+    const ValidationCase& c = run->row.run;
+    if (c.scenario == "step") {
+      steps[std::make_tuple(c.actuators, c.variant.payload_kg, c.variant.friction_scale)] = &*run;
+    }
+  }
   std::vector<ValidationRow> rows;
-  for (const ValidationCase& c : ValidationSet()) {
-    absl::StatusOr<Scenario> scenario = BuiltinScenario(c.scenario, g);
-    if (!scenario.ok()) return scenario.status();
-    scenario->duration = c.duration;
-    scenario->actuators.mode = c.actuators;
-    const robot::Model plant = robot::ApplyVariant(nominal, c.variant);
-    ErrorTrace trace;
-    absl::StatusOr<SimResult> result = Simulate(plant, *scenario, gains, against_xm, &trace);
-    if (!result.ok()) return result.status();
-    const Diagnostics& d = result->diagnostics;
-    ValidationRow row;
-    row.run = c;
-    row.J = result->J;
-    for (const Vector6& e : trace.error) {
-      row.rms_error += e.cwiseAbs2();
-      row.max_error = row.max_error.cwiseMax(e.cwiseAbs());
+  for (absl::StatusOr<CaseRun>& run : runs) {
+    const ValidationCase& c = run->row.run;
+    const auto step =
+        steps.find(std::make_tuple(c.actuators, c.variant.payload_kg, c.variant.friction_scale));
+    if (c.scenario == "disturbance" && step != steps.end()) {
+      run->row.recovery = Recovery(run->trace, step->second->trace, run->scenario);
     }
-    row.rms_error = (row.rms_error / std::max<size_t>(1, trace.error.size())).cwiseSqrt();
-    row.peak_torque = d.max_tau.cwiseQuotient(scenario->actuators.Scale(plant));
-    row.saturation_fraction = d.saturation_fraction;
-    row.overshoot = d.overshoot.maxCoeff();
-    row.settling = d.settling_time.maxCoeff();
-    row.diverged = d.diverged;
-    row.stiff = d.stiff;
-    if (c.duration >= 3 * kGrowthWindow) {
-      const double early = WindowRms(trace, 0, kGrowthWindow);
-      row.growth =
-          early > 0 ? WindowRms(trace, c.duration - kGrowthWindow, c.duration + 1) / early : 0.0;
-    }
-    const auto key = std::make_tuple(c.actuators, c.variant.payload_kg, c.variant.friction_scale);
-    if (c.scenario == "step") steps[key] = std::move(trace);
-    if (c.scenario == "disturbance" && steps.contains(key)) {
-      row.recovery = Recovery(trace, steps[key], *scenario);
-    }
-    rows.push_back(std::move(row));
+    rows.push_back(std::move(run->row));
   }
   return rows;
 }

@@ -48,10 +48,11 @@ struct ValidationRow {
 };
 
 // Simulates `gains` on every case of the set on `nominal` varied, with the options' reference
-// model and adaptation (its fitness reference is ignored: J is against xm). INVALID_ARGUMENT for
+// model and adaptation (its fitness reference is ignored: J is against xm), the cases spread over
+// `threads` threads (0: one per core); the rows do not depend on it. INVALID_ARGUMENT for
 // non-finite gains.
 absl::StatusOr<std::vector<ValidationRow>> Validate(const robot::Model& nominal,
                                                     const control::MracGains& gains,
-                                                    const SimOptions& options);
+                                                    const SimOptions& options, int threads = 0);
 
 }  // namespace pumatune::sim

@@ -72,6 +72,22 @@ TEST_F(ValidationTest, EachRowIsItsCaseSimulatedDirectly) {
   EXPECT_GT(rows->front().peak_torque.maxCoeff(), 10.0);
 }
 
+TEST_F(ValidationTest, OneThreadAndThreeGiveTheSameRows) {
+  const std::vector<ValidationRow> one = *Validate(model_, gains_, {}, 1);
+  const std::vector<ValidationRow> three = *Validate(model_, gains_, {}, 3);
+  ASSERT_EQ(one.size(), three.size());
+  for (size_t n = 0; n < one.size(); ++n) {
+    EXPECT_EQ(one[n].run.scenario, three[n].run.scenario) << n;
+    EXPECT_EQ(one[n].run.variant.payload_kg, three[n].run.variant.payload_kg) << n;
+    EXPECT_EQ(one[n].J, three[n].J) << n;
+    EXPECT_EQ(one[n].rms_error, three[n].rms_error) << n;
+    EXPECT_EQ(one[n].max_error, three[n].max_error) << n;
+    EXPECT_EQ(one[n].peak_torque, three[n].peak_torque) << n;
+    EXPECT_EQ(one[n].growth, three[n].growth) << n;
+    EXPECT_EQ(one[n].recovery, three[n].recovery) << n;
+  }
+}
+
 TEST_F(ValidationTest, TheLongSinusoidsGrowthIsTheRatioOfItsWindowRms) {
   const std::vector<ValidationRow> rows = *Validate(model_, gains_, {});
   const ValidationRow& row = rows[rows.size() - 2];  // 20 s, unlimited
