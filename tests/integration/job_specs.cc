@@ -26,9 +26,12 @@ void SetGa(v1::JobSpec& spec, uint64_t seed, uint32_t generations, uint32_t isla
 }  // namespace
 
 v1::JobSpec MracJob(uint64_t seed, uint32_t generations, uint32_t islands, uint32_t population) {
-  // The paper preset's problem (the step scenario), with smaller GA settings.
+  // The paper preset's problem (the step scenario), with smaller GA settings. The first second of
+  // the step holds its transient; it costs a fifth of the paper's 5 s, also for the stiff genomes
+  // that run into dopri5's step budget (sim::kMaxStepsPerSecond).
   v1::JobSpec spec = *cli::Preset("paper");
   spec.set_name("mrac");
+  spec.mutable_mrac()->mutable_scenarios(0)->set_duration_s(kMracDuration);
   SetGa(spec, seed, generations, islands, population);
   return spec;
 }

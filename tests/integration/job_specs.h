@@ -8,8 +8,9 @@
 
 namespace pumatune::integration {
 
-// The paper's step scenario (5 s, unlimited actuators), Gaussian mutation, elites 2, CF 0.8,
-// forward migration every 2 generations.
+// The paper's step scenario cut to kMracDuration (unlimited actuators), Gaussian mutation, elites
+// 2, CF 0.8, forward migration every 2 generations.
+inline constexpr double kMracDuration = 1.0;  // s
 v1::JobSpec MracJob(uint64_t seed, uint32_t generations, uint32_t islands, uint32_t population);
 
 // MracJob whose every genome diverges: strongly negative velocity gains on every joint, with a

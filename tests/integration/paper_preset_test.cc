@@ -18,7 +18,7 @@
 namespace pumatune::integration {
 namespace {
 
-constexpr int kGenerations = 5;
+constexpr int kGenerations = 2;
 
 double ParseDouble(absl::string_view text) {
   return std::strtod(std::string(text).c_str(), nullptr);

@@ -1,6 +1,8 @@
 // Every finished MRAC job's best is re-simulated at tolerances 100 times tighter (issue "A
 // simulation the GA cannot fool"): stored in SQLite, shown by `pumatune show` and `pumatune best
 // --json`, and a best whose fitness is an integrator's artefact is marked unverified.
+#include "server/jobs/verification.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -39,7 +41,8 @@ TEST_F(VerificationTest, ADopri5JobsBestIsVerifiedAndStored) {
   EXPECT_NE(v.fitness_verify(), v.fitness());  // a genuinely different simulation
   EXPECT_TRUE(absl::StrContains(end.reason(), "; verified: J = ")) << end.reason();
 
-  // The same genome simulated here at rtol 1e-10, atol 1e-12 gives the stored fitness_verify.
+  // The same genome simulated here at rtol 1e-10, atol 1e-12 and the verification's step budget
+  // gives the stored fitness_verify.
   ASSERT_OK_AND_ASSIGN(const v1::GetBestResponse best, client.GetBest(job.id()));
   ASSERT_TRUE(best.has_verification());
   EXPECT_EQ(best.verification().fitness_verify(), v.fitness_verify());
@@ -48,8 +51,10 @@ TEST_F(VerificationTest, ADopri5JobsBestIsVerifiedAndStored) {
       *control::GainsFromGenome(control::Parameterization::kDiagonal,
                                 std::vector<double>(best.gains().begin(), best.gains().end()));
   sim::Scenario step = *sim::BuiltinScenario("step");
-  step.solver.rtol = sim::kDefaultRtol / 100;
-  step.solver.atol = sim::kDefaultAtol / 100;
+  step.duration = kMracDuration;
+  step.solver.rtol = sim::kDefaultRtol / server::kVerifyToleranceFactor;
+  step.solver.atol = sim::kDefaultAtol / server::kVerifyToleranceFactor;
+  step.solver.max_steps_per_second = sim::kMaxStepsPerSecond * server::kVerifyStepBudgetFactor;
   EXPECT_EQ(sim::Simulate(model, step, gains)->J, v.fitness_verify());
 
   ASSERT_OK_AND_ASSIGN(const Database db, Database::OpenReadOnly(db_path()));
