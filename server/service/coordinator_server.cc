@@ -104,10 +104,10 @@ void SetServing(grpc::Server* server, bool serving) {
 
 absl::Status RunCoordinator(const CoordinatorOptions& options) {
   // Taken before the store opens (and migrates) the file, released after it closes.
-  absl::StatusOr<store::DbLock> lock = store::DbLock::Acquire(options.db);
-  if (!lock.ok()) {
-    return absl::Status(lock.status().code(),
-                        absl::StrCat("--db '", options.db, "': ", lock.status().message()));
+  absl::StatusOr<store::DbLock> db_lock = store::DbLock::Acquire(options.db);
+  if (!db_lock.ok()) {
+    return absl::Status(db_lock.status().code(),
+                        absl::StrCat("--db '", options.db, "': ", db_lock.status().message()));
   }
   absl::StatusOr<std::unique_ptr<store::JobStore>> store = store::JobStore::Open(options.db);
   if (!store.ok()) {

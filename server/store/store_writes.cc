@@ -38,7 +38,7 @@ void JobStore::ReportFault(const absl::Status& status) {
   absl::MutexLock lock(&mu_);
   // A write's fault was noted when it happened, in the store's own words, which the status that
   // reached the caller may have wrapped ("recording failed: ..."); a read's fault is noted here.
-  if (write_fault_.ok()) Noted(status);
+  if (write_fault_.ok()) Noted(status).IgnoreError();
 }
 
 absl::Status JobStore::ProbeWrite() {

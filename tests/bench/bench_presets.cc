@@ -100,7 +100,7 @@ int main(int argc, char** argv) {
   int seeds = 5;
   int threads = std::max(1u, std::thread::hardware_concurrency());
   std::vector<std::string> presets = {"paper", "default"};
-  std::string preset;
+  std::string only;
   CLI::App app(
       "The paper and default presets side by side: each preset's job in process for seeds "
       "1..N, its best simulated on the validation set and summarised, then the medians.",
@@ -114,10 +114,10 @@ int main(int argc, char** argv) {
                  "Threads evaluating the GA's candidates [default: one per core]")
       ->type_name("N")
       ->transform(pumatune::flags::IntegerAtLeast(1));
-  app.add_option("--preset", preset, "Only this preset [default: both]")
+  app.add_option("--preset", only, "Only this preset [default: both]")
       ->check(CLI::IsMember({"paper", "default"}));
   if (std::optional<int> exit_code = pumatune::flags::Parse(app, argc, argv)) return *exit_code;
-  if (!preset.empty()) presets = {preset};
+  if (!only.empty()) presets = {only};
   std::printf("%-16s %12s %8s %6s %10s %8s %9s %9s %11s %12s %8s\n", "preset/seed", "fitness",
               "feasible", "bound", ">tau_max", "stopped", "growth_u", "growth_t4", "recovery_s",
               "J_t4_median", "wall_s");

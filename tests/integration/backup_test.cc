@@ -46,7 +46,9 @@ TEST_F(BackupTest, ACopyTakenMidJobResumesAndEndsAsTheUndisturbedRun) {
   KillAll();
 
   // The copy holds the job as it was, RUNNING; with a worker it resumes and ends as undisturbed.
-  ASSERT_OK(StartCoordinator({.db = "copy.db"}));
+  CoordinatorConfig config;
+  config.db = "copy.db";
+  ASSERT_OK(StartCoordinator(config));
   CoordinatorClient restored = Client();
   ASSERT_OK_AND_ASSIGN(const v1::Job copied, restored.GetJob(job.id()));
   EXPECT_EQ(copied.state(), v1::JOB_STATE_RUNNING);

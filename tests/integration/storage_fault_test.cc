@@ -81,7 +81,9 @@ TEST_F(StorageFaultTest, AFullDiskHoldsTheJobAndItEndsIdenticallyOnceSpaceReturn
   ASSERT_OK_AND_ASSIGN(const JobResult undisturbed, RunUndisturbed(spec, 2, "undisturbed.db"));
   if (const std::string why = MountDisk(); !why.empty()) GTEST_SKIP() << why;
 
-  ASSERT_OK(StartCoordinator({.db = "disk/pumatune.db"}));
+  CoordinatorConfig config;
+  config.db = "disk/pumatune.db";
+  ASSERT_OK(StartCoordinator(config));
   ASSERT_OK_AND_ASSIGN(Process* const w1, StartWorker());
   ASSERT_OK_AND_ASSIGN(Process* const w2, StartWorker());
   CoordinatorClient client = Client();

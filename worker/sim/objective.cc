@@ -92,7 +92,7 @@ double Violation(const Requirement& r, const SimResult& result, const Vector6& t
                  double duration) {
   if (Stopped(result)) return kStoppedViolation * Earliness(result, duration);
   const Diagnostics& d = result.diagnostics;
-  Vector6 value;
+  Vector6 value = Vector6::Zero();
   switch (r.kind) {
     case RequirementKind::kOvershoot:
       value = d.overshoot;

@@ -25,8 +25,8 @@ Scenario Short(const std::string& name, ActuatorMode mode) {
 class TuningTest : public ::testing::Test {
  protected:
   TuningTest() {
-    problem_.scenarios = {{Short("step", ActuatorMode::kUnlimited), 2.0},
-                          {Short("sinusoid", ActuatorMode::kTable4), 0.5}};
+    problem_.scenarios = {{Short("step", ActuatorMode::kUnlimited), 2.0, {}, {}},
+                          {Short("sinusoid", ActuatorMode::kTable4), 0.5, {}, {}}};
     const control::ReferenceModel ref;
     gains_ = control::HandTunedGains(robot::Crba(model_, data_, robot::Qz()), ref.zeta, ref.omega);
     gains_.rate = {50, 100, 150, 200, 250};  // adaptation on
