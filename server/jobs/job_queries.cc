@@ -1,3 +1,5 @@
+#include "server/jobs/job_queries.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -8,7 +10,6 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
-#include "server/jobs/job_queries.h"
 #include "server/jobs/job_spec.h"
 #include "worker/control/gains.h"
 #include "worker/problems/proto_mapping.h"
@@ -55,24 +56,17 @@ constexpr size_t kTraceRowBytes = sim::kTraceColumns * sizeof(double) + 6;
 constexpr size_t kSolverStepBytes = 3 * (sizeof(double) + 1) + 2 + 2;
 constexpr size_t kMaxTraceRows = kMaxReplyBytes / kTraceRowBytes;
 
-// Keeps every stride-th sample of a re-simulation, and its solver's steps when asked, within
-// one reply: the rows take their share first, the steps get what is left.
-class RowCollector final : public sim::TraceSink {
+// Keeps every stride-th sample of a re-simulation (sim::SampledRows), and its solver's steps when
+// asked, within one reply: the rows take their share first, the steps get what is left.
+class RowCollector final : public sim::SampledRows {
  public:
   RowCollector(uint32_t stride, bool steps, size_t rows, v1::TraceGenomeResponse* response)
-      : stride_(stride),
+      : SampledRows(stride, kMaxTraceRows),
         steps_(steps),
         max_steps_((kMaxReplyBytes - std::min(rows, kMaxTraceRows) * kTraceRowBytes) /
                    kSolverStepBytes),
         response_(response) {
     response_->set_stride(stride);
-  }
-  void Record(const sim::TraceRow& row) override {
-    if (count_++ % stride_ != 0 || response_->rows_size() >= static_cast<int>(kMaxTraceRows)) {
-      return;
-    }
-    const std::array<double, sim::kTraceColumns> values = sim::TraceValues(row);
-    response_->add_rows()->mutable_values()->Add(values.begin(), values.end());
   }
   void RecordStep(const sim::SolverStep& step) override {
     if (!steps_) return;
@@ -88,10 +82,12 @@ class RowCollector final : public sim::TraceSink {
   }
 
  private:
-  const uint32_t stride_;
+  void Append(const std::array<double, sim::kTraceColumns>& values) override {
+    response_->add_rows()->mutable_values()->Add(values.begin(), values.end());
+  }
+
   const bool steps_;
   const size_t max_steps_;
-  uint64_t count_ = 0;
   v1::TraceGenomeResponse* response_;
 };
 

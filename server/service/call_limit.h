@@ -1,6 +1,6 @@
-// At most `max` calls of one kind at once (TraceGenome simulates on the coordinator's CPU): a
-// call beyond the limit is refused at once rather than queued, so that a flood of calls neither
-// starves the jobs nor piles up threads.
+// At most `max` calls of one kind at once (a Backup copies the whole file): a call beyond the
+// limit is refused at once rather than queued, so that a flood of calls neither starves the jobs
+// nor piles up threads.
 #pragma once
 
 #include <atomic>

@@ -44,7 +44,8 @@ grpc::Status CoordinatorService::WatchJob(grpc::ServerContext* context,
   if (grpc::Status s = token_.Check(*context); !s.ok()) return s;
   // Subscribed before the snapshot, so that no event falls between the two.
   std::shared_ptr<EventHub::Subscription> events = jobs_->Subscribe(request->job_id());
-  absl::StatusOr<v1::Job> job = queries_.StoredJob(request->job_id());
+  // The snapshot fits one message, as GetJob's reply (JobQueries::Job).
+  absl::StatusOr<v1::Job> job = queries_.Job(request->job_id());
   if (!job.ok()) return ToGrpc(job.status());
   v1::WatchJobResponse snapshot;
   *snapshot.mutable_snapshot() = *job;
