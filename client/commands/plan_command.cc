@@ -8,6 +8,7 @@
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 #include "client/args/vector_arg.h"
 #include "client/commands/registry.h"
 #include "client/files/gains_file.h"
@@ -19,9 +20,12 @@
 #include "client/rpc/job_watch.h"
 #include "pumatune/v1/coordinator.grpc.pb.h"
 #include "worker/problems/proto_mapping.h"
+#include "worker/problems/spec_defaults.h"
 
 namespace pumatune::cli {
 namespace {
+
+namespace defaults = problems::defaults;
 
 struct PlanOptions {
   std::string path;
@@ -139,26 +143,42 @@ Command AddPlanCommand(CLI::App& app) {
                    "circle, line, figure8 (through the start's flange position, in the y-z "
                    "plane), or a CSV file of points with the header x,y,z (m)")
       ->required();
-  plan->add_option("--points", o->points, "Points of a built-in path (default 148)");
-  plan->add_option("--size", o->size, "Radius, length or half-width of a built-in path, m (0.1)");
+  plan->add_option(
+      "--points", o->points,
+      absl::StrFormat("Points of a built-in path (default %d)", defaults::kPathPoints));
+  plan->add_option("--size", o->size,
+                   absl::StrFormat("Radius, length or half-width of a built-in path, m (%g)",
+                                   defaults::kPathSize));
   plan->add_option("--model", o->model, "puma560-akb (default) or puma560-rtb");
   plan->add_option("--start", o->start,
                    "Start configuration q1,...,q6, rad (default: the model's)");
-  plan->add_option("--tolerance", o->tolerance, "Flange position tolerance, m (0.001)");
-  o->lambda_flag = plan->add_option("--lambda", o->lambda, "Weight of the move's KE, 1/J (1)");
-  plan->add_option("--step-bound", o->step_bound, "Largest move per point e1,...,e6, rad (0.05)");
-  plan->add_option("--segment-time", o->segment_time, "Time of one move, s (0.1)");
+  plan->add_option("--tolerance", o->tolerance,
+                   absl::StrFormat("Flange position tolerance, m (%g)", defaults::kPathTolerance));
+  o->lambda_flag =
+      plan->add_option("--lambda", o->lambda,
+                       absl::StrFormat("Weight of the move's KE, 1/J (%g)", defaults::kPathLambda));
+  plan->add_option(
+      "--step-bound", o->step_bound,
+      absl::StrFormat("Largest move per point e1,...,e6, rad (%g)", defaults::kPathStepBound));
+  plan->add_option("--segment-time", o->segment_time,
+                   absl::StrFormat("Time of one move, s (%g)", defaults::kPathSegmentTime));
   CLI::Option* gains = plan->add_option("--gains", o->gains, "Gains file driving the closed loop");
   CLI::Option* from_job =
       plan->add_option("--from-job", o->from_job, "Use the best gains of this tuning job");
   gains->excludes(from_job);
   plan->add_option("--mode", o->mode, "Tracking: stepwise (hold each waypoint) or smooth (spline)")
       ->check(CLI::IsMember({"stepwise", "smooth"}));
-  plan->add_option("--hold", o->hold, "Stepwise: how long each waypoint is held, s (0.5)");
+  plan->add_option(
+      "--hold", o->hold,
+      absl::StrFormat("Stepwise: how long each waypoint is held, s (%g)", defaults::kPathHold));
   plan->add_option("--actuators", o->actuators, "unlimited (default) or table4")
       ->check(CLI::IsMember({"unlimited", "table4"}));
-  plan->add_option("--population", o->population, "Population of each point's GA (40)");
-  plan->add_option("--generations", o->generations, "Generations of each point's GA (30)");
+  plan->add_option(
+      "--population", o->population,
+      absl::StrFormat("Population of each point's GA (%d)", defaults::kPathPopulation));
+  plan->add_option(
+      "--generations", o->generations,
+      absl::StrFormat("Generations of each point's GA (%d)", defaults::kPathGenerations));
   plan->add_option("--seed", o->seed, "Seed (0)");
   plan->add_option("--name", o->name, "Job name (default: \"plan <path>\")");
   plan->add_flag("--watch", o->watch, "Then watch the job to its end");
