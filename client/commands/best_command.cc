@@ -112,8 +112,10 @@ absl::Status RunBest(const BestOptions& o) {
   }
 
   if (!o.output.empty()) {
-    const absl::Status written = WriteGainsFile(o.output, gains->gains, gains->annotations);
-    if (!written.ok()) return written;
+    if (absl::Status written = WriteGainsFile(o.output, gains->gains, gains->annotations);
+        !written.ok()) {
+      return written;
+    }
   }
   const nlohmann::ordered_json document = GainsToJson(gains->gains, gains->annotations);
   if (o.json) {

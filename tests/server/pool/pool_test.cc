@@ -88,7 +88,7 @@ v1::ProblemSpec Problem(const std::string& id) {
 class PendingBatch {
  public:
   PendingBatch(WorkerPool& pool, int64_t job_id, int n, const std::string& problem = "p1",
-               ResultCheck check = {}, std::vector<std::set<std::string>> barred = {})
+               ResultCheck check = {}, const std::vector<std::set<std::string>>& barred = {})
       : genomes_(2 * n), out_(n, {-7, {}}) {
     for (int i = 0; i < n; ++i) {
       genomes_[2 * i] = i;

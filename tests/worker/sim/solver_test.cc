@@ -301,7 +301,7 @@ TEST_F(ClosedLoopSolverTest, SameInputsGiveBitIdenticalResults) {
 
 TEST(SolverOptionsTest, BadTolerancesAreRejectedByName) {
   Scenario s = *BuiltinScenario("step");
-  const auto rejects = [](Scenario scenario, const char* field) {
+  const auto rejects = [](const Scenario& scenario, const char* field) {
     const absl::Status status = ValidateScenario(scenario);
     EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument) << field;
     EXPECT_EQ(status.message().find(field), 0u) << status.message();
