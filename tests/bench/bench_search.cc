@@ -54,8 +54,8 @@ int SeedsFor(const Flags& flags, int64_t budget) {
 
 // A CLI11 check that a comma-separated list's every item passes `item_ok` (and that no item is
 // given twice, if `distinct`); `expected` says what an item must be.
-CLI::Validator ListOf(std::function<bool(const std::string&)> item_ok, std::string expected,
-                      bool distinct) {
+CLI::Validator ListOf(const std::function<bool(const std::string&)>& item_ok,
+                      const std::string& expected, bool distinct) {
   return CLI::Validator(
       [item_ok, expected, distinct](std::string& value) {
         const std::vector<std::string> items = absl::StrSplit(value, ',');

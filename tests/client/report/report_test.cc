@@ -104,7 +104,7 @@ void ExpectReport(const fs::path& dir, const std::vector<std::string>& stems) {
 
 std::string FindOnPath(const std::string& name) {
   for (absl::string_view entry : absl::StrSplit(std::getenv("PATH"), ':')) {
-    const std::string candidate = absl::StrCat(entry, "/", name);
+    std::string candidate = absl::StrCat(entry, "/", name);
     if (!entry.empty() && access(candidate.c_str(), X_OK) == 0) return candidate;
   }
   return "";
