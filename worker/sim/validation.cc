@@ -57,30 +57,11 @@ double Recovery(const ErrorTrace& disturbed, const ErrorTrace& undisturbed, cons
   return last_outside - t_start;
 }
 
-}  // namespace
-
-std::vector<ValidationCase> ValidationSet() {
-  std::vector<ValidationCase> set;
-  for (const char* scenario : {"step", "sinusoid", "disturbance"}) {
-    for (ActuatorMode actuators : {ActuatorMode::kUnlimited, ActuatorMode::kTable4}) {
-      for (double payload : {0.0, 1.25, 2.5}) {
-        for (double friction : {0.8, 1.2}) {
-          ValidationCase c{scenario, 5.0, actuators, {}};
-          c.variant.payload_kg = payload;
-          if (payload > 0) c.variant.payload_offset.z() = kValidationPayloadOffsetZ;
-          c.variant.friction_scale = friction;
-          set.push_back(c);
-        }
-      }
-    }
-  }
-  for (ActuatorMode actuators : {ActuatorMode::kUnlimited, ActuatorMode::kTable4}) {
-    set.push_back({"sinusoid", kLongRun, actuators, {}});
-  }
-  return set;
+// The plant and actuators of a case: a disturbance run's recovery is measured against the step
+// run with the same.
+std::tuple<ActuatorMode, double, double> PlantKey(const ValidationCase& c) {
+  return {c.actuators, c.variant.payload_kg, c.variant.friction_scale};
 }
-
-namespace {
 
 // One case's row, without its recovery, and the trace a step or disturbance run keeps for it.
 struct CaseRun {
@@ -128,6 +109,27 @@ absl::StatusOr<CaseRun> RunCase(const robot::Model& nominal, const control::Mrac
 
 }  // namespace
 
+std::vector<ValidationCase> ValidationSet() {
+  std::vector<ValidationCase> set;
+  for (const char* scenario : {"step", "sinusoid", "disturbance"}) {
+    for (ActuatorMode actuators : {ActuatorMode::kUnlimited, ActuatorMode::kTable4}) {
+      for (double payload : {0.0, 1.25, 2.5}) {
+        for (double friction : {0.8, 1.2}) {
+          ValidationCase c{scenario, 5.0, actuators, {}};
+          c.variant.payload_kg = payload;
+          if (payload > 0) c.variant.payload_offset.z() = kValidationPayloadOffsetZ;
+          c.variant.friction_scale = friction;
+          set.push_back(c);
+        }
+      }
+    }
+  }
+  for (ActuatorMode actuators : {ActuatorMode::kUnlimited, ActuatorMode::kTable4}) {
+    set.push_back({"sinusoid", kLongRun, actuators, {}});
+  }
+  return set;
+}
+
 absl::StatusOr<std::vector<ValidationRow>> Validate(const robot::Model& nominal,
                                                     const control::MracGains& gains,
                                                     const SimOptions& options, int threads) {
@@ -150,20 +152,16 @@ absl::StatusOr<std::vector<ValidationRow>> Validate(const robot::Model& nominal,
   work();
   for (std::thread& helper : helpers) helper.join();
 
-  // A disturbance run's recovery is measured against the step run on the same actuators and plant.
   std::map<std::tuple<ActuatorMode, double, double>, const CaseRun*> steps;
   for (const absl::StatusOr<CaseRun>& run : runs) {
     if (!run.ok()) return run.status();
     const ValidationCase& c = run->row.run;
-    if (c.scenario == "step") {
-      steps[std::make_tuple(c.actuators, c.variant.payload_kg, c.variant.friction_scale)] = &*run;
-    }
+    if (c.scenario == "step") steps[PlantKey(c)] = &*run;
   }
   std::vector<ValidationRow> rows;
   for (absl::StatusOr<CaseRun>& run : runs) {
     const ValidationCase& c = run->row.run;
-    const auto step =
-        steps.find(std::make_tuple(c.actuators, c.variant.payload_kg, c.variant.friction_scale));
+    const auto step = steps.find(PlantKey(c));
     if (c.scenario == "disturbance" && step != steps.end()) {
       run->row.recovery = Recovery(run->trace, step->second->trace, run->scenario);
     }
