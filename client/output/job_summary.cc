@@ -87,8 +87,13 @@ std::string GenerationProgress(const v1::Job& job) {
   if (job.spec().has_path()) {
     return absl::StrCat(job.path().planned(), "/", job.path().points(), " points");
   }
-  return absl::StrCat(job.has_generation() ? absl::StrCat(job.generation()) : "-", "/",
-                      TotalGenerations(job.spec()));
+  const uint32_t total = TotalGenerations(job.spec());
+  if (!job.has_generation()) return absl::StrCat("-/", total);
+  // The hybrid polish's iterations follow the islands' last generation.
+  if (job.generation() > total) {
+    return absl::StrCat(total, "/", total, " + polish ", job.generation() - total);
+  }
+  return absl::StrCat(job.generation(), "/", total);
 }
 
 std::string BestFitness(const v1::Job& job) {

@@ -1,6 +1,7 @@
 #include "client/output/search_label.h"
 
 #include <cmath>
+#include <utility>
 
 #include "absl/strings/str_cat.h"
 #include "absl/types/span.h"
@@ -17,14 +18,17 @@ int CmaesGenes(absl::Span<const double> packed) {
   return packed.size() > 1 && packed[1] >= 1 && packed[1] < 1e6 ? static_cast<int>(packed[1]) : 0;
 }
 
+absl::StatusOr<ga::PolishState> UnpackPolish(const v1::IslandStats& island) {
+  const int n = island.polish_state_size() - 9;
+  if (n < 1) return absl::DataLossError("too short");
+  return ga::UnpackPolish(island.polish_state(), n);
+}
+
 }  // namespace
 
 std::string SearchLabel(const v1::IslandStats& island) {
   if (!island.polish_state().empty()) {
-    const int n = island.polish_state_size() - 9;
-    absl::StatusOr<ga::PolishState> polish =
-        n >= 1 ? ga::UnpackPolish(island.polish_state(), n)
-               : absl::StatusOr<ga::PolishState>(absl::DataLossError("too short"));
+    absl::StatusOr<ga::PolishState> polish = UnpackPolish(island);
     return polish.ok() ? absl::StrCat("polish mesh ", FormatNumber(polish->search.mesh))
                        : "polish ?";
   }
@@ -39,6 +43,16 @@ std::string SearchLabel(const v1::IslandStats& island) {
     return label;
   }
   return "ga";
+}
+
+std::optional<ga::PolishState> PolishOf(const v1::GenerationRecord& generation) {
+  for (const v1::IslandStats& island : generation.islands()) {
+    if (island.polish_state().empty()) continue;
+    absl::StatusOr<ga::PolishState> polish = UnpackPolish(island);
+    if (polish.ok()) return *std::move(polish);
+    return std::nullopt;
+  }
+  return std::nullopt;
 }
 
 bool AnyBeyondGa(const v1::GetGenerationsResponse& history) {

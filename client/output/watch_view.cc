@@ -7,6 +7,7 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
 #include "client/output/job_state.h"
+#include "client/output/search_label.h"
 #include "client/output/text_table.h"
 
 namespace pumatune::cli {
@@ -75,17 +76,20 @@ std::optional<double> WatchView::EtaSeconds() const {
 std::vector<std::string> WatchView::Lines() const {
   const uint32_t g = generation_.value_or(0);
   const std::optional<double> eta = EtaSeconds();
-  // Generations past the islands' are the hybrid polish's iterations.
-  const bool polishing =
-      std::any_of(last_.islands().begin(), last_.islands().end(),
-                  [](const v1::IslandStats& i) { return i.polish_state_size() > 0; });
-  std::vector<std::string> lines = {
-      absl::StrFormat("job %d %s  %s  %s/%d%s%s  ETA %s", job_id_, StateName(state_),
-                      Bar(g, total_), generation_ ? absl::StrCat(g) : "-", total_,
-                      path_ ? " points" : "", polishing ? " (polish)" : "",
-                      polishing ? "-"
-                      : eta     ? FormatDuration(*eta)
-                                : "-")};
+  std::vector<std::string> lines;
+  // Generations past the islands' are the hybrid polish's iterations: the bar and the count are
+  // the islands', then the polish's polls and evaluations of its budget.
+  if (const std::optional<ga::PolishState> polish = PolishOf(last_)) {
+    const uint32_t islands_done = g - std::min<uint32_t>(g, polish->search.iteration);
+    lines.push_back(absl::StrFormat("job %d %s  %s  %d/%d + polish %d (%d of %d evaluations)",
+                                    job_id_, StateName(state_), Bar(islands_done, total_),
+                                    islands_done, total_, polish->search.iteration,
+                                    polish->search.evaluations, polish->budget));
+  } else {
+    lines.push_back(absl::StrFormat("job %d %s  %s  %s/%d%s  ETA %s", job_id_, StateName(state_),
+                                    Bar(g, total_), generation_ ? absl::StrCat(g) : "-", total_,
+                                    path_ ? " points" : "", eta ? FormatDuration(*eta) : "-"));
+  }
   if (path_) {
     if (!last_waypoint_.empty()) lines.push_back(last_waypoint_);
     return lines;

@@ -24,6 +24,8 @@ class WatchView {
 
   // The progress line, e.g.
   //   "job 7 RUNNING  [#########---------------------]  6/20  ETA 0:42"
+  // or, during the hybrid polish that follows the islands,
+  //   "job 7 RUNNING  [##############################]  20/20 + polish 3 (206 of 247 evaluations)"
   // then the island table, one string per line, without newlines.
   std::vector<std::string> Lines() const;
 

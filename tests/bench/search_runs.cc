@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <limits>
 #include <pagmo/algorithm.hpp>
@@ -17,6 +19,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "client/files/presets.h"
 #include "server/ga/cmaes/cmaes.h"
 #include "server/ga/engine.h"
 #include "server/ga/operators/creation.h"
@@ -44,13 +47,40 @@ struct ProjectAlgorithm {
   const char* name;
   void (*shape)(ga::Options& o);
   // Of the budget left to the hybrid polish (server/ga/hybrid_polish.h); the islands get the
-  // rest.
+  // rest. kFromShape: the fraction the shape's options set.
   double polish = 0.0;
 };
 
+constexpr double kFromShape = -1.0;
+
 constexpr ga::Algorithm kGa = ga::Algorithm::kGa, kCmaes = ga::Algorithm::kCmaes;
 
+// The default preset's search (client/files/presets.h) as the coordinator compiles it: its
+// islands, their algorithms and sizes, elites, crossover, mutation, migration and polish, on any
+// objective. Its stopping is the budget's.
+void DefaultPresetSearch(ga::Options& o) {
+  static const ga::Options preset = [] {
+    absl::StatusOr<CompiledPreset> compiled = CompilePreset(*cli::Preset("default"));
+    if (!compiled.ok()) {
+      std::fprintf(stderr, "bench_search: the default preset: %s\n",
+                   compiled.status().ToString().c_str());
+      std::exit(1);
+    }
+    return compiled->options;
+  }();
+  o.islands = preset.islands;
+  o.population_size = preset.population_size;
+  o.elite_count = preset.elite_count;
+  o.crossover_fraction = preset.crossover_fraction;
+  o.mutation = preset.mutation;
+  o.migration = preset.migration;
+  o.algorithms = preset.algorithms;
+  o.cmaes = preset.cmaes;
+  o.polish = preset.polish;
+}
+
 const ProjectAlgorithm kProjectAlgorithms[] = {
+    {"default", DefaultPresetSearch, kFromShape},          // what `--preset default` runs
     {"ga-1x70", [](ga::Options& o) { Islands(o, kGa); }},  // the paper's shape
     {"ga-4x70", [](ga::Options& o) { Islands(o, kGa, kGa, kGa, kGa); }},
     {"cmaes", [](ga::Options& o) { Islands(o, kCmaes); }},
@@ -99,9 +129,15 @@ absl::Status SearchEngine(const ProjectAlgorithm& a, const CompiledPreset& objec
   o.stopping = {};  // no fitness or time limit
   // The polish takes budget_fraction of what the islands spent: a / (1 - a) of theirs is a of
   // the whole.
+  const double fraction = a.polish == kFromShape ? o.polish.budget_fraction : a.polish;
+  if (a.polish == kFromShape) {
+    o.polish.budget_fraction = fraction;
+  } else {
+    o.polish.budget_fraction = fraction / (1.0 - fraction);
+  }
+  const double islands_share = a.polish == kFromShape ? 1.0 / (1.0 + fraction) : 1.0 - fraction;
   const int64_t islands_budget =
-      std::llround((1.0 - a.polish) * static_cast<double>(evaluator.budget()));
-  o.polish.budget_fraction = a.polish / (1.0 - a.polish);
+      std::llround(islands_share * static_cast<double>(evaluator.budget()));
   o.stopping.generations = Generations(o, objective.problem.n_genes(), islands_budget);
   o.stopping.stall_generations = std::numeric_limits<int>::max();
   absl::StatusOr<ga::Engine> engine = ga::Engine::Create(objective.problem, o, &evaluator);

@@ -48,6 +48,8 @@ TEST(JobSummary, DescribesThePaperPreset) {
   job.set_best_fitness(0.25);
   EXPECT_EQ(GenerationProgress(job), "3/20");
   EXPECT_EQ(BestFitness(job), "0.25");
+  job.set_generation(27);  // the hybrid polish's 7th poll
+  EXPECT_EQ(GenerationProgress(job), "20/20 + polish 7");
 }
 
 TEST(JobSummary, BenchmarkAndTimes) {

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "server/ga/hybrid_polish.h"
+
 namespace pumatune::cli {
 namespace {
 
@@ -54,6 +56,29 @@ TEST(WatchView, EtaFromTheGenerationTimes) {
   ASSERT_TRUE(view.EtaSeconds());
   EXPECT_DOUBLE_EQ(*view.EtaSeconds(), 25);
   EXPECT_EQ(view.Lines()[0], "job 7 RUNNING  [###############---------------]  10/20  ETA 0:25");
+}
+
+TEST(WatchView, ThePolishCountsItsPollsAfterTheIslandsGenerations) {
+  WatchView view(Running(20));
+  view.Add(Generation(11, 1000, 2));
+  view.Add(Generation(12, 1002, 2));  // the islands stall here, 8 generations early
+  ga::PolishState polish;
+  polish.budget = 247;
+  polish.search.center = {0.5, 0.25};
+  polish.search.f_center = 1e-4;
+  polish.search.mesh = 0.05;
+  polish.search.iteration = 3;
+  polish.search.evaluations = 12;
+  v1::JobEvent third_poll = Generation(15, 1010, 2);
+  for (double x : ga::PackPolish(polish)) {
+    third_poll.mutable_generation()->mutable_islands(1)->add_polish_state(x);
+  }
+  view.Add(third_poll);
+  const std::vector<std::string> lines = view.Lines();
+  EXPECT_EQ(lines[0],
+            "job 7 RUNNING  [##################------------]  12/20 + polish 3 (12 of 247 "
+            "evaluations)");
+  EXPECT_EQ(lines.size(), 4u);  // the islands' table still follows
 }
 
 TEST(WatchView, StateAndMessageEventsAreLines) {
