@@ -24,6 +24,7 @@ find_package(CLI11 REQUIRED)
 find_package(Protobuf REQUIRED)
 find_package(gRPC CONFIG REQUIRED)
 find_package(SQLite3 REQUIRED)
+find_package(prometheus-cpp CONFIG REQUIRED)  # Debian prometheus-cpp-dev: --metrics-listen
 
 enable_testing()
 find_package(GTest REQUIRED)

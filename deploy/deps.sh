@@ -13,6 +13,7 @@ packages=(
   libabsl-dev libsqlite3-dev
   libgtest-dev libgmock-dev
   libcli11-dev nlohmann-json3-dev
+  prometheus-cpp-dev  # --metrics-listen (worker/metrics/)
 )
 if [ "${1:-}" != --build ]; then
   packages+=(
@@ -22,6 +23,7 @@ if [ "${1:-}" != --build ]; then
     chromium     # tests/client/report/report_test.cc opens the report's index.html headless
     libpagmo-dev  # bench_search only: the peer it is compared with
     clang-format  # the CTest test clang_format (tests/lint.sh --format-only)
+    prometheus  # promtool: tests/integration/metrics_test.cc checks the metrics with it
   )
 fi
 

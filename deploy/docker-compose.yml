@@ -17,6 +17,8 @@ services:
       PUMATUNE_LISTEN: 0.0.0.0:50051
       PUMATUNE_WORKER_LISTEN: 0.0.0.0:50052
       PUMATUNE_TASK_DEADLINE: ${PUMATUNE_TASK_DEADLINE:-30s}
+      # Prometheus metrics at /metrics (README, "Metrics").
+      PUMATUNE_METRICS_LISTEN: 0.0.0.0:9464
       # The CLI inside the container (`docker-compose exec coordinator pumatune ...`).
       PUMATUNE_ADDR: 127.0.0.1:50051
     volumes:
@@ -25,6 +27,7 @@ services:
       # [HOST_IP:]HOST_PORT for clients and for workers on other machines.
       - "${PUMATUNE_CLIENT_PORT:-50051}:50051"
       - "${PUMATUNE_WORKER_PORT:-50052}:50052"
+      - "${PUMATUNE_METRICS_PORT:-9464}:9464"
     healthcheck:
       test: ["CMD", "pumatune", "health", "--addr", "127.0.0.1:50051"]
       interval: 2s
@@ -43,6 +46,9 @@ services:
       PUMATUNE_THREADS: ${PUMATUNE_WORKER_THREADS:-1}
       # SERVING while connected to the coordinator; the healthcheck asks it.
       PUMATUNE_HEALTH_LISTEN: 127.0.0.1:50053
+      # Each worker's metrics, for a Prometheus on the compose network (worker:9464, one per
+      # replica in Docker's DNS); not published on the host.
+      PUMATUNE_METRICS_LISTEN: 0.0.0.0:9464
     depends_on:
       coordinator:
         condition: service_healthy

@@ -19,6 +19,7 @@ function(pumatune_add_test name)
 endfunction()
 
 add_subdirectory(data)
+add_subdirectory(http)
 add_subdirectory(worker)
 add_subdirectory(server)
 add_subdirectory(client)

@@ -66,6 +66,13 @@ add_library(pumatune_flags INTERFACE)
 target_include_directories(pumatune_flags INTERFACE ${PROJECT_SOURCE_DIR})
 target_link_libraries(pumatune_flags INTERFACE CLI11::CLI11 absl::status absl::strings)
 
+# Prometheus metrics (prometheus-cpp; no gRPC): the worker's, and the HTTP endpoint both the
+# worker and the coordinator serve them on.
+add_library(pumatune_metrics metrics/endpoint.cc metrics/worker_metrics.cc)
+target_include_directories(pumatune_metrics PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(pumatune_metrics PUBLIC prometheus-cpp::core prometheus-cpp::pull
+                      absl::status absl::statusor absl::strings absl::time)
+
 # The worker service: the gRPC client of the coordinator's WorkerPool.
 add_library(pumatune_worker_service
   service/backoff.cc
@@ -78,7 +85,7 @@ add_library(pumatune_worker_service
   service/run_worker.cc)
 target_include_directories(pumatune_worker_service PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pumatune_worker_service PUBLIC pumatune_problems pumatune_flags
-                      gRPC::grpc++ CLI11::CLI11)
+                      pumatune_metrics gRPC::grpc++ CLI11::CLI11)
 target_compile_definitions(pumatune_worker_service PRIVATE PUMATUNE_VERSION="${PROJECT_VERSION}")
 add_executable(pumatune-worker service/main.cc)
 target_link_libraries(pumatune-worker PRIVATE pumatune_worker_service)

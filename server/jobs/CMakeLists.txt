@@ -5,3 +5,4 @@ add_library(pumatune_jobs job_spec.cc search_spec.cc path_spec.cc engine_state.c
 target_include_directories(pumatune_jobs PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pumatune_jobs PUBLIC pumatune_ga pumatune_pool pumatune_store
                       pumatune_problems pumatune_path pumatune_path_planner pumatune_proto)
+target_link_libraries(pumatune_jobs PUBLIC pumatune_coordinator_metrics)

@@ -112,6 +112,7 @@ absl::StatusOr<v1::Job> JobManager::Submit(const v1::JobSpec& submitted,
                         absl::StrCat("the job was not stored: ", id.status().message()));
   }
   if (!existed) {
+    if (options_.metrics != nullptr) options_.metrics->JobSubmitted();
     absl::MutexLock lock(&mu_);
     queue_.push_back(*id);
   }
@@ -295,7 +296,8 @@ void JobManager::RunJob(int64_t job_id) {
 
 void JobManager::RunToEnd(int64_t job_id, const CompiledJob& compiled) {
   const RunContext context{store_, pool_, &hub_,
-                           [this, job_id] { return Cancelled(job_id) || ShuttingDown(); }};
+                           [this, job_id] { return Cancelled(job_id) || ShuttingDown(); },
+                           options_.metrics};
   absl::StatusOr<std::string> outcome = compiled.path.has_value()
                                             ? RunPathJob(job_id, compiled, context)
                                             : RunTuningJob(job_id, compiled, context);

@@ -26,6 +26,7 @@
 #include "server/ga/engine.h"
 #include "server/jobs/event_hub.h"
 #include "server/jobs/job_spec.h"
+#include "server/metrics/coordinator_metrics.h"
 #include "server/pool/worker_pool.h"
 #include "server/store/job_store.h"
 
@@ -34,6 +35,7 @@ namespace pumatune::server {
 struct JobManagerOptions {
   int max_running_jobs = 4;
   int max_queued_jobs = 1000;
+  CoordinatorMetrics* metrics = nullptr;  // counts submissions and commits; null: none
 };
 
 class JobManager {

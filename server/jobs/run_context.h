@@ -7,6 +7,7 @@
 #include "absl/status/status.h"
 #include "absl/strings/string_view.h"
 #include "server/jobs/event_hub.h"
+#include "server/metrics/coordinator_metrics.h"
 #include "server/pool/worker_pool.h"
 #include "server/store/job_store.h"
 
@@ -17,6 +18,7 @@ struct RunContext {
   WorkerPool* pool;
   EventHub* hub;
   std::function<bool()> stop;  // cancelled or shutting down: checked between and inside GAs
+  CoordinatorMetrics* metrics = nullptr;  // null: none
 };
 
 // `status` with `context` before its message ("recording failed: ..."), its code and payloads

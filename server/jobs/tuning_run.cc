@@ -7,6 +7,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "absl/time/clock.h"
 #include "server/ga/engine.h"
 #include "server/ga/stop_reason.h"
 #include "server/jobs/attempt_records.h"
@@ -128,12 +129,15 @@ absl::StatusOr<std::string> RunTuningJob(int64_t job_id, const CompiledJob& comp
     generation_event.set_kind(v1::JOB_EVENT_KIND_GENERATION);
     generation_event.set_message(absl::StrCat("generation ", event.generation, " committed"));
     *generation_event.mutable_generation() = rows.record;
+    const absl::Time commit_start = absl::Now();
     absl::Status s = context.store->CommitGeneration(rows.record, rows.individuals,
                                                      absl::MakeSpan(pending), attempts);
     if (!s.ok()) {
       commit_error = s;
       return;
     }
+    if (context.metrics != nullptr)
+      context.metrics->GenerationCommitted(absl::Now() - commit_start);
     for (const v1::JobEvent& e : pending) context.hub->Publish(e);
     pending.clear();
   });

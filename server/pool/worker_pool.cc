@@ -88,6 +88,7 @@ void WorkerPool::OnResults(const std::string& worker_id, const v1::Results& resu
           job_id, result.task_id(), result.attempt(), worker_id, now, now, AttemptOutcome::kLate,
           ""};
       attempts_[job_id].push_back(late);
+      if (options_.on_attempt) options_.on_attempt(late);
       continue;
     }
     TaskState& task = t->second;
@@ -223,8 +224,17 @@ void WorkerPool::CheckDeadlines(absl::Time now) {
 
 void WorkerPool::RecordLocked(uint64_t task_id, const TaskState& task, AttemptOutcome outcome,
                               absl::Time finished, const std::string& note) {
-  attempts_[task.job_id].push_back(
-      {task.job_id, task_id, task.attempt, task.worker_id, task.started, finished, outcome, note});
+  const Attempt& attempt = attempts_[task.job_id].emplace_back(Attempt{
+      task.job_id, task_id, task.attempt, task.worker_id, task.started, finished, outcome, note});
+  if (options_.on_attempt) options_.on_attempt(attempt);
+}
+
+PoolStats WorkerPool::Stats() const {
+  absl::MutexLock lock(&mu_);
+  PoolStats stats;
+  for (const auto& [id, worker] : workers_) stats.workers_connected += worker.quarantined ? 0 : 1;
+  stats.candidates_pending = static_cast<int64_t>(tasks_.size());
+  return stats;
 }
 
 void WorkerPool::RequeueLocked(uint64_t task_id, AttemptOutcome outcome, absl::Time now,

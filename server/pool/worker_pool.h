@@ -54,6 +54,15 @@ struct WorkerPoolOptions {
   int max_tasks_per_thread = 64;
   absl::Duration queue_time = absl::Milliseconds(5);
   absl::Duration quarantine = absl::Minutes(10);  // how long Admit refuses a liar's name
+  // Sees every attempt as it is recorded (metrics), under the pool's lock: it must be quick and
+  // must not call the pool. Empty: none.
+  std::function<void(const Attempt&)> on_attempt = nullptr;
+};
+
+// What the pool holds now.
+struct PoolStats {
+  int workers_connected = 0;       // streams open, quarantined ones excluded
+  int64_t candidates_pending = 0;  // genomes handed to Evaluate and not yet answered
 };
 
 // What a result must be to be used: the problem's shape (problems::ResultShapeOf).
@@ -121,6 +130,8 @@ class WorkerPool {
 
   // The attempts recorded for `job_id` since the last call, in order.
   std::vector<Attempt> TakeAttempts(int64_t job_id);
+
+  PoolStats Stats() const;
 
  private:
   struct Batch;

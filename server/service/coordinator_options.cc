@@ -19,7 +19,7 @@ using flags::SourceNote;
 // The command line's values, as text, each resolved with its variable below.
 struct Given {
   std::string listen, worker_listen, db, token, token_file, worker_tokens, tls_cert, tls_key,
-      task_deadline, max_running_jobs, max_worker_streams;
+      task_deadline, max_running_jobs, max_worker_streams, metrics_listen;
 };
 
 // A string that must not be empty, from `flag` or `variable`, into `out`.
@@ -78,6 +78,14 @@ absl::Status Resolve(const CLI::App& app, const Given& given, CoordinatorOptions
   if (std::optional<Raw> raw =
           Lookup(app, "--worker-tokens", given.worker_tokens, "PUMATUNE_WORKER_TOKENS_FILE")) {
     o.worker_tokens = raw->value;  // read and checked when the coordinator starts (auth.h)
+  }
+  if (std::optional<Raw> raw =
+          Lookup(app, "--metrics-listen", given.metrics_listen, "PUMATUNE_METRICS_LISTEN")) {
+    if (!raw->value.empty() && !flags::IsHostPort(raw->value, 0)) {
+      return BadValue("--metrics-listen", *raw,
+                      "expected HOST:PORT with a port in [0, 65535], or empty for none");
+    }
+    o.metrics_listen = raw->value;
   }
 
   const std::optional<Raw> cert = Lookup(app, "--tls-cert", given.tls_cert, "PUMATUNE_TLS_CERT");
@@ -152,6 +160,10 @@ std::optional<int> ParseCoordinatorOptions(int argc, const char* const* argv,
                  "and the worker is named as its token says (instead of the shared token) "
                  "[env PUMATUNE_WORKER_TOKENS_FILE]")
       ->type_name("FILE");
+  app.add_option("--metrics-listen", given.metrics_listen,
+                 "HOST:PORT serving Prometheus metrics at /metrics; empty: off "
+                 "[env PUMATUNE_METRICS_LISTEN]")
+      ->type_name("HOST:PORT");
   app.add_option("--tls-cert", given.tls_cert,
                  "PEM certificate chain for TLS, with --tls-key [env PUMATUNE_TLS_CERT]")
       ->type_name("FILE");

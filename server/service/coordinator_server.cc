@@ -17,11 +17,13 @@
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
 #include "server/jobs/job_manager.h"
+#include "server/metrics/coordinator_metrics.h"
 #include "server/pool/worker_pool.h"
 #include "server/service/coordinator_service.h"
 #include "server/service/worker_pool_service.h"
 #include "server/store/db_lock.h"
 #include "server/store/job_store.h"
+#include "worker/metrics/endpoint.h"
 
 namespace pumatune::server {
 namespace {
@@ -117,8 +119,32 @@ absl::Status RunCoordinator(const CoordinatorOptions& options) {
   absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> credentials = Credentials(options);
   if (!credentials.ok()) return credentials.status();
 
-  WorkerPool pool({.task_deadline = options.task_deadline, .tasks_per_thread = 2});
-  JobManager jobs(store->get(), &pool, {.max_running_jobs = options.max_running_jobs});
+  const auto metrics = std::make_shared<CoordinatorMetrics>();
+  WorkerPool pool({.task_deadline = options.task_deadline,
+                   .tasks_per_thread = 2,
+                   .on_attempt = [&metrics](const Attempt& a) { metrics->AttemptRecorded(a); }});
+  JobManager jobs(store->get(), &pool,
+                  {.max_running_jobs = options.max_running_jobs, .metrics = metrics.get()});
+  metrics->set_gauges([&pool, &store] {
+    CoordinatorGauges gauges;
+    // A store that cannot be read leaves the job counts at 0 for this scrape.
+    if (absl::StatusOr<std::array<int64_t, 6>> jobs_by_state = store->get()->CountJobsByState();
+        jobs_by_state.ok()) {
+      gauges.jobs_by_state = *jobs_by_state;
+    }
+    const PoolStats stats = pool.Stats();
+    gauges.workers_connected = stats.workers_connected;
+    gauges.candidates_pending = stats.candidates_pending;
+    gauges.store_writable = store->get()->writable();
+    return gauges;
+  });
+  std::unique_ptr<metrics::Endpoint> metrics_endpoint;
+  if (!options.metrics_listen.empty()) {
+    absl::StatusOr<std::unique_ptr<metrics::Endpoint>> started =
+        metrics::Endpoint::Start(options.metrics_listen, metrics);
+    if (!started.ok()) return started.status();
+    metrics_endpoint = *std::move(started);
+  }
   CoordinatorService coordinator_service(&jobs, TokenCheck(options.token), options.db);
   WorkerTokens worker_tokens;
   if (!options.worker_tokens.empty()) {
@@ -182,8 +208,12 @@ absl::Status RunCoordinator(const CoordinatorOptions& options) {
       }
     }
   });
-  std::printf("listening clients=%s:%d workers=%s:%d db=%s\n", HostOf(options.listen).c_str(),
+  std::printf("listening clients=%s:%d workers=%s:%d db=%s", HostOf(options.listen).c_str(),
               client_port, HostOf(options.worker_listen).c_str(), worker_port, options.db.c_str());
+  if (metrics_endpoint) {
+    std::printf(" metrics=%s:%d", HostOf(options.metrics_listen).c_str(), metrics_endpoint->port());
+  }
+  std::printf("\n");
   std::fflush(stdout);
 
   sigset_t signals;

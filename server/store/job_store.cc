@@ -148,6 +148,7 @@ enum Query : int {
   kUpsertVerification,
   kSelectRequest,
   kInsertRequest,
+  kCountJobsByState,
   kQueryCount,
 };
 
@@ -223,6 +224,8 @@ struct JobStore::Statements {
         "WHERE r.request_id = ?1",
         // kInsertRequest
         "INSERT INTO submit_requests (request_id, job_id) VALUES (?1, ?2)",
+        // kCountJobsByState
+        "SELECT state, COUNT(*) FROM jobs GROUP BY state",
     };
     auto statements = std::make_unique<Statements>();
     for (const std::string& text : sql) {
@@ -621,6 +624,21 @@ absl::StatusOr<std::vector<v1::Job>> JobStore::UnfinishedJobs() {
   Statement& select = (*statements_)[kUnfinishedJobs];
   Statement::Scope scope(select);
   return ReadJobs(select, std::numeric_limits<int>::max());
+}
+
+absl::StatusOr<std::array<int64_t, 6>> JobStore::CountJobsByState() {
+  absl::MutexLock lock(&mu_);
+  Statement& select = (*statements_)[kCountJobsByState];
+  Statement::Scope scope(select);
+  std::array<int64_t, 6> counts{};
+  while (true) {
+    absl::StatusOr<bool> row = select.Step();
+    if (!row.ok()) return row.status();
+    if (!*row) return counts;
+    absl::StatusOr<v1::JobState> state = ParseState(select.ColumnText(0));
+    if (!state.ok()) return state.status();
+    counts[*state] = select.ColumnInt64(1);
+  }
 }
 
 absl::StatusOr<StoreSettings> JobStore::Settings() {

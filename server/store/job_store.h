@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -147,6 +148,9 @@ class JobStore final : private PathStore::Jobs {
 
   // The QUEUED and RUNNING jobs, oldest first: what a restarted coordinator resumes.
   absl::StatusOr<std::vector<v1::Job>> UnfinishedJobs();
+
+  // How many jobs the store holds in each state, indexed by v1::JobState's number.
+  absl::StatusOr<std::array<int64_t, 6>> CountJobsByState();
 
   absl::StatusOr<StoreSettings> Settings();
 

@@ -117,12 +117,14 @@ docker network create "$extnet" >/dev/null || { fail setup "docker network creat
 gateway=$(docker network inspect -f '{{range .IPAM.Config}}{{.Gateway}}{{end}}' "$extnet")
 client_port=$(free_port 127.0.0.1)
 worker_port=$(free_port 127.0.0.1)
+metrics_port=$(free_port 127.0.0.1)
 token=deploy-test-$RANDOM$RANDOM
 cat >"$tmp/env" <<EOF
 PUMATUNE_TOKEN=$token
 PUMATUNE_IMAGE=$image
 PUMATUNE_CLIENT_PORT=127.0.0.1:$client_port
 PUMATUNE_WORKER_PORT=$gateway:$worker_port
+PUMATUNE_METRICS_PORT=127.0.0.1:$metrics_port
 PUMATUNE_WORKER_THREADS=1
 EOF
 export PUMATUNE_ADDR=127.0.0.1:$client_port PUMATUNE_TOKEN=$token
@@ -242,6 +244,17 @@ if up_workers 3 && wait_for 60 "$cli" health && wait_workers_healthy 3; then
   else
     fail up3 "job ${job_a:-?}"
     tail -n 5 "$tmp/watch-a.out"
+  fi
+  # The coordinator's Prometheus metrics on the port compose publishes.
+  python3 -c 'import sys, urllib.request; sys.stdout.write(urllib.request.urlopen(sys.argv[1]).read().decode())' \
+    "http://127.0.0.1:$metrics_port/metrics" >"$tmp/metrics.txt" 2>&1
+  if grep -qx 'pumatune_workers_connected 3' "$tmp/metrics.txt" &&
+    grep -qx 'pumatune_jobs{state="succeeded"} 1' "$tmp/metrics.txt" &&
+    grep -qx 'pumatune_jobs_submitted_total 1' "$tmp/metrics.txt"; then
+    pass metrics "3 workers connected and 1 job succeeded, scraped from the published port"
+  else
+    fail metrics "unexpected scrape"
+    grep '^pumatune_\(workers\|jobs\)' "$tmp/metrics.txt" | head -n 12
   fi
 else
   fail up3 "the project did not come up healthy"

@@ -37,8 +37,9 @@ add_executable(integration_test
   database_guard_test.cc
   storage_fault_test.cc
   backup_test.cc
-  reply_size_test.cc)
-target_link_libraries(integration_test PRIVATE pumatune_integration_harness pumatune_sim
+  reply_size_test.cc
+  metrics_test.cc)
+target_link_libraries(integration_test PRIVATE pumatune_integration_harness pumatune_sim pumatune_test_http
   pumatune_test_data nlohmann_json::nlohmann_json GTest::gtest_main)
 # A worker that lies, speaking the real protocol (issue 15).
 add_executable(rogue_worker rogue_worker.cc)

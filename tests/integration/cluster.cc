@@ -90,10 +90,12 @@ absl::Status ClusterTest::StartCoordinator(const CoordinatorConfig& config) {
   return absl::OkStatus();
 }
 
-absl::StatusOr<std::unique_ptr<Process>> ClusterTest::StartCoordinatorOn(const std::string& db) {
-  return Process::Start(PUMATUNE_COORDINATOR_BINARY,
-                        {"--listen=127.0.0.1:0", "--worker-listen=127.0.0.1:0", "--db=" + db},
-                        NextLogPath("coordinator"));
+absl::StatusOr<std::unique_ptr<Process>> ClusterTest::StartCoordinatorOn(
+    const std::string& db, const std::vector<std::string>& extra_args) {
+  std::vector<std::string> args = {"--listen=127.0.0.1:0", "--worker-listen=127.0.0.1:0",
+                                   "--db=" + db};
+  args.insert(args.end(), extra_args.begin(), extra_args.end());
+  return Process::Start(PUMATUNE_COORDINATOR_BINARY, args, NextLogPath("coordinator"));
 }
 
 void ClusterTest::KillCoordinator() { coordinator_->Kill(); }

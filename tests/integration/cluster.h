@@ -69,9 +69,10 @@ class ClusterTest : public ::testing::Test {
   absl::StatusOr<JobResult> RunUndisturbed(const v1::JobSpec& spec, int workers,
                                            const std::string& db);
 
-  // A coordinator on the database `db` (a path) on free ports, not waited for: one that should
-  // refuse to start. The caller owns the process.
-  absl::StatusOr<std::unique_ptr<Process>> StartCoordinatorOn(const std::string& db);
+  // A coordinator on the database `db` (a path) on free ports, with `extra_args`, not waited for:
+  // one that should refuse to start. The caller owns the process.
+  absl::StatusOr<std::unique_ptr<Process>> StartCoordinatorOn(
+      const std::string& db, const std::vector<std::string>& extra_args = {});
 
   // A client of the current coordinator.
   CoordinatorClient Client(const std::string& token = "") const;

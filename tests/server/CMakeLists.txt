@@ -42,3 +42,5 @@ pumatune_add_test(coordinator_options_test SOURCES service/coordinator_options_t
   LIBS pumatune_coordinator_service)
 target_compile_definitions(coordinator_options_test PRIVATE PUMATUNE_VERSION="${PROJECT_VERSION}")
 target_include_directories(call_limit_test PRIVATE ${PROJECT_SOURCE_DIR})
+pumatune_add_test(coordinator_metrics_test SOURCES metrics/coordinator_metrics_test.cc
+                  LIBS pumatune_coordinator_metrics)

@@ -25,3 +25,5 @@ pumatune_add_test(path_test SOURCES path/path_test.cc LIBS pumatune_path)
 pumatune_add_test(solver_test SOURCES sim/solver_test.cc LIBS pumatune_sim pumatune_test_data)
 pumatune_add_test(adaptation_test SOURCES sim/adaptation_test.cc LIBS pumatune_sim pumatune_test_data)
 pumatune_add_test(validation_test SOURCES sim/validation_test.cc LIBS pumatune_sim pumatune_test_data)
+pumatune_add_test(metrics_test SOURCES metrics/metrics_test.cc
+                  LIBS pumatune_metrics pumatune_test_http absl::strings)

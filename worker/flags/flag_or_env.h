@@ -35,6 +35,15 @@ inline std::optional<Raw> Lookup(const CLI::App& app, const std::string& flag,
   return std::nullopt;
 }
 
+// HOST:PORT with a non-empty host and a port in [min_port, 65535]; IPv6 hosts in brackets.
+inline bool IsHostPort(const std::string& value, int min_port) {
+  const size_t colon = value.rfind(':');
+  if (colon == std::string::npos || colon == 0) return false;
+  int port = 0;
+  return absl::SimpleAtoi(absl::string_view(value).substr(colon + 1), &port) && port >= min_port &&
+         port <= 65535;
+}
+
 // " (from VARIABLE)" when the value came from the environment, else "".
 inline std::string SourceNote(const Raw& raw) {
   return raw.source.empty() ? "" : absl::StrCat(" (from ", raw.source, ")");

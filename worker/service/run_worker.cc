@@ -6,6 +6,8 @@
 #include <memory>
 
 #include "absl/strings/str_cat.h"
+#include "worker/metrics/endpoint.h"
+#include "worker/metrics/worker_metrics.h"
 #include "worker/service/health_server.h"
 #include "worker/service/log.h"
 #include "worker/service/stop_signals.h"
@@ -25,9 +27,24 @@ int RunWorker(const WorkerOptions& options) {
     health = *std::move(started);
     Log(absl::StrCat("health checking on port ", health->port()));
   }
-  WorkerClient client(options, [&](bool connected) {
-    if (health) health->SetServing(connected);
-  });
+  const auto metrics = std::make_shared<metrics::WorkerMetrics>(options.threads);
+  std::unique_ptr<metrics::Endpoint> metrics_endpoint;
+  if (!options.metrics_listen.empty()) {
+    absl::StatusOr<std::unique_ptr<metrics::Endpoint>> started =
+        metrics::Endpoint::Start(options.metrics_listen, metrics);
+    if (!started.ok()) {
+      Log(started.status().message());
+      return 1;
+    }
+    metrics_endpoint = *std::move(started);
+    Log(absl::StrCat("metrics on port ", metrics_endpoint->port()));
+  }
+  WorkerClient client(
+      options,
+      [&](bool connected) {
+        if (health) health->SetServing(connected);
+      },
+      *metrics);
   StopSignalThread signals([&](int signo) {
     Log(absl::StrCat(sigdescr_np(signo), ": finishing the work in flight (again to drop it)"));
     client.Stop();

@@ -23,6 +23,9 @@ constexpr absl::Duration kCloseGrace = absl::Seconds(2);
 }  // namespace
 
 struct Session::State {
+  explicit State(metrics::WorkerMetrics& m) : metrics(m) {}
+
+  metrics::WorkerMetrics& metrics;
   grpc::ClientContext context;
   std::unique_ptr<grpc::ClientReaderWriter<v1::WorkerMessage, v1::CoordinatorMessage>> stream;
   problems::ProblemRegistry registry;
@@ -54,7 +57,14 @@ void Session::RunTask(State& state, const v1::Task& task, absl::Time received) {
   const bool late =
       task.deadline_s() > 0 && absl::Now() - received > absl::Seconds(task.deadline_s());
   v1::Result result;
-  if (!late) result = state.registry.Evaluate(task);
+  if (late) {
+    state.metrics.DroppedLate();
+  } else {
+    state.metrics.Started();
+    const absl::Time start = absl::Now();
+    result = state.registry.Evaluate(task);
+    state.metrics.Finished(result.error().empty(), absl::Now() - start);
+  }
   {
     absl::MutexLock lock(&state.mutex);
     --state.in_flight;
@@ -63,8 +73,9 @@ void Session::RunTask(State& state, const v1::Task& task, absl::Time received) {
   state.changed.SignalAll();
 }
 
-Session::Session(v1::WorkerPool::Stub& stub, const WorkerOptions& options, TaskPool& pool)
-    : stub_(stub), options_(options), pool_(pool), state_(std::make_shared<State>()) {}
+Session::Session(v1::WorkerPool::Stub& stub, const WorkerOptions& options, TaskPool& pool,
+                 metrics::WorkerMetrics& metrics)
+    : stub_(stub), options_(options), pool_(pool), state_(std::make_shared<State>(metrics)) {}
 
 Session::~Session() = default;
 

@@ -11,6 +11,7 @@
 #include "absl/time/time.h"
 #include "grpcpp/support/status.h"
 #include "pumatune/v1/worker.grpc.pb.h"
+#include "worker/metrics/worker_metrics.h"
 #include "worker/service/task_pool.h"
 #include "worker/service/worker_options.h"
 
@@ -23,7 +24,9 @@ struct SessionEnd {
 
 class Session {
  public:
-  Session(v1::WorkerPool::Stub& stub, const WorkerOptions& options, TaskPool& pool);
+  // `metrics` counts the tasks evaluated and must outlive the tasks the pool runs.
+  Session(v1::WorkerPool::Stub& stub, const WorkerOptions& options, TaskPool& pool,
+          metrics::WorkerMetrics& metrics);
   ~Session();
 
   // Runs the stream to its end; `on_welcome` is called when the coordinator answers Hello. A

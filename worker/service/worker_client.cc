@@ -48,9 +48,11 @@ std::shared_ptr<grpc::Channel> Dial(const WorkerOptions& options) {
 
 }  // namespace
 
-WorkerClient::WorkerClient(const WorkerOptions& options, std::function<void(bool)> on_connected)
+WorkerClient::WorkerClient(const WorkerOptions& options, std::function<void(bool)> on_connected,
+                           metrics::WorkerMetrics& metrics)
     : options_(options),
       on_connected_(std::move(on_connected)),
+      metrics_(metrics),
       stub_(v1::WorkerPool::NewStub(Dial(options))),
       pool_(options.threads) {}
 
@@ -59,8 +61,9 @@ WorkerClient::~WorkerClient() = default;
 void WorkerClient::Run() {
   Backoff backoff(Fnv1a(options_.name));
   grpc::StatusCode last_failure = grpc::StatusCode::OK;
+  bool welcomed_before = false;
   while (true) {
-    Session session(*stub_, options_, pool_);
+    Session session(*stub_, options_, pool_, metrics_);
     {
       absl::MutexLock lock(&mutex_);
       if (stop_requests_ > 0) return;
@@ -69,6 +72,9 @@ void WorkerClient::Run() {
     const SessionEnd end = session.Run([&](const v1::Welcome& welcome) {
       Log(absl::StrFormat("connected to %s as '%s' with %d threads", options_.coordinator,
                           welcome.worker_id(), pool_.threads()));
+      if (welcomed_before) metrics_.Reconnected();
+      welcomed_before = true;
+      metrics_.Connected(true);
       on_connected_(true);
     });
     {
@@ -76,6 +82,7 @@ void WorkerClient::Run() {
       session_ = nullptr;
     }
     if (end.welcomed) {
+      metrics_.Connected(false);
       on_connected_(false);
       backoff.Reset();
       Log(absl::StrCat("stream ended: ", end.status.error_code(), " ", end.status.error_message()));

@@ -8,6 +8,7 @@
 
 #include "absl/synchronization/mutex.h"
 #include "pumatune/v1/worker.grpc.pb.h"
+#include "worker/metrics/worker_metrics.h"
 #include "worker/service/session.h"
 #include "worker/service/task_pool.h"
 #include "worker/service/worker_options.h"
@@ -17,8 +18,10 @@ namespace pumatune::worker {
 class WorkerClient {
  public:
   // `on_connected(true)` when a coordinator has welcomed the worker, `(false)` when that stream
-  // ends; e.g. for the health status.
-  WorkerClient(const WorkerOptions& options, std::function<void(bool)> on_connected);
+  // ends; e.g. for the health status. `metrics` (outliving the client) counts tasks and
+  // reconnections.
+  WorkerClient(const WorkerOptions& options, std::function<void(bool)> on_connected,
+               metrics::WorkerMetrics& metrics);
   ~WorkerClient();
 
   // Blocks until Stop: connects, evaluates, reconnects.
@@ -31,6 +34,7 @@ class WorkerClient {
  private:
   const WorkerOptions& options_;
   const std::function<void(bool)> on_connected_;
+  metrics::WorkerMetrics& metrics_;
   std::unique_ptr<v1::WorkerPool::Stub> stub_;
   TaskPool pool_;
 

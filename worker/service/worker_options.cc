@@ -18,16 +18,8 @@ namespace pumatune::worker {
 namespace {
 
 using flags::BadValue;
+using flags::IsHostPort;
 using flags::Lookup;
-
-// HOST:PORT with a non-empty host and a port in [min_port, 65535]; IPv6 hosts in brackets.
-bool IsHostPort(const std::string& value, int min_port) {
-  const size_t colon = value.rfind(':');
-  if (colon == std::string::npos || colon == 0) return false;
-  int port = 0;
-  return absl::SimpleAtoi(absl::string_view(value).substr(colon + 1), &port) && port >= min_port &&
-         port <= 65535;
-}
 
 // gRPC's metadata values and our names: printable ASCII without spaces.
 bool IsPrintableToken(const std::string& value) {
@@ -76,6 +68,13 @@ absl::Status Resolve(const CLI::App& app, const WorkerOptions& flags, const std:
     }
     options.health_listen = raw->value;
   }
+  if (auto raw = Lookup(app, "--metrics-listen", flags.metrics_listen, "PUMATUNE_METRICS_LISTEN")) {
+    if (!raw->value.empty() && !IsHostPort(raw->value, 0)) {
+      return BadValue("--metrics-listen", *raw,
+                      "expected HOST:PORT with a port in [0, 65535], or empty for none");
+    }
+    options.metrics_listen = raw->value;
+  }
   options.name = DefaultName();
   if (auto raw = Lookup(app, "--name", flags.name, "PUMATUNE_WORKER_NAME")) {
     if (raw->value.empty() || !IsPrintableToken(raw->value)) {
@@ -115,6 +114,9 @@ std::optional<int> ParseWorkerOptions(int argc, char** argv, WorkerOptions& opti
   app.add_option("--health-listen", flags.health_listen,
                  "HOST:PORT for gRPC health checking, SERVING while connected; empty: off "
                  "[env PUMATUNE_HEALTH_LISTEN]");
+  app.add_option("--metrics-listen", flags.metrics_listen,
+                 "HOST:PORT serving Prometheus metrics at /metrics; empty: off "
+                 "[env PUMATUNE_METRICS_LISTEN]");
   app.add_option("--name", flags.name,
                  "This worker's name in logs and in the coordinator's [env PUMATUNE_WORKER_NAME, "
                  "default hostname:pid]");

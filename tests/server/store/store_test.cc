@@ -189,6 +189,26 @@ TEST_F(StoreTest, CreatesGetsAndPagesJobsNewestFirst) {
             absl::StatusCode::kInvalidArgument);
 }
 
+TEST_F(StoreTest, CountsJobsByState) {
+  std::unique_ptr<JobStore> store = OpenStore();
+  ASSERT_NE(store, nullptr);
+  ASSERT_TRUE(store->CountJobsByState().ok());
+  EXPECT_EQ(*store->CountJobsByState(), (std::array<int64_t, 6>{}));
+  std::vector<int64_t> ids;
+  for (int i = 0; i < 4; ++i) ids.push_back(*store->CreateJob(Spec("job", i)));
+  ASSERT_TRUE(store->SetState(ids[0], v1::JOB_STATE_RUNNING, "").ok());
+  ASSERT_TRUE(store->SetState(ids[1], v1::JOB_STATE_RUNNING, "").ok());
+  ASSERT_TRUE(store->SetState(ids[1], v1::JOB_STATE_SUCCEEDED, "").ok());
+  ASSERT_TRUE(store->SetState(ids[2], v1::JOB_STATE_CANCELLED, "").ok());
+  absl::StatusOr<std::array<int64_t, 6>> counts = store->CountJobsByState();
+  ASSERT_TRUE(counts.ok()) << counts.status();
+  EXPECT_EQ((*counts)[v1::JOB_STATE_QUEUED], 1);
+  EXPECT_EQ((*counts)[v1::JOB_STATE_RUNNING], 1);
+  EXPECT_EQ((*counts)[v1::JOB_STATE_SUCCEEDED], 1);
+  EXPECT_EQ((*counts)[v1::JOB_STATE_FAILED], 0);
+  EXPECT_EQ((*counts)[v1::JOB_STATE_CANCELLED], 1);
+}
+
 TEST_F(StoreTest, StateTransitionsAreCheckedAndLogged) {
   std::unique_ptr<JobStore> store = OpenStore();
   ASSERT_NE(store, nullptr);

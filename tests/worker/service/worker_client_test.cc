@@ -115,11 +115,14 @@ class WorkerClientTest : public ::testing::Test {
     options_.threads = 2;
     options_.token = "s3cret";
     options_.name = "test-worker";
-    client_ = std::make_unique<WorkerClient>(options_, [this](bool connected) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      connected_ = connected;
-      connections_ += connected ? 1 : 0;
-    });
+    client_ = std::make_unique<WorkerClient>(
+        options_,
+        [this](bool connected) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          connected_ = connected;
+          connections_ += connected ? 1 : 0;
+        },
+        metrics_);
     run_ = std::thread([this] { client_->Run(); });
   }
 
@@ -134,6 +137,7 @@ class WorkerClientTest : public ::testing::Test {
   }
 
   WorkerOptions options_;
+  metrics::WorkerMetrics metrics_{2};
   std::unique_ptr<WorkerClient> client_;
   std::thread run_;
   std::mutex mutex_;
