@@ -27,12 +27,12 @@ RUN cmake -S /src -B /build -DCMAKE_BUILD_TYPE=Release >/dev/null \
 # ---- runtime: the three binaries and the shared libraries they link ----
 FROM ${BASE_IMAGE}
 # gRPC++ 1.51 pulls libgrpc29, c-ares, re2 and OpenSSL; prometheus-cpp's pull library pulls
-# civetweb (the metrics endpoint); sqlite3 is the shell for looking into the coordinator's history
+# civetweb (the metrics endpoint and the dashboard's server); sqlite3 is the shell for looking into the coordinator's history
 # file; gnuplot-nox draws the figures of `pumatune report`.
 RUN apt-get update -qq \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
       libgrpc++1.51 libprotobuf32 libabsl20220623 libsqlite3-0 libprometheus-cpp-core1.0 \
-      libprometheus-cpp-pull1.0 sqlite3 gnuplot-nox >/dev/null \
+      libprometheus-cpp-pull1.0 libcivetweb1 sqlite3 gnuplot-nox >/dev/null \
  && rm -rf /var/lib/apt/lists/* \
  && groupadd --system --gid 10001 pumatune \
  && useradd --system --uid 10001 --gid pumatune --home-dir /var/lib/pumatune \
@@ -49,13 +49,16 @@ RUN chmod 0755 /usr/local/bin/pumatune-entrypoint \
 # The coordinator's history (SQLite, WAL) goes to /var/lib/pumatune: mount a volume there
 # (compose mounts a named one; `docker run -v pumatune-data:/var/lib/pumatune ...`). No VOLUME
 # line, so that workers and CLI containers leave no anonymous volumes behind.
+# GRPC_DNS_RESOLVER=native: glibc's resolver; gRPC's c-ares one fails on swarm service names.
 ENV PUMATUNE_DB=/var/lib/pumatune/pumatune.db \
     PUMATUNE_LISTEN=0.0.0.0:50051 \
-    PUMATUNE_WORKER_LISTEN=0.0.0.0:50052
+    PUMATUNE_WORKER_LISTEN=0.0.0.0:50052 \
+    GRPC_DNS_RESOLVER=native
 WORKDIR /var/lib/pumatune
 USER pumatune:pumatune
 # 50051: clients (Coordinator service); 50052: workers (WorkerPool service); 9464: Prometheus
-# metrics, where PUMATUNE_METRICS_LISTEN serves them (compose does).
-EXPOSE 50051 50052 9464
+# metrics and 8080: the web dashboard, where PUMATUNE_METRICS_LISTEN and PUMATUNE_HTTP_LISTEN
+# serve them (compose does).
+EXPOSE 50051 50052 9464 8080
 ENTRYPOINT ["pumatune-entrypoint"]
 CMD ["coordinator"]

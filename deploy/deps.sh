@@ -14,6 +14,7 @@ packages=(
   libgtest-dev libgmock-dev
   libcli11-dev nlohmann-json3-dev
   prometheus-cpp-dev  # --metrics-listen (worker/metrics/)
+  libcivetweb-dev libjs-chart.js  # --http-listen: the dashboard's server and its charts
 )
 if [ "${1:-}" != --build ]; then
   packages+=(

@@ -19,6 +19,8 @@ services:
       PUMATUNE_TASK_DEADLINE: ${PUMATUNE_TASK_DEADLINE:-30s}
       # Prometheus metrics at /metrics (README, "Metrics").
       PUMATUNE_METRICS_LISTEN: 0.0.0.0:9464
+      # The read-only web dashboard, with the token (README, "The web dashboard").
+      PUMATUNE_HTTP_LISTEN: 0.0.0.0:8080
       # The CLI inside the container (`docker-compose exec coordinator pumatune ...`).
       PUMATUNE_ADDR: 127.0.0.1:50051
     volumes:
@@ -28,6 +30,7 @@ services:
       - "${PUMATUNE_CLIENT_PORT:-50051}:50051"
       - "${PUMATUNE_WORKER_PORT:-50052}:50052"
       - "${PUMATUNE_METRICS_PORT:-9464}:9464"
+      - "${PUMATUNE_HTTP_PORT:-8080}:8080"
     healthcheck:
       test: ["CMD", "pumatune", "health", "--addr", "127.0.0.1:50051"]
       interval: 2s

@@ -9,7 +9,8 @@ add_library(pumatune_coordinator_service
   auth.cc coordinator_service.cc backup_call.cc worker_pool_service.cc coordinator_options.cc
   coordinator_server.cc)
 target_include_directories(pumatune_coordinator_service PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(pumatune_coordinator_service PUBLIC pumatune_jobs pumatune_bounded_executor
+target_link_libraries(pumatune_coordinator_service PUBLIC pumatune_jobs pumatune_dashboard
+  pumatune_bounded_executor
   pumatune_proto gRPC::grpc++ gRPC::grpc++_reflection absl::cleanup
   pumatune_flags)  # coordinator_options.cc: CLI11, as the worker (worker/flags/)
 target_compile_definitions(pumatune_coordinator_service PRIVATE PUMATUNE_VERSION="${PROJECT_VERSION}")

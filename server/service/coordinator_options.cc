@@ -19,7 +19,7 @@ using flags::SourceNote;
 // The command line's values, as text, each resolved with its variable below.
 struct Given {
   std::string listen, worker_listen, db, token, token_file, worker_tokens, tls_cert, tls_key,
-      task_deadline, max_running_jobs, max_worker_streams, metrics_listen;
+      task_deadline, max_running_jobs, max_worker_streams, metrics_listen, http_listen;
 };
 
 // A string that must not be empty, from `flag` or `variable`, into `out`.
@@ -86,6 +86,14 @@ absl::Status Resolve(const CLI::App& app, const Given& given, CoordinatorOptions
                       "expected HOST:PORT with a port in [0, 65535], or empty for none");
     }
     o.metrics_listen = raw->value;
+  }
+  if (std::optional<Raw> raw =
+          Lookup(app, "--http-listen", given.http_listen, "PUMATUNE_HTTP_LISTEN")) {
+    if (!raw->value.empty() && !flags::IsHostPort(raw->value, 0)) {
+      return BadValue("--http-listen", *raw,
+                      "expected HOST:PORT with a port in [0, 65535], or empty for none");
+    }
+    o.http_listen = raw->value;
   }
 
   const std::optional<Raw> cert = Lookup(app, "--tls-cert", given.tls_cert, "PUMATUNE_TLS_CERT");
@@ -160,6 +168,10 @@ std::optional<int> ParseCoordinatorOptions(int argc, const char* const* argv,
                  "and the worker is named as its token says (instead of the shared token) "
                  "[env PUMATUNE_WORKER_TOKENS_FILE]")
       ->type_name("FILE");
+  app.add_option("--http-listen", given.http_listen,
+                 "HOST:PORT serving the read-only web dashboard (with the --token as the API's); "
+                 "empty: off [env PUMATUNE_HTTP_LISTEN]")
+      ->type_name("HOST:PORT");
   app.add_option("--metrics-listen", given.metrics_listen,
                  "HOST:PORT serving Prometheus metrics at /metrics; empty: off "
                  "[env PUMATUNE_METRICS_LISTEN]")

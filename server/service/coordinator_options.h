@@ -19,9 +19,9 @@ struct CoordinatorOptions {
   absl::Duration task_deadline = absl::Seconds(30);  // PUMATUNE_TASK_DEADLINE
   int max_running_jobs = 4;                          // PUMATUNE_MAX_RUNNING_JOBS
   int max_worker_streams = 1024;                     // PUMATUNE_MAX_WORKER_STREAMS
-  std::string worker_tokens;  // per-worker tokens file (PUMATUNE_WORKER_TOKENS_FILE); empty: none
-  std::string
-      metrics_listen;  // HOST:PORT of Prometheus' /metrics (PUMATUNE_METRICS_LISTEN); empty: off
+  std::string worker_tokens;   // per-worker tokens file (PUMATUNE_WORKER_TOKENS_FILE); empty: none
+  std::string metrics_listen;  // HOST:PORT of /metrics (PUMATUNE_METRICS_LISTEN); empty: off
+  std::string http_listen;     // HOST:PORT of the dashboard (PUMATUNE_HTTP_LISTEN); empty: off
 };
 
 // Parses argv (CLI11) and the environment into `options`, whose fields keep their values where

@@ -16,6 +16,8 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
+#include "server/dashboard/dashboard_server.h"
+#include "server/dashboard/routes.h"
 #include "server/jobs/job_manager.h"
 #include "server/metrics/coordinator_metrics.h"
 #include "server/pool/worker_pool.h"
@@ -138,6 +140,14 @@ absl::Status RunCoordinator(const CoordinatorOptions& options) {
     gauges.store_writable = store->get()->writable();
     return gauges;
   });
+  DashboardRoutes dashboard_routes(store->get(), options.token);
+  std::unique_ptr<DashboardServer> dashboard;
+  if (!options.http_listen.empty()) {
+    absl::StatusOr<std::unique_ptr<DashboardServer>> started =
+        DashboardServer::Start(options.http_listen, &dashboard_routes);
+    if (!started.ok()) return started.status();
+    dashboard = *std::move(started);
+  }
   std::unique_ptr<metrics::Endpoint> metrics_endpoint;
   if (!options.metrics_listen.empty()) {
     absl::StatusOr<std::unique_ptr<metrics::Endpoint>> started =
@@ -210,6 +220,7 @@ absl::Status RunCoordinator(const CoordinatorOptions& options) {
   });
   std::printf("listening clients=%s:%d workers=%s:%d db=%s", HostOf(options.listen).c_str(),
               client_port, HostOf(options.worker_listen).c_str(), worker_port, options.db.c_str());
+  if (dashboard) std::printf(" http=%s:%d", HostOf(options.http_listen).c_str(), dashboard->port());
   if (metrics_endpoint) {
     std::printf(" metrics=%s:%d", HostOf(options.metrics_listen).c_str(), metrics_endpoint->port());
   }

@@ -149,6 +149,7 @@ enum Query : int {
   kSelectRequest,
   kInsertRequest,
   kCountJobsByState,
+  kRecentEvents,
   kQueryCount,
 };
 
@@ -226,6 +227,9 @@ struct JobStore::Statements {
         "INSERT INTO submit_requests (request_id, job_id) VALUES (?1, ?2)",
         // kCountJobsByState
         "SELECT state, COUNT(*) FROM jobs GROUP BY state",
+        // kRecentEvents: the last ?2, oldest first.
+        "SELECT seq, time, kind, message, state FROM (SELECT * FROM job_events WHERE job_id = ?1 "
+        "ORDER BY seq DESC LIMIT ?2) ORDER BY seq",
     };
     auto statements = std::make_unique<Statements>();
     for (const std::string& text : sql) {
@@ -638,6 +642,32 @@ absl::StatusOr<std::array<int64_t, 6>> JobStore::CountJobsByState() {
     absl::StatusOr<v1::JobState> state = ParseState(select.ColumnText(0));
     if (!state.ok()) return state.status();
     counts[*state] = select.ColumnInt64(1);
+  }
+}
+
+absl::StatusOr<std::vector<v1::JobEvent>> JobStore::RecentEvents(int64_t job_id, int limit) {
+  absl::MutexLock lock(&mu_);
+  if (absl::Status s = CheckExists(job_id); !s.ok()) return s;
+  Statement& select = (*statements_)[kRecentEvents];
+  Statement::Scope scope(select);
+  select.Bind(1, job_id).Bind(2, int64_t{limit});
+  std::vector<v1::JobEvent> events;
+  while (true) {
+    absl::StatusOr<bool> row = select.Step();
+    if (!row.ok()) return row.status();
+    if (!*row) return events;
+    v1::JobEvent& e = events.emplace_back();
+    e.set_job_id(job_id);
+    e.set_seq(static_cast<uint64_t>(select.ColumnInt64(0)));
+    SetTimestamp(select.ColumnInt64(1), e.mutable_time());
+    v1::JobEventKind kind = v1::JOB_EVENT_KIND_UNSPECIFIED;
+    v1::JobEventKind_Parse(absl::StrCat("JOB_EVENT_KIND_", select.ColumnText(2)), &kind);
+    e.set_kind(kind);
+    e.set_message(select.ColumnText(3));
+    if (!select.ColumnIsNull(4)) {
+      absl::StatusOr<v1::JobState> state = ParseState(select.ColumnText(4));
+      if (state.ok()) e.set_state(*state);
+    }
   }
 }
 

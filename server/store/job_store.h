@@ -149,6 +149,10 @@ class JobStore final : private PathStore::Jobs {
   // The QUEUED and RUNNING jobs, oldest first: what a restarted coordinator resumes.
   absl::StatusOr<std::vector<v1::Job>> UnfinishedJobs();
 
+  // The job's last `limit` events, oldest first: kind, time, message and state (a generation's
+  // record is not kept with its event). NOT_FOUND for an unknown job.
+  absl::StatusOr<std::vector<v1::JobEvent>> RecentEvents(int64_t job_id, int limit);
+
   // How many jobs the store holds in each state, indexed by v1::JobState's number.
   absl::StatusOr<std::array<int64_t, 6>> CountJobsByState();
 

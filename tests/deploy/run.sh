@@ -118,6 +118,7 @@ gateway=$(docker network inspect -f '{{range .IPAM.Config}}{{.Gateway}}{{end}}' 
 client_port=$(free_port 127.0.0.1)
 worker_port=$(free_port 127.0.0.1)
 metrics_port=$(free_port 127.0.0.1)
+http_port=$(free_port 127.0.0.1)
 token=deploy-test-$RANDOM$RANDOM
 cat >"$tmp/env" <<EOF
 PUMATUNE_TOKEN=$token
@@ -125,6 +126,7 @@ PUMATUNE_IMAGE=$image
 PUMATUNE_CLIENT_PORT=127.0.0.1:$client_port
 PUMATUNE_WORKER_PORT=$gateway:$worker_port
 PUMATUNE_METRICS_PORT=127.0.0.1:$metrics_port
+PUMATUNE_HTTP_PORT=127.0.0.1:$http_port
 PUMATUNE_WORKER_THREADS=1
 EOF
 export PUMATUNE_ADDR=127.0.0.1:$client_port PUMATUNE_TOKEN=$token
@@ -255,6 +257,30 @@ if up_workers 3 && wait_for 60 "$cli" health && wait_workers_healthy 3; then
   else
     fail metrics "unexpected scrape"
     grep '^pumatune_\(workers\|jobs\)' "$tmp/metrics.txt" | head -n 12
+  fi
+  # The dashboard on the port compose publishes: the job with the token, 401 without.
+  http_get() { # PATH [TOKEN]: the status, then the body
+    python3 - "http://127.0.0.1:$http_port$1" "${2:-}" <<'PY'
+import sys, urllib.error, urllib.request
+request = urllib.request.Request(sys.argv[1])
+if sys.argv[2]:
+    request.add_header("Authorization", "Bearer " + sys.argv[2])
+try:
+    reply = urllib.request.urlopen(request)
+    print(reply.status); print(reply.read().decode())
+except urllib.error.HTTPError as e:
+    print(e.code); print(e.read().decode())
+PY
+  }
+  if [ "$(http_get /api/jobs | head -n 1)" = 401 ] &&
+    http_get "/api/jobs/${job_a:-1}" "$token" >"$tmp/dashboard.txt" &&
+    [ "$(head -n 1 "$tmp/dashboard.txt")" = 200 ] &&
+    grep -q 'JOB_STATE_SUCCEEDED' "$tmp/dashboard.txt" &&
+    [ "$(http_get / "$token" | head -n 1)" = 200 ]; then
+    pass dashboard "job ${job_a:-1} served with the token, 401 without, on the published port"
+  else
+    fail dashboard "unexpected replies"
+    head -c 400 "$tmp/dashboard.txt" 2>/dev/null
   fi
 else
   fail up3 "the project did not come up healthy"

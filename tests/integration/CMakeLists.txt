@@ -38,7 +38,8 @@ add_executable(integration_test
   storage_fault_test.cc
   backup_test.cc
   reply_size_test.cc
-  metrics_test.cc)
+  metrics_test.cc
+  dashboard_test.cc)
 target_link_libraries(integration_test PRIVATE pumatune_integration_harness pumatune_sim pumatune_test_http
   pumatune_test_data nlohmann_json::nlohmann_json GTest::gtest_main)
 # A worker that lies, speaking the real protocol (issue 15).
@@ -46,7 +47,8 @@ add_executable(rogue_worker rogue_worker.cc)
 target_link_libraries(rogue_worker PRIVATE pumatune_problems pumatune_proto gRPC::grpc++)
 add_dependencies(integration_test rogue_worker)
 target_compile_definitions(integration_test PRIVATE
-  ROGUE_WORKER_BINARY="$<TARGET_FILE:rogue_worker>")
+  ROGUE_WORKER_BINARY="$<TARGET_FILE:rogue_worker>"
+  PUMATUNE_TEST_ARTIFACTS="${CMAKE_CURRENT_BINARY_DIR}/dashboard_test_artifacts")
 # One at a time: each test runs several processes on the machine's cores, and some wait on
 # deadlines.
 gtest_discover_tests(integration_test PROPERTIES LABELS integration TIMEOUT 120

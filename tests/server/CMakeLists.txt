@@ -44,3 +44,4 @@ target_compile_definitions(coordinator_options_test PRIVATE PUMATUNE_VERSION="${
 target_include_directories(call_limit_test PRIVATE ${PROJECT_SOURCE_DIR})
 pumatune_add_test(coordinator_metrics_test SOURCES metrics/coordinator_metrics_test.cc
                   LIBS pumatune_coordinator_metrics)
+pumatune_add_test(dashboard_routes_test SOURCES dashboard/routes_test.cc LIBS pumatune_dashboard)

@@ -90,6 +90,8 @@ TEST_F(CoordinatorOptionsTest, Defaults) {
   EXPECT_EQ(p.options.task_deadline, absl::Seconds(30));
   EXPECT_EQ(p.options.max_running_jobs, 4);
   EXPECT_EQ(p.options.max_worker_streams, 1024);
+  EXPECT_EQ(p.options.metrics_listen, "");  // off
+  EXPECT_EQ(p.options.http_listen, "");     // off
 }
 
 TEST_F(CoordinatorOptionsTest, EveryFlagTakesEqualsAndSpaceSpellings) {
@@ -105,6 +107,8 @@ TEST_F(CoordinatorOptionsTest, EveryFlagTakesEqualsAndSpaceSpellings) {
       {"--task-deadline", "1m30s"},
       {"--max-running-jobs", "17"},
       {"--max-worker-streams", "9"},
+      {"--metrics-listen", "0.0.0.0:9464"},
+      {"--http-listen", "127.0.0.1:8080"},
   };
   for (const bool equals : {true, false}) {
     SCOPED_TRACE(equals ? "--flag=value" : "--flag value");
@@ -129,6 +133,8 @@ TEST_F(CoordinatorOptionsTest, EveryFlagTakesEqualsAndSpaceSpellings) {
     EXPECT_EQ(p.options.task_deadline, absl::Seconds(90));
     EXPECT_EQ(p.options.max_running_jobs, 17);
     EXPECT_EQ(p.options.max_worker_streams, 9);
+    EXPECT_EQ(p.options.metrics_listen, "0.0.0.0:9464");
+    EXPECT_EQ(p.options.http_listen, "127.0.0.1:8080");
   }
   for (const std::vector<std::string>& args :
        {std::vector<std::string>{"--token=abc"}, std::vector<std::string>{"--token", "abc"}}) {
@@ -240,6 +246,11 @@ TEST_F(CoordinatorOptionsTest, BadFlagsAndValuesExitTwoNamingTheFlag) {
       {{"--token-file", empty_file}, "--token-file: cannot read a token from the first line of"},
       {{"--tls-cert", "cert.pem"}, "--tls-cert and --tls-key: give both or neither"},
       {{"--tls-key=key.pem"}, "--tls-key and --tls-cert: give both or neither"},
+      {{"--metrics-listen=9464"},
+       "--metrics-listen: expected HOST:PORT with a port in [0, 65535], or empty for none, got "
+       "'9464'"},
+      {{"--http-listen", "localhost:http"}, "--http-listen: expected HOST:PORT"},
+      {{"--http-listen=:70000"}, "--http-listen: expected HOST:PORT"},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.args.empty() ? "" : c.args[0]);
