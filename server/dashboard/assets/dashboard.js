@@ -140,15 +140,24 @@ function fillValidation(validation) {
   show("validation", true);
 }
 
+// The two axes along which the targets spread most: a built-in path lies in the y-z plane.
+function planeOf(waypoints) {
+  const span = (axis) => {
+    const values = waypoints.map((w) => (w.target && w.target[axis]) || 0);
+    return values.length ? Math.max(...values) - Math.min(...values) : 0;
+  };
+  return ["x", "y", "z"].sort((a, b) => span(b) - span(a)).slice(0, 2).sort();
+}
+
 function fillPath(path, state) {
-  const mm = (p) => ({x: 1e3 * ((p && p.x) || 0), y: 1e3 * ((p && p.y) || 0)});
+  const [u, v] = planeOf(path.waypoints || []);
+  const mm = (p) => ({x: 1e3 * ((p && p[u]) || 0), y: 1e3 * ((p && p[v]) || 0)});
   const body = document.querySelector("#waypoints tbody");
   body.replaceChildren();
   for (const w of path.waypoints || []) {
     const row = body.insertRow();
-    const t = mm(w.target);
     cell(row, w.index, true);
-    cell(row, `${number(t.x)}, ${number(t.y)}, ${number(1e3 * ((w.target && w.target.z) || 0))}`);
+    cell(row, ["x", "y", "z"].map((a) => number(1e3 * ((w.target && w.target[a]) || 0))).join(", "));
     cell(row, number(1e3 * (w.positionErrorM || 0)), true);
     cell(row, number(w.maxTorqueRatio || 0), true);
     cell(row, w.generations || 0, true);
@@ -168,9 +177,9 @@ function fillPath(path, state) {
     state.pathChart = new Chart(document.getElementById("path"), {
       type: "scatter", data: {datasets},
       options: {animation: false, maintainAspectRatio: false,
-        plugins: {title: {display: true, text: "flange path, x-y (mm)"}},
-        scales: {x: {title: {display: true, text: "x (mm)"}},
-          y: {title: {display: true, text: "y (mm)"}}}}});
+        plugins: {title: {display: true, text: `flange path, ${u}-${v} plane (mm)`}},
+        scales: {x: {title: {display: true, text: `${u} (mm)`}},
+          y: {title: {display: true, text: `${v} (mm)`}}}}});
   } else {
     state.pathChart.data.datasets = datasets;
     state.pathChart.update();
