@@ -52,11 +52,13 @@ class DashboardTest : public ClusterTest {
     return Get(port_, path, {{"Authorization", absl::StrCat("Bearer ", kToken)}});
   }
 
-  // Opens `fragment` (e.g. "#/jobs/1") with the token in headless Chromium; its stderr. With
-  // `screenshot`, a PNG there; else the DOM after the page's scripts ran, in `dom`.
+  // Opens `fragment` (e.g. "#/jobs/1") in headless Chromium, with the token unless told not to;
+  // its stderr. With `screenshot`, a PNG there; else the DOM after the page's scripts ran, in
+  // `dom`.
   absl::StatusOr<std::string> Chromium(const std::string& fragment, const std::string& screenshot,
-                                       std::string* dom = nullptr) {
-    const std::string profile = absl::StrCat(dir(), "/chromium-profile");
+                                       std::string* dom = nullptr, bool with_token = true) {
+    // A profile per run: no cookie from an earlier run opens the page.
+    const std::string profile = absl::StrCat(dir(), "/chromium-profile-", ++runs_);
     std::vector<std::string> args = {"--headless",
                                      "--no-sandbox",
                                      "--disable-gpu",
@@ -66,9 +68,10 @@ class DashboardTest : public ClusterTest {
                                      "--virtual-time-budget=4000",
                                      "--window-size=1280,1400"};
     args.push_back(screenshot.empty() ? "--dump-dom" : "--screenshot=" + screenshot);
-    args.push_back(absl::StrCat("http://127.0.0.1:", port_, "/?token=", kToken, fragment));
+    args.push_back(absl::StrCat("http://127.0.0.1:", port_, "/",
+                                with_token ? absl::StrCat("?token=", kToken) : "", fragment));
     absl::StatusOr<std::unique_ptr<Process>> p =
-        Process::Start("/usr/bin/chromium", args, absl::StrCat(dir(), "/chromium-", ++runs_));
+        Process::Start("/usr/bin/chromium", args, absl::StrCat(dir(), "/chromium-", runs_));
     if (!p.ok()) return p.status();
     const std::optional<int> status = (*p)->WaitExit(kChromiumTimeout);
     if (!status.has_value()) return absl::DeadlineExceededError("chromium did not end");
@@ -251,6 +254,10 @@ TEST_F(DashboardTest, ThePageLoadsCleanlyAndItsCurveGrowsWhileTheJobRuns) {
   ASSERT_OK_AND_ASSIGN(const std::string list_log, Chromium("#/", "", &dom));
   ExpectNoPageErrors(list_log);
   EXPECT_TRUE(absl::StrContains(dom, absl::StrCat("href=\"#/jobs/", job.id(), "\""))) << dom;
+  // A browser without the token gets the refusal, not the page.
+  ASSERT_OK(Chromium(fragment, "", &dom, /*with_token=*/false).status());
+  EXPECT_TRUE(absl::StrContains(dom, "this coordinator has a token")) << dom;
+  EXPECT_FALSE(absl::StrContains(dom, "fitness-box")) << dom;
   std::cout << "dashboard screenshots: " << artifacts.string() << "\n";
   ASSERT_OK(client.Cancel(job.id()).status());
 }
