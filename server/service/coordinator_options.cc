@@ -79,21 +79,13 @@ absl::Status Resolve(const CLI::App& app, const Given& given, CoordinatorOptions
           Lookup(app, "--worker-tokens", given.worker_tokens, "PUMATUNE_WORKER_TOKENS_FILE")) {
     o.worker_tokens = raw->value;  // read and checked when the coordinator starts (auth.h)
   }
-  if (std::optional<Raw> raw =
-          Lookup(app, "--metrics-listen", given.metrics_listen, "PUMATUNE_METRICS_LISTEN")) {
-    if (!raw->value.empty() && !flags::IsHostPort(raw->value, 0)) {
-      return BadValue("--metrics-listen", *raw,
-                      "expected HOST:PORT with a port in [0, 65535], or empty for none");
-    }
-    o.metrics_listen = raw->value;
-  }
-  if (std::optional<Raw> raw =
-          Lookup(app, "--http-listen", given.http_listen, "PUMATUNE_HTTP_LISTEN")) {
-    if (!raw->value.empty() && !flags::IsHostPort(raw->value, 0)) {
-      return BadValue("--http-listen", *raw,
-                      "expected HOST:PORT with a port in [0, 65535], or empty for none");
-    }
-    o.http_listen = raw->value;
+  for (absl::Status s : {
+           flags::ListenAddress(app, "--metrics-listen", given.metrics_listen,
+                                "PUMATUNE_METRICS_LISTEN", o.metrics_listen),
+           flags::ListenAddress(app, "--http-listen", given.http_listen, "PUMATUNE_HTTP_LISTEN",
+                                o.http_listen),
+       }) {
+    if (!s.ok()) return s;
   }
 
   const std::optional<Raw> cert = Lookup(app, "--tls-cert", given.tls_cert, "PUMATUNE_TLS_CERT");

@@ -56,6 +56,20 @@ inline absl::Status BadValue(const std::string& flag, const Raw& raw, absl::stri
       absl::StrCat(flag, ": ", reason, ", got '", raw.value, "'", SourceNote(raw)));
 }
 
+// An address to listen on, HOST:PORT (port 0: a free one) or empty for none, from `flag` or else
+// `variable`, into `out` (left as it is when neither is set).
+inline absl::Status ListenAddress(const CLI::App& app, const std::string& flag,
+                                  const std::string& value, const char* variable,
+                                  std::string& out) {
+  const std::optional<Raw> raw = Lookup(app, flag, value, variable);
+  if (!raw.has_value()) return absl::OkStatus();
+  if (!raw->value.empty() && !IsHostPort(raw->value, 0)) {
+    return BadValue(flag, *raw, "expected HOST:PORT with a port in [0, 65535], or empty for none");
+  }
+  out = raw->value;
+  return absl::OkStatus();
+}
+
 // A CLI11 transform (Option::transform) for an integer option: base 10 only (CLI11 alone reads
 // "010" as octal and "-1" as 2^64 - 1 for an unsigned type) and at least `min`; CLI11 names the
 // flag: "--calls: must be an integer >= 1, got '0'".
