@@ -12,3 +12,4 @@ ctest --test-dir build --output-on-failure -j"$jobs" "$@"
 # The deployment tests with real containers (SKIPPED without a Docker engine; PUMATUNE_DEPLOY_TESTS=0
 # leaves them out).
 if [ "${PUMATUNE_DEPLOY_TESTS:-1}" != 0 ]; then bash tests/deploy/run.sh; fi
+if [ "${PUMATUNE_DEPLOY_TESTS:-1}" != 0 ]; then bash tests/deploy/swarm.sh; fi

@@ -20,6 +20,8 @@ namespace {
 using flags::BadValue;
 using flags::IsHostPort;
 using flags::Lookup;
+using flags::Raw;
+using flags::SourceNote;
 
 // gRPC's metadata values and our names: printable ASCII without spaces.
 bool IsPrintableToken(const std::string& value) {
@@ -36,7 +38,8 @@ std::string DefaultName() {
 }
 
 absl::Status Resolve(const CLI::App& app, const WorkerOptions& flags, const std::string& threads,
-                     const std::string& tls_ca, WorkerOptions& options) {
+                     const std::string& token_file, const std::string& tls_ca,
+                     WorkerOptions& options) {
   if (auto raw = Lookup(app, "--coordinator", flags.coordinator, "PUMATUNE_COORDINATOR")) {
     // A gRPC target URI ("dns:///host:port", "unix:/path") is passed through as it is.
     const bool uri = raw->value.find('/') != std::string::npos;
@@ -55,11 +58,33 @@ absl::Status Resolve(const CLI::App& app, const WorkerOptions& flags, const std:
     }
     options.threads = n;
   }
-  if (auto raw = Lookup(app, "--token", flags.token, "PUMATUNE_TOKEN")) {
-    if (!IsPrintableToken(raw->value)) {
-      return BadValue("--token", {"…", raw->source}, "expected printable ASCII without spaces");
+  // The shared token, given or read from the first line of a file (a Docker secret, kept out of
+  // ps and of the environment); not both, as the coordinator's --token-file.
+  const std::optional<Raw> token = Lookup(app, "--token", flags.token, "PUMATUNE_TOKEN");
+  if (token.has_value()) {
+    if (!IsPrintableToken(token->value)) {
+      return BadValue("--token", {"…", token->source}, "expected printable ASCII without spaces");
     }
-    options.token = raw->value;
+    options.token = token->value;
+  }
+  const std::optional<Raw> file = Lookup(app, "--token-file", token_file, "PUMATUNE_TOKEN_FILE");
+  if (file.has_value() && !file->value.empty()) {
+    if (!options.token.empty()) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("--token", token.has_value() ? SourceNote(*token) : "", " and --token-file",
+                       SourceNote(*file), ": give one or neither"));
+    }
+    std::ifstream in(file->value);
+    std::string first_line;
+    if (!in || !std::getline(in, first_line) || first_line.empty()) {
+      return BadValue("--token-file", *file,
+                      "expected a readable file with the token on its first line");
+    }
+    if (!IsPrintableToken(first_line)) {
+      return BadValue("--token-file", *file,
+                      "expected printable ASCII without spaces on the file's first line");
+    }
+    options.token = first_line;
   }
   if (auto raw = Lookup(app, "--health-listen", flags.health_listen, "PUMATUNE_HEALTH_LISTEN")) {
     if (!raw->value.empty() && !IsHostPort(raw->value, 0)) {
@@ -103,7 +128,7 @@ std::optional<int> ParseWorkerOptions(int argc, char** argv, WorkerOptions& opti
       "pumatune-worker");
   app.set_version_flag("--version", PUMATUNE_VERSION);
   WorkerOptions flags;
-  std::string threads, tls_ca;
+  std::string threads, token_file, tls_ca;
   app.add_option("--coordinator", flags.coordinator,
                  "HOST:PORT of the coordinator's worker service [env PUMATUNE_COORDINATOR, "
                  "default 127.0.0.1:50052]");
@@ -111,6 +136,9 @@ std::optional<int> ParseWorkerOptions(int argc, char** argv, WorkerOptions& opti
                  "Evaluations at once [env PUMATUNE_THREADS, default one per core]");
   app.add_option("--token", flags.token,
                  "Shared token, sent as 'authorization: Bearer TOKEN' [env PUMATUNE_TOKEN]");
+  app.add_option("--token-file", token_file,
+                 "File whose first line is the shared token (a Docker secret), kept out of ps; "
+                 "not with --token [env PUMATUNE_TOKEN_FILE]");
   app.add_option("--health-listen", flags.health_listen,
                  "HOST:PORT for gRPC health checking, SERVING while connected; empty: off "
                  "[env PUMATUNE_HEALTH_LISTEN]");
@@ -125,7 +153,8 @@ std::optional<int> ParseWorkerOptions(int argc, char** argv, WorkerOptions& opti
   if (std::optional<int> exit_code = pumatune::flags::Parse(app, argc, argv)) {
     return exit_code;
   }
-  if (absl::Status status = Resolve(app, flags, threads, tls_ca, options); !status.ok()) {
+  if (absl::Status status = Resolve(app, flags, threads, token_file, tls_ca, options);
+      !status.ok()) {
     std::cerr << "pumatune-worker: " << status.message() << "\n";
     return pumatune::flags::kExitUsage;
   }

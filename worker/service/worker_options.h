@@ -10,7 +10,8 @@ namespace pumatune::worker {
 struct WorkerOptions {
   std::string coordinator = "127.0.0.1:50052";  // --coordinator, PUMATUNE_COORDINATOR
   int threads = 1;                              // --threads, PUMATUNE_THREADS; default one per core
-  std::string token;                            // --token, PUMATUNE_TOKEN; empty: none
+  std::string token;           // --token, PUMATUNE_TOKEN, or the first line of --token-file,
+                               // PUMATUNE_TOKEN_FILE (not both); empty: none
   std::string health_listen;   // --health-listen, PUMATUNE_HEALTH_LISTEN; empty: no health server
   std::string metrics_listen;  // --metrics-listen, PUMATUNE_METRICS_LISTEN; empty: no metrics
   std::string name;            // --name, PUMATUNE_WORKER_NAME; default hostname:pid

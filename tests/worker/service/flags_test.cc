@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -69,8 +70,9 @@ Completed RunWorker(const std::vector<std::string>& args, std::vector<std::strin
 TEST(WorkerFlagsTest, HelpExitsZeroAndListsEveryFlag) {
   const Completed c = RunWorker({"--help"});
   EXPECT_EQ(c.exit_code, 0) << c.err;
-  for (const char* flag : {"--coordinator", "--threads", "--token", "--health-listen", "--name",
-                           "--tls-ca", "PUMATUNE_COORDINATOR", "PUMATUNE_THREADS"}) {
+  for (const char* flag :
+       {"--coordinator", "--threads", "--token", "--token-file", "--health-listen", "--name",
+        "--tls-ca", "PUMATUNE_COORDINATOR", "PUMATUNE_THREADS", "PUMATUNE_TOKEN_FILE"}) {
     EXPECT_NE(c.out.find(flag), std::string::npos) << flag;
   }
 }
@@ -85,6 +87,7 @@ TEST(WorkerFlagsTest, BadValuesExitTwoNamingTheFlag) {
       {{"--health-listen", "x"}, "--health-listen"},
       {{"--name", "two words"}, "--name"},
       {{"--tls-ca", "/nonexistent/ca.pem"}, "--tls-ca"},
+      {{"--token-file", "/nonexistent/token"}, "--token-file"},
       {{"--no-such-flag"}, "--no-such-flag"},
   };
   for (const auto& [args, flag] : cases) {
@@ -106,6 +109,77 @@ TEST(WorkerFlagsTest, TheEnvironmentIsCheckedAndTheFlagBeatsIt) {
                                         {"PUMATUNE_THREADS=abc"}, std::chrono::milliseconds(500));
   EXPECT_EQ(flag_wins.exit_code, 0) << flag_wins.err;
   EXPECT_NE(flag_wins.err.find("with 1 threads"), std::string::npos) << flag_wins.err;
+}
+
+// A file under the test's temporary directory holding `text`, removed at the end of the scope.
+struct TempFile {
+  TempFile(const std::string& name, const std::string& text)
+      : path(::testing::TempDir() + "/" + name + "." + std::to_string(getpid())) {
+    std::ofstream(path) << text;
+  }
+  ~TempFile() { std::remove(path.c_str()); }
+  TempFile(const TempFile&) = delete;
+  TempFile& operator=(const TempFile&) = delete;
+  const std::string path;
+};
+
+TEST(WorkerFlagsTest, TokenFileFirstLineIsTheToken) {
+  // The first line is the token (as a Docker secret's file, ending in a newline); the lines after
+  // it are not read. The worker then dials a closed port until SIGTERM, and exits 0.
+  const TempFile good("token-good", "s3cret-token\nnot read: two words\n");
+  const Completed from_flag =
+      RunWorker({"--token-file", good.path, "--coordinator", "127.0.0.1:1", "--threads", "1"}, {},
+                std::chrono::milliseconds(500));
+  EXPECT_EQ(from_flag.exit_code, 0) << from_flag.err;
+  const Completed from_env =
+      RunWorker({"--coordinator", "127.0.0.1:1", "--threads", "1"},
+                {"PUMATUNE_TOKEN_FILE=" + good.path}, std::chrono::milliseconds(500));
+  EXPECT_EQ(from_env.exit_code, 0) << from_env.err;
+  // An empty PUMATUNE_TOKEN beside the file is no token: the file's token counts.
+  const Completed empty_token = RunWorker({"--coordinator", "127.0.0.1:1", "--threads", "1"},
+                                          {"PUMATUNE_TOKEN=", "PUMATUNE_TOKEN_FILE=" + good.path},
+                                          std::chrono::milliseconds(500));
+  EXPECT_EQ(empty_token.exit_code, 0) << empty_token.err;
+  // The token itself is never printed.
+  for (const Completed* c : {&from_flag, &from_env, &empty_token}) {
+    EXPECT_EQ(c->err.find("s3cret"), std::string::npos) << c->err;
+  }
+}
+
+TEST(WorkerFlagsTest, BadTokenFilesExitTwoNamingTheFlagAndTheVariable) {
+  const TempFile empty("token-empty", "");
+  const TempFile blank_first("token-blank", "\ntoken-on-line-two\n");
+  const TempFile spaces("token-spaces", "two words\n");
+  const TempFile crlf("token-crlf", "token\r\n");
+  for (const std::string& path : {empty.path, blank_first.path, spaces.path, crlf.path}) {
+    const Completed c = RunWorker({"--token-file", path});
+    EXPECT_EQ(c.exit_code, 2) << path;
+    EXPECT_NE(c.err.find("--token-file"), std::string::npos) << path << ": " << c.err;
+    EXPECT_NE(c.err.find(path), std::string::npos) << path << ": " << c.err;
+    EXPECT_EQ(c.err.find("two words"), std::string::npos) << "the file's text printed: " << c.err;
+  }
+  const Completed from_env = RunWorker({}, {"PUMATUNE_TOKEN_FILE=/nonexistent/token"});
+  EXPECT_EQ(from_env.exit_code, 2);
+  EXPECT_NE(from_env.err.find("--token-file"), std::string::npos) << from_env.err;
+  EXPECT_NE(from_env.err.find("PUMATUNE_TOKEN_FILE"), std::string::npos) << from_env.err;
+}
+
+TEST(WorkerFlagsTest, TokenAndTokenFileTogetherExitTwoNamingBoth) {
+  const TempFile good("token-both", "file-token\n");
+  const Completed flags = RunWorker({"--token", "flag-token", "--token-file", good.path});
+  EXPECT_EQ(flags.exit_code, 2);
+  EXPECT_NE(flags.err.find("--token and --token-file"), std::string::npos) << flags.err;
+
+  const Completed env =
+      RunWorker({}, {"PUMATUNE_TOKEN=env-token", "PUMATUNE_TOKEN_FILE=" + good.path});
+  EXPECT_EQ(env.exit_code, 2);
+  for (const char* name : {"--token", "--token-file", "PUMATUNE_TOKEN", "PUMATUNE_TOKEN_FILE"}) {
+    EXPECT_NE(env.err.find(name), std::string::npos) << name << ": " << env.err;
+  }
+  for (const Completed* c : {&flags, &env}) {
+    EXPECT_EQ(c->err.find("flag-token"), std::string::npos) << c->err;
+    EXPECT_EQ(c->err.find("env-token"), std::string::npos) << c->err;
+  }
 }
 
 }  // namespace
