@@ -25,6 +25,8 @@ services:
       PUMATUNE_TASK_DEADLINE: ${PUMATUNE_TASK_DEADLINE:-30s}
       # Prometheus metrics at /metrics (README, "Metrics").
       PUMATUNE_METRICS_LISTEN: 0.0.0.0:9464
+      # The read-only web dashboard, with the token (README, "The web dashboard").
+      PUMATUNE_HTTP_LISTEN: 0.0.0.0:8080
       # The CLI inside the container (`docker exec CONTAINER pumatune ...`).
       PUMATUNE_ADDR: 127.0.0.1:50051
     secrets:
@@ -50,6 +52,10 @@ services:
         mode: host
       - target: 9464
         published: ${PUMATUNE_METRICS_PORT:-9464}
+        protocol: tcp
+        mode: host
+      - target: 8080
+        published: ${PUMATUNE_HTTP_PORT:-8080}
         protocol: tcp
         mode: host
     healthcheck:

@@ -33,10 +33,25 @@ void AddConnectionFlags(CLI::App& command, ConnectionOptions& options) {
       ->capture_default_str();
   command.add_option("--token", options.token, "Shared token, sent as `authorization: Bearer`")
       ->envname("PUMATUNE_TOKEN");
+  command
+      .add_option("--token-file", options.token_file,
+                  "File whose first line is the token (a Docker secret), instead of --token")
+      ->envname("PUMATUNE_TOKEN_FILE");
   command.add_option("--tls-ca", options.tls_ca, "Use TLS, trusting the CA in this PEM file");
 }
 
-absl::StatusOr<Connection> Connection::Open(const ConnectionOptions& options) {
+absl::StatusOr<Connection> Connection::Open(const ConnectionOptions& given) {
+  ConnectionOptions options = given;
+  if (!options.token_file.empty()) {
+    if (!options.token.empty()) {
+      return absl::InvalidArgumentError("--token and --token-file: give one or neither");
+    }
+    std::ifstream in(options.token_file);
+    if (!in || !std::getline(in, options.token) || options.token.empty()) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "--token-file: cannot read a token from the first line of '", options.token_file, "'"));
+    }
+  }
   std::shared_ptr<grpc::ChannelCredentials> credentials = grpc::InsecureChannelCredentials();
   if (!options.tls_ca.empty()) {
     const absl::StatusOr<std::string> pem = ReadPem(options.tls_ca);

@@ -20,21 +20,26 @@ inline constexpr std::chrono::seconds kUnaryDeadline{10};
 
 struct ConnectionOptions {
   std::string address = kDefaultAddress;
-  std::string token;   // Empty: no authorization metadata.
-  std::string tls_ca;  // PEM file of the CA; empty: an insecure channel.
+  std::string token;       // Empty: no authorization metadata.
+  std::string token_file;  // Its first line is the token (a Docker secret); empty: none.
+  std::string tls_ca;      // PEM file of the CA; empty: an insecure channel.
 };
 
-// Adds --addr (PUMATUNE_ADDR), --token (PUMATUNE_TOKEN) and --tls-ca to `command`.
+// Adds --addr (PUMATUNE_ADDR), --token (PUMATUNE_TOKEN), --token-file (PUMATUNE_TOKEN_FILE) and
+// --tls-ca to `command`.
 void AddConnectionFlags(CLI::App& command, ConnectionOptions& options);
 
 class Connection {
  public:
   // The channel is created lazily by gRPC: an unreachable address shows as UNAVAILABLE on the
-  // first call. INVALID_ARGUMENT if the --tls-ca file cannot be read.
+  // first call. INVALID_ARGUMENT if the --tls-ca file cannot be read, if both a token and a
+  // token file are given, or if the token file has no token on its first line.
   static absl::StatusOr<Connection> Open(const ConnectionOptions& options);
 
   const std::shared_ptr<grpc::Channel>& channel() const { return channel_; }
   const std::string& address() const { return options_.address; }
+  // What every call carries as "authorization: Bearer TOKEN" (from --token or --token-file).
+  const std::string& token() const { return options_.token; }
 
   // A context with the token's metadata and, for a unary call, a deadline of kUnaryDeadline.
   std::unique_ptr<grpc::ClientContext> UnaryContext() const;

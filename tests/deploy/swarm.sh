@@ -82,6 +82,7 @@ wait_for() {
 client_port=$(free_port 0.0.0.0)
 worker_port=$(free_port 0.0.0.0)
 metrics_port=$(free_port 0.0.0.0)
+http_port=$(free_port 0.0.0.0)
 token=swarm-test-$RANDOM$RANDOM
 printf '%s\n' "$token" >"$tmp/token"
 export PUMATUNE_ADDR=127.0.0.1:$client_port PUMATUNE_TOKEN=$token
@@ -90,7 +91,8 @@ export PUMATUNE_ADDR=127.0.0.1:$client_port PUMATUNE_TOKEN=$token
 deploy_stack() {
   env PUMATUNE_IMAGE="$image" PUMATUNE_TOKEN_SECRET_FILE="$tmp/token" \
     PUMATUNE_CLIENT_PORT="$client_port" PUMATUNE_WORKER_PORT="$worker_port" \
-    PUMATUNE_METRICS_PORT="$metrics_port" PUMATUNE_WORKERS="$1" PUMATUNE_WORKER_THREADS=1 \
+    PUMATUNE_METRICS_PORT="$metrics_port" PUMATUNE_HTTP_PORT="$http_port" PUMATUNE_WORKERS="$1" \
+    PUMATUNE_WORKER_THREADS=1 \
     docker stack deploy --resolve-image never -c deploy/stack.yml "$stack" >>"$tmp/deploy.log" 2>&1
 }
 in_stack() { echo "label=com.docker.stack.namespace=$stack"; }
@@ -300,8 +302,9 @@ if deploy_stack 2 && wait_for 120 coordinator_up && wait_for 90 workers_healthy 
     fail deploy "metrics on the host-mode port do not say 2 workers"
     grep '^pumatune_workers' "$tmp/metrics.txt" | head -n 5
   elif job_a=$(submit deploy) && timeout 300 "$cli" watch "$job_a" >"$tmp/watch-a.out" 2>&1 &&
-    same_result deploy "$job_a"; then
-    pass deploy "job $job_a, the same best as the local run, in $(($(date +%s) - t0)) s (the secret's token, coordinator:50051 by name in the swarm, 2 workers in the metrics)"
+    same_result deploy "$job_a" &&
+    docker exec "$(coordinator_container)" pumatune jobs 2>&1 | grep -q deploy; then
+    pass deploy "job $job_a, the same best as the local run, in $(($(date +%s) - t0)) s (the secret's token, also read by the CLI in the task; coordinator:50051 by name in the swarm, 2 workers in the metrics)"
     "$cli" history --csv "$job_a" >"$tmp/history-before.csv" 2>&1
   else
     fail deploy "job ${job_a:-?}"

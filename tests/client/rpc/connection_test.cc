@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <string>
+
 #include "client/cli.h"
 
 namespace pumatune::cli {
@@ -71,6 +74,26 @@ TEST(Connection, UnreadableCaFileIsBadInputNamingTheFlag) {
   const absl::StatusOr<Connection> connection = Connection::Open(options);
   EXPECT_EQ(connection.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_EQ(connection.status().message(), "--tls-ca: cannot read '/nonexistent/ca.pem'");
+}
+
+TEST(Connection, TheTokenMayComeFromTheFirstLineOfAFile) {
+  const std::string path = ::testing::TempDir() + "/connection_test_token";
+  std::ofstream(path) << "s3cret\nsecond line\n";
+  ConnectionOptions options;
+  options.token_file = path;
+  const absl::StatusOr<Connection> connection = Connection::Open(options);
+  ASSERT_TRUE(connection.ok()) << connection.status();
+  EXPECT_EQ(connection->token(), "s3cret");
+
+  options.token = "other";
+  EXPECT_EQ(Connection::Open(options).status().message(),
+            "--token and --token-file: give one or neither");
+  options.token = "";
+  std::ofstream(path) << "";
+  EXPECT_EQ(Connection::Open(options).status().code(), absl::StatusCode::kInvalidArgument);
+  options.token_file = "/nonexistent/token";
+  EXPECT_EQ(Connection::Open(options).status().message(),
+            "--token-file: cannot read a token from the first line of '/nonexistent/token'");
 }
 
 TEST(Connection, UnaryCallsHaveADeadlineAndStreamsNone) {
