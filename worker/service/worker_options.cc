@@ -19,6 +19,7 @@ namespace {
 
 using flags::BadValue;
 using flags::IsHostPort;
+using flags::ListenAddress;
 using flags::Lookup;
 using flags::Raw;
 using flags::SourceNote;
@@ -86,19 +87,13 @@ absl::Status Resolve(const CLI::App& app, const WorkerOptions& flags, const std:
     }
     options.token = first_line;
   }
-  if (auto raw = Lookup(app, "--health-listen", flags.health_listen, "PUMATUNE_HEALTH_LISTEN")) {
-    if (!raw->value.empty() && !IsHostPort(raw->value, 0)) {
-      return BadValue("--health-listen", *raw,
-                      "expected HOST:PORT with a port in [0, 65535], or empty for none");
-    }
-    options.health_listen = raw->value;
-  }
-  if (auto raw = Lookup(app, "--metrics-listen", flags.metrics_listen, "PUMATUNE_METRICS_LISTEN")) {
-    if (!raw->value.empty() && !IsHostPort(raw->value, 0)) {
-      return BadValue("--metrics-listen", *raw,
-                      "expected HOST:PORT with a port in [0, 65535], or empty for none");
-    }
-    options.metrics_listen = raw->value;
+  for (absl::Status s : {
+           ListenAddress(app, "--health-listen", flags.health_listen, "PUMATUNE_HEALTH_LISTEN",
+                         options.health_listen),
+           ListenAddress(app, "--metrics-listen", flags.metrics_listen, "PUMATUNE_METRICS_LISTEN",
+                         options.metrics_listen),
+       }) {
+    if (!s.ok()) return s;
   }
   options.name = DefaultName();
   if (auto raw = Lookup(app, "--name", flags.name, "PUMATUNE_WORKER_NAME")) {
