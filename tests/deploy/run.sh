@@ -14,14 +14,9 @@ cd "$root"
 
 tests=(reference up3 kill_worker restart_coordinator scale_1_to_4 external_worker down_up
   no_token)
-passed=0
-failed=0
-skipped=0
-failures=()
-log() { printf '%s deploy: %s\n' "$(date +%H:%M:%S)" "$*" >&2; }
-pass() { passed=$((passed + 1)); echo "PASS $1${2:+: $2}"; }
-fail() { failed=$((failed + 1)); failures+=("$1"); echo "FAIL $1${2:+: $2}"; }
-summary() { echo "deploy: $passed passed, $failed failed$([ "$skipped" -gt 0 ] && echo ", $skipped skipped")"; }
+suite=deploy
+# shellcheck source=tests/deploy/lib.sh
+source "$root/tests/deploy/lib.sh"
 
 if ! docker info >/dev/null 2>&1; then
   echo "SKIPPED deploy tests: no Docker engine (docker info failed)"
@@ -83,20 +78,6 @@ cleanup() {
 trap cleanup EXIT
 trap 'exit 130' INT TERM
 
-free_port() { python3 -c 'import socket,sys; s=socket.socket(); s.bind((sys.argv[1], 0)); print(s.getsockname()[1])' "$1"; }
-
-# Runs "$@" every 0.5 s until it succeeds, returns 77 (never will), or $1 seconds pass.
-wait_for() {
-  local limit=$1 end
-  shift
-  end=$(($(date +%s) + limit))
-  until "$@" >/dev/null 2>&1; do
-    [ $? -ne 77 ] || return 1 # the probe says it will never succeed
-    [ "$(date +%s)" -lt "$end" ] || return 1
-    sleep 0.5
-  done
-}
-
 # ---- image ----
 log "base image (skipped when the tag is there)"
 bash deploy/build-base-image.sh >&2 || { fail image "base image"; summary; exit 1; }
@@ -132,45 +113,10 @@ EOF
 export PUMATUNE_ADDR=127.0.0.1:$client_port PUMATUNE_TOKEN=$token
 
 sql() { compose exec -T coordinator sqlite3 -batch -noheader /var/lib/pumatune/pumatune.db "$1" 2>/dev/null | tr -d '\r'; }
-job_state() { sql "SELECT state FROM jobs WHERE id = $1;"; }
-job_generation() { sql "SELECT COALESCE(MAX(generation), -1) FROM generations WHERE job_id = $1;"; }
-generation_at_least() { [ "$(job_generation "$1")" -ge "$2" ] 2>/dev/null; }
 worker_containers() {
   docker ps -q --filter "label=com.docker.compose.project=$project" \
     --filter "label=com.docker.compose.service=worker" | sort
 }
-hostname_of() { docker inspect -f '{{.Config.Hostname}}' "$1"; }
-# Attempts of job $1 served by the worker named $2 (worker ids are wN-NAME, NAME hostname:pid).
-attempts_by() {
-  sql "SELECT COUNT(*) FROM evaluation_attempts WHERE job_id = $1 AND outcome = 'OK' AND
-       worker_id IN (SELECT id FROM workers WHERE id LIKE 'w%-$2%');"
-}
-
-# The job's result as the host CLI prints it, without the job id; and the stored genome, bit-exact.
-result_of() {
-  "$cli" best "$1" | sed 's/^job [0-9]*: //'
-  sql "SELECT printf('%.17g', fitness), hex(genome) FROM individuals WHERE job_id = $1
-       ORDER BY fitness, generation, island, slot LIMIT 1;"
-}
-
-# Waits (bounded) until job $1 is SUCCEEDED; the watch stream may break while the coordinator
-# restarts, so the state is read from the store.
-wait_job() {
-  local job=$1 limit=${2:-300} end state
-  end=$(($(date +%s) + limit))
-  while [ "$(date +%s)" -lt "$end" ]; do
-    state=$(job_state "$job")
-    case "$state" in
-      SUCCEEDED) return 0 ;;
-      FAILED | CANCELLED) echo "job $job $state" >&2; return 1 ;;
-    esac
-    sleep 1
-  done
-  echo "job $job still ${state:-unknown} after ${limit}s" >&2
-  return 1
-}
-
-submit() { "$cli" submit --preset paper --seed "$seed" --generations "$generations" --name "$1"; }
 
 up_workers() { compose up -d --no-recreate --scale worker="$1" >>"$tmp/compose-up.log" 2>&1; }
 wait_workers_healthy() {
@@ -183,55 +129,7 @@ wait_workers_healthy() {
 }
 
 # ---- reference: the same job on this machine, from build/ ----
-log "reference: local coordinator and 2 workers, paper preset, $generations generations, seed $seed"
-t0=$(date +%s)
-mkdir -p "$tmp/local"
-build/server/service/pumatune-coordinator --listen 127.0.0.1:0 --worker-listen 127.0.0.1:0 \
-  --token "$token" --db "$tmp/local/pumatune.db" >"$tmp/local/coordinator.out" \
-  2>"$tmp/local/coordinator.log" &
-local_pids+=($!)
-listening() { grep -q '^listening' "$tmp/local/coordinator.out" 2>/dev/null || return 1; }
-if wait_for 20 listening; then
-  line=$(grep '^listening' "$tmp/local/coordinator.out")
-  local_clients=$(sed -n 's/.*clients=\([^ ]*\).*/\1/p' <<<"$line")
-  local_workers=$(sed -n 's/.*workers=\([^ ]*\).*/\1/p' <<<"$line")
-  for i in 1 2; do
-    build/worker/pumatune-worker --coordinator "$local_workers" --token "$token" --threads 1 \
-      --name "local-$i" 2>"$tmp/local/worker-$i.log" &
-    local_pids+=($!)
-  done
-  if job=$(PUMATUNE_ADDR=$local_clients submit reference) &&
-    PUMATUNE_ADDR=$local_clients timeout 300 "$cli" watch "$job" >"$tmp/local/watch.out" 2>&1; then
-    reference=$(
-      PUMATUNE_ADDR=$local_clients "$cli" best "$job" | sed 's/^job [0-9]*: //'
-      sqlite3 -batch -noheader "$tmp/local/pumatune.db" "SELECT printf('%.17g', fitness),
-        hex(genome) FROM individuals WHERE job_id = $job ORDER BY fitness, generation, island,
-        slot LIMIT 1;"
-    )
-    pass reference "$(head -n 1 <<<"$reference") in $(($(date +%s) - t0)) s"
-  else
-    fail reference "local job did not complete"
-    tail -n 20 "$tmp/local/"*.log
-  fi
-else
-  fail reference "local coordinator did not start"
-  cat "$tmp/local/coordinator.log"
-fi
-for pid in "${local_pids[@]}"; do kill -TERM "$pid" 2>/dev/null; done
-for pid in "${local_pids[@]}"; do wait "$pid" 2>/dev/null; done
-local_pids=()
-reference=${reference:-none}
-
-same_result() { # NAME JOB
-  local got
-  got=$(result_of "$2")
-  if [ -n "$got" ] && [ "$got" = "$reference" ]; then
-    return 0
-  fi
-  echo "$1: result differs from the local run" >&2
-  diff <(echo "$reference") <(echo "$got") | head -n 12 >&2
-  return 1
-}
+run_reference
 
 # ---- up with 3 workers; the job from the host CLI, watched ----
 log "up: coordinator and 3 workers"
@@ -272,11 +170,11 @@ except urllib.error.HTTPError as e:
     print(e.code); print(e.read().decode())
 PY
   }
-  if [ "$(http_get /api/jobs | head -n 1)" = 401 ] &&
+  if [ "$(http_get /api/jobs | sed -n 1p)" = 401 ] &&
     http_get "/api/jobs/${job_a:-1}" "$token" >"$tmp/dashboard.txt" &&
     [ "$(head -n 1 "$tmp/dashboard.txt")" = 200 ] &&
     grep -q 'JOB_STATE_SUCCEEDED' "$tmp/dashboard.txt" &&
-    [ "$(http_get / "$token" | head -n 1)" = 200 ]; then
+    [ "$(http_get / "$token" | sed -n 1p)" = 200 ]; then
     pass dashboard "job ${job_a:-1} served with the token, 401 without, on the published port"
   else
     fail dashboard "unexpected replies"
