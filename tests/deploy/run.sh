@@ -231,31 +231,7 @@ if job_d=$(submit scale-up) && wait_for 120 generation_at_least "$job_d" 1; then
   log "scaling 1 -> 4 workers at generation $(job_generation "$job_d"), the first one paused"
   up_workers 4
   new=$(comm -13 <(echo "$old") <(worker_containers))
-  connected() {
-    local c
-    for c in $new; do
-      [ "$(sql "SELECT COUNT(*) FROM workers WHERE id LIKE '%-$(hostname_of "$c"):%'")" -gt 0 ] || return 1
-    done
-  }
-  wait_for 120 connected || log "the new workers did not all connect"
-  docker unpause $old >/dev/null
-  log "4 workers up at generation $(job_generation "$job_d")"
-  got_work() {
-    local c
-    case "$(job_state "$job_d")" in SUCCEEDED | FAILED | CANCELLED) return 77 ;; esac
-    for c in $new; do
-      [ "$(attempts_by "$job_d" "$(hostname_of "$c"):")" -gt 0 ] 2>/dev/null || return 1
-    done
-  }
-  served=""
-  if [ "$(wc -w <<<"$new")" -eq 3 ] && wait_for 120 got_work; then
-    for c in $new; do served+=" $(hostname_of "$c")=$(attempts_by "$job_d" "$(hostname_of "$c"):")"; done
-  fi
-  if [ -n "$served" ] && wait_job "$job_d" && same_result scale_1_to_4 "$job_d"; then
-    pass scale_1_to_4 "job $job_d, evaluations by the new workers:$served; identical result, in $(($(date +%s) - t0)) s"
-  else
-    fail scale_1_to_4 "job $job_d (new workers: $(echo $new))"
-  fi
+  check_scale_up "$job_d" "$new" "$old"
 else
   fail scale_1_to_4 "job ${job_d:-?} did not reach generation 1"
 fi

@@ -229,31 +229,7 @@ if wait_for 90 workers_healthy 1 && job_d=$(submit scale-up) &&
   four() { [ "$(task_containers worker | wc -l)" -eq 4 ]; }
   wait_for 90 four || log "the service did not get 4 running tasks"
   new=$(comm -13 <(echo "$old") <(task_containers worker))
-  connected() {
-    local c
-    for c in $new; do
-      [ "$(sql "SELECT COUNT(*) FROM workers WHERE id LIKE '%-$(hostname_of "$c"):%'")" -gt 0 ] || return 1
-    done
-  }
-  wait_for 90 connected || log "the new workers did not all connect"
-  docker unpause $old >/dev/null
-  log "4 workers up at generation $(job_generation "$job_d")"
-  got_work() {
-    local c
-    case "$(job_state "$job_d")" in SUCCEEDED | FAILED | CANCELLED) return 77 ;; esac
-    for c in $new; do
-      [ "$(attempts_by "$job_d" "$(hostname_of "$c"):")" -gt 0 ] 2>/dev/null || return 1
-    done
-  }
-  served=""
-  if [ "$(wc -w <<<"$new")" -eq 3 ] && wait_for 120 got_work; then
-    for c in $new; do served+=" $(hostname_of "$c")=$(attempts_by "$job_d" "$(hostname_of "$c"):")"; done
-  fi
-  if [ -n "$served" ] && wait_job "$job_d" && same_result scale_1_to_4 "$job_d"; then
-    pass scale_1_to_4 "job $job_d, evaluations by the new workers:$served; identical result, in $(($(date +%s) - t0)) s"
-  else
-    fail scale_1_to_4 "job $job_d (new workers: $(echo $new))"
-  fi
+  check_scale_up "$job_d" "$new" "$old"
 else
   fail scale_1_to_4 "job ${job_d:-?} did not reach generation 1 with 1 worker"
 fi
