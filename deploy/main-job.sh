@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # The main job: installs what is missing, builds, starts a coordinator (SQLite file under data/)
 # and two local workers, tunes the default job (preset `default`: step, sinusoid and disturbance
-# under Table 4 with and without a 2.5 kg payload, the torque and overshoot requirements; 3 islands
-# x 40, 50 generations) while watching it, prints the best run by run, its validation and its
-# gains, and stops what it started. `--preset paper` runs the paper's job instead.
+# under Table 4 with and without a 2.5 kg payload, the torque and overshoot requirements; one
+# CMA-ES island, 4,000 evaluations and a pattern-search polish of 1,000) while watching it, prints
+# the best run by run, its validation and its gains, and stops what it started. `--preset paper`
+# runs the paper's job instead.
 #   bash deploy/main-job.sh [--seed N] [--preset paper]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)

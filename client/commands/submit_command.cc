@@ -1,7 +1,7 @@
-// `pumatune submit [FILE.json | --preset paper|default] [--seed N] [--generations N] [--name S]
-// [--seed-from JOB [--seed-best N]] [--verify none|elites|all] [--watch]`: submits a job and prints
-// its id, or with --json the Job as stored; --watch then watches it to its end (exit code 0 only if
-// it SUCCEEDED).
+// `pumatune submit [FILE.json | --preset paper|default] [--seed N] [--generations N]
+// [--max-evaluations N] [--name S] [--seed-from JOB [--seed-best N]] [--verify none|elites|all]
+// [--watch]`: submits a job and prints its id, or with --json the Job as stored; --watch then
+// watches it to its end (exit code 0 only if it SUCCEEDED).
 #include <iostream>
 #include <memory>
 #include <string>
@@ -25,6 +25,7 @@ struct SubmitOptions {
   std::string preset;
   uint64_t seed = 0;
   uint32_t generations = 0;
+  uint64_t max_evaluations = 0;
   std::string name;
   std::string seed_from;
   uint32_t seed_best = 0;
@@ -34,6 +35,7 @@ struct SubmitOptions {
   ConnectionOptions connection;
   const CLI::Option* seed_flag = nullptr;
   const CLI::Option* generations_flag = nullptr;
+  const CLI::Option* max_evaluations_flag = nullptr;
   const CLI::Option* name_flag = nullptr;
   const CLI::Option* seed_from_flag = nullptr;
   const CLI::Option* seed_best_flag = nullptr;
@@ -64,6 +66,9 @@ absl::StatusOr<v1::JobSpec> Spec(const SubmitOptions& o) {
   if (!spec.ok()) return spec;
   if (o.seed_flag->count() > 0) spec->set_seed(o.seed);
   if (o.generations_flag->count() > 0) spec->mutable_stopping()->set_generations(o.generations);
+  if (o.max_evaluations_flag->count() > 0) {
+    spec->mutable_stopping()->set_max_evaluations(o.max_evaluations);
+  }
   if (o.name_flag->count() > 0) spec->set_name(o.name);
   if (o.seed_from_flag->count() > 0) {
     if (absl::Status s = SetSeedFrom(o, *spec); !s.ok()) return s;
@@ -104,6 +109,10 @@ Command AddSubmitCommand(CLI::App& app) {
   o->seed_flag = submit->add_option("--seed", o->seed, "Seed, overriding the file's or preset's");
   o->generations_flag = submit->add_option("--generations", o->generations,
                                            "Generations G, overriding the file's or preset's");
+  o->max_evaluations_flag = submit->add_option(
+      "--max-evaluations", o->max_evaluations,
+      "Simulations after which the islands stop (the polish's on top; 0: none), overriding the "
+      "file's or preset's");
   o->name_flag = submit->add_option("--name", o->name, "Job name, overriding the file's");
   CLI::Option* seed_from = submit->add_option(
       "--seed-from", o->seed_from,

@@ -105,10 +105,18 @@ v1::JobSpec Default() {
   adaptation.set_freeze_on_saturation(true);
   adaptation.set_sigma(kDefaultSigma);
 
-  TableFiveGa(kDefaultIslands, *spec.mutable_ga());
-  spec.mutable_ga()->set_population_size(kDefaultPopulation);
-  spec.mutable_ga()->mutable_mutation()->set_bounds(v1::BOUND_HANDLING_REFLECT);
-  spec.mutable_stopping()->set_generations(kDefaultGenerations);
+  // bench_search's cmaes-n14-clip+ps, the winner at equal budgets (README "Benchmarks").
+  v1::GaOptions& ga = *spec.mutable_ga();
+  ga.set_islands(1);
+  ga.add_algorithms(v1::ISLAND_ALGORITHM_CMAES);
+  ga.set_population_size(kDefaultPopulation);
+  ga.set_elite_count(1);
+  ga.mutable_cmaes()->set_bounds(v1::BOUND_HANDLING_CLIP);
+  ga.mutable_polish()->set_budget_fraction(kDefaultPolishFraction);
+  v1::Stopping& stopping = *spec.mutable_stopping();
+  stopping.set_generations(kDefaultGenerations);
+  stopping.set_max_evaluations(kDefaultEvaluations);
+  stopping.set_stall_generations(kDefaultGenerations);
   return spec;
 }
 

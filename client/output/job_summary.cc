@@ -154,16 +154,24 @@ std::string GaSummary(const v1::JobSpec& spec) {
       Label(v1::BoundHandling_Name(ga.mutation().bounds()), "BOUND_HANDLING_");
   if (bounds != "clip") absl::StrAppend(&mutation, ", ", bounds, " at bounds");
   const bool nsga2 = ga.algorithms_size() > 0 && ga.algorithms(0) == v1::ISLAND_ALGORITHM_NSGA2;
-  // NSGA-II has no elites, crossover fraction or gaussian mutation of its own.
-  const std::string operators =
-      nsga2 ? ""
-            : absl::StrFormat(", %d elites, crossover %s, %s", ga.elite_count(),
-                              FormatNumber(ga.crossover_fraction()), mutation);
-  std::string summary = absl::StrFormat(
-      "%d %s × %d%s, migration %s %s every %d", islands, islands == 1 ? "island" : "islands",
-      ga.population_size(), operators,
-      Label(v1::MigrationDirection_Name(migration.direction()), "MIGRATION_DIRECTION_"),
-      FormatNumber(migration.fraction()), migration.interval());
+  // Elites, crossover and mutation are the GA islands' alone; migration needs two islands.
+  const bool any_ga =
+      ga.algorithms().empty() || absl::c_any_of(ga.algorithms(), [](int a) {
+        return a == v1::ISLAND_ALGORITHM_GA || a == v1::ISLAND_ALGORITHM_UNSPECIFIED;
+      });
+  std::string summary = absl::StrFormat("%d %s × %d", islands, islands == 1 ? "island" : "islands",
+                                        ga.population_size());
+  if (any_ga) {
+    absl::StrAppend(&summary, absl::StrFormat(", %d elites, crossover %s, %s", ga.elite_count(),
+                                              FormatNumber(ga.crossover_fraction()), mutation));
+  }
+  if (islands > 1) {
+    absl::StrAppend(&summary,
+                    absl::StrFormat(", migration %s %s every %d",
+                                    Label(v1::MigrationDirection_Name(migration.direction()),
+                                          "MIGRATION_DIRECTION_"),
+                                    FormatNumber(migration.fraction()), migration.interval()));
+  }
   if (nsga2) {
     const v1::Nsga2Options& n = ga.nsga2();
     absl::StrAppend(&summary, "; NSGA-II islands on ", absl::StrJoin(ga.objectives(), ", "),
@@ -206,6 +214,9 @@ std::string StoppingSummary(const v1::JobSpec& spec) {
   if (stopping.stall_test() == v1::STALL_TEST_RELATIVE) absl::StrAppend(&summary, " (relative)");
   if (stopping.has_fitness_limit()) {
     absl::StrAppend(&summary, ", fitness limit ", FormatNumber(stopping.fitness_limit()));
+  }
+  if (stopping.max_evaluations() > 0) {
+    absl::StrAppend(&summary, ", at most ", stopping.max_evaluations(), " evaluations");
   }
   if (stopping.max_time_s() > 0) {
     absl::StrAppend(&summary, ", at most ", FormatNumber(stopping.max_time_s()), " s");

@@ -21,7 +21,8 @@ bool IsWhole(double v, double lo, double hi) {
 
 bool PolishFollows(const PolishOptions& options, StopReason reason) {
   return options.budget_fraction > 0.0 &&
-         (reason == StopReason::kGenerations || reason == StopReason::kStallGenerations);
+         (reason == StopReason::kGenerations || reason == StopReason::kStallGenerations ||
+          reason == StopReason::kMaxEvaluations);
 }
 
 absl::Status ValidatePolish(const PolishOptions& o) {
@@ -81,7 +82,7 @@ absl::StatusOr<PolishState> UnpackPolish(absl::Span<const double> packed, int n)
     return absl::DataLossError(absl::StrFormat("polish state must hold at least %d values, got %d",
                                                kHeader, packed.size()));
   }
-  if (!IsWhole(packed[0], 0, static_cast<double>(StopReason::kTimeLimit)) ||
+  if (!IsWhole(packed[0], 0, static_cast<double>(StopReason::kMaxEvaluations)) ||
       !IsWhole(packed[1], 0, 65535) || !IsWhole(packed[2], 1, 9007199254740992.0)) {
     return absl::DataLossError(absl::StrFormat("polish state has reason %g, island %g, budget %g",
                                                packed[0], packed[1], packed[2]));

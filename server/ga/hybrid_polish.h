@@ -14,9 +14,9 @@
 
 namespace pumatune::ga {
 
-// MATLAB ga's HybridFcn, batch-parallel. Once the islands stop on generations or stall, a
-// complete-poll pattern search (polish/pattern_search.h) starts from the best individual on the
-// unit box of the genes (cmaes_island.h's ToUnit), with a budget of
+// MATLAB ga's HybridFcn, batch-parallel. Once the islands stop on generations, max evaluations
+// or stall, a complete-poll pattern search (polish/pattern_search.h) starts from the best
+// individual on the unit box of the genes (cmaes_island.h's ToUnit), with a budget of
 //   max(1, round(budget_fraction * evaluations the islands spent))
 // evaluations. Each of its iterations polls up to 2n points as one batch and is one generation
 // of the run, without migration: a point the search accepts replaces the worst individual of

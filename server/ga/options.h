@@ -60,10 +60,11 @@ struct StoppingOptions {
   StallTest stall_test = StallTest::kMatlab;
   double fitness_limit = -std::numeric_limits<double>::infinity();
   absl::Duration max_time = absl::InfiniteDuration();
+  int64_t max_evaluations = 0;  // Of State::evaluations; 0: none.
 };
 
 // MATLAB ga's HybridFcn: a local search from the best once the islands have stopped on
-// generations or stall (hybrid_polish.h).
+// generations, max evaluations or stall (hybrid_polish.h).
 struct PolishOptions {
   double budget_fraction = 0.0;  // Of the evaluations the islands spent, in [0, 1]; 0: none.
   double initial_mesh = 0.0;     // On the unit box; 0: 0.1 (polish/pattern_search.h).

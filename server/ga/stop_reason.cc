@@ -14,6 +14,8 @@ std::string_view StopReasonName(StopReason reason) {
       return "stall generations";
     case StopReason::kTimeLimit:
       return "time limit";
+    case StopReason::kMaxEvaluations:
+      return "max evaluations";
   }
   return "unknown";
 }

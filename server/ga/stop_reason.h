@@ -11,6 +11,7 @@ enum class StopReason {
   kGenerations,
   kStallGenerations,
   kTimeLimit,
+  kMaxEvaluations,  // Last: the polish state stores the reason as its number.
 };
 
 std::string_view StopReasonName(StopReason reason);

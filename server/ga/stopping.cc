@@ -28,6 +28,9 @@ std::optional<StopReason> CheckStop(const StoppingOptions& options, const State&
     return StopReason::kFitnessLimit;
   }
   if (state.generation >= options.generations) return StopReason::kGenerations;
+  if (options.max_evaluations > 0 && state.evaluations >= options.max_evaluations) {
+    return StopReason::kMaxEvaluations;
+  }
   if (Stalled(state.best_history, options)) {
     return StopReason::kStallGenerations;
   }

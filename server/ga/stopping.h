@@ -18,8 +18,8 @@ namespace pumatune::ga {
 // a term with f_{g-W+i} = f_{g-W+i-1} counting 0 even at f = 0.
 bool Stalled(absl::Span<const double> best_history, const StoppingOptions& options);
 
-// The first reason that holds, in the order cancelled, fitness limit, generations, stall,
-// wall time; std::nullopt to go on.
+// The first reason that holds, in the order cancelled, fitness limit, generations, max
+// evaluations, stall, wall time; std::nullopt to go on.
 std::optional<StopReason> CheckStop(const StoppingOptions& options, const State& state,
                                     bool cancelled);
 

@@ -284,6 +284,12 @@ absl::StatusOr<ga::Options> GaOptions(const v1::JobSpec& spec) {
     return s;
   }
   if (stop.max_time_s() > 0) o.stopping.max_time = absl::Seconds(stop.max_time_s());
+  if (stop.max_evaluations() > kMaxEvaluations) {
+    return Invalid(
+        "stopping.max_evaluations",
+        absl::StrFormat("must be at most %d, got %d", kMaxEvaluations, stop.max_evaluations()));
+  }
+  o.stopping.max_evaluations = static_cast<int64_t>(stop.max_evaluations());
   return o;
 }
 

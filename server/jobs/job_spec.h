@@ -4,6 +4,7 @@
 // filled spec, so that a spec compiles to the same job filled or not.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -33,6 +34,8 @@ inline constexpr int kMaxIslands = 64;
 inline constexpr int kMaxPopulation = 10000;
 inline constexpr int kMaxCandidatesPerGeneration = 100000;  // islands × population
 inline constexpr int kMaxGenerations = 100000;
+// Stopping.max_evaluations: as many as the most generations of the most candidates.
+inline constexpr uint64_t kMaxEvaluations = uint64_t{kMaxGenerations} * kMaxCandidatesPerGeneration;
 inline constexpr int kMaxBenchmarkDimension = 1000;
 inline constexpr double kMaxWallTime = 7 * 24 * 3600.0;  // s
 inline constexpr int kMaxScenarios = 16;

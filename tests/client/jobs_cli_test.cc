@@ -258,15 +258,16 @@ TEST_F(JobCommands, SubmitPresetPrintsTheId) {
 TEST_F(JobCommands, SubmitJsonIsTheStoredJobWithOverrides) {
   ASSERT_OK(StartCluster(0));
   const CliRun c = Run({"submit", "--preset", "default", "--seed", "9", "--generations", "3",
-                        "--name", "n", "--json"});
+                        "--max-evaluations", "30", "--name", "n", "--json"});
   ASSERT_EQ(c.exit_code, 0) << c.err;
   const nlohmann::json job = nlohmann::json::parse(c.out);
   EXPECT_EQ(job["id"], "1");  // int64 as a string, as the protobuf JSON mapping has it
   EXPECT_EQ(job["spec"]["name"], "n");
   EXPECT_EQ(job["spec"]["seed"], "9");
-  EXPECT_EQ(job["spec"]["ga"]["islands"], 3);
-  EXPECT_EQ(job["spec"]["ga"]["population_size"], 40);
+  EXPECT_EQ(job["spec"]["ga"]["islands"], 1);
+  EXPECT_EQ(job["spec"]["ga"]["population_size"], 14);
   EXPECT_EQ(job["spec"]["stopping"]["generations"], 3);
+  EXPECT_EQ(job["spec"]["stopping"]["max_evaluations"], "30");  // uint64 as a string
   EXPECT_EQ(job["spec"]["mrac"]["model"], "puma560-akb");
 
   // The printed Job is the one the coordinator stored.
@@ -619,18 +620,21 @@ TEST_F(JobCommands, ShowAndUnknownJobs) {
   const CliRun c = Run({"show", "1"});
   EXPECT_EQ(c.exit_code, 0) << c.err;
   EXPECT_NE(c.out.find("job 1 \"default\""), std::string::npos) << c.out;
-  EXPECT_NE(c.out.find("3 islands × 40, 10 elites"), std::string::npos) << c.out;
-  EXPECT_NE(c.out.find("gaussian mutation, reflect at bounds"), std::string::npos) << c.out;
+  EXPECT_NE(c.out.find("1 island × 14; islands cmaes"), std::string::npos) << c.out;
+  EXPECT_NE(c.out.find("clipped to the bounds); then a pattern-search polish with 25 %"),
+            std::string::npos)
+      << c.out;
+  EXPECT_NE(c.out.find("at most 4000 evaluations"), std::string::npos) << c.out;
   EXPECT_NE(c.out.find("peak |tau| <= 0.95 tau_max, overshoot <= 5 %"), std::string::npos) << c.out;
   EXPECT_NE(c.out.find("on nominal and payload 2.5 kg at (0, 0, 0.05) m (worst case)"),
             std::string::npos)
       << c.out;
   EXPECT_NE(c.out.find("adaptation sigma 0.1/s, projection, anti-windup"), std::string::npos)
       << c.out;
-  EXPECT_NE(c.out.find("generation  -/50"), std::string::npos) << c.out;
+  EXPECT_NE(c.out.find("generation  -/285"), std::string::npos) << c.out;
   const nlohmann::json shown = RunJson({"show", "1", "--json"});
   EXPECT_EQ(shown["id"], "1");
-  EXPECT_EQ(shown["spec"]["ga"]["islands"], 3);
+  EXPECT_EQ(shown["spec"]["ga"]["islands"], 1);
   ASSERT_OK_AND_ASSIGN(const v1::Job stored, Client().GetJob(1));
   EXPECT_EQ(shown["state"], v1::JobState_Name(stored.state()));
 

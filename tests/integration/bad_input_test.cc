@@ -192,6 +192,8 @@ std::vector<BadSpec> BadSpecs() {
        [](v1::JobSpec& s) { s.mutable_stopping()->set_fitness_limit(kInfinity); }},
       {"spec.stopping.max_time_s",
        [](v1::JobSpec& s) { s.mutable_stopping()->set_max_time_s(-1); }},
+      {"spec.stopping.max_evaluations",
+       [](v1::JobSpec& s) { s.mutable_stopping()->set_max_evaluations(10000000001); }},
       {"spec.mrac.model", [](v1::JobSpec& s) { s.mutable_mrac()->set_model("puma999"); }},
       {"spec.mrac.parameterization",
        [](v1::JobSpec& s) {

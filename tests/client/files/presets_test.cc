@@ -55,9 +55,22 @@ TEST(Presets, DefaultTunesForDeploymentAndCompiles) {
   EXPECT_EQ(mrac.aggregation(), v1::AGGREGATION_WORST);
   EXPECT_TRUE(mrac.adaptation().project());
   EXPECT_TRUE(mrac.adaptation().freeze_on_saturation());
-  EXPECT_EQ(spec->ga().mutation().bounds(), v1::BOUND_HANDLING_REFLECT);
-  EXPECT_EQ(spec->ga().islands(), kDefaultIslands);
-  EXPECT_EQ(spec->stopping().generations(), kDefaultGenerations);
+  // One clipped CMA-ES island of 14, 4,000 evaluations, then the polish.
+  const v1::GaOptions& ga = spec->ga();
+  EXPECT_EQ(ga.islands(), 1u);
+  ASSERT_EQ(ga.algorithms_size(), 1);
+  EXPECT_EQ(ga.algorithms(0), v1::ISLAND_ALGORITHM_CMAES);
+  EXPECT_EQ(ga.population_size(), 14u);
+  EXPECT_EQ(ga.cmaes().lambda(), 0u);  // 4 + floor(3 ln 35) = 14
+  EXPECT_EQ(ga.cmaes().bounds(), v1::BOUND_HANDLING_CLIP);
+  EXPECT_EQ(ga.polish().budget_fraction(), 0.25);
+  EXPECT_EQ(spec->stopping().max_evaluations(), 4000u);
+  // Without a restart, generation 285 is the one that reaches 4,000, and the stall test never
+  // acts before it.
+  const uint64_t g = spec->stopping().generations();
+  EXPECT_LT(14 + (g - 1) * 14, 4000u);
+  EXPECT_GE(14 + g * 14, 4000u);
+  EXPECT_EQ(spec->stopping().stall_generations(), g);
   // Every gene's bounds are overridden, inside SPEC 2's defaults.
   EXPECT_EQ(mrac.bounds_size(), 4 * 6 + 5);
   for (const v1::GeneBound& b : mrac.bounds()) EXPECT_LT(b.lo(), b.hi()) << b.name();

@@ -38,9 +38,7 @@ TEST(JobSummary, DescribesThePaperPreset) {
   *job.mutable_spec() = problems::WithDefaults(*Preset("paper"));  // as the coordinator stores it
   EXPECT_EQ(ProblemSummary(job.spec()),
             "MRAC tuning: puma560-akb, diagonal, scenarios step (weight 1, unlimited)");
-  EXPECT_EQ(GaSummary(job.spec()),
-            "1 island × 70, 10 elites, crossover 0.8, gaussian mutation, migration forward 0.2 "
-            "every 5");
+  EXPECT_EQ(GaSummary(job.spec()), "1 island × 70, 10 elites, crossover 0.8, gaussian mutation");
   EXPECT_EQ(StoppingSummary(job.spec()), "20 generations, stall 50, tolerance 1e-06");
   EXPECT_EQ(GenerationProgress(job), "-/20");
   EXPECT_EQ(BestFitness(job), "-");

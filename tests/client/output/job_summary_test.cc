@@ -31,9 +31,10 @@ TEST(JobSummary, AFilledMracSpec) {
 TEST(JobSummary, TheDefaultPreset) {
   const v1::JobSpec spec = WithDefaults(*Preset("default"));
   EXPECT_EQ(GaSummary(spec),
-            "3 islands × 40, 10 elites, crossover 0.8, gaussian mutation, reflect at bounds, "
-            "migration forward 0.2 every 5");
-  EXPECT_EQ(StoppingSummary(spec), "50 generations, stall 50, tolerance 1e-06");
+            "1 island × 14; islands cmaes (CMA-ES lambda 4 + 3 ln n, sigma0 0.5, clipped to the "
+            "bounds); then a pattern-search polish with 25 % of the evaluations");
+  EXPECT_EQ(StoppingSummary(spec),
+            "285 generations, stall 285, tolerance 1e-06, at most 4000 evaluations");
 }
 
 TEST(JobSummary, AFilledPathSpec) {
@@ -43,9 +44,7 @@ TEST(JobSummary, AFilledPathSpec) {
   EXPECT_EQ(ProblemSummary(spec),
             "path planning: circle of 148 points (0.1 m), puma560-akb, tolerance 1 mm, stepwise, "
             "hand-set gains");
-  EXPECT_EQ(GaSummary(spec),
-            "1 island × 40, 10 elites, crossover 0.8, gaussian mutation, migration forward 0.2 "
-            "every 5");
+  EXPECT_EQ(GaSummary(spec), "1 island × 40, 10 elites, crossover 0.8, gaussian mutation");
   EXPECT_EQ(StoppingSummary(spec), "30 generations per point, stall 50, tolerance 1e-06");
   v1::Job job;
   *job.mutable_spec() = spec;
@@ -112,9 +111,7 @@ TEST(JobSummary, ElitesOfASmallPopulation) {
   spec.mutable_ga()->set_islands(1);
   spec.mutable_ga()->set_population_size(6);
   spec = WithDefaults(spec);
-  EXPECT_EQ(GaSummary(spec),
-            "1 island × 6, 5 elites, crossover 0.8, gaussian mutation, migration forward 0.2 "
-            "every 5");
+  EXPECT_EQ(GaSummary(spec), "1 island × 6, 5 elites, crossover 0.8, gaussian mutation");
 }
 
 }  // namespace

@@ -160,6 +160,40 @@ TEST(Archipelago, IpopRestartsGrowLambda) {
   EXPECT_EQ(h.back().islands[0].size(), 4 * lambda0 + 1);
 }
 
+TEST(Archipelago, MaxEvaluationsBudgetsACmaesIslandWhoseRestartsGrowLambda) {
+  // 4-D: lambda 4 + floor(3 ln 4) = 8, doubled by each restart on the flat fitness, so
+  // generations alone do not fix the cost; max_evaluations does, to within one generation.
+  Options o;
+  o.seed = 3;
+  o.islands = 1;
+  o.population_size = 10;
+  o.elite_count = 2;
+  o.algorithms = {Algorithm::kCmaes};
+  o.stopping.generations = 10000;
+  o.stopping.stall_generations = 10000;
+  o.stopping.max_evaluations = 300;
+  o.polish.budget_fraction = 0.25;
+  ThreadPoolEvaluator flat = *ThreadPoolEvaluator::Create(
+      1, [](absl::Span<const double>) { return WithDiagnostics(1.0); });
+  absl::StatusOr<Engine> engine = Engine::Create(BoxProblem(4, -1, 1), o, &flat);
+  ASSERT_TRUE(engine.ok()) << engine.status();
+  std::vector<State> h;
+  engine->set_observer([&](const GenerationEvent&, const State& s) { h.push_back(s); });
+  absl::StatusOr<Outcome> out = engine->Run();
+  ASSERT_TRUE(out.ok()) << out.status();
+  EXPECT_EQ(out->reason, StopReason::kMaxEvaluations);
+  const auto last_island =
+      std::find_if(h.begin(), h.end(), [](const State& s) { return s.polish.has_value(); }) - 1;
+  ASSERT_GT(last_island, h.begin());
+  EXPECT_GT(last_island->islands[0].cmaes->restarts, 0);
+  EXPECT_GE(last_island->evaluations, 300);
+  EXPECT_LT((last_island - 1)->evaluations, 300);
+  EXPECT_LT(last_island->evaluations, 300 + last_island->islands[0].cmaes->lambda);
+  // The polish follows, within a quarter of the islands' evaluations.
+  EXPECT_EQ((last_island + 1)->polish->budget, std::llround(0.25 * last_island->evaluations));
+  EXPECT_LE(h.back().evaluations - last_island->evaluations, (last_island + 1)->polish->budget);
+}
+
 TEST(Archipelago, RejectsAlgorithmsThatDoNotMatchTheIslands) {
   ThreadPoolEvaluator pool = Pool(1, Sphere);
   Options o = Mixed();

@@ -131,6 +131,7 @@ std::vector<NamedSpec> Specs() {
     spec.mutable_stopping()->set_stall_test(v1::STALL_TEST_RELATIVE);
     spec.mutable_stopping()->set_fitness_limit(1e-3);
     spec.mutable_stopping()->set_max_time_s(60);
+    spec.mutable_stopping()->set_max_evaluations(500);
     spec.set_seed(7);
     add("mrac full, rk4, small population, adaptive feasible", spec);
   }
@@ -242,6 +243,7 @@ void ExpectSameOptions(const ga::Options& a, const ga::Options& b, int n_diagnos
   EXPECT_EQ(a.stopping.stall_test, b.stopping.stall_test);
   EXPECT_EQ(a.stopping.fitness_limit, b.stopping.fitness_limit);
   EXPECT_EQ(a.stopping.max_time, b.stopping.max_time);
+  EXPECT_EQ(a.stopping.max_evaluations, b.stopping.max_evaluations);
   EXPECT_EQ(a.algorithms, b.algorithms);
   EXPECT_EQ(a.cmaes.lambda, b.cmaes.lambda);
   EXPECT_EQ(a.cmaes.sigma0, b.cmaes.sigma0);
