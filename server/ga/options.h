@@ -97,7 +97,7 @@ struct MultiObjective {
 // best, NSGA-II survivors, the polish's accepted point); or all.
 enum class VerifyPolicy { kNone, kElites, kAll };
 
-// Paper Table 5 defaults per island; the default preset is 4 islands of 70 (SPEC 5).
+// Paper Table 5 defaults per island; unset, 4 islands of 70 (SPEC 5).
 struct Options {
   uint64_t seed = 0;
   int islands = 4;

@@ -139,20 +139,30 @@ TEST(Archipelago, DeterministicForAnyEvaluatorAndResumable) {
   }
 }
 
-TEST(Archipelago, IpopRestartsGrowLambda) {
-  // A flat fitness stalls CMA-ES at once (TolFun), so every restart doubles lambda, until
-  // max_restarts growths are spent.
+// One CMA-ES island on 4 genes: lambda 4 + floor(3 ln 4) = 8.
+Options OneCmaesIsland() {
   Options o;
   o.seed = 3;
   o.islands = 1;
   o.population_size = 10;
   o.elite_count = 2;
   o.algorithms = {Algorithm::kCmaes};
+  return o;
+}
+
+// A flat fitness stalls CMA-ES at once (TolFun), so every IPOP restart doubles lambda.
+ThreadPoolEvaluator Flat() {
+  return *ThreadPoolEvaluator::Create(
+      1, [](absl::Span<const double>) { return WithDiagnostics(1.0); });
+}
+
+TEST(Archipelago, IpopRestartsGrowLambda) {
+  // Until max_restarts growths are spent.
+  Options o = OneCmaesIsland();
   o.cmaes.max_restarts = 2;
   o.stopping.generations = 200;
   o.stopping.stall_generations = 1000;
-  ThreadPoolEvaluator flat = *ThreadPoolEvaluator::Create(
-      1, [](absl::Span<const double>) { return WithDiagnostics(1.0); });
+  ThreadPoolEvaluator flat = Flat();
   const std::vector<State> h = History(BoxProblem(4, -1, 1), o, &flat);
   const int lambda0 = h[1].islands[0].cmaes->lambda;
   EXPECT_EQ(h.back().islands[0].cmaes->restarts, 2);
@@ -161,20 +171,14 @@ TEST(Archipelago, IpopRestartsGrowLambda) {
 }
 
 TEST(Archipelago, MaxEvaluationsBudgetsACmaesIslandWhoseRestartsGrowLambda) {
-  // 4-D: lambda 4 + floor(3 ln 4) = 8, doubled by each restart on the flat fitness, so
-  // generations alone do not fix the cost; max_evaluations does, to within one generation.
-  Options o;
-  o.seed = 3;
-  o.islands = 1;
-  o.population_size = 10;
-  o.elite_count = 2;
-  o.algorithms = {Algorithm::kCmaes};
+  // Restarts double lambda, so generations alone do not fix the cost; max_evaluations does, to
+  // within one generation.
+  Options o = OneCmaesIsland();
   o.stopping.generations = 10000;
   o.stopping.stall_generations = 10000;
   o.stopping.max_evaluations = 300;
   o.polish.budget_fraction = 0.25;
-  ThreadPoolEvaluator flat = *ThreadPoolEvaluator::Create(
-      1, [](absl::Span<const double>) { return WithDiagnostics(1.0); });
+  ThreadPoolEvaluator flat = Flat();
   absl::StatusOr<Engine> engine = Engine::Create(BoxProblem(4, -1, 1), o, &flat);
   ASSERT_TRUE(engine.ok()) << engine.status();
   std::vector<State> h;
