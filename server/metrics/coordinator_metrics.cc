@@ -57,6 +57,12 @@ CoordinatorMetrics::CoordinatorMetrics()
                      .Help("Jobs stored by Submit; a retried request counts once")
                      .Register(registry_)
                      .Add({})),
+      read_errors_(prometheus::BuildCounter()
+                       .Name("pumatune_store_read_errors_total")
+                       .Help("Scrapes whose job counts the store could not give; pumatune_jobs "
+                             "then kept its last values")
+                       .Register(registry_)
+                       .Add({})),
       workers_(Gauge(registry_, "pumatune_workers_connected", "Worker streams open")),
       pending_(Gauge(registry_, "pumatune_candidates_pending",
                      "Genomes handed to the worker pool and not yet answered")),
@@ -92,8 +98,12 @@ void CoordinatorMetrics::GenerationCommitted(absl::Duration commit) {
 
 std::vector<prometheus::MetricFamily> CoordinatorMetrics::Collect() const {
   const CoordinatorGauges gauges = read_ ? read_() : CoordinatorGauges{};
-  for (const auto& [state, name] : kStates) {
-    jobs_[state]->Set(static_cast<double>(gauges.jobs_by_state[state]));
+  if (gauges.jobs_by_state) {
+    for (const auto& [state, name] : kStates) {
+      jobs_[state]->Set(static_cast<double>((*gauges.jobs_by_state)[state]));
+    }
+  } else {
+    read_errors_.Increment();
   }
   workers_.Set(static_cast<double>(gauges.workers_connected));
   pending_.Set(static_cast<double>(gauges.candidates_pending));

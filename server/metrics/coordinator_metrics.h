@@ -13,6 +13,8 @@
 //   pumatune_workers_connected           worker streams open
 //   pumatune_candidates_pending          genomes handed to the pool and not yet answered
 //   pumatune_store_writable              1 while the store can write, 0 while it cannot
+//   pumatune_store_read_errors_total     scrapes whose job counts the store could not give (the
+//                                        pumatune_jobs gauges then keep their last values)
 // The gauges mirror state held elsewhere, read at every scrape (set_gauges).
 // Thread-safe: counters and histograms are atomic; Collect runs on the scraper's thread.
 #pragma once
@@ -20,6 +22,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -36,7 +39,8 @@ namespace pumatune::server {
 
 // The state the gauges show, read at each scrape.
 struct CoordinatorGauges {
-  std::array<int64_t, 6> jobs_by_state{};  // by v1::JobState number; [0] unused
+  // By v1::JobState number, [0] unused; unset: the store could not be read.
+  std::optional<std::array<int64_t, 6>> jobs_by_state = std::array<int64_t, 6>{};
   int64_t workers_connected = 0;
   int64_t candidates_pending = 0;
   bool store_writable = true;
@@ -63,6 +67,7 @@ class CoordinatorMetrics : public prometheus::Collectable {
   prometheus::Counter& generations_;
   prometheus::Histogram& commit_seconds_;
   prometheus::Counter& submitted_;
+  prometheus::Counter& read_errors_;
   std::array<prometheus::Gauge*, 6> jobs_{};  // by v1::JobState; [0] unused
   prometheus::Gauge &workers_, &pending_, &writable_;
 };

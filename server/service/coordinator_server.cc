@@ -8,6 +8,7 @@
 #include <atomic>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <thread>
 #include <utility>
@@ -129,11 +130,9 @@ absl::Status RunCoordinator(const CoordinatorOptions& options) {
                   {.max_running_jobs = options.max_running_jobs, .metrics = metrics.get()});
   metrics->set_gauges([&pool, &store] {
     CoordinatorGauges gauges;
-    // A store that cannot be read leaves the job counts at 0 for this scrape.
-    if (absl::StatusOr<std::array<int64_t, 6>> jobs_by_state = store->get()->CountJobsByState();
-        jobs_by_state.ok()) {
-      gauges.jobs_by_state = *jobs_by_state;
-    }
+    // A store that cannot be read leaves the job gauges at their last values, and counts.
+    absl::StatusOr<std::array<int64_t, 6>> jobs_by_state = store->get()->CountJobsByState();
+    gauges.jobs_by_state = jobs_by_state.ok() ? std::optional(*jobs_by_state) : std::nullopt;
     const PoolStats stats = pool.Stats();
     gauges.workers_connected = stats.workers_connected;
     gauges.candidates_pending = stats.candidates_pending;

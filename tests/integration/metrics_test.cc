@@ -123,6 +123,7 @@ TEST_F(MetricsTest, CountersMatchTheStoreAndPromtoolFindsNothingToFix) {
   EXPECT_EQ(Sample(coordinator_text, "pumatune_jobs{state=\"running\"}"), 0);
   EXPECT_EQ(Sample(coordinator_text, "pumatune_workers_connected"), 1);
   EXPECT_EQ(Sample(coordinator_text, "pumatune_store_writable"), 1);
+  EXPECT_EQ(Sample(coordinator_text, "pumatune_store_read_errors_total"), 0);
   // No job id or worker name is a label.
   EXPECT_FALSE(absl::StrContains(coordinator_text, "job_id")) << coordinator_text;
   EXPECT_FALSE(absl::StrContains(coordinator_text, "worker-1")) << coordinator_text;

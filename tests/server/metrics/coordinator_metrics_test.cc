@@ -68,8 +68,8 @@ TEST(CoordinatorMetrics, GaugesAreReadAtEachScrape) {
   CoordinatorMetrics metrics;
   EXPECT_EQ(Value(metrics.Collect(), "pumatune_workers_connected"), 0);  // no reader yet
   CoordinatorGauges now;
-  now.jobs_by_state[v1::JOB_STATE_RUNNING] = 2;
-  now.jobs_by_state[v1::JOB_STATE_SUCCEEDED] = 5;
+  (*now.jobs_by_state)[v1::JOB_STATE_RUNNING] = 2;
+  (*now.jobs_by_state)[v1::JOB_STATE_SUCCEEDED] = 5;
   now.workers_connected = 3;
   now.candidates_pending = 140;
   now.store_writable = false;
@@ -86,6 +86,25 @@ TEST(CoordinatorMetrics, GaugesAreReadAtEachScrape) {
   families = metrics.Collect();
   EXPECT_EQ(Value(families, "pumatune_workers_connected"), 1);
   EXPECT_EQ(Value(families, "pumatune_store_writable"), 1);
+  EXPECT_EQ(Value(families, "pumatune_store_read_errors_total"), 0);
+}
+
+TEST(CoordinatorMetrics, AStoreThatCannotBeReadKeepsTheLastJobCountsAndCounts) {
+  CoordinatorMetrics metrics;
+  CoordinatorGauges now;
+  (*now.jobs_by_state)[v1::JOB_STATE_RUNNING] = 2;
+  metrics.set_gauges([&now] { return now; });
+  metrics.Collect();
+  now.jobs_by_state.reset();
+  now.workers_connected = 4;
+  auto families = metrics.Collect();
+  EXPECT_EQ(Value(families, "pumatune_jobs", "state", "running"), 2);  // not 0
+  EXPECT_EQ(Value(families, "pumatune_workers_connected"), 4);
+  EXPECT_EQ(Value(families, "pumatune_store_read_errors_total"), 1);
+  now.jobs_by_state = std::array<int64_t, 6>{};
+  families = metrics.Collect();
+  EXPECT_EQ(Value(families, "pumatune_jobs", "state", "running"), 0);
+  EXPECT_EQ(Value(families, "pumatune_store_read_errors_total"), 1);
 }
 
 TEST(CoordinatorMetrics, CommitsAndSubmissions) {
