@@ -1,6 +1,8 @@
 #include "server/ga/stopping.h"
 
 #include <cmath>
+#include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "gtest/gtest.h"
@@ -51,6 +53,26 @@ TEST(Stalled, ADropFromZeroIsNeverAStall) {
 TEST(Stalled, NeedsMoreThanTheWindow) {
   EXPECT_FALSE(Stalled(std::vector<double>(51, 1.0), Window(StallTest::kRelative)));
   EXPECT_TRUE(Stalled(std::vector<double>(52, 1.0), Window(StallTest::kRelative)));
+}
+
+TEST(CheckStop, MaxEvaluationsOnceReachedAfterGenerationsAndZeroIsNone) {
+  StoppingOptions o;
+  o.generations = 100;
+  o.max_evaluations = 50;
+  State s;
+  s.generation = 3;
+  s.best_history = {4, 3, 2, 1};
+  s.evaluations = 49;
+  EXPECT_EQ(CheckStop(o, s, false), std::nullopt);
+  s.evaluations = 50;
+  EXPECT_EQ(CheckStop(o, s, false), StopReason::kMaxEvaluations);
+  s.generation = 100;
+  EXPECT_EQ(CheckStop(o, s, false), StopReason::kGenerations);
+  s.generation = 3;
+  o.max_evaluations = 0;
+  s.evaluations = int64_t{1} << 40;
+  EXPECT_EQ(CheckStop(o, s, false), std::nullopt);
+  EXPECT_EQ(StopReasonName(StopReason::kMaxEvaluations), "max evaluations");
 }
 
 }  // namespace
