@@ -79,6 +79,19 @@ void DefaultPresetSearch(ga::Options& o) {
   o.polish = preset.polish;
 }
 
+// The default preset's search with one option changed: the hybrid polish's D_0 on the unit box
+// (in percent), or its share of the islands' evaluations (in percent).
+template <int kMeshPercent>
+void DefaultWithMesh(ga::Options& o) {
+  DefaultPresetSearch(o);
+  o.polish.initial_mesh = kMeshPercent / 100.0;
+}
+template <int kPolishPercent>
+void DefaultWithPolish(ga::Options& o) {
+  DefaultPresetSearch(o);
+  o.polish.budget_fraction = kPolishPercent / 100.0;
+}
+
 void Cmaes(ga::Options& o) { Islands(o, kCmaes); }
 void Mixed(ga::Options& o) { Islands(o, kGa, kCmaes, kGa, kCmaes); }
 // Generation 0 of lambda points, as pagmo's cmaes-14.
@@ -95,7 +108,13 @@ void Clipped(ga::Options& o) {
 }
 
 const ProjectAlgorithm kProjectAlgorithms[] = {
-    {"default", DefaultPresetSearch, kFromShape},          // what `--preset default` runs
+    {"default", DefaultPresetSearch, kFromShape},  // what `--preset default` runs
+    {"default-mesh2", DefaultWithMesh<2>, kFromShape},
+    {"default-mesh5", DefaultWithMesh<5>, kFromShape},
+    {"default-mesh10", DefaultWithMesh<10>, kFromShape},  // the polish's own D_0
+    {"default-mesh20", DefaultWithMesh<20>, kFromShape},
+    {"default-mesh40", DefaultWithMesh<40>, kFromShape},
+    {"default-ps50", DefaultWithPolish<50>, kFromShape},
     {"ga-1x70", [](ga::Options& o) { Islands(o, kGa); }},  // the paper's shape
     {"ga-4x70", [](ga::Options& o) { Islands(o, kGa, kGa, kGa, kGa); }},
     {"cmaes", Cmaes},
