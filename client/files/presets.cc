@@ -113,6 +113,7 @@ v1::JobSpec Default() {
   ga.set_elite_count(1);
   ga.mutable_cmaes()->set_bounds(v1::BOUND_HANDLING_CLIP);
   ga.mutable_polish()->set_budget_fraction(kDefaultPolishFraction);
+  ga.mutable_polish()->set_initial_mesh(kDefaultPolishMesh);
   v1::Stopping& stopping = *spec.mutable_stopping();
   stopping.set_generations(kDefaultGenerations);
   stopping.set_max_evaluations(kDefaultEvaluations);

@@ -197,6 +197,9 @@ std::string GaSummary(const v1::JobSpec& spec) {
   if (ga.polish().budget_fraction() > 0) {
     absl::StrAppend(&summary, "; then a pattern-search polish with ",
                     FormatNumber(100 * ga.polish().budget_fraction()), " % of the evaluations");
+    if (ga.polish().has_initial_mesh()) {
+      absl::StrAppend(&summary, " from mesh ", FormatNumber(ga.polish().initial_mesh()));
+    }
   }
   if (ga.verify() == v1::VERIFY_POLICY_NONE) absl::StrAppend(&summary, "; results unverified");
   if (ga.verify() == v1::VERIFY_POLICY_ALL) {
