@@ -200,6 +200,7 @@ std::string GaSummary(const v1::JobSpec& spec) {
     if (ga.polish().has_initial_mesh()) {
       absl::StrAppend(&summary, " from mesh ", FormatNumber(ga.polish().initial_mesh()));
     }
+    if (ga.polish().combined_search()) absl::StrAppend(&summary, " and a combined search step");
   }
   if (ga.verify() == v1::VERIFY_POLICY_NONE) absl::StrAppend(&summary, "; results unverified");
   if (ga.verify() == v1::VERIFY_POLICY_ALL) {

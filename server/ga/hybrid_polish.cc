@@ -40,6 +40,7 @@ polish::PatternSearchOptions PatternOptions(const PolishOptions& options, int64_
   o.initial_mesh = options.initial_mesh;
   o.mesh_tolerance = options.mesh_tolerance;
   o.max_evaluations = budget;
+  o.combined_search = options.combined_search;
   return o;
 }
 

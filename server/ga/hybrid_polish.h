@@ -18,10 +18,11 @@ namespace pumatune::ga {
 // or stall, a complete-poll pattern search (polish/pattern_search.h) starts from the best
 // individual on the unit box of the genes (cmaes_island.h's ToUnit), with a budget of
 //   max(1, round(budget_fraction * evaluations the islands spent))
-// evaluations. Each of its iterations polls up to 2n points as one batch and is one generation
-// of the run, without migration: a point the search accepts replaces the worst individual of
-// the island that held the best, so the job's best, its history and its store need nothing
-// new. The run ends when the search does (mesh tolerance or budget), with the islands' reason.
+// evaluations. Each of its iterations polls up to 2n points (2n + 1 with combined_search) as
+// one batch and is one generation of the run, without migration: a point the search accepts
+// replaces the worst individual of the island that held the best, so the job's best, its
+// history and its store need nothing new. The run ends when the search does (mesh tolerance or
+// budget), with the islands' reason.
 
 // Whether the islands' stop `reason` hands over to the polish.
 bool PolishFollows(const PolishOptions& options, StopReason reason);

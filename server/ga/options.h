@@ -69,6 +69,7 @@ struct PolishOptions {
   double budget_fraction = 0.0;  // Of the evaluations the islands spent, in [0, 1]; 0: none.
   double initial_mesh = 0.0;     // On the unit box; 0: 0.1 (polish/pattern_search.h).
   double mesh_tolerance = 1e-6;
+  bool combined_search = false;  // The search step of polish/pattern_search.h.
 };
 
 // What evolves an island's population (engine.h).

@@ -163,6 +163,7 @@ absl::Status SearchOptionsFromProto(const v1::GaOptions& ga, int n_genes, ga::Op
     }
     o.polish.mesh_tolerance = polish.mesh_tolerance();
   }
+  o.polish.combined_search = polish.combined_search();
   if (any_cmaes) {
     const int largest = LargestCmaesIsland(o, n_genes);
     if (largest > kMaxPopulation + 1) {

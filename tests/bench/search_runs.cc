@@ -86,6 +86,11 @@ void DefaultWithMesh(ga::Options& o) {
   DefaultPresetSearch(o);
   o.polish.initial_mesh = kMeshPercent / 100.0;
 }
+template <int kMeshPercent>
+void DefaultWithSearch(ga::Options& o) {
+  DefaultWithMesh<kMeshPercent>(o);
+  o.polish.combined_search = true;
+}
 template <int kPolishPercent>
 void DefaultWithPolish(ga::Options& o) {
   DefaultPresetSearch(o);
@@ -115,6 +120,8 @@ const ProjectAlgorithm kProjectAlgorithms[] = {
     {"default-mesh20", DefaultWithMesh<20>, kFromShape},
     {"default-mesh40", DefaultWithMesh<40>, kFromShape},
     {"default-ps50", DefaultWithPolish<50>, kFromShape},
+    {"default-mesh10-cs", DefaultWithSearch<10>, kFromShape},
+    {"default-mesh15-cs", DefaultWithSearch<15>, kFromShape},
     {"ga-1x70", [](ga::Options& o) { Islands(o, kGa); }},  // the paper's shape
     {"ga-4x70", [](ga::Options& o) { Islands(o, kGa, kGa, kGa, kGa); }},
     {"cmaes", Cmaes},

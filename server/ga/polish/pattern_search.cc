@@ -16,7 +16,7 @@ constexpr double kDefaultInitialMesh = 0.1;
 constexpr double kMinMeshTolerance = std::numeric_limits<double>::epsilon();
 // Integers up to 2^53 are exact as doubles (Pack).
 constexpr double kMaxExactInteger = 9007199254740992.0;
-// Pack's fields after the center.
+// Pack's fields between the center and s_k.
 constexpr int kPackedScalars = 6;
 
 double InitialMesh(const PatternSearchOptions& options) {
@@ -34,6 +34,65 @@ PatternSearchStop StopAfterPoll(const PatternSearchOptions& options,
   if (state.mesh < options.mesh_tolerance) return PatternSearchStop::kMeshTolerance;
   if (state.evaluations >= options.max_evaluations) return PatternSearchStop::kMaxEvaluations;
   return PatternSearchStop::kRunning;
+}
+
+// An axis point of a poll: c_k with coordinate j moved to `moved`.
+struct AxisMove {
+  int j;
+  double moved;
+};
+
+// The poll's axis points P(c + D d) over d = +e_1, ..., +e_n, -e_1, ..., -e_n, without those
+// equal to c.
+std::vector<AxisMove> AxisMoves(absl::Span<const double> center, double mesh) {
+  const int n = static_cast<int>(center.size());
+  std::vector<AxisMove> moves;
+  for (int d = 0; d < 2 * n; ++d) {
+    const int j = d % n;
+    const double c = center[j];
+    const double moved = d < n ? std::min(c + mesh, 1.0) : std::max(c - mesh, 0.0);
+    if (moved != c) moves.push_back({j, moved});
+  }
+  return moves;
+}
+
+// s_{k+1} (pattern_search.h) from poll k, which evaluated `f` at the points of Poll(options,
+// state); `next` is the state after it. Empty when it equals c_{k+1} or a point of poll k + 1.
+std::vector<double> NextSearch(const PatternSearchState& state, const PatternSearchState& next,
+                               absl::Span<const double> f) {
+  const size_t n = state.center.size();
+  const int first_axis = state.search.empty() ? 0 : 1;
+  const std::vector<AxisMove> moves = AxisMoves(state.center, state.mesh);
+  // delta_j: the move of axis j's best strictly improving point, 0 if none.
+  std::vector<double> delta(n, 0.0);
+  std::vector<double> f_axis(n, state.f_center);
+  for (size_t i = first_axis; i < f.size(); ++i) {
+    const AxisMove& m = moves[i - first_axis];
+    if (f[i] < f_axis[m.j]) {
+      f_axis[m.j] = f[i];
+      delta[m.j] = m.moved - state.center[m.j];
+    }
+  }
+  if (next.accepted >= first_axis) delta[moves[next.accepted - first_axis].j] = 0.0;
+  std::vector<double> s = next.center;
+  int changed = 0;
+  int last = -1;
+  for (size_t j = 0; j < n; ++j) {
+    if (delta[j] == 0.0) continue;
+    s[j] = std::clamp(s[j] + delta[j], 0.0, 1.0);
+    if (s[j] != next.center[j]) {
+      ++changed;
+      last = static_cast<int>(j);
+    }
+  }
+  if (changed == 0) return {};
+  if (changed == 1) {
+    const double c = next.center[last];
+    if (s[last] == std::min(c + next.mesh, 1.0) || s[last] == std::max(c - next.mesh, 0.0)) {
+      return {};
+    }
+  }
+  return s;
 }
 
 bool IsIntegerIn(double v, double lo, double hi) {
@@ -86,13 +145,14 @@ std::vector<double> Poll(const PatternSearchOptions& options, const PatternSearc
   const int n = static_cast<int>(state.center.size());
   const int64_t remaining = options.max_evaluations - state.evaluations;
   int64_t k = 0;
-  for (int d = 0; d < 2 * n && k < remaining; ++d) {
-    const int j = d % n;
-    const double c = state.center[j];
-    const double moved = d < n ? std::min(c + state.mesh, 1.0) : std::max(c - state.mesh, 0.0);
-    if (moved == c) continue;
+  if (!state.search.empty()) {
+    points = state.search;
+    ++k;
+  }
+  for (const AxisMove& m : AxisMoves(state.center, state.mesh)) {
+    if (k >= remaining) break;
     points.insert(points.end(), state.center.begin(), state.center.end());
-    points[k * n + j] = moved;
+    points[k * n + m.j] = m.moved;
     ++k;
   }
   return points;
@@ -122,6 +182,8 @@ PatternSearchState Advance(const PatternSearchOptions& options, const PatternSea
   }
   next.reason = StopAfterPoll(options, next);
   next.done = next.reason != PatternSearchStop::kRunning;
+  next.search.clear();
+  if (options.combined_search && !next.done) next.search = NextSearch(state, next, f);
   return next;
 }
 
@@ -131,15 +193,18 @@ std::vector<double> Pack(const PatternSearchState& state) {
                 {state.f_center, state.mesh, static_cast<double>(state.iteration),
                  static_cast<double>(state.evaluations), static_cast<double>(state.accepted),
                  static_cast<double>(state.reason)});
+  const std::vector<double>& search = state.search.empty() ? state.center : state.search;
+  packed.insert(packed.end(), search.begin(), search.end());
   return packed;
 }
 
 absl::StatusOr<PatternSearchState> Unpack(absl::Span<const double> packed, int n) {
   if (n < 1) return InvalidPacked("n must be >= 1", n);
-  if (packed.size() != static_cast<size_t>(n) + kPackedScalars) {
-    return absl::InvalidArgumentError(
-        absl::StrFormat("packed pattern search state: must hold n + 6 = %d values, got %d",
-                        n + kPackedScalars, packed.size()));
+  const size_t legacy = static_cast<size_t>(n) + kPackedScalars;
+  if (packed.size() != legacy && packed.size() != legacy + n) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "packed pattern search state: must hold 2n + 6 = %d values (or n + 6 = %d), got %d",
+        legacy + n, legacy, packed.size()));
   }
   PatternSearchState state;
   state.center.assign(packed.begin(), packed.begin() + n);
@@ -163,12 +228,18 @@ absl::StatusOr<PatternSearchState> Unpack(absl::Span<const double> packed, int n
   if (!IsIntegerIn(s[3], 0.0, kMaxExactInteger)) {
     return InvalidPacked("evaluations must be an integer in [0, 2^53]", s[3]);
   }
-  if (!IsIntegerIn(s[4], -1.0, 2.0 * n - 1.0)) {
-    return InvalidPacked("accepted must be an integer in [-1, 2n)", s[4]);
+  if (!IsIntegerIn(s[4], -1.0, 2.0 * n)) {
+    return InvalidPacked("accepted must be an integer in [-1, 2n]", s[4]);
   }
   state.iteration = static_cast<int>(s[2]);
   state.evaluations = static_cast<int64_t>(s[3]);
   state.accepted = static_cast<int>(s[4]);
+  if (packed.size() == legacy) return state;
+  const auto search = packed.subspan(legacy);
+  for (double u : search) {
+    if (!(u >= 0.0 && u <= 1.0)) return InvalidPacked("s_k must lie in [0, 1]", u);
+  }
+  if (!std::ranges::equal(search, state.center)) state.search.assign(search.begin(), search.end());
   return state;
 }
 

@@ -31,6 +31,19 @@ namespace pumatune::ga::polish {
 // budget: when fewer points remain than the poll holds, only its first `remaining` points in
 // the order above are polled, and that partial poll is the last.
 //
+// With combined_search, each poll after the first begins with a search step (MATLAB
+// patternsearch's SearchFcn; the search step of GPS, Audet and Dennis, SIAM J. Optim. 13(3),
+// 2003): one extra point s_k, polled first. For every axis j on which poll k-1 found a strict
+// decrease, its better point's move delta_j (ties to +e_j) is applied to c_k at once, except on
+// the axis whose point became c_k:
+//   s_k = P(c_k + sum_j delta_j e_j).
+// It takes in one evaluation the descent a complete poll measured along each axis, where the
+// poll alone moves one coordinate per 2n evaluations. s_k is left out when it equals c_k or a
+// point of poll k; it competes with the poll's points for the strict decrease and, when it
+// wins, the deltas of poll k apply again from it. Audet and Dennis's proof wants search points
+// on the current mesh; s_k steps by D_{k-1} and is clipped, so, like the clipped poll, it is a
+// heuristic beyond that proof. Only a failed poll, which s_k cannot cause, shrinks the mesh.
+//
 // MATLAB's ScaleMesh is implicit (the unit box is the scaled space); its StepTolerance,
 // FunctionTolerance and MaxIterations stops are left out, the budget bounds the run.
 struct PatternSearchOptions {
@@ -43,6 +56,8 @@ struct PatternSearchOptions {
   double mesh_tolerance = 1e-6;
   // The evaluation budget, > 0.
   int64_t max_evaluations = 0;
+  // The search step above; false is MATLAB's default SearchFcn [] (poll only).
+  bool combined_search = false;
 };
 
 // initial_mesh 0 or in (0, 1]; expansion finite and >= 1; contraction in (0, 1);
@@ -62,10 +77,12 @@ struct PatternSearchState {
   std::vector<double> center;  // c_k, in [0, 1]^n.
   double f_center = 0.0;       // f(c_k), finite.
   double mesh = 0.0;           // D_k.
-  int iteration = 0;           // Polls completed.
-  int64_t evaluations = 0;     // Points polled so far.
-  // The index, among the points of the last poll, of the one that became c_k; -1 if the last
-  // poll failed or none ran yet.
+  // s_k, polled before the axis points; empty when there is none.
+  std::vector<double> search;
+  int iteration = 0;        // Polls completed.
+  int64_t evaluations = 0;  // Points polled so far.
+  // The index, among the points of the last poll (s_k first when it was polled), of the one
+  // that became c_k; -1 if the last poll failed or none ran yet.
   int accepted = -1;
   bool done = false;  // reason != kRunning.
   PatternSearchStop reason = PatternSearchStop::kRunning;
@@ -76,8 +93,8 @@ struct PatternSearchState {
 PatternSearchState StartPatternSearch(const PatternSearchOptions& options,
                                       absl::Span<const double> center, double f_center);
 
-// The points to evaluate next, k x n row-major with 1 <= k <= min(2n, remaining budget);
-// empty when done.
+// The points to evaluate next, k x n row-major with 1 <= k <= min(2n + 1, remaining budget):
+// s_k if there is one, then the axis points in the order above; empty when done.
 std::vector<double> Poll(const PatternSearchOptions& options, const PatternSearchState& state);
 
 // Takes exactly the points Poll(options, state) returned and their fitness f (finite, one per
@@ -85,15 +102,17 @@ std::vector<double> Poll(const PatternSearchOptions& options, const PatternSearc
 PatternSearchState Advance(const PatternSearchOptions& options, const PatternSearchState& state,
                            absl::Span<const double> points, absl::Span<const double> f);
 
-// The state as n + 6 doubles, every value exact (integers are below 2^53):
+// The state as 2n + 6 doubles, every value exact (integers are below 2^53):
 // [0, n) center, n f_center, n + 1 mesh, n + 2 iteration, n + 3 evaluations,
-// n + 4 accepted, n + 5 reason (PatternSearchStop's value); done is reason != kRunning.
+// n + 4 accepted, n + 5 reason (PatternSearchStop's value), [n + 6, 2n + 6) s_k, the center
+// when there is none; done is reason != kRunning.
 std::vector<double> Pack(const PatternSearchState& state);
 
-// Inverse of Pack for n genes: INVALID_ARGUMENT unless n >= 1, packed.size() == n + 6, the
-// center lies in [0, 1]^n, f_center is finite, mesh is in (0, 1] while running ([0, 1] once
-// done), iteration, evaluations and accepted are integers in [0, 2^31), [0, 2^53] and
-// [-1, 2n), and reason is a PatternSearchStop. Resume with the options the state was made with.
+// Inverse of Pack for n genes: INVALID_ARGUMENT unless n >= 1, packed.size() is 2n + 6 (or
+// n + 6, the layout before s_k, read as no s_k), the center and s_k lie in [0, 1]^n, f_center
+// is finite, mesh is in (0, 1] while running ([0, 1] once done), iteration, evaluations and
+// accepted are integers in [0, 2^31), [0, 2^53] and [-1, 2n], and reason is a
+// PatternSearchStop. Resume with the options the state was made with.
 absl::StatusOr<PatternSearchState> Unpack(absl::Span<const double> packed, int n);
 
 }  // namespace pumatune::ga::polish

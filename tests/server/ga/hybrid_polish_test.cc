@@ -81,22 +81,41 @@ TEST(HybridPolish, FollowsTheIslandsWithinItsBudgetAndImprovesTheBest) {
   EXPECT_LT(polished.fitness, 0.1 * plain.fitness);
 }
 
+// Both with and without the combined search step, whose pending point the stored states carry.
 TEST(HybridPolish, IsDeterministicAndResumesMidPolishBitForBit) {
   ThreadPoolEvaluator one = Pool(1);
   ScrambledEvaluator scrambled(Valley);
-  const std::vector<State> a = PolishHistory(Polished(), &one, nullptr);
-  const std::vector<State> b = PolishHistory(Polished(), &scrambled, nullptr);
-  ASSERT_EQ(a.size(), b.size());
-  for (size_t g = 0; g < a.size(); ++g) EXPECT_TRUE(SameState(a[g], b[g])) << g;
-  for (size_t stored : {size_t{10}, size_t{11}, size_t{14}, a.size() - 2}) {
-    absl::StatusOr<Engine> resumed =
-        Engine::Resume(BoxProblem(4, -2, 2), Polished(), &one, a[stored]);
-    ASSERT_TRUE(resumed.ok()) << resumed.status();
-    absl::StatusOr<Outcome> out = resumed->Run();
-    ASSERT_TRUE(out.ok());
-    EXPECT_TRUE(SameState(resumed->state(), a.back())) << stored;
-    EXPECT_EQ(resumed->state().evaluations, a.back().evaluations) << stored;
+  for (bool combined : {false, true}) {
+    Options o = Polished();
+    o.polish.combined_search = combined;
+    const std::vector<State> a = PolishHistory(o, &one, nullptr);
+    const std::vector<State> b = PolishHistory(o, &scrambled, nullptr);
+    ASSERT_EQ(a.size(), b.size());
+    for (size_t g = 0; g < a.size(); ++g) EXPECT_TRUE(SameState(a[g], b[g])) << g;
+    EXPECT_EQ(a[13].polish->search.search.empty(), !combined);
+    for (size_t stored : {size_t{10}, size_t{11}, size_t{13}, size_t{14}, a.size() - 2}) {
+      absl::StatusOr<Engine> resumed = Engine::Resume(BoxProblem(4, -2, 2), o, &one, a[stored]);
+      ASSERT_TRUE(resumed.ok()) << resumed.status();
+      absl::StatusOr<Outcome> out = resumed->Run();
+      ASSERT_TRUE(out.ok());
+      EXPECT_TRUE(SameState(resumed->state(), a.back())) << stored;
+      EXPECT_EQ(resumed->state().evaluations, a.back().evaluations) << stored;
+    }
   }
+}
+
+// The option reaches the polish: on the same 103 polled points the search step takes the
+// islands' 0.041 to 3.2e-4 where the poll alone reaches 3.1e-3.
+TEST(HybridPolish, TheCombinedSearchStepGoesFurtherOnTheSameBudget) {
+  ThreadPoolEvaluator pool = Pool(1);
+  Outcome poll_only, combined;
+  const std::vector<State> a = PolishHistory(Polished(), &pool, &poll_only);
+  Options o = Polished();
+  o.polish.combined_search = true;
+  const std::vector<State> b = PolishHistory(o, &pool, &combined);
+  EXPECT_EQ(a.back().polish->search.evaluations, a.back().polish->budget);
+  EXPECT_EQ(b.back().polish->search.evaluations, b.back().polish->budget);
+  EXPECT_LT(combined.fitness, 0.2 * poll_only.fitness);
 }
 
 TEST(HybridPolish, NotAfterAFitnessLimitAndCancellable) {

@@ -196,7 +196,7 @@ TEST(PatternSearch, PackUnpackIsBitExact) {
   for (const PatternSearchState& s :
        {start, RunSearch(options, start, f, 3), RunSearch(options, start, f)}) {
     const std::vector<double> packed = Pack(s);
-    ASSERT_EQ(packed.size(), 3u + 6);
+    ASSERT_EQ(packed.size(), 2u * 3 + 6);
     const absl::StatusOr<PatternSearchState> back = Unpack(packed, 3);
     ASSERT_TRUE(back.ok()) << back.status();
     EXPECT_EQ(PointBits(Pack(*back)), PointBits(packed));
@@ -209,20 +209,75 @@ TEST(PatternSearch, PackUnpackIsBitExact) {
   }
 }
 
+// Stored after 7 polls and resumed; with the search step, after the first poll that leaves an
+// s_k pending.
 TEST(PatternSearch, AResumedRunIsBitIdentical) {
   const Objective f = ShiftedQuadratic({0.3, 0.55, 0.71, 0.42});
-  const PatternSearchOptions options = WithBudget(300);
-  const PatternSearchState start = Start(options, {0.9, 0.1, 0.5, 0.5}, f);
-  std::vector<double> whole, split;
-  const PatternSearchState end = RunSearch(options, start, f, 1 << 30, &whole);
-  const PatternSearchState first = RunSearch(options, start, f, 7, &split);
-  ASSERT_FALSE(first.done);
-  const std::vector<double> stored = Pack(first);
-  const absl::StatusOr<PatternSearchState> resumed = Unpack(stored, 4);
-  ASSERT_TRUE(resumed.ok()) << resumed.status();
-  const PatternSearchState end_resumed = RunSearch(options, *resumed, f, 1 << 30, &split);
-  EXPECT_EQ(PointBits(split), PointBits(whole));
-  EXPECT_EQ(PointBits(Pack(end_resumed)), PointBits(Pack(end)));
+  for (bool combined : {false, true}) {
+    PatternSearchOptions options = WithBudget(300);
+    options.combined_search = combined;
+    const PatternSearchState start = Start(options, {0.9, 0.1, 0.5, 0.5}, f);
+    std::vector<double> whole, split;
+    const PatternSearchState end = RunSearch(options, start, f, 1 << 30, &whole);
+    int polls = 7;
+    if (combined) {
+      polls = 1;
+      while (polls < 50 && RunSearch(options, start, f, polls).search.empty()) ++polls;
+    }
+    const PatternSearchState first = RunSearch(options, start, f, polls, &split);
+    ASSERT_FALSE(first.done);
+    EXPECT_EQ(first.search.empty(), !combined);
+    const std::vector<double> stored = Pack(first);
+    const absl::StatusOr<PatternSearchState> resumed = Unpack(stored, 4);
+    ASSERT_TRUE(resumed.ok()) << resumed.status();
+    const PatternSearchState end_resumed = RunSearch(options, *resumed, f, 1 << 30, &split);
+    EXPECT_EQ(PointBits(split), PointBits(whole));
+    EXPECT_EQ(PointBits(Pack(end_resumed)), PointBits(Pack(end)));
+  }
+}
+
+// Poll 1 from (0.5, 0.5) with D = 0.25 finds decreases on +e_1 and +e_2 and takes +e_2; s_2
+// applies +e_1's move to the new center. s_2 wins poll 2, whose +e_1 point improves again, but
+// s_3 = (1, 0.75) would be poll 3's +e_1 point and is left out.
+TEST(PatternSearch, TheSearchStepTakesEveryImprovingAxisAtOnce) {
+  PatternSearchOptions options = WithBudget(100);
+  options.initial_mesh = 0.25;
+  options.combined_search = true;
+  const PatternSearchState start = StartPatternSearch(options, std::vector<double>{0.5, 0.5}, 1.0);
+  const std::vector<double> poll1 = Poll(options, start);
+  ASSERT_EQ(poll1, (std::vector<double>{0.75, 0.5, 0.5, 0.75, 0.25, 0.5, 0.5, 0.25}));
+  const PatternSearchState second = Advance(options, start, poll1, {0.5, 0.4, 2.0, 3.0});
+  EXPECT_EQ(second.accepted, 1);
+  EXPECT_EQ(second.center, (std::vector<double>{0.5, 0.75}));
+  EXPECT_EQ(second.search, (std::vector<double>{0.75, 0.75}));
+  // s_2 first, then the axis points around (0.5, 0.75) with D = 0.5.
+  const std::vector<double> poll2 = Poll(options, second);
+  ASSERT_EQ(poll2, (std::vector<double>{0.75, 0.75, 1.0, 0.75, 0.5, 1.0, 0.0, 0.75, 0.5, 0.25}));
+  const PatternSearchState third = Advance(options, second, poll2, {0.1, 0.3, 0.9, 0.9, 0.9});
+  EXPECT_EQ(third.accepted, 0);
+  EXPECT_EQ(third.center, (std::vector<double>{0.75, 0.75}));
+  EXPECT_EQ(third.mesh, 1.0);
+  EXPECT_TRUE(third.search.empty());
+  EXPECT_EQ(Poll(options, third).size(), 4u * 2);
+  // Without the step, the same first poll leaves no search point.
+  options.combined_search = false;
+  EXPECT_TRUE(Advance(options, start, poll1, {0.5, 0.4, 2.0, 3.0}).search.empty());
+}
+
+// On a 10-D quadratic started far from its minimum, the poll alone moves one coordinate per 20
+// evaluations; the search step moves all that improve.
+TEST(PatternSearch, TheSearchStepDescendsFasterOnTheSameBudget) {
+  const std::vector<double> c = {0.8, 0.2, 0.7, 0.3, 0.65, 0.35, 0.9, 0.1, 0.6, 0.4};
+  const Objective f = ShiftedQuadratic(c);
+  const std::vector<double> u0(10, 0.5);
+  for (int64_t budget : {105, 210, 420}) {
+    PatternSearchOptions poll_only = WithBudget(budget);
+    PatternSearchOptions combined = poll_only;
+    combined.combined_search = true;
+    const double f_poll = RunSearch(poll_only, Start(poll_only, u0, f), f).f_center;
+    const double f_combined = RunSearch(combined, Start(combined, u0, f), f).f_center;
+    EXPECT_LT(f_combined, 0.5 * f_poll) << budget << " evaluations";
+  }
 }
 
 TEST(PatternSearch, UnpackRejectsBadStates) {
@@ -236,7 +291,7 @@ TEST(PatternSearch, UnpackRejectsBadStates) {
     return std::string(s.message());
   };
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THAT(message(-1, 0.0, 3), HasSubstr("must hold n + 6 = 9 values, got 8"));
+  EXPECT_THAT(message(-1, 0.0, 3), HasSubstr("must hold 2n + 6 = 12 values (or n + 6 = 9), got 8"));
   EXPECT_THAT(message(-1, 0.0, 0), HasSubstr("n must be >= 1"));
   EXPECT_THAT(message(1, 1.5), HasSubstr("center must lie in [0, 1], got 1.5"));
   EXPECT_THAT(message(0, nan), HasSubstr("center must lie in [0, 1], got nan"));
@@ -245,8 +300,24 @@ TEST(PatternSearch, UnpackRejectsBadStates) {
   EXPECT_THAT(message(3, 2.0), HasSubstr("mesh must be in (0, 1]"));
   EXPECT_THAT(message(4, 0.5), HasSubstr("iteration must be an integer"));
   EXPECT_THAT(message(5, -1.0), HasSubstr("evaluations must be an integer"));
-  EXPECT_THAT(message(6, 4.0), HasSubstr("accepted must be an integer in [-1, 2n), got 4"));
+  EXPECT_THAT(message(6, 5.0), HasSubstr("accepted must be an integer in [-1, 2n], got 5"));
   EXPECT_THAT(message(7, 3.0), HasSubstr("reason must be 0, 1 or 2, got 3"));
+}
+
+// The layout with s_k (2n + 6 values), and the one before it (n + 6), read as no s_k.
+TEST(PatternSearch, UnpackReadsTheSearchPoint) {
+  const std::vector<double> legacy = {0.5, 0.5, 1.0, 0.1, 2.0, 8.0, 3.0, 0.0};
+  const absl::StatusOr<PatternSearchState> old = Unpack(legacy, 2);
+  ASSERT_TRUE(old.ok()) << old.status();
+  EXPECT_TRUE(old->search.empty());
+  EXPECT_EQ(Pack(*old), (std::vector<double>{0.5, 0.5, 1.0, 0.1, 2.0, 8.0, 3.0, 0.0, 0.5, 0.5}));
+  std::vector<double> with = Pack(*old);
+  with[8] = 0.6;
+  const absl::StatusOr<PatternSearchState> back = Unpack(with, 2);
+  ASSERT_TRUE(back.ok()) << back.status();
+  EXPECT_EQ(back->search, (std::vector<double>{0.6, 0.5}));
+  with[9] = -0.1;
+  EXPECT_THAT(Unpack(with, 2).status().message(), HasSubstr("s_k must lie in [0, 1], got -0.1"));
 }
 
 TEST(PatternSearch, ValidateNamesTheField) {

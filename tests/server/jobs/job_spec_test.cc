@@ -159,6 +159,7 @@ std::vector<NamedSpec> Specs() {
     spec.mutable_benchmark()->set_lo(-1);
     spec.mutable_benchmark()->set_hi(2);
     spec.mutable_ga()->mutable_polish()->set_budget_fraction(0.2);
+    spec.mutable_ga()->mutable_polish()->set_combined_search(true);
     spec.mutable_ga()->set_verify(v1::VERIFY_POLICY_ALL);
     add("sphere with polish", spec);
   }
@@ -274,6 +275,7 @@ void ExpectSameOptions(const ga::Options& a, const ga::Options& b, int n_diagnos
   EXPECT_EQ(a.polish.budget_fraction, b.polish.budget_fraction);
   EXPECT_EQ(a.polish.initial_mesh, b.polish.initial_mesh);
   EXPECT_EQ(a.polish.mesh_tolerance, b.polish.mesh_tolerance);
+  EXPECT_EQ(a.polish.combined_search, b.polish.combined_search);
   EXPECT_EQ(a.verify, b.verify);
   EXPECT_EQ(a.initial_population, b.initial_population);
 }
@@ -340,6 +342,22 @@ TEST(CompileJob, AFilledSpecCompilesToTheSameJob) {
     ASSERT_EQ(given->path.has_value(), filled->path.has_value());
     if (given->path) ExpectSamePath(*given->path, *filled->path);
   }
+}
+
+TEST(CompileJob, ThePolishOptionsReachTheEngine) {
+  v1::JobSpec spec;
+  spec.mutable_benchmark();
+  v1::PolishOptions& polish = *spec.mutable_ga()->mutable_polish();
+  polish.set_budget_fraction(0.2);
+  polish.set_initial_mesh(0.15);
+  polish.set_mesh_tolerance(1e-5);
+  polish.set_combined_search(true);
+  const absl::StatusOr<CompiledJob> compiled = CompileJob(spec);
+  ASSERT_TRUE(compiled.ok()) << compiled.status();
+  EXPECT_EQ(compiled->options.polish.budget_fraction, 0.2);
+  EXPECT_EQ(compiled->options.polish.initial_mesh, 0.15);
+  EXPECT_EQ(compiled->options.polish.mesh_tolerance, 1e-5);
+  EXPECT_TRUE(compiled->options.polish.combined_search);
 }
 
 // What the workers evaluate: the problem as the spec gave it (a worker fills in its own defaults)
