@@ -105,7 +105,8 @@ v1::JobSpec Default() {
   adaptation.set_freeze_on_saturation(true);
   adaptation.set_sigma(kDefaultSigma);
 
-  // bench_search's cmaes-n14-clip+ps, the winner at equal budgets (README "Benchmarks").
+  // bench_search's cmaes-n14-clip+ps with the polish's search step, the winner at equal budgets
+  // (README "Benchmarks").
   v1::GaOptions& ga = *spec.mutable_ga();
   ga.set_islands(1);
   ga.add_algorithms(v1::ISLAND_ALGORITHM_CMAES);
@@ -114,6 +115,7 @@ v1::JobSpec Default() {
   ga.mutable_cmaes()->set_bounds(v1::BOUND_HANDLING_CLIP);
   ga.mutable_polish()->set_budget_fraction(kDefaultPolishFraction);
   ga.mutable_polish()->set_initial_mesh(kDefaultPolishMesh);
+  ga.mutable_polish()->set_combined_search(true);
   v1::Stopping& stopping = *spec.mutable_stopping();
   stopping.set_generations(kDefaultGenerations);
   stopping.set_max_evaluations(kDefaultEvaluations);

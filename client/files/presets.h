@@ -32,7 +32,7 @@ inline constexpr double kDefaultRateLo = 1e-2, kDefaultRateHi = 1e5;
 // clipped to the box; the islands stop at kDefaultEvaluations (kDefaultGenerations of 14 unless
 // an IPOP restart grows lambda), without the stall test, then a pattern-search polish of
 // kDefaultPolishFraction of them from a mesh of kDefaultPolishMesh on the unit box (the polish's
-// own default is 0.1): 5,000 evaluations in all.
+// own default is 0.1) with the combined search step: 5,000 evaluations in all.
 inline constexpr uint32_t kDefaultPopulation = 14;
 inline constexpr uint64_t kDefaultEvaluations = 4000;
 inline constexpr uint32_t kDefaultGenerations = 285;  // (4000 - 14) / 14, rounded up

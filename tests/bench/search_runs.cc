@@ -79,12 +79,14 @@ void DefaultPresetSearch(ga::Options& o) {
   o.polish = preset.polish;
 }
 
-// The default preset's search with one option changed: the hybrid polish's D_0 on the unit box
-// (in percent), or its share of the islands' evaluations (in percent).
+// The default preset's search with its polish changed: poll only (no search step) from a first
+// mesh D_0 of kMeshPercent / 100 on the unit box, the same with the search step, or poll only
+// from 0.1 with kPolishPercent % of the islands' evaluations.
 template <int kMeshPercent>
 void DefaultWithMesh(ga::Options& o) {
   DefaultPresetSearch(o);
   o.polish.initial_mesh = kMeshPercent / 100.0;
+  o.polish.combined_search = false;
 }
 template <int kMeshPercent>
 void DefaultWithSearch(ga::Options& o) {
@@ -93,7 +95,7 @@ void DefaultWithSearch(ga::Options& o) {
 }
 template <int kPolishPercent>
 void DefaultWithPolish(ga::Options& o) {
-  DefaultPresetSearch(o);
+  DefaultWithMesh<10>(o);
   o.polish.budget_fraction = kPolishPercent / 100.0;
 }
 
@@ -117,6 +119,7 @@ const ProjectAlgorithm kProjectAlgorithms[] = {
     {"default-mesh2", DefaultWithMesh<2>, kFromShape},
     {"default-mesh5", DefaultWithMesh<5>, kFromShape},
     {"default-mesh10", DefaultWithMesh<10>, kFromShape},  // the polish's own D_0
+    {"default-mesh15", DefaultWithMesh<15>, kFromShape},
     {"default-mesh20", DefaultWithMesh<20>, kFromShape},
     {"default-mesh40", DefaultWithMesh<40>, kFromShape},
     {"default-ps50", DefaultWithPolish<50>, kFromShape},

@@ -65,6 +65,7 @@ TEST(Presets, DefaultTunesForDeploymentAndCompiles) {
   EXPECT_EQ(ga.cmaes().bounds(), v1::BOUND_HANDLING_CLIP);
   EXPECT_EQ(ga.polish().budget_fraction(), 0.25);
   EXPECT_EQ(ga.polish().initial_mesh(), 0.15);
+  EXPECT_TRUE(ga.polish().combined_search());
   EXPECT_EQ(spec->stopping().max_evaluations(), 4000u);
   // Without a restart, generation 285 is the one that reaches 4,000, and the stall test never
   // acts before it.

@@ -30,9 +30,11 @@ TEST(JobSummary, AFilledMracSpec) {
 
 TEST(JobSummary, TheDefaultPreset) {
   const v1::JobSpec spec = WithDefaults(*Preset("default"));
-  EXPECT_EQ(GaSummary(spec),
-            "1 island × 14; islands cmaes (CMA-ES lambda 4 + 3 ln n, sigma0 0.5, clipped to the "
-            "bounds); then a pattern-search polish with 25 % of the evaluations from mesh 0.15");
+  EXPECT_EQ(
+      GaSummary(spec),
+      "1 island × 14; islands cmaes (CMA-ES lambda 4 + 3 ln n, sigma0 0.5, clipped to the "
+      "bounds); then a pattern-search polish with 25 % of the evaluations from mesh 0.15 and a "
+      "combined search step");
   EXPECT_EQ(StoppingSummary(spec),
             "285 generations, stall 285, tolerance 1e-06, at most 4000 evaluations");
 }
