@@ -291,7 +291,7 @@ nlohmann::ordered_json Json(const Flags& flags, const std::vector<Group>& groups
                         {"budget", g.budget},
                         {"algorithm", algorithm.name},
                         {"family", bench::FamilyName(algorithm.family)},
-                        {"seed", s + 1},
+                        {"seed", g.first_seed + static_cast<int>(s)},
                         {"best", r.best},
                         {"evaluations", r.evaluations},
                         {"cpu_s", r.cpu_s},
