@@ -12,14 +12,14 @@
 namespace pumatune::cli {
 namespace {
 
-// The gene count a packed state was written for: cmaes::Pack stores it at [1]; PackPolish is
-// 3 + n + 6 doubles (hybrid_polish.h, polish/pattern_search.h).
+// The gene count a packed state was written for: cmaes::Pack stores it at [1], PackPolish after
+// its layout tag (hybrid_polish.h).
 int CmaesGenes(absl::Span<const double> packed) {
   return packed.size() > 1 && packed[1] >= 1 && packed[1] < 1e6 ? static_cast<int>(packed[1]) : 0;
 }
 
 absl::StatusOr<ga::PolishState> UnpackPolish(const v1::IslandStats& island) {
-  const int n = island.polish_state_size() - 9;
+  const int n = ga::PackedPolishGenes(island.polish_state());
   if (n < 1) return absl::DataLossError("too short");
   return ga::UnpackPolish(island.polish_state(), n);
 }

@@ -12,6 +12,14 @@ namespace pumatune::ga {
 namespace {
 
 constexpr int kHeader = 3;  // reason, island, budget
+// PackPolish's [3]: a value beyond the center's [0, 1], where the layout before the gene count
+// held the center's first coordinate; [4] is then n.
+constexpr double kLayoutTag = 2.0;
+constexpr int kTaggedHeader = kHeader + 2;
+
+bool IsTagged(absl::Span<const double> packed) {
+  return packed.size() > kTaggedHeader && packed[kHeader] == kLayoutTag;
+}
 
 bool IsWhole(double v, double lo, double hi) {
   return std::isfinite(v) && v == std::floor(v) && v >= lo && v <= hi;
@@ -72,7 +80,8 @@ PolishState StartPolish(const Problem& problem, const PolishOptions& options, co
 std::vector<double> PackPolish(const PolishState& state) {
   std::vector<double> packed = {static_cast<double>(state.reason),
                                 static_cast<double>(state.island),
-                                static_cast<double>(state.budget)};
+                                static_cast<double>(state.budget), kLayoutTag,
+                                static_cast<double>(state.search.center.size())};
   const std::vector<double> search = polish::Pack(state.search);
   packed.insert(packed.end(), search.begin(), search.end());
   return packed;
@@ -88,7 +97,12 @@ absl::StatusOr<PolishState> UnpackPolish(absl::Span<const double> packed, int n)
     return absl::DataLossError(absl::StrFormat("polish state has reason %g, island %g, budget %g",
                                                packed[0], packed[1], packed[2]));
   }
-  absl::StatusOr<polish::PatternSearchState> search = polish::Unpack(packed.subspan(kHeader), n);
+  if (IsTagged(packed) && packed[kHeader + 1] != n) {
+    return absl::DataLossError(
+        absl::StrFormat("polish state is for %g genes, not %d", packed[kHeader + 1], n));
+  }
+  absl::StatusOr<polish::PatternSearchState> search =
+      polish::Unpack(packed.subspan(IsTagged(packed) ? kTaggedHeader : kHeader), n);
   if (!search.ok()) return absl::DataLossError(search.status().message());
   PolishState state;
   state.reason = static_cast<StopReason>(static_cast<int>(packed[0]));
@@ -96,6 +110,14 @@ absl::StatusOr<PolishState> UnpackPolish(absl::Span<const double> packed, int n)
   state.budget = static_cast<int64_t>(packed[2]);
   state.search = *std::move(search);
   return state;
+}
+
+int PackedPolishGenes(absl::Span<const double> packed) {
+  if (IsTagged(packed)) {
+    const double n = packed[kHeader + 1];
+    return IsWhole(n, 1, 1e6) ? static_cast<int>(n) : 0;
+  }
+  return packed.size() > kHeader + 6 ? static_cast<int>(packed.size()) - kHeader - 6 : 0;
 }
 
 }  // namespace pumatune::ga

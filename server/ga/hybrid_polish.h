@@ -38,9 +38,14 @@ polish::PatternSearchOptions PatternOptions(const PolishOptions& options, int64_
 PolishState StartPolish(const Problem& problem, const PolishOptions& options, const State& state,
                         StopReason reason);
 
-// Bit-exact, all doubles: reason, island, budget, then polish::Pack of the search.
+// Bit-exact, all doubles: reason, island, budget, the layout tag 2, n, then polish::Pack of the
+// search (2n + 6 values). The layout before the tag, reason, island, budget and polish::Pack's
+// n + 6 values, had the center's first coordinate, in [0, 1], where the tag is now.
 std::vector<double> PackPolish(const PolishState& state);
-// DATA_LOSS for a layout that does not fit n genes or holds invalid values.
+// Reads either layout; DATA_LOSS for one that does not fit n genes or holds invalid values.
 absl::StatusOr<PolishState> UnpackPolish(absl::Span<const double> packed, int n);
+// The gene count a packed state was written for (0 if it cannot be one), for readers that do not
+// know the job's problem.
+int PackedPolishGenes(absl::Span<const double> packed);
 
 }  // namespace pumatune::ga

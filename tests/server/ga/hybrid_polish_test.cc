@@ -147,6 +147,16 @@ TEST(HybridPolish, StateRoundTripsAndBadStatesAreDataLoss) {
   ASSERT_TRUE(back.ok()) << back.status();
   EXPECT_TRUE(testing::SameBits(PackPolish(*back), packed));
   EXPECT_EQ(UnpackPolish(packed, 5).status().code(), absl::StatusCode::kDataLoss);
+  EXPECT_EQ(PackedPolishGenes(packed), 4);
+  // The layout before the tag: reason, island, budget, the center, the six scalars.
+  std::vector<double> before(packed.begin(), packed.begin() + 3);
+  before.insert(before.end(), packed.begin() + 5, packed.begin() + 5 + 4 + 6);
+  EXPECT_EQ(PackedPolishGenes(before), 4);
+  absl::StatusOr<PolishState> old = UnpackPolish(before, 4);
+  ASSERT_TRUE(old.ok()) << old.status();
+  EXPECT_EQ(old->search.center, p.search.center);
+  EXPECT_EQ(old->search.mesh, p.search.mesh);
+  EXPECT_EQ(old->budget, p.budget);
   std::vector<double> bad = packed;
   bad[0] = 2.5;  // Not a stop reason.
   EXPECT_EQ(UnpackPolish(bad, 4).status().code(), absl::StatusCode::kDataLoss);
