@@ -6,6 +6,7 @@
 
 #include "absl/strings/str_format.h"
 #include "server/ga/cmaes_island.h"
+#include "server/ga/packed_values.h"
 #include "server/ga/population/rows.h"
 
 namespace pumatune::ga {
@@ -19,10 +20,6 @@ constexpr int kTaggedHeader = kHeader + 2;
 
 bool IsTagged(absl::Span<const double> packed) {
   return packed.size() > kTaggedHeader && packed[kHeader] == kLayoutTag;
-}
-
-bool IsWhole(double v, double lo, double hi) {
-  return std::isfinite(v) && v == std::floor(v) && v >= lo && v <= hi;
 }
 
 }  // namespace
@@ -92,8 +89,8 @@ absl::StatusOr<PolishState> UnpackPolish(absl::Span<const double> packed, int n)
     return absl::DataLossError(absl::StrFormat("polish state must hold at least %d values, got %d",
                                                kHeader, packed.size()));
   }
-  if (!IsWhole(packed[0], 0, static_cast<double>(StopReason::kMaxEvaluations)) ||
-      !IsWhole(packed[1], 0, 65535) || !IsWhole(packed[2], 1, 9007199254740992.0)) {
+  if (!IsWholeIn(packed[0], 0, static_cast<double>(StopReason::kMaxEvaluations)) ||
+      !IsWholeIn(packed[1], 0, 65535) || !IsWholeIn(packed[2], 1, kMaxExactInteger)) {
     return absl::DataLossError(absl::StrFormat("polish state has reason %g, island %g, budget %g",
                                                packed[0], packed[1], packed[2]));
   }
@@ -115,7 +112,7 @@ absl::StatusOr<PolishState> UnpackPolish(absl::Span<const double> packed, int n)
 int PackedPolishGenes(absl::Span<const double> packed) {
   if (IsTagged(packed)) {
     const double n = packed[kHeader + 1];
-    return IsWhole(n, 1, 1e6) ? static_cast<int>(n) : 0;
+    return IsWholeIn(n, 1, 1e6) ? static_cast<int>(n) : 0;
   }
   return packed.size() > kHeader + 6 ? static_cast<int>(packed.size()) - kHeader - 6 : 0;
 }

@@ -4,6 +4,7 @@
 
 #include "absl/strings/str_format.h"
 #include "server/ga/cmaes/cmaes.h"
+#include "server/ga/packed_values.h"
 
 namespace pumatune::ga::cmaes {
 namespace {
@@ -13,11 +14,6 @@ constexpr size_t kHeader = 8;
 size_t PackedSize(int n, size_t history) {
   const size_t dn = static_cast<size_t>(n);
   return kHeader + 3 * dn + dn * dn + history;
-}
-
-// v is a whole number in [lo, hi].
-bool Whole(double v, double lo, double hi) {
-  return std::isfinite(v) && v == std::trunc(v) && v >= lo && v <= hi;
 }
 
 absl::Status Corrupt(const char* what, double value) {
@@ -55,12 +51,12 @@ absl::StatusOr<State> Unpack(absl::Span<const double> packed, int n) {
     return absl::DataLossError(
         absl::StrFormat("packed cmaes state: n must be %d, got %g", n, packed[1]));
   }
-  if (!Whole(packed[2], 2, kMaxInt))
+  if (!IsWholeIn(packed[2], 2, kMaxInt))
     return Corrupt("lambda must be a whole number >= 2", packed[2]);
-  if (!Whole(packed[3], 0, kMaxInt)) {
+  if (!IsWholeIn(packed[3], 0, kMaxInt)) {
     return Corrupt("iteration must be a whole number >= 0", packed[3]);
   }
-  if (!Whole(packed[4], 0, kMaxInt)) {
+  if (!IsWholeIn(packed[4], 0, kMaxInt)) {
     return Corrupt("restarts must be a whole number >= 0", packed[4]);
   }
   if (!(std::isfinite(packed[5]) && packed[5] > 0.0)) {

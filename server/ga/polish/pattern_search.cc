@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "absl/strings/str_format.h"
+#include "server/ga/packed_values.h"
 
 namespace pumatune::ga::polish {
 namespace {
@@ -14,8 +15,6 @@ namespace {
 constexpr double kDefaultInitialMesh = 0.1;
 // Below it c +- D could round to c for some c in [0, 1] (Validate).
 constexpr double kMinMeshTolerance = std::numeric_limits<double>::epsilon();
-// Integers up to 2^53 are exact as doubles (Pack).
-constexpr double kMaxExactInteger = 9007199254740992.0;
 // Pack's fields between the center and s_k.
 constexpr int kPackedScalars = 6;
 
@@ -93,10 +92,6 @@ std::vector<double> NextSearch(const PatternSearchState& state, const PatternSea
     }
   }
   return s;
-}
-
-bool IsIntegerIn(double v, double lo, double hi) {
-  return v >= lo && v <= hi && std::trunc(v) == v;
 }
 
 absl::Status InvalidPacked(const char* what, double value) {
@@ -213,7 +208,7 @@ absl::StatusOr<PatternSearchState> Unpack(absl::Span<const double> packed, int n
   }
   const double* s = packed.data() + n;
   if (!std::isfinite(s[0])) return InvalidPacked("f_center must be finite", s[0]);
-  if (!IsIntegerIn(s[5], 0.0, 2.0)) return InvalidPacked("reason must be 0, 1 or 2", s[5]);
+  if (!IsWholeIn(s[5], 0.0, 2.0)) return InvalidPacked("reason must be 0, 1 or 2", s[5]);
   state.f_center = s[0];
   state.reason = static_cast<PatternSearchStop>(static_cast<int>(s[5]));
   state.done = state.reason != PatternSearchStop::kRunning;
@@ -222,13 +217,13 @@ absl::StatusOr<PatternSearchState> Unpack(absl::Span<const double> packed, int n
     return InvalidPacked("mesh must be in (0, 1] while running, [0, 1] once done", s[1]);
   }
   state.mesh = s[1];
-  if (!IsIntegerIn(s[2], 0.0, std::numeric_limits<int>::max())) {
+  if (!IsWholeIn(s[2], 0.0, std::numeric_limits<int>::max())) {
     return InvalidPacked("iteration must be an integer in [0, 2^31)", s[2]);
   }
-  if (!IsIntegerIn(s[3], 0.0, kMaxExactInteger)) {
+  if (!IsWholeIn(s[3], 0.0, kMaxExactInteger)) {
     return InvalidPacked("evaluations must be an integer in [0, 2^53]", s[3]);
   }
-  if (!IsIntegerIn(s[4], -1.0, 2.0 * n)) {
+  if (!IsWholeIn(s[4], -1.0, 2.0 * n)) {
     return InvalidPacked("accepted must be an integer in [-1, 2n]", s[4]);
   }
   state.iteration = static_cast<int>(s[2]);

@@ -79,6 +79,9 @@ TEST(History, TableSaysWhichSearchRanWhereWhenNotOnlyTheGa) {
   // A state that does not decode is named, not fatal.
   history.mutable_generations(1)->mutable_islands(1)->mutable_cmaes_state()->Truncate(5);
   EXPECT_NE(HistoryTable(history).find("  cmaes ?\n"), std::string::npos);
+  // So is a polish state whose gene count, after PackPolish's layout tag, is not whole.
+  history.mutable_generations(1)->mutable_islands(0)->set_polish_state(4, 3.5);
+  EXPECT_NE(HistoryTable(history).find("  polish ?\n"), std::string::npos);
   // The GA-only table keeps its columns.
   EXPECT_EQ(HistoryTable(TwoGenerationsOfTwoIslands()).find("search"), std::string::npos);
 }

@@ -163,6 +163,14 @@ TEST(HybridPolish, StateRoundTripsAndBadStatesAreDataLoss) {
   bad = packed;
   bad[2] = 0;  // No budget.
   EXPECT_EQ(UnpackPolish(bad, 4).status().code(), absl::StatusCode::kDataLoss);
+  // A tagged state whose gene count is not a whole number in [1, 1e6] names no gene count, and
+  // is not read as the n it would truncate to.
+  for (const double n : {4.5, 0.0, -4.0, 2e6, std::nan("")}) {
+    bad = packed;
+    bad[4] = n;
+    EXPECT_EQ(PackedPolishGenes(bad), 0) << n;
+    EXPECT_EQ(UnpackPolish(bad, 4).status().code(), absl::StatusCode::kDataLoss) << n;
+  }
 }
 
 TEST(HybridPolish, ValidateNamesTheField) {
