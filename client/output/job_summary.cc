@@ -89,9 +89,11 @@ std::string GenerationProgress(const v1::Job& job) {
   }
   const uint32_t total = TotalGenerations(job.spec());
   if (!job.has_generation()) return absl::StrCat("-/", total);
-  // The hybrid polish's iterations follow the islands' last generation.
-  if (job.generation() > total) {
-    return absl::StrCat(total, "/", total, " + polish ", job.generation() - total);
+  // The hybrid polish's iterations follow the islands' last generation, polish_from - 1, which
+  // is before `total` when max evaluations stopped the islands.
+  if (job.has_polish_from() && job.polish_from() >= 1 && job.polish_from() <= job.generation()) {
+    const uint32_t islands = job.polish_from() - 1;
+    return absl::StrCat(islands, "/", total, " + polish ", job.generation() - islands);
   }
   return absl::StrCat(job.generation(), "/", total);
 }

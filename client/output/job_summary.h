@@ -16,7 +16,8 @@ namespace pumatune::cli {
 std::string FormatTimestamp(const google::protobuf::Timestamp& t);
 
 // "6/20", or "-/20" before the first committed generation, "20/20 + polish 3" in the hybrid
-// polish after 20 generations; for a path job the points planned, "12/148 points".
+// polish after 20 generations ("14/20 + polish 3" when max evaluations ended the islands at 14);
+// for a path job the points planned, "12/148 points".
 std::string GenerationProgress(const v1::Job& job);
 
 // The best fitness, or "-" before the first committed generation; for a path job the largest

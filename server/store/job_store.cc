@@ -150,6 +150,7 @@ enum Query : int {
   kInsertRequest,
   kCountJobsByState,
   kRecentEvents,
+  kPolishFrom,
   kQueryCount,
 };
 
@@ -230,6 +231,8 @@ struct JobStore::Statements {
         // kRecentEvents: the last ?2, oldest first.
         "SELECT seq, time, kind, message, state FROM (SELECT * FROM job_events WHERE job_id = ?1 "
         "ORDER BY seq DESC LIMIT ?2) ORDER BY seq",
+        // kPolishFrom: NULL when no polish generation is stored.
+        "SELECT MIN(generation) FROM generations WHERE job_id = ?1 AND polish_state IS NOT NULL",
     };
     auto statements = std::make_unique<Statements>();
     for (const std::string& text : sql) {
@@ -710,6 +713,7 @@ absl::StatusOr<v1::Job> JobStore::ReadJob(Statement& row) {
   }
   if (row.ColumnIsNull(6)) return job;
   job.set_generation(static_cast<uint32_t>(row.ColumnInt64(6)));
+  if (absl::Status status = ReadPolishFrom(job); !status.ok()) return status;
 
   Statement& best = (*statements_)[kBestIndividual];
   Statement::Scope scope(best);
@@ -721,6 +725,17 @@ absl::StatusOr<v1::Job> JobStore::ReadJob(Statement& row) {
   job.mutable_best_genome()->Assign(genome->begin(), genome->end());
   job.set_best_fitness(best.ColumnDouble(1));
   return job;
+}
+
+absl::Status JobStore::ReadPolishFrom(v1::Job& job) {
+  Statement& polish = (*statements_)[kPolishFrom];
+  Statement::Scope scope(polish);
+  absl::StatusOr<bool> found = polish.Bind(1, job.id()).Step();
+  if (!found.ok()) return found.status();
+  if (*found && !polish.ColumnIsNull(0)) {
+    job.set_polish_from(static_cast<uint32_t>(polish.ColumnInt64(0)));
+  }
+  return absl::OkStatus();
 }
 
 v1::Job JobStore::DamagedJob(Statement& row, const absl::Status& damage) {

@@ -199,6 +199,8 @@ class JobStore final : private PathStore::Jobs {
   absl::Status Noted(absl::Status status) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) override;
 
   absl::StatusOr<v1::Job> ReadJob(sqlite::Statement& row) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  // Sets job.polish_from from the generations that hold a polish state, if any.
+  absl::Status ReadPolishFrom(v1::Job& job) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   // The rows' jobs; a row that does not decode (DATA_LOSS) gives a DamagedJob.
   absl::StatusOr<std::vector<v1::Job>> ReadJobs(sqlite::Statement& rows, int limit)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);

@@ -39,7 +39,8 @@ add_executable(integration_test
   backup_test.cc
   reply_size_test.cc
   metrics_test.cc
-  dashboard_test.cc)
+  dashboard_test.cc
+  polish_job_test.cc)
 target_link_libraries(integration_test PRIVATE pumatune_integration_harness pumatune_sim pumatune_test_http
   pumatune_test_data nlohmann_json::nlohmann_json GTest::gtest_main)
 # A worker that lies, speaking the real protocol (issue 15).

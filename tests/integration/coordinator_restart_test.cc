@@ -83,7 +83,7 @@ TEST_F(CoordinatorRestartTest, AKilledCoordinatorResumesACmaesIslandBitForBit) {
 }
 
 TEST_F(CoordinatorRestartTest, AKilledCoordinatorResumesTheHybridPolishBitForBit) {
-  // The islands stop after generation 12; generation 13 is the polish's first iteration.
+  // The islands stop after generation 8; generation 9 is the polish's first iteration.
   ExpectResumeAfter(
       [this] {
         KillCoordinator();

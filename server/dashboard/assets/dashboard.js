@@ -35,8 +35,12 @@ function progressOf(job) {
   }
   const total = (job.spec && job.spec.stopping && job.spec.stopping.generations) || 0;
   if (job.generation === undefined) return `-/${total}`;
-  return job.generation > total ? `${total}/${total} + polish ${job.generation - total}`
-                                : `${job.generation}/${total}`;
+  // The polish's iterations follow the islands' last generation, polishFrom - 1.
+  if (job.polishFrom >= 1 && job.polishFrom <= job.generation) {
+    const islands = job.polishFrom - 1;
+    return `${islands}/${total} + polish ${job.generation - islands}`;
+  }
+  return `${job.generation}/${total}`;
 }
 function cell(row, text, numeric) {
   const td = row.insertCell();

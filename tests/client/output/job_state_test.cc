@@ -47,7 +47,12 @@ TEST(JobSummary, DescribesThePaperPreset) {
   EXPECT_EQ(GenerationProgress(job), "3/20");
   EXPECT_EQ(BestFitness(job), "0.25");
   job.set_generation(27);  // the hybrid polish's 7th poll
+  job.set_polish_from(21);
   EXPECT_EQ(GenerationProgress(job), "20/20 + polish 7");
+  job.set_polish_from(15);  // max evaluations ended the islands at generation 14
+  EXPECT_EQ(GenerationProgress(job), "14/20 + polish 13");
+  job.set_polish_from(28);  // past the last generation: not believed
+  EXPECT_EQ(GenerationProgress(job), "27/20");
 }
 
 TEST(JobSummary, BenchmarkAndTimes) {

@@ -433,6 +433,26 @@ TEST_F(StoreTest, ACmaesIslandsStateRoundTripsBitForBitAndAGaIslandsStaysNull) {
             8 * static_cast<int64_t>(packed.size()));
 }
 
+TEST_F(StoreTest, AJobSaysWhichGenerationItsPolishStartedAt) {
+  std::unique_ptr<JobStore> store = OpenStore();
+  const int64_t id = *store->CreateJob(Spec("polish", 1));
+  ASSERT_TRUE(store->SetState(id, v1::JOB_STATE_RUNNING, "").ok());
+  for (uint32_t g = 0; g < 6; ++g) {
+    Generation generation = MakeGeneration(id, g);
+    // Generations 4 and 5 are polish iterations on island 1, as Engine::PolishStep records them.
+    if (g >= 4) generation.record.mutable_islands(1)->add_polish_state(0.5);
+    ASSERT_TRUE(store->CommitGeneration(generation.record, generation.individuals, {}).ok());
+    const v1::Job job = *store->GetJob(id);
+    EXPECT_EQ(job.generation(), g);
+    EXPECT_EQ(job.has_polish_from(), g >= 4) << g;
+    if (g >= 4) EXPECT_EQ(job.polish_from(), 4u);
+  }
+  absl::StatusOr<JobPage> listed = store->ListJobs({}, {});
+  ASSERT_TRUE(listed.ok()) << listed.status();
+  ASSERT_EQ(listed->jobs.size(), 1u);
+  EXPECT_EQ(listed->jobs[0].polish_from(), 4u);
+}
+
 TEST_F(StoreTest, AFileOfSchemaFourKeepsItsGenerationsAndGainsTheCmaesColumn) {
   int64_t id = 0;
   {
