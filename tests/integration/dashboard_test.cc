@@ -1,6 +1,7 @@
 // The coordinator's web dashboard (issue 17): its HTTP rules with a token, a stalled browser that
 // costs the jobs nothing, and the page in headless Chromium, whose fitness curve grows while a job
-// runs (two screenshots kept under the build as test artefacts).
+// runs (two screenshots kept under the build as test artefacts) and whose progress counts a hybrid
+// polish apart from the islands' generations.
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
@@ -262,6 +263,26 @@ TEST_F(DashboardTest, ThePageLoadsCleanlyAndItsCurveGrowsWhileTheJobRuns) {
   EXPECT_FALSE(absl::StrContains(dom, "fitness-box")) << dom;
   std::cout << "dashboard screenshots: " << artifacts.string() << "\n";
   ASSERT_OK(client.Cancel(job.id()).status());
+}
+
+TEST_F(DashboardTest, ThePagesCountTheIslandsGenerationsAndThePolishsApart) {
+  ASSERT_OK(Start());
+  ASSERT_OK(StartWorker(kDashboardToken).status());
+  CoordinatorClient client = Client(kDashboardToken);
+  ASSERT_OK_AND_ASSIGN(const v1::Job submitted, client.Submit(EarlyPolishedBenchmarkJob(42)));
+  ASSERT_OK_AND_ASSIGN(const v1::Job job, client.WaitForEnd(submitted.id(), kJobTimeout));
+  ASSERT_EQ(job.state(), v1::JOB_STATE_SUCCEEDED) << job.reason();
+  ASSERT_TRUE(job.has_polish_from());
+  const uint32_t islands = job.polish_from() - 1;
+  ASSERT_LT(islands, job.spec().stopping().generations());
+  const std::string progress = absl::StrCat(islands, "/", job.spec().stopping().generations(),
+                                            " + polish ", job.generation() - islands);
+  for (const std::string fragment : {std::string("#/"), absl::StrCat("#/jobs/", job.id())}) {
+    std::string dom;
+    ASSERT_OK_AND_ASSIGN(const std::string log, Chromium(fragment, "", &dom));
+    ExpectNoPageErrors(log);
+    EXPECT_TRUE(absl::StrContains(dom, progress)) << fragment << ": " << progress << " in\n" << dom;
+  }
 }
 
 }  // namespace

@@ -106,4 +106,12 @@ v1::JobSpec BenchmarkJob(uint64_t seed, uint32_t generations, uint32_t islands,
   return spec;
 }
 
+v1::JobSpec EarlyPolishedBenchmarkJob(uint64_t seed) {
+  v1::JobSpec spec = BenchmarkJob(seed, /*generations=*/30, /*islands=*/2, /*population=*/10);
+  spec.set_name("rastrigin-polished");
+  spec.mutable_stopping()->set_max_evaluations(100);
+  spec.mutable_ga()->mutable_polish()->set_budget_fraction(0.5);
+  return spec;
+}
+
 }  // namespace pumatune::integration

@@ -36,5 +36,9 @@ v1::JobSpec Nsga2MracJob(uint64_t seed, uint32_t generations, uint32_t islands,
 // Rastrigin in 10 dimensions, with the same GA options as MracJob.
 v1::JobSpec BenchmarkJob(uint64_t seed, uint32_t generations, uint32_t islands,
                          uint32_t population);
+// Rastrigin-10 on 2 islands of 10 for 30 generations, with a hybrid polish of 50 % of the
+// islands' evaluations, which max evaluations (100; generation 0 simulates 20) ends within a few
+// generations: the polish starts long before generation 30.
+v1::JobSpec EarlyPolishedBenchmarkJob(uint64_t seed);
 
 }  // namespace pumatune::integration

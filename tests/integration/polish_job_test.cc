@@ -21,11 +21,8 @@ using PolishJobTest = ClusterTest;
 constexpr uint32_t kGenerations = 30;
 
 TEST_F(PolishJobTest, MaxEvaluationsEndsTheIslandsEarlyAndThePolishIsCountedApart) {
-  // Rastrigin-10 on 2 islands of 10: generation 0 simulates 20, so 100 evaluations end the
-  // islands within a few generations, far before 30; the polish then has half of theirs.
-  v1::JobSpec spec = BenchmarkJob(41, kGenerations, /*islands=*/2, /*population=*/10);
-  spec.mutable_stopping()->set_max_evaluations(100);
-  spec.mutable_ga()->mutable_polish()->set_budget_fraction(0.5);
+  const v1::JobSpec spec = EarlyPolishedBenchmarkJob(41);
+  ASSERT_EQ(spec.stopping().generations(), kGenerations);
   ASSERT_OK(StartCoordinator());
   ASSERT_OK(StartWorker().status());
   CoordinatorClient client = Client();
