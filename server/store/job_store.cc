@@ -231,8 +231,10 @@ struct JobStore::Statements {
         // kRecentEvents: the last ?2, oldest first.
         "SELECT seq, time, kind, message, state FROM (SELECT * FROM job_events WHERE job_id = ?1 "
         "ORDER BY seq DESC LIMIT ?2) ORDER BY seq",
-        // kPolishFrom: NULL when no polish generation is stored.
-        "SELECT MIN(generation) FROM generations WHERE job_id = ?1 AND polish_state IS NOT NULL",
+        // kPolishFrom: NULL when no polish generation is stored. Without INDEXED BY the planner
+        // takes the primary key, whose MIN scan reads every generation before the polish's.
+        "SELECT MIN(generation) FROM generations INDEXED BY generations_polished "
+        "WHERE job_id = ?1 AND polish_state IS NOT NULL",
     };
     auto statements = std::make_unique<Statements>();
     for (const std::string& text : sql) {

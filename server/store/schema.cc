@@ -217,6 +217,12 @@ CREATE TABLE submit_requests (
   job_id INTEGER NOT NULL REFERENCES jobs (id)
 ) WITHOUT ROWID;
 )sql",
+    // 8: Job.polish_from, the first generation holding a polish state, without a scan of the
+    // job's generations.
+    R"sql(
+CREATE INDEX generations_polished ON generations (job_id, generation)
+  WHERE polish_state IS NOT NULL;
+)sql",
 };
 
 }  // namespace

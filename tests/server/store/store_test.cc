@@ -41,6 +41,11 @@ class StoreTest : public ::testing::Test {
   std::string path_;
 };
 
+// What migrations 5 to 8 added (schema.cc), dropped to make a file of schema 4 or older.
+constexpr char kUndoSchemas5To8[] =
+    "DROP INDEX generations_polished; ALTER TABLE generations DROP COLUMN cmaes_state; "
+    "ALTER TABLE generations DROP COLUMN polish_state; DROP TABLE submit_requests; ";
+
 v1::JobSpec Spec(const std::string& name, uint64_t seed) {
   v1::JobSpec spec;
   spec.set_name(name);
@@ -451,6 +456,17 @@ TEST_F(StoreTest, AJobSaysWhichGenerationItsPolishStartedAt) {
   ASSERT_TRUE(listed.ok()) << listed.status();
   ASSERT_EQ(listed->jobs.size(), 1u);
   EXPECT_EQ(listed->jobs[0].polish_from(), 4u);
+  // A file of schema 7 gains the index over the generations it holds.
+  store.reset();
+  {
+    absl::StatusOr<sqlite::Database> db = sqlite::Database::Open(path_);
+    ASSERT_TRUE(db.ok()) << db.status();
+    ASSERT_TRUE(db->Exec("DROP INDEX generations_polished; PRAGMA user_version = 7").ok());
+  }
+  store = OpenStore();
+  ASSERT_NE(store, nullptr);
+  EXPECT_EQ(store->Settings()->user_version, kSchemaVersion);
+  EXPECT_EQ(store->GetJob(id)->polish_from(), 4u);
 }
 
 TEST_F(StoreTest, AFileOfSchemaFourKeepsItsGenerationsAndGainsTheCmaesColumn) {
@@ -464,10 +480,7 @@ TEST_F(StoreTest, AFileOfSchemaFourKeepsItsGenerationsAndGainsTheCmaesColumn) {
   }
   {
     absl::StatusOr<sqlite::Database> db = sqlite::Database::Open(path_);
-    ASSERT_TRUE(db->Exec("ALTER TABLE generations DROP COLUMN cmaes_state; ALTER TABLE generations "
-                         "DROP COLUMN polish_state; "
-                         "DROP TABLE submit_requests; PRAGMA user_version = 4")
-                    .ok());
+    ASSERT_TRUE(db->Exec(absl::StrCat(kUndoSchemas5To8, "PRAGMA user_version = 4")).ok());
   }
   std::unique_ptr<JobStore> store = OpenStore();
   ASSERT_NE(store, nullptr);
@@ -643,14 +656,12 @@ TEST_F(StoreTest, AFileOfSchemaOneGainsThePathTablesAndKeepsItsEvents) {
     // Back to version 1: no path tables.
     absl::StatusOr<sqlite::Database> db = sqlite::Database::Open(path_);
     ASSERT_TRUE(db.ok());
-    ASSERT_TRUE(
-        db->Exec("DROP TABLE job_validations; DROP TABLE job_verifications; "
-                 "DROP TABLE path_track; "
-                 "DROP TABLE path_tracking; DROP TABLE path_generations; "
-                 "DROP TABLE path_waypoints; "
-                 "ALTER TABLE generations DROP COLUMN cmaes_state; ALTER TABLE generations "
-                 "DROP COLUMN polish_state; DROP TABLE submit_requests; PRAGMA user_version = 1")
-            .ok());
+    ASSERT_TRUE(db->Exec(absl::StrCat("DROP TABLE job_validations; DROP TABLE job_verifications; "
+                                      "DROP TABLE path_track; "
+                                      "DROP TABLE path_tracking; DROP TABLE path_generations; "
+                                      "DROP TABLE path_waypoints; ",
+                                      kUndoSchemas5To8, "PRAGMA user_version = 1"))
+                    .ok());
   }
   std::unique_ptr<JobStore> store = OpenStore();
   ASSERT_NE(store, nullptr);
@@ -689,11 +700,9 @@ TEST_F(StoreTest, AVerificationIsStoredWithItsJobAndSurvivesAnUpgradeFromSchemaT
     // Back to version 2: no verification table.
     absl::StatusOr<sqlite::Database> db = sqlite::Database::Open(path_);
     ASSERT_TRUE(db.ok());
-    ASSERT_TRUE(
-        db->Exec("DROP TABLE job_validations; DROP TABLE job_verifications; "
-                 "ALTER TABLE generations DROP COLUMN cmaes_state; ALTER TABLE generations "
-                 "DROP COLUMN polish_state; DROP TABLE submit_requests; PRAGMA user_version = 2")
-            .ok());
+    ASSERT_TRUE(db->Exec(absl::StrCat("DROP TABLE job_validations; DROP TABLE job_verifications; ",
+                                      kUndoSchemas5To8, "PRAGMA user_version = 2"))
+                    .ok());
   }
   std::unique_ptr<JobStore> store = OpenStore();
   ASSERT_NE(store, nullptr);
@@ -746,9 +755,8 @@ TEST_F(StoreTest, AValidationIsStoredRowByRowReplacedWholeAndSurvivesAnUpgradeFr
                               "'ACTUATOR_MODE_TABLE4' AND J > 0.25"),
               1);
     // Back to version 3: no validation table; opening migrates again.
-    ASSERT_TRUE(db->Exec("DROP TABLE job_validations; ALTER TABLE generations DROP COLUMN "
-                         "cmaes_state; ALTER TABLE generations DROP COLUMN polish_state; "
-                         "DROP TABLE submit_requests; PRAGMA user_version = 3")
+    ASSERT_TRUE(db->Exec(absl::StrCat("DROP TABLE job_validations; ", kUndoSchemas5To8,
+                                      "PRAGMA user_version = 3"))
                     .ok());
   }
   std::unique_ptr<JobStore> store = OpenStore();
