@@ -44,7 +44,8 @@ target_link_libraries(bench_ga_functions PRIVATE pumatune_ga pumatune_flags)
 # pagmo (libpagmo-dev) is this benchmark's dependency alone: no library of the project needs it.
 find_package(Pagmo CONFIG QUIET)
 if(Pagmo_FOUND)
-  add_executable(bench_search bench_search.cc search_runs.cc search_budget.cc pagmo_problem.cc)
+  add_executable(bench_search bench_search.cc search_results.cc search_runs.cc search_budget.cc
+                              pagmo_problem.cc)
   target_link_libraries(bench_search PRIVATE pumatune_bench_preset_run Pagmo::pagmo
                         nlohmann_json::nlohmann_json pumatune_flags)
 else()
