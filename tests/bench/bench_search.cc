@@ -139,10 +139,10 @@ std::optional<int> ParseFlags(int argc, char** argv, Flags& flags) {
                  "Run nothing: print the tables and summary of the runs in these files, which "
                  "earlier --json runs printed (the other flags select runs; no default budgets "
                  "or seeds)")
-      ->type_name("FILE...")
+      ->type_name("FILE")
       ->expected(1, -1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
-      ->check(CLI::ExistingFile)
+      ->check(CLI::Validator(CLI::ExistingFile).description(""))
       ->excludes(threads);
   app.add_flag("--json", flags.json,
                "Print every run and the summary as one JSON document instead of the tables");
