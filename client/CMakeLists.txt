@@ -3,6 +3,7 @@
 add_library(pumatune_cli
   cli.cc
   args/vector_arg.cc
+  files/text_file.cc
   files/gains_file.cc
   files/number_csv.cc
   files/trajectory_file.cc

@@ -4,13 +4,12 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "client/files/text_file.h"
 #include "google/protobuf/util/json_util.h"
 #include "worker/problems/tuning_mapping.h"
 
@@ -19,19 +18,6 @@ namespace {
 
 absl::Status FileError(const std::string& path, absl::string_view problem) {
   return absl::InvalidArgumentError(absl::StrCat("gains file '", path, "': ", problem));
-}
-
-absl::StatusOr<nlohmann::json> ReadJson(const std::string& path) {
-  if (std::filesystem::is_directory(path)) return FileError(path, "cannot read (a directory)");
-  std::ifstream in(path);
-  if (!in) return FileError(path, absl::StrCat("cannot read (", std::strerror(errno), ")"));
-  std::stringstream text;
-  text << in.rdbuf();
-  try {
-    return nlohmann::json::parse(text.str());
-  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e999
-    return FileError(path, absl::StrCat("malformed JSON: ", e.what()));
-  }
 }
 
 }  // namespace
@@ -109,7 +95,7 @@ nlohmann::ordered_json GainsToJson(const control::MracGains& gains,
 }
 
 absl::StatusOr<control::MracGains> ReadGainsFile(const std::string& path) {
-  absl::StatusOr<nlohmann::json> document = ReadJson(path);
+  absl::StatusOr<nlohmann::json> document = ReadJsonFile(path, "gains file");
   if (!document.ok()) return document.status();
   absl::StatusOr<control::MracGains> gains = GainsFromJson(*document);
   if (!gains.ok()) return FileError(path, gains.status().message());
@@ -117,7 +103,7 @@ absl::StatusOr<control::MracGains> ReadGainsFile(const std::string& path) {
 }
 
 absl::StatusOr<control::AdaptationOptions> ReadGainsAdaptation(const std::string& path) {
-  absl::StatusOr<nlohmann::json> document = ReadJson(path);
+  absl::StatusOr<nlohmann::json> document = ReadJsonFile(path, "gains file");
   if (!document.ok()) return document.status();
   v1::Adaptation adaptation;
   if (document->is_object() && document->contains("adaptation")) {

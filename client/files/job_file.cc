@@ -2,13 +2,8 @@
 
 #include <google/protobuf/util/json_util.h>
 
-#include <cerrno>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
-
 #include "absl/strings/str_cat.h"
+#include "client/files/text_file.h"
 #include "nlohmann/json.hpp"
 
 namespace pumatune::cli {
@@ -36,19 +31,13 @@ absl::StatusOr<v1::JobSpec> JobSpecFromJson(const std::string& text) {
 }
 
 absl::StatusOr<v1::JobSpec> ReadJobFile(const std::string& path) {
-  const std::string prefix = absl::StrCat("job file '", path, "': ");
-  if (std::filesystem::is_directory(path)) {
-    return absl::InvalidArgumentError(prefix + "cannot read (a directory)");
-  }
-  std::ifstream in(path);
-  if (!in) {
+  const absl::StatusOr<std::string> text = ReadTextFile(path, "job file");
+  if (!text.ok()) return text.status();
+  absl::StatusOr<v1::JobSpec> spec = JobSpecFromJson(*text);
+  if (!spec.ok()) {
     return absl::InvalidArgumentError(
-        absl::StrCat(prefix, "cannot read (", std::strerror(errno), ")"));
+        absl::StrCat("job file '", path, "': ", spec.status().message()));
   }
-  std::stringstream text;
-  text << in.rdbuf();
-  absl::StatusOr<v1::JobSpec> spec = JobSpecFromJson(text.str());
-  if (!spec.ok()) return absl::InvalidArgumentError(prefix + std::string(spec.status().message()));
   return spec;
 }
 

@@ -1,11 +1,6 @@
 #include "client/files/number_csv.h"
 
-#include <cerrno>
 #include <cmath>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/numbers.h"
@@ -69,24 +64,6 @@ absl::StatusOr<std::vector<NumberRow>> ParseNumberCsv(const std::string& source,
     rows.push_back(std::move(row));
   }
   return rows;
-}
-
-absl::StatusOr<std::string> ReadTextFile(const std::string& path, const std::string& what) {
-  std::ifstream in(path);
-  if (!in) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(what, " '", path, "': cannot read (", std::strerror(errno), ")"));
-  }
-  std::error_code error;
-  const uintmax_t size = std::filesystem::file_size(path, error);
-  if (!error && size > kMaxTextFileBytes) {
-    return absl::InvalidArgumentError(
-        absl::StrFormat("%s '%s': %d bytes, more than the %d MiB such a file may have", what, path,
-                        size, kMaxTextFileBytes >> 20));
-  }
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
 }
 
 }  // namespace pumatune::cli

@@ -12,7 +12,6 @@ namespace pumatune::cli {
 
 // Far above what a job takes (the coordinator checks its own limits), far below a client's memory.
 inline constexpr size_t kMaxCsvRows = 100000;
-inline constexpr size_t kMaxTextFileBytes = 16 << 20;
 
 struct NumberRow {
   int line = 0;  // 1-based line of the text, for errors about the row's values
@@ -25,9 +24,5 @@ struct NumberRow {
 absl::StatusOr<std::vector<NumberRow>> ParseNumberCsv(const std::string& source,
                                                       const std::string& text,
                                                       absl::Span<const std::string> fields);
-
-// The contents of the file at `path`; INVALID_ARGUMENT "<what> '<path>': cannot read (...)", or
-// for a file larger than kMaxTextFileBytes.
-absl::StatusOr<std::string> ReadTextFile(const std::string& path, const std::string& what);
 
 }  // namespace pumatune::cli

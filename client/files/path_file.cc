@@ -2,6 +2,7 @@
 
 #include "absl/strings/str_format.h"
 #include "client/files/number_csv.h"
+#include "client/files/text_file.h"
 
 namespace pumatune::cli {
 

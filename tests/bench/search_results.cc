@@ -1,19 +1,14 @@
 #include "tests/bench/search_results.h"
 
-#include <cerrno>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
-
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "client/files/text_file.h"
 
 namespace pumatune::bench {
 namespace {
 
 absl::Status FileError(const std::string& path, absl::string_view problem) {
-  return absl::InvalidArgumentError(absl::StrCat("'", path, "': ", problem));
+  return absl::InvalidArgumentError(absl::StrCat("results file '", path, "': ", problem));
 }
 
 // The field `name` of `run`, checked by `ok`, which `expected` describes.
@@ -99,17 +94,9 @@ nlohmann::ordered_json RunJson(const RecordedRun& r) {
 }
 
 absl::StatusOr<std::vector<RecordedRun>> ReadRecordedRuns(const std::string& path) {
-  if (std::filesystem::is_directory(path)) return FileError(path, "cannot read (a directory)");
-  std::ifstream in(path);
-  if (!in) return FileError(path, absl::StrCat("cannot read (", std::strerror(errno), ")"));
-  std::stringstream text;
-  text << in.rdbuf();
-  nlohmann::json document;
-  try {
-    document = nlohmann::json::parse(text.str());
-  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e999
-    return FileError(path, absl::StrCat("malformed JSON: ", e.what()));
-  }
+  absl::StatusOr<nlohmann::json> read = cli::ReadJsonFile(path, "results file");
+  if (!read.ok()) return read.status();
+  const nlohmann::json& document = *read;
   const auto runs = document.is_object() ? document.find("runs") : document.end();
   if (runs == document.end() || !runs->is_array()) {
     return FileError(path,

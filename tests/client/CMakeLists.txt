@@ -1,6 +1,7 @@
 # Unit tests of the client's parsers, and CLI tests that run the real pumatune binary.
 pumatune_add_test(client_test
-  SOURCES args/vector_arg_test.cc files/gains_file_test.cc files/trajectory_file_test.cc
+  SOURCES args/vector_arg_test.cc files/text_file_test.cc files/gains_file_test.cc
+          files/trajectory_file_test.cc
           files/path_file_test.cc output/text_table_test.cc report/mrac_figures_test.cc
           report/scenario_metrics_test.cc report/resimulation_test.cc
   LIBS pumatune_cli)
