@@ -48,6 +48,16 @@ if(Pagmo_FOUND)
                               pagmo_problem.cc)
   target_link_libraries(bench_search PRIVATE pumatune_bench_preset_run Pagmo::pagmo
                         nlohmann_json::nlohmann_json pumatune_flags)
+
+  # bench_search --merge run as a process on files of runs, and on the runs kept in results/.
+  pumatune_add_test(bench_search_merge_test
+    SOURCES search_merge_test.cc
+    LIBS pumatune_integration_harness nlohmann_json::nlohmann_json
+    LABELS cli)
+  target_compile_definitions(bench_search_merge_test PRIVATE
+    BENCH_SEARCH_BINARY="$<TARGET_FILE:bench_search>"
+    PUMATUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(bench_search_merge_test bench_search)
 else()
   message(STATUS "bench_search skipped: libpagmo-dev is not installed")
 endif()
