@@ -14,13 +14,6 @@
 #include "worker/problems/tuning_mapping.h"
 
 namespace pumatune::cli {
-namespace {
-
-absl::Status FileError(const std::string& path, absl::string_view problem) {
-  return absl::InvalidArgumentError(absl::StrCat("gains file '", path, "': ", problem));
-}
-
-}  // namespace
 
 absl::StatusOr<control::MracGains> GainsFromJson(const nlohmann::json& document) {
   if (!document.is_object()) {
@@ -98,7 +91,7 @@ absl::StatusOr<control::MracGains> ReadGainsFile(const std::string& path) {
   absl::StatusOr<nlohmann::json> document = ReadJsonFile(path, "gains file");
   if (!document.ok()) return document.status();
   absl::StatusOr<control::MracGains> gains = GainsFromJson(*document);
-  if (!gains.ok()) return FileError(path, gains.status().message());
+  if (!gains.ok()) return FileError(path, "gains file", gains.status().message());
   return gains;
 }
 
@@ -110,13 +103,15 @@ absl::StatusOr<control::AdaptationOptions> ReadGainsAdaptation(const std::string
     const auto parsed =
         google::protobuf::util::JsonStringToMessage((*document)["adaptation"].dump(), &adaptation);
     if (!parsed.ok()) {
-      return FileError(path, absl::StrCat("adaptation: ", std::string(parsed.message())));
+      return FileError(path, "gains file",
+                       absl::StrCat("adaptation: ", std::string(parsed.message())));
     }
   }
   absl::StatusOr<control::AdaptationOptions> options = problems::AdaptationFromProto(adaptation);
   absl::Status status =
       options.ok() ? control::ValidateAdaptationOptions(*options) : options.status();
-  if (!status.ok()) return FileError(path, absl::StrCat("adaptation.", status.message()));
+  if (!status.ok())
+    return FileError(path, "gains file", absl::StrCat("adaptation.", status.message()));
   return options;
 }
 

@@ -34,10 +34,7 @@ absl::StatusOr<v1::JobSpec> ReadJobFile(const std::string& path) {
   const absl::StatusOr<std::string> text = ReadTextFile(path, "job file");
   if (!text.ok()) return text.status();
   absl::StatusOr<v1::JobSpec> spec = JobSpecFromJson(*text);
-  if (!spec.ok()) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("job file '", path, "': ", spec.status().message()));
-  }
+  if (!spec.ok()) return FileError(path, "job file", spec.status().message());
   return spec;
 }
 

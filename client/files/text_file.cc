@@ -11,19 +11,17 @@
 #include "absl/strings/str_format.h"
 
 namespace pumatune::cli {
-namespace {
 
 absl::Status FileError(const std::string& path, absl::string_view what, absl::string_view problem) {
   return absl::InvalidArgumentError(absl::StrCat(what, " '", path, "': ", problem));
 }
 
-}  // namespace
-
 absl::StatusOr<std::string> ReadTextFile(const std::string& path, absl::string_view what) {
   // An ifstream opens a directory on Linux and then reads nothing, which would pass for an empty
   // file.
-  if (std::filesystem::is_directory(path))
+  if (std::filesystem::is_directory(path)) {
     return FileError(path, what, "cannot read (a directory)");
+  }
   std::ifstream in(path);
   if (!in) return FileError(path, what, absl::StrCat("cannot read (", std::strerror(errno), ")"));
   std::error_code error;

@@ -15,6 +15,10 @@ namespace pumatune::cli {
 // memory.
 inline constexpr size_t kMaxTextFileBytes = 16 << 20;
 
+// INVALID_ARGUMENT "<what> '<path>': <problem>": how every error about a file the user gave
+// starts, whether it cannot be read or its content is wrong.
+absl::Status FileError(const std::string& path, absl::string_view what, absl::string_view problem);
+
 // The contents of the file at `path`. INVALID_ARGUMENT "<what> '<path>': cannot read (reason)"
 // for a directory or a file that does not open, and for a file larger than kMaxTextFileBytes.
 absl::StatusOr<std::string> ReadTextFile(const std::string& path, absl::string_view what);

@@ -7,10 +7,6 @@
 namespace pumatune::bench {
 namespace {
 
-absl::Status FileError(const std::string& path, absl::string_view problem) {
-  return absl::InvalidArgumentError(absl::StrCat("results file '", path, "': ", problem));
-}
-
 // The field `name` of `run`, checked by `ok`, which `expected` describes.
 absl::StatusOr<nlohmann::json> Field(const nlohmann::json& run, const char* name,
                                      bool (nlohmann::json::*ok)() const noexcept,
@@ -99,18 +95,21 @@ absl::StatusOr<std::vector<RecordedRun>> ReadRecordedRuns(const std::string& pat
   const nlohmann::json& document = *read;
   const auto runs = document.is_object() ? document.find("runs") : document.end();
   if (runs == document.end() || !runs->is_array()) {
-    return FileError(path,
-                     "expected an object with an array \"runs\", as bench_search --json prints");
+    return cli::FileError(
+        path, "results file",
+        "expected an object with an array \"runs\", as bench_search --json prints");
   }
   std::vector<RecordedRun> recorded;
   for (size_t k = 0; k < runs->size(); ++k) {
     const std::string where = absl::StrCat("runs[", k, "]");
     if (!(*runs)[k].is_object()) {
-      return FileError(path,
-                       absl::StrCat(where, ": expected an object, got ", (*runs)[k].type_name()));
+      return cli::FileError(
+          path, "results file",
+          absl::StrCat(where, ": expected an object, got ", (*runs)[k].type_name()));
     }
     absl::StatusOr<RecordedRun> r = RunFromJson((*runs)[k]);
-    if (!r.ok()) return FileError(path, absl::StrCat(where, ".", r.status().message()));
+    if (!r.ok())
+      return cli::FileError(path, "results file", absl::StrCat(where, ".", r.status().message()));
     recorded.push_back(*std::move(r));
   }
   return recorded;
