@@ -341,6 +341,11 @@ void PrintSummary(const std::vector<Group>& groups) {
                                    *g.figures[a].beats_random, "/",
                                    g.figures[a].paired_with_random));
     }
+    if (parts.empty()) {
+      parts.push_back(
+          "nothing to compare: a ratio needs a pumatune and a pagmo algorithm, "
+          "beats random a random run");
+    }
     const std::string line =
         absl::StrCat(g.objective, ", budget ", g.budget, ": ", absl::StrJoin(parts, "; "));
     std::printf("%s\n", line.c_str());

@@ -125,6 +125,13 @@ TEST(SearchMerge, SelectsRunsByTheFlags) {
   EXPECT_DOUBLE_EQ(g["algorithms"][0]["median"].get<double>(), 3);  // 2 and 4
   EXPECT_EQ(g["algorithms"][0]["beats_random"], 1);
 
+  const Completed pagmo_only = RunBenchSearch(MergeArgs(KnownRuns(), {"--algorithms", "pso"}));
+  ASSERT_EQ(pagmo_only.exit_code, 0) << pagmo_only.err;
+  EXPECT_NE(pagmo_only.out.find("paper, budget 100: nothing to compare: a ratio needs a pumatune "
+                                "and a pagmo algorithm, beats random a random run\n"),
+            std::string::npos)
+      << pagmo_only.out;
+
   const Completed none = RunBenchSearch(MergeArgs(KnownRuns(), {"--budgets", "200"}));
   EXPECT_EQ(none.exit_code, 2);
   EXPECT_NE(none.err.find("the flags select no run of these files"), std::string::npos) << none.err;
