@@ -344,7 +344,7 @@ void PrintSummary(const std::vector<Group>& groups) {
     if (parts.empty()) {
       parts.push_back(
           "nothing to compare: a ratio needs a pumatune and a pagmo algorithm, "
-          "beats random a random run");
+          "beats random a pumatune and a random one");
     }
     const std::string line =
         absl::StrCat(g.objective, ", budget ", g.budget, ": ", absl::StrJoin(parts, "; "));

@@ -127,9 +127,10 @@ TEST(SearchMerge, SelectsRunsByTheFlags) {
 
   const Completed pagmo_only = RunBenchSearch(MergeArgs(KnownRuns(), {"--algorithms", "pso"}));
   ASSERT_EQ(pagmo_only.exit_code, 0) << pagmo_only.err;
-  EXPECT_NE(pagmo_only.out.find("paper, budget 100: nothing to compare: a ratio needs a pumatune "
-                                "and a pagmo algorithm, beats random a random run\n"),
-            std::string::npos)
+  EXPECT_NE(
+      pagmo_only.out.find("paper, budget 100: nothing to compare: a ratio needs a pumatune "
+                          "and a pagmo algorithm, beats random a pumatune and a random one\n"),
+      std::string::npos)
       << pagmo_only.out;
 
   const Completed none = RunBenchSearch(MergeArgs(KnownRuns(), {"--budgets", "200"}));
