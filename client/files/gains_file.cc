@@ -9,11 +9,18 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "absl/strings/string_view.h"
 #include "client/files/text_file.h"
 #include "google/protobuf/util/json_util.h"
 #include "worker/problems/tuning_mapping.h"
 
 namespace pumatune::cli {
+namespace {
+
+// What the file errors call a gains file.
+constexpr absl::string_view kGainsFile = "gains file";
+
+}  // namespace
 
 absl::StatusOr<control::MracGains> GainsFromJson(const nlohmann::json& document) {
   if (!document.is_object()) {
@@ -88,30 +95,31 @@ nlohmann::ordered_json GainsToJson(const control::MracGains& gains,
 }
 
 absl::StatusOr<control::MracGains> ReadGainsFile(const std::string& path) {
-  absl::StatusOr<nlohmann::json> document = ReadJsonFile(path, "gains file");
+  absl::StatusOr<nlohmann::json> document = ReadJsonFile(path, kGainsFile);
   if (!document.ok()) return document.status();
   absl::StatusOr<control::MracGains> gains = GainsFromJson(*document);
-  if (!gains.ok()) return FileError(path, "gains file", gains.status().message());
+  if (!gains.ok()) return FileError(path, kGainsFile, gains.status().message());
   return gains;
 }
 
 absl::StatusOr<control::AdaptationOptions> ReadGainsAdaptation(const std::string& path) {
-  absl::StatusOr<nlohmann::json> document = ReadJsonFile(path, "gains file");
+  absl::StatusOr<nlohmann::json> document = ReadJsonFile(path, kGainsFile);
   if (!document.ok()) return document.status();
   v1::Adaptation adaptation;
   if (document->is_object() && document->contains("adaptation")) {
     const auto parsed =
         google::protobuf::util::JsonStringToMessage((*document)["adaptation"].dump(), &adaptation);
     if (!parsed.ok()) {
-      return FileError(path, "gains file",
+      return FileError(path, kGainsFile,
                        absl::StrCat("adaptation: ", std::string(parsed.message())));
     }
   }
   absl::StatusOr<control::AdaptationOptions> options = problems::AdaptationFromProto(adaptation);
   absl::Status status =
       options.ok() ? control::ValidateAdaptationOptions(*options) : options.status();
-  if (!status.ok())
-    return FileError(path, "gains file", absl::StrCat("adaptation.", status.message()));
+  if (!status.ok()) {
+    return FileError(path, kGainsFile, absl::StrCat("adaptation.", status.message()));
+  }
   return options;
 }
 

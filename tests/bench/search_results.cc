@@ -2,10 +2,14 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/string_view.h"
 #include "client/files/text_file.h"
 
 namespace pumatune::bench {
 namespace {
+
+// What the file errors call a results file.
+constexpr absl::string_view kResultsFile = "results file";
 
 // The field `name` of `run`, checked by `ok`, which `expected` describes.
 absl::StatusOr<nlohmann::json> Field(const nlohmann::json& run, const char* name,
@@ -90,13 +94,13 @@ nlohmann::ordered_json RunJson(const RecordedRun& r) {
 }
 
 absl::StatusOr<std::vector<RecordedRun>> ReadRecordedRuns(const std::string& path) {
-  absl::StatusOr<nlohmann::json> read = cli::ReadJsonFile(path, "results file");
+  absl::StatusOr<nlohmann::json> read = cli::ReadJsonFile(path, kResultsFile);
   if (!read.ok()) return read.status();
   const nlohmann::json& document = *read;
   const auto runs = document.is_object() ? document.find("runs") : document.end();
   if (runs == document.end() || !runs->is_array()) {
     return cli::FileError(
-        path, "results file",
+        path, kResultsFile,
         "expected an object with an array \"runs\", as bench_search --json prints");
   }
   std::vector<RecordedRun> recorded;
@@ -104,12 +108,13 @@ absl::StatusOr<std::vector<RecordedRun>> ReadRecordedRuns(const std::string& pat
     const std::string where = absl::StrCat("runs[", k, "]");
     if (!(*runs)[k].is_object()) {
       return cli::FileError(
-          path, "results file",
+          path, kResultsFile,
           absl::StrCat(where, ": expected an object, got ", (*runs)[k].type_name()));
     }
     absl::StatusOr<RecordedRun> r = RunFromJson((*runs)[k]);
-    if (!r.ok())
-      return cli::FileError(path, "results file", absl::StrCat(where, ".", r.status().message()));
+    if (!r.ok()) {
+      return cli::FileError(path, kResultsFile, absl::StrCat(where, ".", r.status().message()));
+    }
     recorded.push_back(*std::move(r));
   }
   return recorded;
