@@ -17,9 +17,9 @@ services:
       PUMATUNE_LISTEN: 0.0.0.0:50051
       PUMATUNE_WORKER_LISTEN: 0.0.0.0:50052
       PUMATUNE_TASK_DEADLINE: ${PUMATUNE_TASK_DEADLINE:-30s}
-      # Prometheus metrics at /metrics (README, "Metrics").
+      # Prometheus metrics at /metrics (deploy/README.md, "Metrics").
       PUMATUNE_METRICS_LISTEN: 0.0.0.0:9464
-      # The read-only web dashboard, with the token (README, "The web dashboard").
+      # The read-only web dashboard, with the token (deploy/README.md, "The web dashboard").
       PUMATUNE_HTTP_LISTEN: 0.0.0.0:8080
       # The CLI inside the container (`docker-compose exec coordinator pumatune ...`).
       PUMATUNE_ADDR: 127.0.0.1:50051

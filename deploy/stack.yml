@@ -1,7 +1,7 @@
 # pumatune on a Docker Swarm: one coordinator pinned to a labelled node, N workers spread over the
 # nodes. For `docker stack deploy` (Engine 20.10, Compose file format 3.8), which ignores build:,
 # depends_on and restart: (see deploy.* below) and reads no .env file: the variables come from the
-# shell. README, "Running on a Docker Swarm".
+# shell. deploy/README.md, "Running on a Docker Swarm".
 #   docker node update --label-add pumatune.coordinator=true NODE   # where the history lives
 #   openssl rand -hex 16 >~/.pumatune-token
 #   PUMATUNE_TOKEN_SECRET_FILE=~/.pumatune-token \
@@ -23,9 +23,9 @@ services:
       PUMATUNE_LISTEN: 0.0.0.0:50051
       PUMATUNE_WORKER_LISTEN: 0.0.0.0:50052
       PUMATUNE_TASK_DEADLINE: ${PUMATUNE_TASK_DEADLINE:-30s}
-      # Prometheus metrics at /metrics (README, "Metrics").
+      # Prometheus metrics at /metrics (deploy/README.md, "Metrics").
       PUMATUNE_METRICS_LISTEN: 0.0.0.0:9464
-      # The read-only web dashboard, with the token (README, "The web dashboard").
+      # The read-only web dashboard, with the token (deploy/README.md, "The web dashboard").
       PUMATUNE_HTTP_LISTEN: 0.0.0.0:8080
       # The CLI inside the container (`docker exec CONTAINER pumatune ...`).
       PUMATUNE_ADDR: 127.0.0.1:50051

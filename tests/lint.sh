@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The house style on the whole tree (README "House style"): clang-format (.clang-format) on every
+# The house style on the whole tree (CONTRIBUTING.md): clang-format (.clang-format) on every
 # C++ file of the checkout, then clang-tidy (.clang-tidy) on every project translation unit of
 # build-lint/compile_commands.json (the generated protobuf code left out). Exit 1 on any finding.
 #   bash tests/lint.sh [--format-only] [--fix]

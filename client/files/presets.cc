@@ -106,7 +106,7 @@ v1::JobSpec Default() {
   adaptation.set_sigma(kDefaultSigma);
 
   // bench_search's cmaes-n14-clip+ps with the polish's search step, the winner at equal budgets
-  // (README "Benchmarks").
+  // (tests/bench/README.md, "Benchmarks").
   v1::GaOptions& ga = *spec.mutable_ga();
   ga.set_islands(1);
   ga.add_algorithms(v1::ISLAND_ALGORITHM_CMAES);

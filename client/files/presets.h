@@ -20,7 +20,7 @@
 
 namespace pumatune::cli {
 
-// The default preset's choices (README "The default preset" gives their measured effect).
+// The default preset's choices (measured effect: tests/bench/README.md, "The default preset").
 inline constexpr double kDefaultEffortWeight = 0.01;
 inline constexpr double kDefaultPayloadOffsetZ = 0.05;  // m, along the flange's z axis
 inline constexpr double kDefaultSigma = 0.1;            // 1/s

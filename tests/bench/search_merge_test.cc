@@ -217,7 +217,7 @@ TEST(SearchMerge, BadFilesGetExitCode2NamingTheFileTheRunAndTheField) {
   EXPECT_EQ(threads.exit_code, 2) << threads.err;
 }
 
-// The measured runs the README quotes: every file still reads, and no two disagree.
+// The measured runs tests/bench/README.md quotes: every file still reads, and no two disagree.
 TEST(SearchMerge, TheKeptResultsMerge) {
   std::vector<std::string> files;
   for (const auto& entry :

@@ -34,7 +34,7 @@ std::vector<Vector3> BuiltinPath(Shape shape, const Vector3& p0, double size, in
 //   "puma560-akb": qz, where the paper's scenarios start (§V), upper arm level and forearm up,
 //     the flange at (0.41, 0.15, 1.10) m. Tuned gains carry the feed-forward Mp·θd fitted to θd
 //     near qz, so they track a path from qz, while from a pose far from it they can diverge at
-//     once (README, Path planning).
+//     once (worker/path/README.md, "Path planning").
 //   "puma560-rtb": the nominal pose qn of SPEC 1.2, (0, π/4, π, 0, π/4, 0) with q3 = −π to stay
 //     inside its joint limits (its qz is the arm stretched upwards, singular).
 // INVALID_ARGUMENT for another name.

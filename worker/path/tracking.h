@@ -7,7 +7,7 @@
 //
 // With the hand-set gains the arm sags under gravity: the control law (eq. 13) has no gravity
 // term and those gains do not adapt (α…μ = 0), so each joint settles where Kp ε = g(q). The
-// README (Path planning) gives the deviations measured; bench_plan prints them.
+// worker/path/README.md ("Path planning") gives the deviations measured; bench_plan prints them.
 #pragma once
 
 #include <vector>

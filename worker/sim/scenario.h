@@ -50,7 +50,7 @@ std::string SolverKindName(SolverKind kind);
 // The default tolerances: J within 0.1 % of a reference at rtol 1e-12, atol 1e-14 for the
 // hand-set gains and the tuned bests of tests/data, and for all but the poorly conditioned
 // closed loops among random genomes, whose J is not defined to 0.1 % by any solver at usable
-// cost (`bench_sim --genomes N` prints the spread; the README gives the figures). atol is in rad
+// cost (`bench_sim --genomes N` prints the spread; figures: worker/sim/README.md). atol is in rad
 // and rad/s; simulator.h scales it for the other parts of the state.
 inline constexpr double kDefaultRtol = 1e-8;
 // The smallest rtol ValidateSolverOptions accepts: below it the error test asks for less than 50
