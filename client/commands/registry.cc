@@ -2,8 +2,6 @@
 
 namespace pumatune::cli {
 
-// `pumatune report JOB -o DIR`: the paper's figures for a job (commands/report_command.cc).
-
 std::vector<Command> AddCommands(CLI::App& app) {
   return {AddSubmitCommand(app),   AddPlanCommand(app),   AddWatchCommand(app),
           AddJobsCommand(app),     AddShowCommand(app),   AddHistoryCommand(app),

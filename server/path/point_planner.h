@@ -28,9 +28,8 @@ struct PointSearch {
 // The GA options of a path job's points when the job leaves them unset (PathPlanning in
 // job.proto, problems::defaults in worker/problems/spec_defaults.h): one island of 40 for 30
 // generations, Gaussian mutation of scale 0.1, Table 5's operators otherwise. Scale 0.1 (σ = 0.1 ·
-// 2ε = 10 mrad at first, shrinking to 0) rather than the tuning default 1: with 1, σ spans the
-// whole box and 2 of the 148 points of the circle (12 of the figure-eight) end outside 1 mm; with
-// 0.1 the worst of the three shapes is 0.4 mm.
+// 2ε = 10 mrad at first, shrinking to 0) rather than the tuning default 1, whose σ spans the
+// whole box, so that points end within the tolerance (measured: worker/path/README.md).
 ga::Options DefaultPointOptions();
 
 struct PointGeneration {

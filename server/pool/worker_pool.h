@@ -82,7 +82,7 @@ inline constexpr int kMaxMissedDeadlines = 3;
 inline constexpr int kMaxFailures = 5;
 
 // Where a batch's genomes may go, and who answered them (the replicas of result verification,
-// server/jobs/result_vote.h).
+// server/pool/remote_evaluator.h).
 struct Placement {
   // Per genome, or empty for none: the workers (names, so that a worker that reconnects is still
   // barred) that must not evaluate it. Such a genome never goes back to a worker that failed it

@@ -25,17 +25,6 @@ std::string RequirementKey(const Requirement& r) {
 
 }  // namespace
 
-absl::StatusOr<Aggregation> ParseAggregation(absl::string_view name) {
-  if (name == "mean") return Aggregation::kMean;
-  if (name == "worst") return Aggregation::kWorst;
-  return absl::InvalidArgumentError(
-      absl::StrCat("unknown aggregation '", name, "'; expected mean or worst"));
-}
-
-std::string AggregationName(Aggregation aggregation) {
-  return aggregation == Aggregation::kMean ? "mean" : "worst";
-}
-
 absl::Status ValidateTuningProblem(const TuningProblem& problem) {
   const std::vector<absl::string_view> models = robot::ModelNames();
   if (std::find(models.begin(), models.end(), problem.model) == models.end()) {

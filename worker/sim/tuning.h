@@ -31,9 +31,6 @@ struct WeightedScenario {
 // How a scenario's objective combines over the plant variants.
 enum class Aggregation { kMean, kWorst };
 
-absl::StatusOr<Aggregation> ParseAggregation(absl::string_view name);
-std::string AggregationName(Aggregation aggregation);
-
 // The most simulations one evaluation runs: scenarios × variants.
 inline constexpr int kMaxRuns = 16;
 

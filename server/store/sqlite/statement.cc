@@ -60,7 +60,6 @@ Statement& Statement::BindBlob(int index, absl::string_view bytes) {
                index);
 }
 
-Statement& Statement::BindNull(int index) { return Check(sqlite3_bind_null(stmt_, index), index); }
 
 absl::StatusOr<bool> Statement::Step() {
   if (!bind_status_.ok()) return bind_status_;

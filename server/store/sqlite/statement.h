@@ -33,7 +33,6 @@ class Statement {
   Statement& Bind(int index, double value);
   Statement& BindText(int index, absl::string_view value);
   Statement& BindBlob(int index, absl::string_view bytes);
-  Statement& BindNull(int index);
 
   // True with a row to read, false when the statement is done.
   absl::StatusOr<bool> Step();

@@ -14,7 +14,7 @@ exact zeros and ones of the DH tables vanish and the tables' numbers multiply ou
 shares the remaining common subexpressions. Where the last link is symmetric about its joint axis
 (both tables), q6 cancels through s6² + c6² = 1 and is set to 0. Nothing is dropped or
 approximated: check() compares the result with the plain expressions at random states, and
-tests/worker/robot_test.cc with the generic algorithms. Armature (added to M's diagonal), friction
+tests/worker/robot/robot_test.cc with the generic algorithms. Armature (added to M's diagonal), friction
 and the flange wrench stay with the caller.
 
 Usage (a developer tool; the build uses the committed output and needs neither python nor sympy):
