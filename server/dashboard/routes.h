@@ -23,7 +23,7 @@
 #include <utility>
 #include <vector>
 
-#include "server/jobs/job_queries.h"
+#include "server/jobs/queries/job_queries.h"
 #include "server/store/job_store.h"
 
 namespace pumatune::server {

@@ -25,7 +25,7 @@
 #include "pumatune/v1/job.pb.h"
 #include "server/ga/engine.h"
 #include "server/jobs/event_hub.h"
-#include "server/jobs/job_spec.h"
+#include "server/jobs/spec/job_spec.h"
 #include "server/metrics/coordinator_metrics.h"
 #include "server/pool/worker_pool.h"
 #include "server/store/job_store.h"

@@ -8,7 +8,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
-#include "server/jobs/printable_text.h"
+#include "server/jobs/spec/printable_text.h"
 
 namespace pumatune::server {
 namespace {

@@ -4,8 +4,8 @@
 
 #include "absl/strings/str_cat.h"
 #include "pumatune/v1/job_states.h"
-#include "server/jobs/job_spec.h"
-#include "server/jobs/printable_text.h"
+#include "server/jobs/spec/job_spec.h"
+#include "server/jobs/spec/printable_text.h"
 #include "server/service/status.h"
 
 namespace pumatune::server {

@@ -6,7 +6,7 @@
 
 #include "pumatune/v1/coordinator.grpc.pb.h"
 #include "server/jobs/job_manager.h"
-#include "server/jobs/job_queries.h"
+#include "server/jobs/queries/job_queries.h"
 #include "server/service/auth.h"
 #include "server/service/bounded_executor.h"
 #include "server/service/call_limit.h"

@@ -6,7 +6,7 @@
 #include <utility>
 
 #include "client/files/presets.h"
-#include "server/jobs/job_spec.h"
+#include "server/jobs/spec/job_spec.h"
 #include "worker/sim/tuning.h"
 
 namespace pumatune::bench {

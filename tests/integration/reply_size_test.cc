@@ -11,7 +11,7 @@
 namespace pumatune::integration {
 namespace {
 
-constexpr size_t kMaxReplyBytes = 3 << 20;  // server/jobs/job_queries.h
+constexpr size_t kMaxReplyBytes = 3 << 20;  // server/jobs/queries/job_queries.h
 
 using ReplySizeTest = ClusterTest;
 

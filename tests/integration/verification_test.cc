@@ -1,7 +1,7 @@
 // Every finished MRAC job's best is re-simulated at tolerances 100 times tighter (issue "A
 // simulation the GA cannot fool"): stored in SQLite, shown by `pumatune show` and `pumatune best
 // --json`, and a best whose fitness is an integrator's artefact is marked unverified.
-#include "server/jobs/verification.h"
+#include "server/jobs/run/verification.h"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // The one home of a JobSpec's defaults, the values job.proto and ga.proto state for a field left
 // at 0, unset, UNSPECIFIED or empty. FillDefaults writes them into the spec: the coordinator stores
 // the spec filled (so that what is stored is what runs, and what `pumatune show` prints), compiles
-// the filled spec (server/jobs/job_spec.h CompileJob), and the CLI prints what the spec says.
+// the filled spec (server/jobs/spec/job_spec.h CompileJob), and the CLI prints what the spec says.
 // Units are SI (s, m, rad, 1/J).
 //
 // Filled:

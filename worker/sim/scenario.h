@@ -67,7 +67,7 @@ struct SolverOptions {
   double atol = kDefaultAtol;  // absolute tolerance of angles (rad) and rates (rad/s), dopri5
   double max_step = 0;         // s, dopri5; 0: duration / 50 (Simulink's default)
   // Steps tried per simulated second before the run stops as stiff, 1/s, dopri5; > 0. Not in the
-  // job spec: only the verification (server/jobs/verification.h) raises it.
+  // job spec: only the verification (server/jobs/run/verification.h) raises it.
   double max_steps_per_second = kMaxStepsPerSecond;
 };
 

@@ -1,4 +1,4 @@
-#include "server/jobs/job_queries.h"
+#include "server/jobs/queries/job_queries.h"
 
 #include <algorithm>
 #include <array>
@@ -10,7 +10,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
-#include "server/jobs/job_spec.h"
+#include "server/jobs/spec/job_spec.h"
 #include "worker/control/gains.h"
 #include "worker/problems/proto_mapping.h"
 #include "worker/problems/spec_defaults.h"

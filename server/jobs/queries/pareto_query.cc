@@ -12,9 +12,9 @@
 #include "server/ga/nsga2/front.h"
 #include "server/ga/nsga2/sorting.h"
 #include "server/ga/nsga2_island.h"
-#include "server/jobs/job_queries.h"
-#include "server/jobs/job_spec.h"
-#include "server/jobs/objectives_spec.h"
+#include "server/jobs/queries/job_queries.h"
+#include "server/jobs/spec/job_spec.h"
+#include "server/jobs/spec/objectives_spec.h"
 #include "worker/problems/proto_mapping.h"
 
 namespace pumatune::server {

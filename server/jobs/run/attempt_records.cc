@@ -1,4 +1,4 @@
-#include "server/jobs/attempt_records.h"
+#include "server/jobs/run/attempt_records.h"
 
 #include <string>
 #include <utility>

@@ -1,4 +1,4 @@
-#include "server/jobs/engine_state.h"
+#include "server/jobs/run/engine_state.h"
 
 #include <algorithm>
 #include <utility>

@@ -1,4 +1,4 @@
-#include "server/jobs/path_job.h"
+#include "server/jobs/run/path_job.h"
 
 #include <array>
 #include <optional>
@@ -8,7 +8,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
-#include "server/jobs/attempt_records.h"
+#include "server/jobs/run/attempt_records.h"
 #include "server/path/point_planner.h"
 #include "server/pool/remote_evaluator.h"
 #include "worker/path/point_fitness.h"

@@ -1,4 +1,4 @@
-#include "server/jobs/run_context.h"
+#include "server/jobs/run/run_context.h"
 
 #include "absl/strings/str_cat.h"
 

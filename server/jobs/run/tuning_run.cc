@@ -1,4 +1,4 @@
-#include "server/jobs/tuning_run.h"
+#include "server/jobs/run/tuning_run.h"
 
 #include <algorithm>
 #include <optional>
@@ -10,9 +10,9 @@
 #include "absl/time/clock.h"
 #include "server/ga/engine.h"
 #include "server/ga/stop_reason.h"
-#include "server/jobs/attempt_records.h"
-#include "server/jobs/engine_state.h"
-#include "server/jobs/verification.h"
+#include "server/jobs/run/attempt_records.h"
+#include "server/jobs/run/engine_state.h"
+#include "server/jobs/run/verification.h"
 #include "server/pool/remote_evaluator.h"
 #include "worker/problems/validation_runs.h"
 

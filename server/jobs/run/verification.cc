@@ -1,4 +1,4 @@
-#include "server/jobs/verification.h"
+#include "server/jobs/run/verification.h"
 
 #include <algorithm>
 

@@ -1,4 +1,4 @@
-#include "server/jobs/job_spec.h"
+#include "server/jobs/spec/job_spec.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,10 +6,10 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
-#include "server/jobs/objectives_spec.h"
-#include "server/jobs/printable_text.h"
-#include "server/jobs/search_spec.h"
-#include "server/jobs/spec_errors.h"
+#include "server/jobs/spec/objectives_spec.h"
+#include "server/jobs/spec/printable_text.h"
+#include "server/jobs/spec/search_spec.h"
+#include "server/jobs/spec/spec_errors.h"
 #include "worker/control/gains.h"
 #include "worker/problems/problem_registry.h"
 #include "worker/problems/spec_defaults.h"

@@ -14,7 +14,7 @@
 #include "pumatune/v1/worker.pb.h"
 #include "server/ga/options.h"
 #include "server/ga/problem.h"
-#include "server/jobs/path_spec.h"
+#include "server/jobs/spec/path_spec.h"
 
 namespace pumatune::server {
 

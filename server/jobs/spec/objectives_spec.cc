@@ -1,4 +1,4 @@
-#include "server/jobs/objectives_spec.h"
+#include "server/jobs/spec/objectives_spec.h"
 
 #include <algorithm>
 #include <iterator>
@@ -9,7 +9,7 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
-#include "server/jobs/spec_errors.h"
+#include "server/jobs/spec/spec_errors.h"
 #include "worker/problems/benchmark.h"
 #include "worker/problems/tuning_from_proto.h"
 #include "worker/sim/tuning.h"

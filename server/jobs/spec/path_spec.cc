@@ -1,4 +1,4 @@
-#include "server/jobs/path_spec.h"
+#include "server/jobs/spec/path_spec.h"
 
 #include <cassert>
 #include <cmath>

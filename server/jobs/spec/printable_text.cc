@@ -1,4 +1,4 @@
-#include "server/jobs/printable_text.h"
+#include "server/jobs/spec/printable_text.h"
 
 #include <cstdint>
 

@@ -1,4 +1,4 @@
-#include "server/jobs/search_spec.h"
+#include "server/jobs/spec/search_spec.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,8 +6,8 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "server/ga/cmaes/cmaes.h"
-#include "server/jobs/job_spec.h"
-#include "server/jobs/spec_errors.h"
+#include "server/jobs/spec/job_spec.h"
+#include "server/jobs/spec/spec_errors.h"
 
 namespace pumatune::server {
 namespace {

@@ -1,4 +1,4 @@
-#include "server/jobs/seed_from.h"
+#include "server/jobs/spec/seed_from.h"
 
 #include <algorithm>
 #include <optional>
@@ -9,7 +9,7 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/strip.h"
 #include "pumatune/v1/job_states.h"
-#include "server/jobs/spec_errors.h"
+#include "server/jobs/spec/spec_errors.h"
 
 namespace pumatune::server {
 namespace {

@@ -8,7 +8,7 @@
 
 #include "absl/status/statusor.h"
 #include "pumatune/v1/job.pb.h"
-#include "server/jobs/job_spec.h"
+#include "server/jobs/spec/job_spec.h"
 #include "server/store/job_store.h"
 
 namespace pumatune::server {

@@ -2,7 +2,7 @@
 // re-simulation, its stride within one reply, its solver steps and its errors; the job, the jobs
 // listed, the generations and the individuals, paged within one reply; a path job's GetPath; and
 // each request's errors, naming their field.
-#include "server/jobs/job_queries.h"
+#include "server/jobs/queries/job_queries.h"
 
 #include <gtest/gtest.h>
 
@@ -13,7 +13,7 @@
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
-#include "server/jobs/job_spec.h"
+#include "server/jobs/spec/job_spec.h"
 #include "worker/control/gains.h"
 #include "worker/problems/spec_defaults.h"
 #include "worker/robot/dynamics.h"

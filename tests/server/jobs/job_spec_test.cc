@@ -3,7 +3,7 @@
 // the genes, the worker's problem bit for bit, a path job's path); the unfilled defaults are the
 // GA library's Table 5 options and the path planner's; FillDefaults is idempotent and keeps every
 // value given.
-#include "server/jobs/job_spec.h"
+#include "server/jobs/spec/job_spec.h"
 
 #include <google/protobuf/util/message_differencer.h>
 #include <gtest/gtest.h>

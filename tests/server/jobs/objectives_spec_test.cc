@@ -1,7 +1,7 @@
 // ObjectivesFromSpec: the objective vectors of an MRAC tuning job's NSGA-II islands, as totals
 // over weighted scenarios and plant variants (mean or worst) and as single diagnostics, with the
 // hard requirements' violation; and ZDT1's.
-#include "server/jobs/objectives_spec.h"
+#include "server/jobs/spec/objectives_spec.h"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // WhyNotPrintable: printable UTF-8 passes, control characters and malformed UTF-8 are named.
-#include "server/jobs/printable_text.h"
+#include "server/jobs/spec/printable_text.h"
 
 #include <gtest/gtest.h>
 

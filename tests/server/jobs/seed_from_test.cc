@@ -1,6 +1,6 @@
 // SeedPopulation on a real SQLite store: which rows of the source's final population seed a job,
 // in which order, decoded and clipped into the new job's bounds, and each refusal.
-#include "server/jobs/seed_from.h"
+#include "server/jobs/spec/seed_from.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "absl/strings/match.h"
-#include "server/jobs/job_spec.h"
+#include "server/jobs/spec/job_spec.h"
 #include "server/store/job_store.h"
 
 namespace pumatune::server {

@@ -1,6 +1,6 @@
-// The verification of a job's best (server/jobs/verification.h): its tightened tolerances, and a
+// The verification of a job's best (server/jobs/run/verification.h): its tightened tolerances, and a
 // best whose re-simulation needs more steps than the job's budget allows but is not stiff.
-#include "server/jobs/verification.h"
+#include "server/jobs/run/verification.h"
 
 #include <gtest/gtest.h>
 
