@@ -5,7 +5,7 @@
 add_library(pumatune_jobs
   job_manager.cc event_hub.cc
   spec/job_spec.cc spec/search_spec.cc spec/path_spec.cc spec/objectives_spec.cc
-  spec/printable_text.cc spec/seed_from.cc
+  spec/printable_text.cc spec/seed_from.cc spec/compiled_jobs.cc
   run/tuning_run.cc run/path_job.cc run/run_context.cc run/engine_state.cc run/attempt_records.cc
   run/verification.cc
   queries/job_queries.cc queries/pareto_query.cc)

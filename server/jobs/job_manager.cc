@@ -5,29 +5,17 @@
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
 #include "pumatune/v1/job_states.h"
-#include "server/jobs/spec/job_spec.h"
 #include "server/jobs/run/path_job.h"
+#include "server/jobs/run/tuning_run.h"
+#include "server/jobs/spec/job_spec.h"
 #include "server/jobs/spec/printable_text.h"
 #include "server/jobs/spec/seed_from.h"
-#include "server/jobs/run/tuning_run.h"
 #include "server/store/sqlite/status.h"
-#include "worker/problems/proto_mapping.h"
-#include "worker/problems/spec_defaults.h"
 
 namespace pumatune::server {
-namespace {
-
-// The job with its spec's defaults filled in, as Submit stores it (a job stored before Submit
-// filled them in lacks them).
-absl::StatusOr<v1::Job> Filled(absl::StatusOr<v1::Job> job) {
-  if (job.ok()) problems::FillDefaults(*job->mutable_spec());
-  return job;
-}
-
-}  // namespace
 
 JobManager::JobManager(store::JobStore* store, WorkerPool* pool, JobManagerOptions options)
-    : store_(store), pool_(pool), options_(options) {}
+    : store_(store), pool_(pool), options_(options), compiled_(store) {}
 
 JobManager::~JobManager() { Shutdown(); }
 
@@ -63,35 +51,25 @@ absl::StatusOr<v1::Job> JobManager::Submit(const v1::JobSpec& submitted,
   if (const std::string why = WhyNotPrintable(request_id, kMaxRequestIdLength); !why.empty()) {
     return absl::InvalidArgumentError(absl::StrCat("request_id: ", why));
   }
-  v1::JobSpec spec = submitted;
-  if (spec.has_path()) {
-    if (absl::Status s = ResolveGains(*spec.mutable_path()); !s.ok()) return s;
+  v1::JobSpec given = submitted;
+  if (given.has_path()) {
+    if (absl::Status s = ResolveGains(*given.mutable_path()); !s.ok()) return s;
   }
-  // What is stored is what runs: the spec with its defaults filled in. `unfilled` is the spec as a
-  // coordinator stored it before (path.points and seed_from.count set), for retries of those.
-  v1::JobSpec unfilled = spec;
-  problems::FillDefaults(spec);
-  if (spec.has_path()) unfilled.mutable_path()->set_points(spec.path().points());
-  absl::StatusOr<CompiledJob> compiled = CompileJob(spec);
+  // What is stored is what runs: the spec with its defaults filled in (compiled->spec).
+  absl::StatusOr<CompiledJob> compiled = CompileJob(given);
   if (!compiled.ok()) return compiled.status();
+  v1::JobSpec& spec = compiled->spec;
   if (spec.has_seed_from()) {
-    absl::StatusOr<std::vector<double>> rows = SeedPopulation(*store_, *compiled, spec.seed_from());
+    absl::StatusOr<std::vector<double>> rows =
+        SeedPopulation(*store_, compiled_, *compiled, spec.seed_from());
     if (!rows.ok()) return rows.status();
     spec.mutable_seed_from()->set_count(rows->size() / compiled->problem.n_genes());
-    unfilled.mutable_seed_from()->set_count(spec.seed_from().count());
   }
   if (!request_id.empty()) {
     // A retry of a submission that was stored: its job, even when the queue is full now.
     absl::StatusOr<std::optional<int64_t>> known = store_->JobOfRequest(request_id, spec);
-    if (absl::IsAlreadyExists(known.status())) {
-      if (absl::StatusOr<std::optional<int64_t>> stored_unfilled =
-              store_->JobOfRequest(request_id, unfilled);
-          stored_unfilled.ok()) {
-        known = stored_unfilled;
-      }
-    }
     if (!known.ok()) return known.status();
-    if (known->has_value()) return Filled(store_->GetJob(**known));
+    if (known->has_value()) return store_->GetJob(**known);
   }
   {
     absl::MutexLock lock(&mu_);
@@ -113,10 +91,11 @@ absl::StatusOr<v1::Job> JobManager::Submit(const v1::JobSpec& submitted,
   }
   if (!existed) {
     if (options_.metrics != nullptr) options_.metrics->JobSubmitted();
+    compiled_.Put(*id, std::make_shared<const CompiledJob>(*std::move(compiled)));
     absl::MutexLock lock(&mu_);
     queue_.push_back(*id);
   }
-  return Filled(store_->GetJob(*id));
+  return store_->GetJob(*id);
 }
 
 absl::Status JobManager::ResolveGains(v1::PathPlanning& path) {
@@ -140,14 +119,12 @@ absl::Status JobManager::ResolveGains(v1::PathPlanning& path) {
     return absl::InvalidArgumentError(
         absl::StrCat(field, ": job ", source->id(), " has no committed generation yet"));
   }
-  absl::StatusOr<CompiledJob> compiled = CompileJob(source->spec());
+  absl::StatusOr<std::shared_ptr<const CompiledJob>> compiled = compiled_.Get(source->id());
   if (!compiled.ok()) return compiled.status();
   path.mutable_gains()->Resize((*best)->genome_size(), 0.0);
-  compiled->problem.DecodeRows(
+  (*compiled)->problem.DecodeRows(
       (*best)->genome(), absl::MakeSpan(path.mutable_gains()->mutable_data(), path.gains_size()));
-  path.set_parameterization(problems::ParameterizationToProto(
-      problems::ParameterizationFromProto(source->spec().mrac().parameterization())
-          .value_or(control::Parameterization::kDiagonal)));
+  path.set_parameterization(source->spec().mrac().parameterization());
   return absl::OkStatus();
 }
 
@@ -271,19 +248,21 @@ void JobManager::RunJob(int64_t job_id) {
     Fail(job_id, job.status());
     return;
   }
-  absl::StatusOr<CompiledJob> compiled = CompileJob(job->spec());
+  absl::StatusOr<std::shared_ptr<const CompiledJob>> compiled = compiled_.Get(job_id);
   if (!compiled.ok()) {
     Fail(job_id, compiled.status());
     return;
   }
   if (job->spec().has_seed_from()) {
     absl::StatusOr<std::vector<double>> rows =
-        SeedPopulation(*store_, *compiled, job->spec().seed_from());
+        SeedPopulation(*store_, compiled_, **compiled, job->spec().seed_from());
     if (!rows.ok()) {
       Fail(job_id, rows.status());
       return;
     }
-    compiled->options.initial_population = *std::move(rows);
+    auto seeded = std::make_shared<CompiledJob>(**compiled);
+    seeded->options.initial_population = *std::move(rows);
+    *compiled = std::move(seeded);
   }
   if (job->state() == v1::JOB_STATE_QUEUED) {
     if (absl::Status s = Transition(job_id, v1::JOB_STATE_RUNNING, "started"); !s.ok()) {
@@ -291,7 +270,7 @@ void JobManager::RunJob(int64_t job_id) {
       return;
     }
   }
-  RunToEnd(job_id, *compiled);
+  RunToEnd(job_id, **compiled);
 }
 
 void JobManager::RunToEnd(int64_t job_id, const CompiledJob& compiled) {

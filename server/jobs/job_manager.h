@@ -25,6 +25,7 @@
 #include "pumatune/v1/job.pb.h"
 #include "server/ga/engine.h"
 #include "server/jobs/event_hub.h"
+#include "server/jobs/spec/compiled_jobs.h"
 #include "server/jobs/spec/job_spec.h"
 #include "server/metrics/coordinator_metrics.h"
 #include "server/pool/worker_pool.h"
@@ -51,8 +52,7 @@ class JobManager {
   // INVALID_ARGUMENT naming the field for a bad spec (nothing is stored then). The spec is stored
   // with its defaults filled in (problems::FillDefaults), a path spec with the gains of
   // gains_from_job, a seed_from with the number of rows it takes (seed_from.h); RESOURCE_EXHAUSTED
-  // when the queue is full. With a request_id, a retry of a stored submission returns its job
-  // (filled in too), also one stored before specs were filled in.
+  // when the queue is full. With a request_id, a retry of a stored submission returns its job.
   absl::StatusOr<v1::Job> Submit(const v1::JobSpec& spec, const std::string& request_id = "");
   // Marks a job in the queue (queued, held after a storage fault, or waiting to resume) CANCELLED
   // at once; a running one stops within one generation, and this
@@ -92,6 +92,7 @@ class JobManager {
   store::JobStore* const store_;
   WorkerPool* const pool_;
   const JobManagerOptions options_;
+  CompiledJobs compiled_;  // from Submit to the runner; the sources of seed_from, gains_from_job
   EventHub hub_;
 
   absl::Mutex mu_;

@@ -7,7 +7,6 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
-#include "worker/problems/problem_registry.h"
 
 namespace pumatune::server {
 namespace {
@@ -45,19 +44,15 @@ std::string DescribeTally(const VerifyTally& t) {
 }
 
 RemoteEvaluator::RemoteEvaluator(WorkerPool* pool, int64_t job_id, v1::ProblemSpec problem,
-                                 std::function<bool()> cancelled)
+                                 ResultCheck check, std::function<bool()> cancelled)
     : pool_(pool),
       job_id_(job_id),
       problem_(std::move(problem)),
+      check_(check),
       cancelled_(std::move(cancelled)) {}
 
 absl::Status RemoteEvaluator::Evaluate(absl::Span<const double> genomes, int n_genes,
                                        absl::Span<ga::Evaluation> out) {
-  if (check_.diagnostics < 0) {
-    absl::StatusOr<int> diagnostics = problems::DiagnosticsSize(problem_);
-    if (!diagnostics.ok()) return diagnostics.status();
-    check_ = {*diagnostics, problems::kLeastFitness};
-  }
   genomes_.assign(genomes.begin(), genomes.end());
   n_genes_ = n_genes;
   confirmed_.assign(out.size(), false);

@@ -41,11 +41,11 @@ std::string DescribeTally(const VerifyTally& tally);
 
 class RemoteEvaluator final : public ga::BatchEvaluator {
  public:
-  // `pool` must outlive the evaluator; `cancelled` is polled while a batch waits.
-  RemoteEvaluator(WorkerPool* pool, int64_t job_id, v1::ProblemSpec problem,
+  // `pool` must outlive the evaluator; `cancelled` is polled while a batch waits. Every result
+  // must pass `check` (the job's, CompiledJob::check).
+  RemoteEvaluator(WorkerPool* pool, int64_t job_id, v1::ProblemSpec problem, ResultCheck check,
                   std::function<bool()> cancelled);
 
-  // Each result must have the problem's diagnostics and a fitness of at least kLeastFitness.
   absl::Status Evaluate(absl::Span<const double> genomes, int n_genes,
                         absl::Span<ga::Evaluation> out) override;
   absl::Status Verify(absl::Span<const int> which, absl::Span<ga::Evaluation> out) override;
@@ -63,10 +63,10 @@ class RemoteEvaluator final : public ga::BatchEvaluator {
                          const std::vector<std::set<std::string>>& barred,
                          std::vector<ga::Evaluation>& out, std::vector<std::string>& producers);
 
-  ResultCheck check_;  // Set on the first batch.
   WorkerPool* pool_;
   int64_t job_id_;
   v1::ProblemSpec problem_;
+  ResultCheck check_;
   std::function<bool()> cancelled_;
   // The last batch: its genomes (row-major), who produced each result, which a vote confirmed.
   std::vector<double> genomes_;

@@ -17,4 +17,5 @@ target_include_directories(pumatune_store PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pumatune_store
   PUBLIC pumatune_proto absl::status absl::statusor absl::strings absl::span
          absl::synchronization
-  PRIVATE SQLite::SQLite3 absl::time absl::cord)
+  PRIVATE SQLite::SQLite3 absl::time absl::cord
+          pumatune_problems)  # migration 9 fills stored specs (problems::FillDefaults)

@@ -1,11 +1,17 @@
 #include "server/store/schema.h"
 
 #include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
 
 #include "absl/status/statusor.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/string_view.h"
+#include "pumatune/v1/job.pb.h"
+#include "server/store/sqlite/statement.h"
 #include "server/store/sqlite/transaction.h"
+#include "worker/problems/spec_defaults.h"
 
 namespace pumatune::store {
 namespace {
@@ -223,7 +229,50 @@ CREATE TABLE submit_requests (
 CREATE INDEX generations_polished ON generations (job_id, generation)
   WHERE polish_state IS NOT NULL;
 )sql",
+    // 9: no SQL; FillStoredSpecs rewrites the rows.
+    "",
 };
+
+// Migration 9: every stored spec with its defaults filled in (problems::FillDefaults), as
+// coordinators have stored them since submissions were filled, so that no read has to fill one.
+// A spec that does not decode stays as it is: reading its job reports it (DATA_LOSS).
+constexpr int kFilledSpecs = 9;
+
+// The ids first, then one row at a time: no statement writes the table another is reading.
+absl::Status FillStoredSpecs(sqlite::Database& db) {
+  std::vector<int64_t> ids;
+  {
+    absl::StatusOr<sqlite::Statement> select =
+        sqlite::Statement::Prepare(db, "SELECT id FROM jobs");
+    if (!select.ok()) return select.status();
+    for (absl::StatusOr<bool> row = select->Step(); !row.ok() || *row; row = select->Step()) {
+      if (!row.ok()) return row.status();
+      ids.push_back(select->ColumnInt64(0));
+    }
+  }
+  absl::StatusOr<sqlite::Statement> select =
+      sqlite::Statement::Prepare(db, "SELECT spec FROM jobs WHERE id = ?");
+  if (!select.ok()) return select.status();
+  absl::StatusOr<sqlite::Statement> update =
+      sqlite::Statement::Prepare(db, "UPDATE jobs SET spec = ? WHERE id = ?");
+  if (!update.ok()) return update.status();
+  for (const int64_t id : ids) {
+    select->Reset();
+    absl::StatusOr<bool> row = select->Bind(1, id).Step();
+    if (!row.ok()) return row.status();
+    const std::string stored = select->ColumnBlob(0);
+    select->Reset();
+    v1::JobSpec spec;
+    if (!spec.ParseFromString(stored)) continue;
+    problems::FillDefaults(spec);
+    std::string filled;
+    if (!spec.SerializeToString(&filled)) return absl::InternalError("cannot serialize a JobSpec");
+    if (filled == stored) continue;
+    update->Reset();
+    if (absl::Status s = update->BindBlob(1, filled).Bind(2, id).Run(); !s.ok()) return s;
+  }
+  return absl::OkStatus();
+}
 
 }  // namespace
 
@@ -239,6 +288,9 @@ absl::Status Migrate(sqlite::Database& db) {
     absl::StatusOr<sqlite::Transaction> transaction = sqlite::Transaction::Begin(db);
     if (!transaction.ok()) return transaction.status();
     if (absl::Status status = db.Exec(kMigrations[next - 1]); !status.ok()) return status;
+    if (next == kFilledSpecs) {
+      if (absl::Status status = FillStoredSpecs(db); !status.ok()) return status;
+    }
     if (absl::Status status = db.Exec(absl::StrCat("PRAGMA user_version = ", next)); !status.ok()) {
       return status;
     }

@@ -20,7 +20,7 @@ pumatune_add_test(ga_test
     ga/verify_test.cc
   LIBS pumatune_ga GTest::gmock)
 
-pumatune_add_test(store_test SOURCES store/store_test.cc LIBS pumatune_store)
+pumatune_add_test(store_test SOURCES store/store_test.cc LIBS pumatune_store pumatune_problems)
 pumatune_add_test(store_fault_test SOURCES store/store_fault_test.cc LIBS pumatune_store)
 pumatune_add_test(pool_test SOURCES pool/pool_test.cc LIBS pumatune_pool)
 pumatune_add_test(point_planner_test SOURCES path/point_planner_test.cc

@@ -20,8 +20,7 @@ namespace {
 class TuningFitness final : public Problem {
  public:
   explicit TuningFitness(Tuning mrac)
-      : mrac_(std::move(mrac)),
-        diagnostics_size_(static_cast<int>(sim::DiagnosticNames(mrac_.problem).size())) {}
+      : mrac_(std::move(mrac)), diagnostics_size_(DiagnosticsSize(mrac_)) {}
   int diagnostics_size() const override { return diagnostics_size_; }
 
   absl::StatusOr<Evaluation> Evaluate(absl::Span<const double> genome) const override {
@@ -150,6 +149,10 @@ absl::StatusOr<std::shared_ptr<const Problem>> BuildProblem(const v1::ProblemSpe
       break;
   }
   return absl::InvalidArgumentError("problem: one of mrac, benchmark or path_point is required");
+}
+
+int DiagnosticsSize(const Tuning& mrac) {
+  return static_cast<int>(sim::DiagnosticNames(mrac.problem).size());
 }
 
 absl::StatusOr<int> DiagnosticsSize(const v1::ProblemSpec& spec) {

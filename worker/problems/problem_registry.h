@@ -13,6 +13,7 @@
 #include "absl/synchronization/mutex.h"
 #include "absl/types/span.h"
 #include "pumatune/v1/worker.pb.h"
+#include "worker/problems/tuning_from_proto.h"
 
 namespace pumatune::problems {
 
@@ -43,6 +44,8 @@ absl::StatusOr<std::shared_ptr<const Problem>> BuildProblem(const v1::ProblemSpe
 
 // BuildProblem(spec)'s diagnostics_size(): what the coordinator checks each result against.
 absl::StatusOr<int> DiagnosticsSize(const v1::ProblemSpec& spec);
+// The diagnostics_size() of the MRAC problem built from `mrac` (sim::DiagnosticNames).
+int DiagnosticsSize(const Tuning& mrac);
 
 // Thread-safe: Add from the stream's reader, Evaluate from any number of threads.
 class ProblemRegistry {

@@ -12,8 +12,6 @@
 #include "absl/strings/str_split.h"
 #include "server/jobs/spec/job_spec.h"
 #include "worker/control/gains.h"
-#include "worker/problems/proto_mapping.h"
-#include "worker/problems/spec_defaults.h"
 #include "worker/problems/tuning_from_proto.h"
 #include "worker/sim/simulator.h"
 #include "worker/sim/trace.h"
@@ -100,12 +98,7 @@ absl::StatusOr<v1::Job> JobQueries::Job(int64_t job_id) {
   return job;
 }
 
-absl::StatusOr<v1::Job> JobQueries::StoredJob(int64_t job_id) {
-  absl::StatusOr<v1::Job> job = store_->GetJob(job_id);
-  // A job stored before specs were stored filled (spec_defaults.h) is served filled too.
-  if (job.ok()) problems::FillDefaults(*job->mutable_spec());
-  return job;
-}
+absl::StatusOr<v1::Job> JobQueries::StoredJob(int64_t job_id) { return store_->GetJob(job_id); }
 
 absl::StatusOr<v1::ListJobsResponse> JobQueries::ListJobs(const v1::ListJobsRequest& request) {
   if (request.page_size() > kMaxPageSize) {
@@ -121,10 +114,7 @@ absl::StatusOr<v1::ListJobsResponse> JobQueries::ListJobs(const v1::ListJobsRequ
   if (!result.ok()) return result.status();
   // A page also ends before the reply outgrows what a client accepts by default; the next page
   // starts after the last job sent (the store's token is that job's id).
-  for (v1::Job& job : result->jobs) {
-    problems::FillDefaults(*job.mutable_spec());
-    FitReply(job);
-  }
+  for (v1::Job& job : result->jobs) FitReply(job);
   v1::ListJobsResponse response;
   response.set_next_page_token(result->next_page_token);
   if (FillReply(result->jobs, 0, response.mutable_jobs())) {
@@ -229,11 +219,11 @@ absl::StatusOr<v1::GetBestResponse> JobQueries::Best(int64_t job_id) {
     return absl::FailedPreconditionError(
         absl::StrCat("job ", job_id, " has no committed generation yet"));
   }
-  absl::StatusOr<CompiledJob> compiled = CompileJob(job->spec());
+  absl::StatusOr<std::shared_ptr<const CompiledJob>> compiled = compiled_.Get(job_id);
   if (!compiled.ok()) return compiled.status();
   v1::GetBestResponse response;
   *response.mutable_best() = **best;
-  const ga::Problem& problem = compiled->problem;
+  const ga::Problem& problem = (*compiled)->problem;
   response.mutable_gains()->Resize(problem.n_genes(), 0.0);
   problem.DecodeRows(response.best().genome(),
                      absl::MakeSpan(response.mutable_gains()->mutable_data(), problem.n_genes()));
@@ -241,9 +231,7 @@ absl::StatusOr<v1::GetBestResponse> JobQueries::Best(int64_t job_id) {
   if (job->has_verification()) *response.mutable_verification() = job->verification();
   if (job->spec().has_mrac()) {
     *response.mutable_adaptation() = job->spec().mrac().adaptation();
-    response.set_parameterization(problems::ParameterizationToProto(
-        problems::ParameterizationFromProto(job->spec().mrac().parameterization())
-            .value_or(control::Parameterization::kDiagonal)));
+    response.set_parameterization(job->spec().mrac().parameterization());
   }
   return response;
 }
@@ -254,8 +242,9 @@ absl::StatusOr<v1::TraceGenomeResponse> JobQueries::Trace(const v1::TraceGenomeR
   if (!job->spec().has_mrac()) {
     return absl::InvalidArgumentError("job_id: TraceGenome needs an MRAC tuning job");
   }
-  absl::StatusOr<problems::Tuning> mrac = problems::TuningFromProto(job->spec().mrac());
-  if (!mrac.ok()) return mrac.status();
+  absl::StatusOr<std::shared_ptr<const CompiledJob>> compiled = compiled_.Get(request.job_id());
+  if (!compiled.ok()) return compiled.status();
+  const problems::Tuning* mrac = (*compiled)->mrac.get();
   std::vector<double> genome(request.genome().begin(), request.genome().end());
   if (genome.empty()) {
     absl::StatusOr<v1::GetBestResponse> best = Best(request.job_id());

@@ -11,6 +11,7 @@
 
 #include "absl/status/statusor.h"
 #include "pumatune/v1/coordinator.pb.h"
+#include "server/jobs/spec/compiled_jobs.h"
 #include "server/store/job_store.h"
 
 namespace pumatune::server {
@@ -20,7 +21,7 @@ inline constexpr size_t kMaxReplyBytes = 3 << 20;
 
 class JobQueries {
  public:
-  explicit JobQueries(store::JobStore* store) : store_(store) {}
+  explicit JobQueries(store::JobStore* store) : store_(store), compiled_(store) {}
 
   // The job (GetJob). One too large for a reply (stored before specs were limited to
   // kMaxSpecBytes) comes without its spec, Job.damage saying so. NOT_FOUND for an unknown job,
@@ -74,6 +75,7 @@ class JobQueries {
 
  private:
   store::JobStore* store_;
+  CompiledJobs compiled_;
 };
 
 }  // namespace pumatune::server

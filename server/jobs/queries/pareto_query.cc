@@ -14,8 +14,6 @@
 #include "server/ga/nsga2_island.h"
 #include "server/jobs/queries/job_queries.h"
 #include "server/jobs/spec/job_spec.h"
-#include "server/jobs/spec/objectives_spec.h"
-#include "worker/problems/proto_mapping.h"
 
 namespace pumatune::server {
 namespace {
@@ -44,15 +42,13 @@ absl::StatusOr<v1::GetParetoFrontResponse> JobQueries::ParetoFront(
     const v1::GetParetoFrontRequest& request) {
   absl::StatusOr<v1::Job> job = store_->GetJob(request.job_id());
   if (!job.ok()) return job.status();
-  absl::StatusOr<CompiledJob> compiled = CompileJob(job->spec());
+  absl::StatusOr<std::shared_ptr<const CompiledJob>> compiled = compiled_.Get(request.job_id());
   if (!compiled.ok()) return compiled.status();
-  if (!compiled->options.multi_objective_islands()) {
+  if (!(*compiled)->options.multi_objective_islands()) {
     return absl::InvalidArgumentError(absl::StrCat(
         "job_id: job ", job->id(), " is not multi-objective (its islands are not nsga2)"));
   }
-  absl::StatusOr<JobObjectives> objectives = ObjectivesFromSpec(job->spec());
-  if (!objectives.ok()) return objectives.status();
-  const ga::MultiObjective& mo = objectives->multi_objective;
+  const ga::MultiObjective& mo = (*compiled)->options.multi_objective;
   const int m = mo.count;
   if (absl::Status s = CheckWeights(request.pick_weights(), m); !s.ok()) return s;
 
@@ -97,8 +93,8 @@ absl::StatusOr<v1::GetParetoFrontResponse> JobQueries::ParetoFront(
 
   v1::GetParetoFrontResponse response;
   response.set_generation(generation);
-  for (const std::string& name : objectives->names) response.add_objective_names(name);
-  const ga::Problem& problem = compiled->problem;
+  for (const std::string& name : job->spec().ga().objectives()) response.add_objective_names(name);
+  const ga::Problem& problem = (*compiled)->problem;
   for (const ga::Gene& gene : problem.genes()) response.add_gene_names(gene.name);
   std::vector<double> front_f;
   for (int i : front) {
@@ -119,9 +115,7 @@ absl::StatusOr<v1::GetParetoFrontResponse> JobQueries::ParetoFront(
                           : ga::WeightedPick(front_f, request.pick_weights()));
   if (job->spec().has_mrac()) {
     *response.mutable_adaptation() = job->spec().mrac().adaptation();
-    response.set_parameterization(problems::ParameterizationToProto(
-        problems::ParameterizationFromProto(job->spec().mrac().parameterization())
-            .value_or(control::Parameterization::kDiagonal)));
+    response.set_parameterization(job->spec().mrac().parameterization());
   }
   if (response.ByteSizeLong() > kMaxReplyBytes) {
     return absl::ResourceExhaustedError(absl::StrFormat(

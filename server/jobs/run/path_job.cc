@@ -130,7 +130,7 @@ absl::StatusOr<v1::Waypoint> PlanAndCommit(int64_t job_id, const CompiledJob& co
   v1::ProblemSpec problem;
   problem.set_problem_id(absl::StrCat("job-", job_id, "-point-", k));
   *problem.mutable_path_point() = PointProto(path, k, previous);
-  RemoteEvaluator evaluator(context.pool, job_id, problem, context.stop);
+  RemoteEvaluator evaluator(context.pool, job_id, problem, compiled.check, context.stop);
   absl::StatusOr<planner::PointResult> result =
       planner::PlanPoint(search, &evaluator, context.stop);
   context.pool->Forget(problem.problem_id());

@@ -106,7 +106,7 @@ absl::StatusOr<std::string> RunTuningJob(int64_t job_id, const CompiledJob& comp
                                          const RunContext& context) {
   v1::ProblemSpec problem = compiled.worker_problem;
   problem.set_problem_id(absl::StrCat("job-", job_id));
-  RemoteEvaluator evaluator(context.pool, job_id, problem, context.stop);
+  RemoteEvaluator evaluator(context.pool, job_id, problem, compiled.check, context.stop);
   const int n_genes = compiled.problem.n_genes();
 
   absl::StatusOr<std::optional<int>> last = context.store->LastCommittedGeneration(job_id);

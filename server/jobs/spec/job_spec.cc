@@ -11,6 +11,7 @@
 #include "server/jobs/spec/search_spec.h"
 #include "server/jobs/spec/spec_errors.h"
 #include "worker/control/gains.h"
+#include "worker/path/point_fitness.h"
 #include "worker/problems/problem_registry.h"
 #include "worker/problems/spec_defaults.h"
 #include "worker/problems/tuning_from_proto.h"
@@ -301,34 +302,41 @@ absl::StatusOr<CompiledJob> CompileJob(const v1::JobSpec& given) {
         absl::StrFormat("spec: must be at most %d bytes encoded, got %d", kMaxSpecBytes, bytes));
   }
   // The spec as the coordinator stores it: below, every field with a default is read as it is.
-  const v1::JobSpec spec = problems::WithDefaults(given);
+  v1::JobSpec spec = problems::WithDefaults(given);
   if (const std::string why = WhyNotPrintable(spec.name(), kMaxNameLength); !why.empty()) {
     return Invalid("name", why);
   }
   absl::StatusOr<std::vector<ga::Gene>> genes;
   v1::ProblemSpec worker_problem;
+  std::shared_ptr<const problems::Tuning> tuning;
+  ResultCheck check{.min_fitness = problems::kLeastFitness};
   std::optional<CompiledPath> path;
   switch (spec.problem_case()) {
     case v1::JobSpec::kMrac: {
       if (absl::Status sizes = CheckMracSizes(spec.mrac()); !sizes.ok()) return sizes;
-      if (absl::StatusOr<problems::Tuning> mrac = problems::TuningFromProto(spec.mrac());
-          !mrac.ok()) {
+      // The one build of the job's tuning problem (the workers build theirs from worker_problem,
+      // which is spec.mrac without the gene bounds that TuningFromProto ignores).
+      absl::StatusOr<problems::Tuning> mrac = problems::TuningFromProto(spec.mrac());
+      if (!mrac.ok()) {
         return absl::InvalidArgumentError(absl::StrCat("spec.", mrac.status().message()));
       }
       if (absl::Status steps = CheckMracSteps(spec.mrac()); !steps.ok()) return steps;
       genes = MracGenes(spec.mrac());
       *worker_problem.mutable_mrac() = spec.mrac();
       worker_problem.mutable_mrac()->clear_bounds();
+      tuning = std::make_shared<const problems::Tuning>(*std::move(mrac));
+      check.diagnostics = problems::DiagnosticsSize(*tuning);
       break;
     }
     case v1::JobSpec::kBenchmark: {
       genes = BenchmarkGenes(spec.benchmark());
       *worker_problem.mutable_benchmark() = spec.benchmark();
-      if (absl::StatusOr<std::shared_ptr<const problems::Problem>> built =
-              problems::BuildProblem(worker_problem);
-          !built.ok()) {
+      absl::StatusOr<std::shared_ptr<const problems::Problem>> built =
+          problems::BuildProblem(worker_problem);
+      if (!built.ok()) {
         return absl::InvalidArgumentError(absl::StrCat("spec.", built.status().message()));
       }
+      check.diagnostics = (*built)->diagnostics_size();
       break;
     }
     case v1::JobSpec::kPath: {
@@ -336,6 +344,7 @@ absl::StatusOr<CompiledJob> CompileJob(const v1::JobSpec& given) {
       if (!compiled.ok()) return compiled.status();
       genes = JointGenes(compiled->model);
       path = *std::move(compiled);
+      check.diagnostics = path::kPointDiagnostics;
       break;
     }
     case v1::JobSpec::PROBLEM_NOT_SET:
@@ -350,7 +359,7 @@ absl::StatusOr<CompiledJob> CompileJob(const v1::JobSpec& given) {
     return s;
   }
   if (options->multi_objective_islands()) {
-    absl::StatusOr<JobObjectives> objectives = ObjectivesFromSpec(spec);
+    absl::StatusOr<JobObjectives> objectives = ObjectivesFromSpec(spec, tuning.get());
     if (!objectives.ok()) return objectives.status();
     const ga::Nsga2Options nsga2 = options->multi_objective.nsga2;
     options->multi_objective = std::move(objectives->multi_objective);
@@ -364,10 +373,8 @@ absl::StatusOr<CompiledJob> CompileJob(const v1::JobSpec& given) {
   }
   if (!path) {
     // What the job may store: every generation's individuals, genes and diagnostics as doubles.
-    absl::StatusOr<int> diagnostics = problems::DiagnosticsSize(worker_problem);
-    if (!diagnostics.ok()) return Invalid("problem", diagnostics.status().message());
     const double bytes = 8.0 * options->islands * options->population_size *
-                         (problem->n_genes() + *diagnostics) *
+                         (problem->n_genes() + check.diagnostics) *
                          (options->stopping.generations + 1.0);
     if (bytes > kMaxJobBytes) {
       return Invalid("stopping.generations",
@@ -376,7 +383,9 @@ absl::StatusOr<CompiledJob> CompileJob(const v1::JobSpec& given) {
                                      bytes / 1e9, kMaxJobBytes / 1e9));
     }
   }
-  return CompiledJob{*std::move(problem), *std::move(options), std::move(worker_problem),
+  return CompiledJob{std::move(spec),     *std::move(problem),
+                     *std::move(options), std::move(worker_problem),
+                     std::move(tuning),   check,
                      std::move(path)};
 }
 

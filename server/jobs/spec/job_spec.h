@@ -1,10 +1,12 @@
-// A submitted pumatune.v1.JobSpec checked and compiled into what the GA engine and the workers
-// need (SPEC 7 Job, Limits). Every defaulted field takes the default its proto comment states, as
-// problems::FillDefaults (worker/problems/spec_defaults.h) writes it: CompileJob compiles the
+// A submitted pumatune.v1.JobSpec checked and compiled, once, into everything derived from it that
+// the GA engine, the workers and the queries need (SPEC 7 Job, Limits). Every defaulted field
+// takes the default its proto comment states, as problems::FillDefaults
+// (worker/problems/spec_defaults.h) writes it: CompileJob fills the spec once and compiles the
 // filled spec, so that a spec compiles to the same job filled or not.
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -15,6 +17,8 @@
 #include "server/ga/options.h"
 #include "server/ga/problem.h"
 #include "server/jobs/spec/path_spec.h"
+#include "server/pool/worker_pool.h"
+#include "worker/problems/tuning_from_proto.h"
 
 namespace pumatune::server {
 
@@ -47,17 +51,26 @@ inline constexpr int kMaxRequirements = 16;          // per scenario
 inline constexpr double kMaxStepsPerEvaluation = 2e6;
 
 struct CompiledJob {
+  // The spec with its defaults filled in (problems::FillDefaults): what the coordinator stores
+  // and what runs.
+  v1::JobSpec spec;
   ga::Problem problem;
   ga::Options options;
   // What workers evaluate; problem_id is left for the caller to set. Unset for a path job, whose
   // runner makes one per point.
   v1::ProblemSpec worker_problem;
+  // An MRAC job's tuning problem as the workers build it from worker_problem (its objectives,
+  // traces and the shape of its results come from it); null for other jobs.
+  std::shared_ptr<const problems::Tuning> mrac;
+  // What each of the workers' results must be: the problem's diagnostics, a fitness of at least
+  // problems::kLeastFitness. A path job's is a point's (every point has the same shape).
+  ResultCheck check;
   // For a path job: `problem` is θ1..θ6 within the joint limits and `options` one point's GA.
   std::optional<CompiledPath> path;
 };
 
 // INVALID_ARGUMENT naming the field below the spec ("spec.ga.population_size: ...") for anything
-// out of range or unknown. worker_problem carries the filled problem.
+// out of range or unknown. The spec may be given filled or not.
 absl::StatusOr<CompiledJob> CompileJob(const v1::JobSpec& spec);
 
 }  // namespace pumatune::server

@@ -11,7 +11,6 @@
 #include "absl/strings/str_join.h"
 #include "server/jobs/spec/spec_errors.h"
 #include "worker/problems/benchmark.h"
-#include "worker/problems/tuning_from_proto.h"
 #include "worker/sim/tuning.h"
 
 namespace pumatune::server {
@@ -69,10 +68,8 @@ absl::Status CheckNames(const v1::GaOptions& ga) {
   return absl::OkStatus();
 }
 
-absl::StatusOr<JobObjectives> MracObjectives(const v1::JobSpec& spec) {
-  absl::StatusOr<problems::Tuning> mrac = problems::TuningFromProto(spec.mrac());
-  if (!mrac.ok()) return absl::InvalidArgumentError(absl::StrCat("spec.", mrac.status().message()));
-  const sim::TuningProblem& problem = mrac->problem;
+absl::StatusOr<JobObjectives> MracObjectives(const v1::JobSpec& spec,
+                                             const sim::TuningProblem& problem) {
   const std::vector<std::string> names = sim::DiagnosticNames(problem);
   const int variants = sim::VariantCount(problem);
   const bool worst = problem.aggregation == sim::Aggregation::kWorst;
@@ -143,11 +140,12 @@ absl::StatusOr<JobObjectives> Zdt1Objectives(const v1::GaOptions& ga) {
 
 }  // namespace
 
-absl::StatusOr<JobObjectives> ObjectivesFromSpec(const v1::JobSpec& spec) {
+absl::StatusOr<JobObjectives> ObjectivesFromSpec(const v1::JobSpec& spec,
+                                                 const problems::Tuning* mrac) {
   if (absl::Status s = CheckNames(spec.ga()); !s.ok()) return s;
   switch (spec.problem_case()) {
     case v1::JobSpec::kMrac:
-      return MracObjectives(spec);
+      return MracObjectives(spec, mrac->problem);
     case v1::JobSpec::kBenchmark:
       if (spec.benchmark().function() == v1::BENCHMARK_FUNCTION_ZDT1) {
         return Zdt1Objectives(spec.ga());

@@ -9,6 +9,7 @@
 #include "absl/status/statusor.h"
 #include "pumatune/v1/job.pb.h"
 #include "server/ga/options.h"
+#include "worker/problems/tuning_from_proto.h"
 
 namespace pumatune::server {
 
@@ -30,6 +31,9 @@ struct JobObjectives {
 // or a ZDT1 benchmark job ("f1", "f2"). multi_objective.nsga2 is left at its defaults. A
 // diagnostics vector shorter than the problem's gives the worst value of every objective and
 // violation. INVALID_ARGUMENT naming the field: "spec.ga.objectives[1]: unknown objective ...".
-absl::StatusOr<JobObjectives> ObjectivesFromSpec(const v1::JobSpec& spec);
+// `mrac` is an MRAC job's tuning problem (CompiledJob::mrac), built from spec.mrac; it is not read
+// for other jobs.
+absl::StatusOr<JobObjectives> ObjectivesFromSpec(const v1::JobSpec& spec,
+                                                 const problems::Tuning* mrac);
 
 }  // namespace pumatune::server

@@ -46,7 +46,8 @@ absl::Status CheckSameGenes(int64_t source_id, const ga::Problem& source, const 
 
 }  // namespace
 
-absl::StatusOr<std::vector<double>> SeedPopulation(store::JobStore& store, const CompiledJob& job,
+absl::StatusOr<std::vector<double>> SeedPopulation(store::JobStore& store, CompiledJobs& jobs,
+                                                   const CompiledJob& job,
                                                    const v1::SeedFrom& seed_from) {
   if (job.path.has_value()) {
     return Invalid("seed_from",
@@ -60,10 +61,12 @@ absl::StatusOr<std::vector<double>> SeedPopulation(store::JobStore& store, const
   absl::StatusOr<v1::Job> source = store.GetJob(id);
   if (absl::IsNotFound(source.status())) return Invalid(kJobField, source.status().message());
   if (!source.ok()) return source.status();
-  absl::StatusOr<CompiledJob> compiled = CompileJob(source->spec());
-  if (!compiled.ok()) {
-    return Invalid(kJobField, absl::StrCat("job ", id, "'s spec: ", compiled.status().message()));
+  absl::StatusOr<std::shared_ptr<const CompiledJob>> source_job = jobs.Get(id);
+  if (absl::IsInvalidArgument(source_job.status())) {
+    return Invalid(kJobField, absl::StrCat("job ", id, "'s spec: ", source_job.status().message()));
   }
+  if (!source_job.ok()) return source_job.status();
+  const CompiledJob* compiled = source_job->get();
   if (compiled->path.has_value() ||
       compiled->worker_problem.has_mrac() != job.worker_problem.has_mrac()) {
     return Invalid(kJobField, absl::StrCat("job ", id, " is ", KindOf(*compiled), " job, this job ",

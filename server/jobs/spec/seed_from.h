@@ -8,6 +8,7 @@
 
 #include "absl/status/statusor.h"
 #include "pumatune/v1/job.pb.h"
+#include "server/jobs/spec/compiled_jobs.h"
 #include "server/jobs/spec/job_spec.h"
 #include "server/store/job_store.h"
 
@@ -18,8 +19,9 @@ namespace pumatune::server {
 // seed_from.job_id, as job.proto's SeedFrom states. INVALID_ARGUMENT naming the field
 // ("spec.seed_from.job_id: no job 7") for a source that does not exist, is of another kind than
 // `job`, is not in a final state, has no committed generation or tunes other genes, and for a path
-// job.
-absl::StatusOr<std::vector<double>> SeedPopulation(store::JobStore& store, const CompiledJob& job,
+// job. The source is compiled through `jobs`.
+absl::StatusOr<std::vector<double>> SeedPopulation(store::JobStore& store, CompiledJobs& jobs,
+                                                   const CompiledJob& job,
                                                    const v1::SeedFrom& seed_from);
 
 }  // namespace pumatune::server

@@ -1,6 +1,7 @@
 // JobManager::Submit on a real SQLite store, without runners: the spec is stored with its
 // defaults filled in, and a submission retried with its request_id is the same job, whether it
-// was stored filled or, by a coordinator before specs were filled, as submitted.
+// was stored filled or, by a coordinator before specs were filled, as submitted (the store fills
+// those when it opens the file: schema migration 9).
 #include "server/jobs/job_manager.h"
 
 #include <gtest/gtest.h>
@@ -11,6 +12,7 @@
 #include <string>
 
 #include "absl/strings/match.h"
+#include "server/store/sqlite/database.h"
 #include "worker/problems/spec_defaults.h"
 
 namespace pumatune::server {
@@ -80,7 +82,7 @@ TEST_F(JobManagerTest, ARetryIsTheSameJob) {
 }
 
 // Before specs were filled in, the coordinator stored them as submitted, a path spec with its
-// point count (job.proto).
+// point count (job.proto), in a file of schema 8.
 TEST_F(JobManagerTest, ARetryOfAJobStoredUnfilledIsThatJob) {
   const int64_t tuning = *store_->CreateJob(Benchmark(), "req-old");
   v1::JobSpec path;
@@ -88,6 +90,15 @@ TEST_F(JobManagerTest, ARetryOfAJobStoredUnfilledIsThatJob) {
   v1::JobSpec stored_path = path;
   stored_path.mutable_path()->set_points(148);
   const int64_t planning = *store_->CreateJob(stored_path, "req-old-path");
+  jobs_.reset();
+  store_.reset();
+  {
+    absl::StatusOr<store::sqlite::Database> db = store::sqlite::Database::Open(path_.string());
+    ASSERT_TRUE(db.ok()) << db.status();
+    ASSERT_TRUE(db->Exec("PRAGMA user_version = 8").ok());
+  }
+  store_ = *store::JobStore::Open(path_.string());
+  jobs_ = std::make_unique<JobManager>(store_.get(), /*pool=*/nullptr);
 
   const absl::StatusOr<v1::Job> retried = jobs_->Submit(Benchmark(), "req-old");
   ASSERT_TRUE(retried.ok()) << retried.status();

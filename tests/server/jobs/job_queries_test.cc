@@ -50,7 +50,8 @@ class JobQueriesTest : public ::testing::Test {
     sinusoid.set_duration_s(20);
     spec.mutable_ga()->set_islands(1);
     spec.mutable_ga()->set_population_size(10);
-    const int64_t id = *store_->CreateJob(spec);
+    // Stored filled, as JobManager::Submit stores every spec (and migration 9 every older one).
+    const int64_t id = *store_->CreateJob(problems::WithDefaults(spec));
     EXPECT_TRUE(store_->SetState(id, v1::JOB_STATE_RUNNING, "").ok());
     const CompiledJob compiled = *CompileJob(spec);
     robot::Data data;
@@ -214,15 +215,8 @@ TEST_F(JobQueriesTest, AJobTooLargeForOneReplyComesWithoutItsSpec) {
   small.set_name("small");
   small.mutable_benchmark();
   const int64_t whole = *store_->CreateJob(small);
-  // Stored as an older coordinator stored it, without its defaults; served with them.
-  EXPECT_EQ(queries.Job(whole)->spec().SerializeAsString(),
-            problems::WithDefaults(small).SerializeAsString());
-  EXPECT_EQ(queries.Job(whole)->spec().ga().islands(), problems::defaults::kIslands);
-  EXPECT_EQ(queries.StoredJob(whole)->spec().benchmark().dimension(),
-            problems::defaults::kBenchmarkDimension);
-  v1::ListJobsRequest list;
-  EXPECT_EQ(queries.ListJobs(list)->jobs(0).spec().ga().population_size(),
-            problems::defaults::kPopulation);
+  EXPECT_EQ(queries.Job(whole)->spec().SerializeAsString(), small.SerializeAsString());
+  EXPECT_EQ(queries.StoredJob(whole)->spec().SerializeAsString(), small.SerializeAsString());
 
   v1::JobSpec large = small;
   large.set_name(std::string(kMaxReplyBytes, 'x'));  // stored before specs were limited

@@ -39,6 +39,13 @@ v1::JobSpec TwoScenariosTwoPlants(v1::Aggregation aggregation) {
 }
 
 // Diagnostics d_i = i + 1 in the layout of the spec's problem, and the names of that layout.
+// The objectives of an MRAC job, from its tuning problem as CompileJob builds it.
+absl::StatusOr<JobObjectives> MracObjectives(const v1::JobSpec& spec) {
+  const absl::StatusOr<problems::Tuning> mrac = problems::TuningFromProto(spec.mrac());
+  if (!mrac.ok()) return mrac.status();
+  return ObjectivesFromSpec(spec, &*mrac);
+}
+
 std::vector<std::string> Names(const v1::JobSpec& spec) {
   return sim::DiagnosticNames(problems::TuningFromProto(spec.mrac())->problem);
 }
@@ -59,7 +66,7 @@ double At(const std::vector<std::string>& names, const std::vector<double>& d,
 TEST(ObjectivesSpec, MracTotalsAreWeightedOverScenariosAndAggregatedOverPlants) {
   for (const v1::Aggregation aggregation : {v1::AGGREGATION_MEAN, v1::AGGREGATION_WORST}) {
     const v1::JobSpec spec = TwoScenariosTwoPlants(aggregation);
-    const absl::StatusOr<JobObjectives> objectives = ObjectivesFromSpec(spec);
+    const absl::StatusOr<JobObjectives> objectives = MracObjectives(spec);
     ASSERT_TRUE(objectives.ok()) << objectives.status();
     EXPECT_EQ(objectives->names,
               (std::vector<std::string>{"J", "sinusoid[1].v0.max_tau3", "effort"}));
@@ -95,7 +102,7 @@ TEST(ObjectivesSpec, MracTotalsAreWeightedOverScenariosAndAggregatedOverPlants) 
 TEST(ObjectivesSpec, SoftRequirementsLeaveTheDominationUnconstrained) {
   v1::JobSpec spec = TwoScenariosTwoPlants(v1::AGGREGATION_MEAN);
   spec.mutable_mrac()->mutable_scenarios(1)->mutable_requirements(0)->set_soft(true);
-  const absl::StatusOr<JobObjectives> objectives = ObjectivesFromSpec(spec);
+  const absl::StatusOr<JobObjectives> objectives = MracObjectives(spec);
   ASSERT_TRUE(objectives.ok()) << objectives.status();
   const std::vector<double> d = Ramp(Names(spec).size());
   std::vector<double> f(3);
@@ -109,7 +116,7 @@ TEST(ObjectivesSpec, Zdt1AndTheRefusals) {
   zdt1.mutable_benchmark()->set_function(v1::BENCHMARK_FUNCTION_ZDT1);
   zdt1.mutable_ga()->add_objectives("f2");
   zdt1.mutable_ga()->add_objectives("f1");
-  const absl::StatusOr<JobObjectives> objectives = ObjectivesFromSpec(zdt1);
+  const absl::StatusOr<JobObjectives> objectives = ObjectivesFromSpec(zdt1, nullptr);
   ASSERT_TRUE(objectives.ok()) << objectives.status();
   std::vector<double> f(2);
   double violation = -1;
@@ -122,12 +129,12 @@ TEST(ObjectivesSpec, Zdt1AndTheRefusals) {
   sphere.mutable_benchmark()->set_function(v1::BENCHMARK_FUNCTION_SPHERE);
   sphere.mutable_ga()->add_objectives("f1");
   sphere.mutable_ga()->add_objectives("f2");
-  EXPECT_EQ(ObjectivesFromSpec(sphere).status().message(),
+  EXPECT_EQ(ObjectivesFromSpec(sphere, nullptr).status().message(),
             "spec.ga.objectives: this benchmark has one objective; a multi-objective benchmark "
             "job needs function ZDT1");
   v1::JobSpec nine = zdt1;
   for (int j = 0; j < 7; ++j) nine.mutable_ga()->add_objectives("f" + std::to_string(j + 3));
-  EXPECT_EQ(ObjectivesFromSpec(nine).status().message(),
+  EXPECT_EQ(ObjectivesFromSpec(nine, nullptr).status().message(),
             "spec.ga.objectives: nsga2 islands need 2 to 8 objectives, got 9");
 }
 

@@ -110,7 +110,8 @@ class SeedFromTest : public ::testing::Test {
     absl::StatusOr<CompiledJob> job = CompileJob(spec);
     EXPECT_TRUE(job.ok()) << job.status();
     if (!job.ok()) return job.status();
-    return SeedPopulation(*store_, *job, seed);
+    CompiledJobs jobs(store_.get());
+    return SeedPopulation(*store_, jobs, *job, seed);
   }
 
   // The INVALID_ARGUMENT message of a refused seed.

@@ -1,5 +1,5 @@
-// The verification of a job's best (server/jobs/run/verification.h): its tightened tolerances, and a
-// best whose re-simulation needs more steps than the job's budget allows but is not stiff.
+// The verification of a job's best (server/jobs/run/verification.h): its tightened tolerances, and
+// a best whose re-simulation needs more steps than the job's budget allows but is not stiff.
 #include "server/jobs/run/verification.h"
 
 #include <gtest/gtest.h>

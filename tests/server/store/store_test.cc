@@ -15,6 +15,7 @@
 #include "server/store/job_store.h"
 #include "server/store/schema.h"
 #include "server/store/sqlite/database.h"
+#include "worker/problems/spec_defaults.h"
 
 namespace pumatune::store {
 namespace {
@@ -467,6 +468,35 @@ TEST_F(StoreTest, AJobSaysWhichGenerationItsPolishStartedAt) {
   ASSERT_NE(store, nullptr);
   EXPECT_EQ(store->Settings()->user_version, kSchemaVersion);
   EXPECT_EQ(store->GetJob(id)->polish_from(), 4u);
+}
+
+// A coordinator before specs were filled on submission stored them as given; migration 9 fills
+// each once, leaves a filled one as it is and a damaged one for its reader to report.
+TEST_F(StoreTest, AFileOfSchemaEightHasItsSpecsFilledOnce) {
+  int64_t given = 0, filled = 0, damaged = 0;
+  {
+    std::unique_ptr<JobStore> store = OpenStore();
+    ASSERT_NE(store, nullptr);
+    given = *store->CreateJob(Spec("given", 1));
+    filled = *store->CreateJob(problems::WithDefaults(Spec("filled", 2)));
+    damaged = *store->CreateJob(Spec("damaged", 3));
+  }
+  {
+    absl::StatusOr<sqlite::Database> db = sqlite::Database::Open(path_);
+    ASSERT_TRUE(db.ok()) << db.status();
+    ASSERT_TRUE(db->Exec(absl::StrCat("UPDATE jobs SET spec = x'ff' WHERE id = ", damaged,
+                                      "; PRAGMA user_version = 8"))
+                    .ok());
+  }
+  std::unique_ptr<JobStore> store = OpenStore();
+  ASSERT_NE(store, nullptr);
+  EXPECT_EQ(store->Settings()->user_version, kSchemaVersion);
+  EXPECT_EQ(store->GetJob(given)->spec().SerializeAsString(),
+            problems::WithDefaults(Spec("given", 1)).SerializeAsString());
+  EXPECT_EQ(store->GetJob(given)->spec().ga().population_size(), 70u);
+  EXPECT_EQ(store->GetJob(filled)->spec().SerializeAsString(),
+            problems::WithDefaults(Spec("filled", 2)).SerializeAsString());
+  EXPECT_EQ(store->GetJob(damaged).status().code(), absl::StatusCode::kDataLoss);
 }
 
 TEST_F(StoreTest, AFileOfSchemaFourKeepsItsGenerationsAndGainsTheCmaesColumn) {
