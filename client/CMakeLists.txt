@@ -1,5 +1,14 @@
 # The pumatune command-line client: a library of commands and shared pieces, and a thin main.
 
+# The connection and the typed client of the coordinator (rpc/coordinator_client.h): the one
+# library of client/ that holds gRPC stubs, which the integration tests use as well.
+add_library(pumatune_cli_rpc
+  rpc/connection.cc
+  rpc/coordinator_client.cc)
+target_include_directories(pumatune_cli_rpc PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(pumatune_cli_rpc PUBLIC pumatune_proto pumatune_health_proto gRPC::grpc++
+                      CLI11::CLI11 absl::status absl::statusor absl::strings absl::time)
+
 add_library(pumatune_cli
   cli.cc
   args/vector_arg.cc
@@ -16,8 +25,6 @@ add_library(pumatune_cli
   model/quantity.cc
   model/model_queries.cc
   output/diagnostics_output.cc
-  rpc/connection.cc
-  rpc/generations.cc
   args/job_id.cc
   output/job_state.cc
   output/job_summary.cc
@@ -61,8 +68,8 @@ add_library(pumatune_cli
   report/comparison.cc
   report/report.cc)
 target_include_directories(pumatune_cli PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(pumatune_cli PUBLIC pumatune_sim pumatune_control pumatune_robot
-                      pumatune_proto pumatune_health_proto gRPC::grpc++
+target_link_libraries(pumatune_cli PUBLIC pumatune_cli_rpc pumatune_sim pumatune_control
+                      pumatune_robot pumatune_proto
                       pumatune_problems  # report/: TuningFromProto, as the worker
                       pumatune_ga  # output/search_label.cc: the stored CMA-ES and polish states
                       CLI11::CLI11 nlohmann_json::nlohmann_json absl::status absl::statusor

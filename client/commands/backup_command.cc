@@ -14,7 +14,7 @@
 #include "absl/strings/str_cat.h"
 #include "client/commands/registry.h"
 #include "client/rpc/connection.h"
-#include "pumatune/v1/coordinator.grpc.pb.h"
+#include "client/rpc/coordinator_client.h"
 
 namespace pumatune::cli {
 namespace {
@@ -56,28 +56,27 @@ absl::Status RunBackup(const BackupOptions& o) {
     return absl::InvalidArgumentError(
         absl::StrCat("FILE: '", o.file, "' exists; remove it, choose another or pass --force"));
   }
-  const absl::StatusOr<Connection> connection = Connection::Open(o.connection);
-  if (!connection.ok()) return connection.status();
+  const absl::StatusOr<CoordinatorClient> client = CoordinatorClient::Open(o.connection);
+  if (!client.ok()) return client.status();
   const std::string partial = o.file + ".partial";
   std::ofstream out(partial, std::ios::binary | std::ios::trunc);
   if (!out) return absl::InvalidArgumentError(absl::StrCat("FILE: cannot write '", partial, "'"));
-  const std::unique_ptr<grpc::ClientContext> context = connection->StreamContext();
-  auto reader = v1::Coordinator::NewStub(connection->channel())->Backup(context.get(), {});
+  ServerStream<v1::BackupChunk> stream = client->Backup();
   v1::BackupChunk chunk;
   uint64_t received = 0, total = 0;
-  while (reader->Read(&chunk)) {
+  while (stream.Read(chunk)) {
     total = chunk.total_bytes();
     received += chunk.data().size();
     out.write(chunk.data().data(), static_cast<std::streamsize>(chunk.data().size()));
   }
-  const grpc::Status status = reader->Finish();
+  const absl::Status status = stream.Finish();
   out.close();
   const auto fail = [&partial](absl::Status s) {
     std::error_code ignored;
     std::filesystem::remove(partial, ignored);
     return s;
   };
-  if (!status.ok()) return fail(connection->Error(status));
+  if (!status.ok()) return fail(client->connection().Error(status));
   if (!out) return fail(absl::UnavailableError(absl::StrCat("cannot write '", partial, "'")));
   if (received != total) {
     return fail(absl::DataLossError(

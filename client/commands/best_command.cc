@@ -15,8 +15,8 @@
 #include "client/output/text_table.h"
 #include "client/rpc/best_gains.h"
 #include "client/rpc/connection.h"
+#include "client/rpc/coordinator_client.h"
 #include "client/rpc/job_target.h"
-#include "pumatune/v1/coordinator.grpc.pb.h"
 
 namespace pumatune::cli {
 namespace {
@@ -31,17 +31,15 @@ struct BestOptions {
 
 // The point of the last Pareto front that `pick` names, as GetBest would return a best, with the
 // pick and the point's objectives for the gains file's annotations.
-absl::StatusOr<v1::GetBestResponse> PickedBest(const Connection& connection, int64_t job_id,
+absl::StatusOr<v1::GetBestResponse> PickedBest(const CoordinatorClient& client, int64_t job_id,
                                                const BestOptions& o,
                                                nlohmann::ordered_json& annotations) {
   v1::GetParetoFrontRequest request;
   request.set_job_id(job_id);
   if (absl::Status s = ParsePick(o.pick, request); !s.ok()) return s;
-  v1::GetParetoFrontResponse front;
-  const grpc::Status status =
-      v1::Coordinator::NewStub(connection.channel())
-          ->GetParetoFront(connection.UnaryContext().get(), request, &front);
-  if (!status.ok()) return connection.Error(status, o.job);
+  const absl::StatusOr<v1::GetParetoFrontResponse> called = client.GetParetoFront(request);
+  if (!called.ok()) return client.connection().Error(called.status(), o.job);
+  const v1::GetParetoFrontResponse& front = *called;
   const v1::ParetoPoint& point = front.points(static_cast<int>(front.picked()));
   v1::GetBestResponse best;
   *best.mutable_best() = point.individual();
@@ -89,17 +87,15 @@ absl::Status RunBest(const BestOptions& o) {
   const absl::StatusOr<JobTarget> target = OpenJobTarget(o.job, o.connection);
   if (!target.ok()) return target.status();
   const int64_t id = target->id;
-  const Connection& connection = target->connection;
+  const CoordinatorClient& client = target->client;
   v1::GetBestResponse best;
   nlohmann::ordered_json picked;
   if (o.pick.empty()) {
-    v1::GetBestRequest request;
-    request.set_job_id(id);
-    const grpc::Status status = v1::Coordinator::NewStub(connection.channel())
-                                    ->GetBest(connection.UnaryContext().get(), request, &best);
-    if (!status.ok()) return connection.Error(status, o.job);
+    absl::StatusOr<v1::GetBestResponse> called = client.GetBest(id);
+    if (!called.ok()) return client.connection().Error(called.status(), o.job);
+    best = *std::move(called);
   } else {
-    absl::StatusOr<v1::GetBestResponse> point = PickedBest(connection, id, o, picked);
+    absl::StatusOr<v1::GetBestResponse> point = PickedBest(client, id, o, picked);
     if (!point.ok()) return point.status();
     best = *std::move(point);
   }

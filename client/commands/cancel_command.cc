@@ -8,8 +8,8 @@
 #include "client/output/job_state.h"
 #include "client/output/proto_json.h"
 #include "client/rpc/connection.h"
+#include "client/rpc/coordinator_client.h"
 #include "client/rpc/job_target.h"
-#include "pumatune/v1/coordinator.grpc.pb.h"
 
 namespace pumatune::cli {
 namespace {
@@ -24,19 +24,12 @@ struct CancelOptions {
 absl::Status RunCancel(const CancelOptions& o) {
   const absl::StatusOr<JobTarget> target = OpenJobTarget(o.job, o.connection);
   if (!target.ok()) return target.status();
-  const int64_t id = target->id;
-  const Connection& connection = target->connection;
-  v1::CancelJobRequest request;
-  request.set_job_id(id);
-  request.set_reason(o.reason);
-  v1::Job job;
-  const grpc::Status status = v1::Coordinator::NewStub(connection.channel())
-                                  ->CancelJob(connection.UnaryContext().get(), request, &job);
-  if (!status.ok()) return connection.Error(status, o.job);
+  const absl::StatusOr<v1::Job> job = target->client.Cancel(target->id, o.reason);
+  if (!job.ok()) return target->client.connection().Error(job.status(), o.job);
   if (o.json) {
-    std::cout << ProtoToJson(job).dump(2) << "\n";
+    std::cout << ProtoToJson(*job).dump(2) << "\n";
   } else {
-    std::cout << "job " << job.id() << " " << StateName(job.state()) << "\n";
+    std::cout << "job " << job->id() << " " << StateName(job->state()) << "\n";
   }
   return absl::OkStatus();
 }

@@ -8,7 +8,7 @@
 #include "absl/strings/str_cat.h"
 #include "client/commands/registry.h"
 #include "client/rpc/connection.h"
-#include "grpc/health/v1/health.grpc.pb.h"
+#include "client/rpc/coordinator_client.h"
 #include "nlohmann/json.hpp"
 
 namespace pumatune::cli {
@@ -23,23 +23,19 @@ struct HealthOptions {
 };
 
 absl::Status RunHealth(const HealthOptions& o) {
-  const absl::StatusOr<Connection> connection = Connection::Open(o.connection);
-  if (!connection.ok()) return connection.status();
-  grpc::health::v1::HealthCheckRequest request;
-  request.set_service(o.service);
-  HealthCheckResponse response;
-  const grpc::Status status = grpc::health::v1::Health::NewStub(connection->channel())
-                                  ->Check(connection->UnaryContext().get(), request, &response);
-  if (!status.ok()) return connection->Error(status);
-  const std::string name = HealthCheckResponse::ServingStatus_Name(response.status());
+  const absl::StatusOr<CoordinatorClient> client = CoordinatorClient::Open(o.connection);
+  if (!client.ok()) return client.status();
+  const absl::StatusOr<HealthCheckResponse> response = client->CheckHealth(o.service);
+  if (!response.ok()) return client->connection().Error(response.status());
+  const std::string name = HealthCheckResponse::ServingStatus_Name(response->status());
   if (o.json) {
     std::cout << nlohmann::ordered_json{{"status", name}}.dump() << "\n";
   } else {
     std::cout << name << "\n";
   }
-  if (response.status() == HealthCheckResponse::SERVING) return absl::OkStatus();
+  if (response->status() == HealthCheckResponse::SERVING) return absl::OkStatus();
   return absl::UnavailableError(
-      absl::StrCat("the coordinator at ", connection->address(), " is ", name));
+      absl::StrCat("the coordinator at ", client->connection().address(), " is ", name));
 }
 
 }  // namespace

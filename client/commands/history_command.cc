@@ -12,9 +12,8 @@
 #include "client/output/history_rows.h"
 #include "client/output/path_history_rows.h"
 #include "client/rpc/connection.h"
-#include "client/rpc/generations.h"
+#include "client/rpc/coordinator_client.h"
 #include "client/rpc/job_target.h"
-#include "pumatune/v1/coordinator.grpc.pb.h"
 
 namespace pumatune::cli {
 namespace {
@@ -35,15 +34,13 @@ void Print(const HistoryOptions& o, int64_t job_id, const NumberTable& table) {
   }
 }
 
-absl::Status PathHistory(const HistoryOptions& o, const Connection& connection, int64_t job_id) {
+absl::Status PathHistory(const HistoryOptions& o, const CoordinatorClient& client, int64_t job_id) {
   v1::GetPathRequest request;
   request.set_job_id(job_id);
   request.mutable_history_points()->Add(o.points.begin(), o.points.end());
-  v1::GetPathResponse path;
-  const grpc::Status status = v1::Coordinator::NewStub(connection.channel())
-                                  ->GetPath(connection.UnaryContext().get(), request, &path);
-  if (!status.ok()) return connection.Error(status, o.job);
-  Print(o, job_id, o.points.empty() ? WaypointRows(path) : PointGenerationRows(path));
+  const absl::StatusOr<v1::GetPathResponse> path = client.GetPath(request);
+  if (!path.ok()) return client.connection().Error(path.status(), o.job);
+  Print(o, job_id, o.points.empty() ? WaypointRows(*path) : PointGenerationRows(*path));
   return absl::OkStatus();
 }
 
@@ -51,16 +48,16 @@ absl::Status RunHistory(const HistoryOptions& o) {
   const absl::StatusOr<JobTarget> target = OpenJobTarget(o.job, o.connection);
   if (!target.ok()) return target.status();
   const int64_t id = target->id;
-  const Connection& connection = target->connection;
-  const absl::StatusOr<v1::Job> job = FetchJob(connection, id);
+  const CoordinatorClient& client = target->client;
+  const absl::StatusOr<v1::Job> job = FetchJob(client, id);
   if (!job.ok()) return job.status();
-  if (job->spec().has_path()) return PathHistory(o, connection, id);
+  if (job->spec().has_path()) return PathHistory(o, client, id);
   if (!o.points.empty()) {
     return absl::InvalidArgumentError(
         absl::StrCat("--point: job ", id, " is a tuning job; --point is for path jobs"));
   }
-  const absl::StatusOr<v1::GetGenerationsResponse> history = FetchGenerations(connection, id);
-  if (!history.ok()) return history.status();
+  const absl::StatusOr<v1::GetGenerationsResponse> history = client.GetGenerations(id);
+  if (!history.ok()) return client.connection().Error(history.status(), std::to_string(id));
   if (o.json) {
     std::cout << HistoryJson(id, *history).dump(2) << "\n";
   } else {

@@ -1,6 +1,5 @@
 // `pumatune jobs [--state S] [--name S] [--limit N]`: lists jobs, newest first, as a table or with
 // --json as {"jobs": [Job, ...]}.
-#include <algorithm>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -12,12 +11,10 @@
 #include "client/output/proto_json.h"
 #include "client/output/text_table.h"
 #include "client/rpc/connection.h"
-#include "pumatune/v1/coordinator.grpc.pb.h"
+#include "client/rpc/coordinator_client.h"
 
 namespace pumatune::cli {
 namespace {
-
-constexpr uint32_t kMaxPageSize = 1000;
 
 struct JobsOptions {
   std::string state;
@@ -27,25 +24,6 @@ struct JobsOptions {
   ConnectionOptions connection;
 };
 
-absl::StatusOr<std::vector<v1::Job>> ListJobs(const Connection& connection,
-                                              v1::ListJobsRequest request, uint32_t limit) {
-  const auto stub = v1::Coordinator::NewStub(connection.channel());
-  std::vector<v1::Job> jobs;
-  do {
-    const uint32_t wanted = limit == 0 ? kMaxPageSize : limit - static_cast<uint32_t>(jobs.size());
-    request.set_page_size(std::min(wanted, kMaxPageSize));
-    v1::ListJobsResponse response;
-    const grpc::Status status = stub->ListJobs(connection.UnaryContext().get(), request, &response);
-    if (!status.ok()) return connection.Error(status);
-    for (v1::Job& job : *response.mutable_jobs()) {
-      if (limit != 0 && jobs.size() == limit) break;
-      jobs.push_back(std::move(job));
-    }
-    request.set_page_token(response.next_page_token());
-  } while (!request.page_token().empty() && (limit == 0 || jobs.size() < limit));
-  return jobs;
-}
-
 absl::Status RunJobs(const JobsOptions& o) {
   v1::ListJobsRequest request;
   if (!o.state.empty()) {
@@ -54,10 +32,10 @@ absl::Status RunJobs(const JobsOptions& o) {
     request.set_state(*state);
   }
   request.set_name(o.name);
-  const absl::StatusOr<Connection> connection = Connection::Open(o.connection);
-  if (!connection.ok()) return connection.status();
-  const absl::StatusOr<std::vector<v1::Job>> jobs = ListJobs(*connection, request, o.limit);
-  if (!jobs.ok()) return jobs.status();
+  const absl::StatusOr<CoordinatorClient> client = CoordinatorClient::Open(o.connection);
+  if (!client.ok()) return client.status();
+  const absl::StatusOr<std::vector<v1::Job>> jobs = client->ListJobs(request, o.limit);
+  if (!jobs.ok()) return client->connection().Error(jobs.status());
 
   if (o.json) {
     nlohmann::ordered_json list = nlohmann::ordered_json::array();

@@ -10,7 +10,7 @@
 #include "client/commands/registry.h"
 #include "client/output/pareto_rows.h"
 #include "client/rpc/connection.h"
-#include "pumatune/v1/coordinator.grpc.pb.h"
+#include "client/rpc/coordinator_client.h"
 
 namespace pumatune::cli {
 namespace {
@@ -31,17 +31,14 @@ absl::Status RunPareto(const ParetoOptions& o) {
   request.set_job_id(*id);
   if (o.generation) request.set_generation(*o.generation);
   if (absl::Status s = ParsePick(o.pick, request); !s.ok()) return s;
-  const absl::StatusOr<Connection> connection = Connection::Open(o.connection);
-  if (!connection.ok()) return connection.status();
-  v1::GetParetoFrontResponse front;
-  const grpc::Status status =
-      v1::Coordinator::NewStub(connection->channel())
-          ->GetParetoFront(connection->UnaryContext().get(), request, &front);
-  if (!status.ok()) return connection->Error(status, o.job);
+  const absl::StatusOr<CoordinatorClient> client = CoordinatorClient::Open(o.connection);
+  if (!client.ok()) return client.status();
+  const absl::StatusOr<v1::GetParetoFrontResponse> front = client->GetParetoFront(request);
+  if (!front.ok()) return client->connection().Error(front.status(), o.job);
   if (o.json) {
-    std::cout << ParetoJson(*id, front, PickLabel(request)).dump(2) << "\n";
+    std::cout << ParetoJson(*id, *front, PickLabel(request)).dump(2) << "\n";
   } else {
-    std::cout << (o.csv ? ParetoCsv(front) : ParetoTable(*id, front, PickLabel(request)));
+    std::cout << (o.csv ? ParetoCsv(*front) : ParetoTable(*id, *front, PickLabel(request)));
   }
   return absl::OkStatus();
 }

@@ -15,10 +15,10 @@
 #include "client/files/path_file.h"
 #include "client/output/job_summary.h"
 #include "client/rpc/connection.h"
+#include "client/rpc/coordinator_client.h"
 #include "client/rpc/job_submission.h"
 #include "client/rpc/job_target.h"
 #include "client/rpc/job_watch.h"
-#include "pumatune/v1/coordinator.grpc.pb.h"
 #include "worker/problems/proto_mapping.h"
 #include "worker/problems/spec_defaults.h"
 
@@ -116,16 +116,16 @@ absl::StatusOr<v1::JobSpec> Spec(const PlanOptions& o) {
 absl::Status RunPlan(const PlanOptions& o) {
   absl::StatusOr<v1::JobSpec> spec = Spec(o);
   if (!spec.ok()) return spec.status();
-  const absl::StatusOr<Connection> connection = Connection::Open(o.connection);
-  if (!connection.ok()) return connection.status();
-  absl::StatusOr<v1::Job> submitted = SubmitJob(*connection, *spec);
+  const absl::StatusOr<CoordinatorClient> client = CoordinatorClient::Open(o.connection);
+  if (!client.ok()) return client.status();
+  absl::StatusOr<v1::Job> submitted = SubmitJob(*client, *spec);
   if (!submitted.ok()) return submitted.status();
   v1::Job job = *std::move(submitted);
   PrintSubmitted(job, o.json, o.watch);
   if (!o.watch) return absl::OkStatus();
-  absl::Status watched = WatchJobToEnd(*connection, job.id(), ChooseWatchOutput(o.json), std::cout);
+  absl::Status watched = WatchJobToEnd(*client, job.id(), ChooseWatchOutput(o.json), std::cout);
   if (!o.json) {
-    if (absl::StatusOr<v1::Job> done = FetchJob(*connection, job.id()); done.ok()) {
+    if (absl::StatusOr<v1::Job> done = FetchJob(*client, job.id()); done.ok()) {
       std::cout << "job " << done->id() << ": " << PathResultSummary(done->path()) << "\n";
     }
   }

@@ -12,6 +12,7 @@
 #include "client/commands/registry.h"
 #include "client/report/report.h"
 #include "client/rpc/connection.h"
+#include "client/rpc/coordinator_client.h"
 
 namespace pumatune::cli {
 namespace {
@@ -34,15 +35,15 @@ absl::Status RunReport(const ReportCommandOptions& o) {
   if (ids.size() > 1 && !o.points.empty()) {
     return absl::InvalidArgumentError("--points: for the report of one path job, not a comparison");
   }
-  const absl::StatusOr<Connection> connection = Connection::Open(o.connection);
-  if (!connection.ok()) return connection.status();
+  const absl::StatusOr<CoordinatorClient> client = CoordinatorClient::Open(o.connection);
+  if (!client.ok()) return client.status();
   report::ReportOptions options;
   options.job_id = ids[0];
   options.compare.assign(ids.begin() + 1, ids.end());
   options.dir = o.dir;
   options.local = o.local;
   options.points = o.points;
-  const absl::StatusOr<std::vector<std::string>> files = report::WriteReport(*connection, options);
+  const absl::StatusOr<std::vector<std::string>> files = report::WriteReport(*client, options);
   if (!files.ok()) return files.status();
   std::cout << "wrote " << files->size() << " files and their data to " << o.dir << "; open "
             << o.dir << "/" << files->back() << "\n";

@@ -12,8 +12,8 @@
 #include "client/output/job_summary.h"
 #include "client/output/proto_json.h"
 #include "client/rpc/connection.h"
+#include "client/rpc/coordinator_client.h"
 #include "client/rpc/job_target.h"
-#include "pumatune/v1/coordinator.grpc.pb.h"
 #include "worker/sim/tuning.h"
 
 namespace pumatune::cli {
@@ -26,15 +26,12 @@ struct ShowOptions {
 };
 
 // The best's runs (client/output/best_runs.h), or a line saying why not.
-std::string BestRuns(const v1::Job& job, const Connection& connection) {
-  v1::GetBestRequest request;
-  request.set_job_id(job.id());
-  v1::GetBestResponse best;
-  const grpc::Status status = v1::Coordinator::NewStub(connection.channel())
-                                  ->GetBest(connection.UnaryContext().get(), request, &best);
-  if (!status.ok())
-    return absl::StrCat("  (best runs unavailable: ", status.error_message(), ")\n");
-  absl::StatusOr<std::string> table = BestRunsTable(job.spec().mrac(), best.best());
+std::string BestRuns(const v1::Job& job, const CoordinatorClient& client) {
+  const absl::StatusOr<v1::GetBestResponse> best = client.GetBest(job.id());
+  if (!best.ok()) {
+    return absl::StrCat("  (best runs unavailable: ", best.status().message(), ")\n");
+  }
+  absl::StatusOr<std::string> table = BestRunsTable(job.spec().mrac(), best->best());
   if (!table.ok())
     return absl::StrCat("  (best runs unavailable: ", table.status().message(), ")\n");
   return *table;
@@ -68,14 +65,14 @@ void PrintJob(const v1::Job& job) {
 absl::Status RunShow(const ShowOptions& o) {
   const absl::StatusOr<JobTarget> target = OpenJobTarget(o.job, o.connection);
   if (!target.ok()) return target.status();
-  const absl::StatusOr<v1::Job> job = FetchJob(target->connection, target->id);
+  const absl::StatusOr<v1::Job> job = FetchJob(target->client, target->id);
   if (!job.ok()) return job.status();
   if (o.json) {
     std::cout << ProtoToJson(*job).dump(2) << "\n";
   } else {
     PrintJob(*job);
     if (job->spec().has_mrac() && job->has_generation()) {
-      std::cout << "best, run by run:\n" << BestRuns(*job, target->connection);
+      std::cout << "best, run by run:\n" << BestRuns(*job, target->client);
     }
   }
   return absl::OkStatus();

@@ -13,9 +13,9 @@
 #include "client/files/job_file.h"
 #include "client/files/presets.h"
 #include "client/rpc/connection.h"
+#include "client/rpc/coordinator_client.h"
 #include "client/rpc/job_submission.h"
 #include "client/rpc/job_watch.h"
-#include "pumatune/v1/coordinator.grpc.pb.h"
 
 namespace pumatune::cli {
 namespace {
@@ -84,13 +84,13 @@ absl::StatusOr<v1::JobSpec> Spec(const SubmitOptions& o) {
 absl::Status RunSubmit(const SubmitOptions& o) {
   absl::StatusOr<v1::JobSpec> spec = Spec(o);
   if (!spec.ok()) return spec.status();
-  const absl::StatusOr<Connection> connection = Connection::Open(o.connection);
-  if (!connection.ok()) return connection.status();
-  const absl::StatusOr<v1::Job> job = SubmitJob(*connection, *spec);
+  const absl::StatusOr<CoordinatorClient> client = CoordinatorClient::Open(o.connection);
+  if (!client.ok()) return client.status();
+  const absl::StatusOr<v1::Job> job = SubmitJob(*client, *spec);
   if (!job.ok()) return job.status();
   PrintSubmitted(*job, o.json, o.watch);
   if (!o.watch) return absl::OkStatus();
-  return WatchJobToEnd(*connection, job->id(), ChooseWatchOutput(o.json), std::cout);
+  return WatchJobToEnd(*client, job->id(), ChooseWatchOutput(o.json), std::cout);
 }
 
 }  // namespace

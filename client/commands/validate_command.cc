@@ -11,8 +11,8 @@
 #include "client/output/proto_json.h"
 #include "client/output/validation_table.h"
 #include "client/rpc/connection.h"
+#include "client/rpc/coordinator_client.h"
 #include "client/rpc/job_target.h"
-#include "pumatune/v1/coordinator.grpc.pb.h"
 #include "worker/problems/validation_runs.h"
 #include "worker/robot/puma560.h"
 
@@ -43,15 +43,8 @@ absl::StatusOr<v1::Validation> InProcess(const ValidateOptions& o) {
 absl::StatusOr<v1::Validation> OnCoordinator(const ValidateOptions& o) {
   const absl::StatusOr<JobTarget> target = OpenJobTarget(o.job, o.connection);
   if (!target.ok()) return target.status();
-  const int64_t id = target->id;
-  const Connection& connection = target->connection;
-  v1::GetValidationRequest request;
-  request.set_job_id(id);
-  v1::Validation validation;
-  const grpc::Status status =
-      v1::Coordinator::NewStub(connection.channel())
-          ->GetValidation(connection.UnaryContext().get(), request, &validation);
-  if (!status.ok()) return connection.Error(status, o.job);
+  absl::StatusOr<v1::Validation> validation = target->client.GetValidation(target->id);
+  if (!validation.ok()) return target->client.connection().Error(validation.status(), o.job);
   return validation;
 }
 

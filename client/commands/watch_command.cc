@@ -22,7 +22,7 @@ struct WatchOptions {
 absl::Status RunWatch(const WatchOptions& o) {
   const absl::StatusOr<JobTarget> target = OpenJobTarget(o.job, o.connection);
   if (!target.ok()) return target.status();
-  return WatchJobToEnd(target->connection, target->id, ChooseWatchOutput(o.json), std::cout);
+  return WatchJobToEnd(target->client, target->id, ChooseWatchOutput(o.json), std::cout);
 }
 
 }  // namespace

@@ -158,7 +158,7 @@ std::string DiagnosticsDat(const std::vector<const Run*>& runs) {
 
 }  // namespace
 
-absl::StatusOr<MracReport> WriteMracData(const Connection& connection, const MracJob& in,
+absl::StatusOr<MracReport> WriteMracData(const CoordinatorClient& client, const MracJob& in,
                                          bool local, const std::string& dir) {
   const int64_t id = in.job.id();
   absl::StatusOr<problems::Tuning> mrac = problems::TuningFromProto(in.job.spec().mrac());
@@ -191,7 +191,7 @@ absl::StatusOr<MracReport> WriteMracData(const Connection& connection, const Mra
     absl::StatusOr<Trace> trace =
         local || !first_of_name || !fits
             ? SimulateLocally(mrac->plants[0], ws.scenario, best->gains, options)
-            : TraceOnCoordinator(connection, id, genome, ws.scenario.name,
+            : TraceOnCoordinator(client, id, genome, ws.scenario.name,
                                  static_cast<int>(k) * sim::VariantCount(mrac->problem),
                                  in.best.best());
     if (!trace.ok()) return trace.status();

@@ -9,7 +9,7 @@
 #include "absl/status/statusor.h"
 #include "client/report/mrac_figures.h"
 #include "client/report/section.h"
-#include "client/rpc/connection.h"
+#include "client/rpc/coordinator_client.h"
 #include "pumatune/v1/coordinator.pb.h"
 
 namespace pumatune::cli::report {
@@ -29,7 +29,7 @@ struct MracReport {
 // Re-simulates (on the coordinator unless `local`; see resimulation.h) and writes every run's
 // .dat and Fig. 4's .dat to `dir`. INVALID_ARGUMENT if the job's spec cannot be simulated;
 // FAILED_PRECONDITION if the best genome is not one of its MRAC gains.
-absl::StatusOr<MracReport> WriteMracData(const Connection& connection, const MracJob& job,
+absl::StatusOr<MracReport> WriteMracData(const CoordinatorClient& client, const MracJob& job,
                                          bool local, const std::string& dir);
 
 }  // namespace pumatune::cli::report

@@ -14,8 +14,7 @@
 #include "client/report/gnuplot.h"
 #include "client/report/mrac_report.h"
 #include "client/report/path_report.h"
-#include "client/rpc/generations.h"
-#include "pumatune/v1/coordinator.grpc.pb.h"
+#include "client/rpc/coordinator_client.h"
 
 namespace pumatune::cli::report {
 namespace {
@@ -38,33 +37,39 @@ absl::Status PrepareDir(const std::string& dir) {
   return absl::OkStatus();
 }
 
-// A unary Coordinator call; NOT_FOUND, an unknown job, is bad input here.
-template <typename Request, typename Response, typename Method>
-absl::Status Call(const Connection& connection, int64_t job_id, Method method,
-                  const Request& request, Response* response) {
-  auto stub = v1::Coordinator::NewStub(connection.channel());
-  const grpc::Status status = ((*stub).*method)(connection.UnaryContext().get(), request, response);
-  if (status.error_code() == grpc::StatusCode::NOT_FOUND) {
+// A call about job `job_id` into `response`; NOT_FOUND, an unknown job, is bad input here.
+template <typename Response>
+absl::Status Take(const CoordinatorClient& client, int64_t job_id, absl::StatusOr<Response> called,
+                  Response* response) {
+  if (absl::IsNotFound(called.status())) {
     return absl::InvalidArgumentError(absl::StrCat("JOB: no job '", job_id, "'"));
   }
-  if (!status.ok()) return connection.Error(status, std::to_string(job_id));
+  if (!called.ok()) return client.connection().Error(called.status(), std::to_string(job_id));
+  *response = *std::move(called);
   return absl::OkStatus();
 }
 
-absl::Status AddMrac(const Connection& connection, const ReportOptions& options, const v1::Job& job,
-                     Page& page) {
+// Every generation of the job; NOT_FOUND stays "no job 'ID'".
+absl::StatusOr<v1::GetGenerationsResponse> Generations(const CoordinatorClient& client,
+                                                       int64_t job_id) {
+  absl::StatusOr<v1::GetGenerationsResponse> generations = client.GetGenerations(job_id);
+  if (!generations.ok()) {
+    return client.connection().Error(generations.status(), std::to_string(job_id));
+  }
+  return generations;
+}
+
+absl::Status AddMrac(const CoordinatorClient& client, const ReportOptions& options,
+                     const v1::Job& job, Page& page) {
   MracJob in;
   in.job = job;
-  v1::GetBestRequest best;
-  best.set_job_id(job.id());
-  if (absl::Status s = Call(connection, job.id(), &v1::Coordinator::Stub::GetBest, best, &in.best);
-      !s.ok()) {
+  if (absl::Status s = Take(client, job.id(), client.GetBest(job.id()), &in.best); !s.ok()) {
     return s;
   }
-  absl::StatusOr<v1::GetGenerationsResponse> generations = FetchGenerations(connection, job.id());
+  absl::StatusOr<v1::GetGenerationsResponse> generations = Generations(client, job.id());
   if (!generations.ok()) return generations.status();
   in.generations = *std::move(generations);
-  absl::StatusOr<MracReport> report = WriteMracData(connection, in, options.local, options.dir);
+  absl::StatusOr<MracReport> report = WriteMracData(client, in, options.local, options.dir);
   if (!report.ok()) return report.status();
   page.facts.push_back({"tuned on", report->tuned_on});
   page.facts.push_back({"figures",
@@ -73,18 +78,13 @@ absl::Status AddMrac(const Connection& connection, const ReportOptions& options,
                         "on"});
   page.facts.push_back({"best fitness", FormatNumber(in.best.best().fitness())});
   // The job's validation (server/jobs/job_manager.h ValidateBest): stored when it succeeded.
-  v1::GetValidationRequest validation_request;
-  validation_request.set_job_id(job.id());
-  v1::Validation validation;
-  const grpc::Status validated =
-      v1::Coordinator::NewStub(connection.channel())
-          ->GetValidation(connection.UnaryContext().get(), validation_request, &validation);
+  const absl::StatusOr<v1::Validation> validated = client.GetValidation(job.id());
   if (validated.ok()) {
-    page.facts.push_back({"validation", ValidationSummary(validation)});
-  } else if (validated.error_code() == grpc::StatusCode::FAILED_PRECONDITION) {
+    page.facts.push_back({"validation", ValidationSummary(*validated)});
+  } else if (absl::IsFailedPrecondition(validated.status())) {
     page.facts.push_back({"validation", "none stored (only a succeeded job has one)"});
   } else {
-    return connection.Error(validated, std::to_string(job.id()));
+    return client.connection().Error(validated.status(), std::to_string(job.id()));
   }
   page.sections = std::move(report->sections);
   page.tables = std::move(report->tables);
@@ -92,7 +92,7 @@ absl::Status AddMrac(const Connection& connection, const ReportOptions& options,
     page.tables.push_back(
         {"Validation: the best gains on the validation set (pumatune validate; "
          "worst joint per run)",
-         ValidationHeader(), ValidationRows(validation)});
+         ValidationHeader(), ValidationRows(*validated)});
   }
   Table genes{"The best genes", {"gene", "value"}, {}};
   for (int g = 0; g < in.best.gains_size(); ++g) {
@@ -102,16 +102,15 @@ absl::Status AddMrac(const Connection& connection, const ReportOptions& options,
   return absl::OkStatus();
 }
 
-absl::Status AddPath(const Connection& connection, const ReportOptions& options, const v1::Job& job,
-                     Page& page) {
+absl::Status AddPath(const CoordinatorClient& client, const ReportOptions& options,
+                     const v1::Job& job, Page& page) {
   absl::StatusOr<std::vector<uint32_t>> points = ChoosePoints(options.points, job.path().points());
   if (!points.ok()) return points.status();
   v1::GetPathRequest request;
   request.set_job_id(job.id());
   for (uint32_t p : *points) request.add_history_points(p);
   v1::GetPathResponse path;
-  if (absl::Status s = Call(connection, job.id(), &v1::Coordinator::Stub::GetPath, request, &path);
-      !s.ok()) {
+  if (absl::Status s = Take(client, job.id(), client.GetPath(request), &path); !s.ok()) {
     return s;
   }
   absl::StatusOr<PathReport> report = WritePathData(path, *points, options.dir);
@@ -124,7 +123,7 @@ absl::Status AddPath(const Connection& connection, const ReportOptions& options,
   return absl::OkStatus();
 }
 
-absl::StatusOr<std::vector<std::string>> WriteComparison(const Connection& connection,
+absl::StatusOr<std::vector<std::string>> WriteComparison(const CoordinatorClient& client,
                                                          const ReportOptions& options,
                                                          const std::string& gnuplot) {
   std::vector<int64_t> ids = {options.job_id};
@@ -136,23 +135,13 @@ absl::StatusOr<std::vector<std::string>> WriteComparison(const Connection& conne
   std::vector<ComparedJob> jobs;
   for (int64_t id : ids) {
     ComparedJob& c = jobs.emplace_back();
-    v1::GetJobRequest get;
-    get.set_job_id(id);
-    if (absl::Status s = Call(connection, id, &v1::Coordinator::Stub::GetJob, get, &c.job);
-        !s.ok()) {
-      return s;
-    }
+    if (absl::Status s = Take(client, id, client.GetJob(id), &c.job); !s.ok()) return s;
     if (!c.job.spec().has_mrac()) {
       return absl::InvalidArgumentError(
           absl::StrCat("JOB: job ", id, " is not an MRAC tuning job; a comparison is of those"));
     }
-    v1::GetBestRequest best;
-    best.set_job_id(id);
-    if (absl::Status s = Call(connection, id, &v1::Coordinator::Stub::GetBest, best, &c.best);
-        !s.ok()) {
-      return s;
-    }
-    absl::StatusOr<v1::GetGenerationsResponse> generations = FetchGenerations(connection, id);
+    if (absl::Status s = Take(client, id, client.GetBest(id), &c.best); !s.ok()) return s;
+    absl::StatusOr<v1::GetGenerationsResponse> generations = Generations(client, id);
     if (!generations.ok()) return generations.status();
     c.generations = *std::move(generations);
   }
@@ -166,17 +155,14 @@ absl::StatusOr<std::vector<std::string>> WriteComparison(const Connection& conne
 
 }  // namespace
 
-absl::StatusOr<std::vector<std::string>> WriteReport(const Connection& connection,
+absl::StatusOr<std::vector<std::string>> WriteReport(const CoordinatorClient& client,
                                                      const ReportOptions& options) {
   if (absl::Status s = PrepareDir(options.dir); !s.ok()) return s;
   absl::StatusOr<std::string> gnuplot = FindGnuplot();
   if (!gnuplot.ok()) return gnuplot.status();
-  if (!options.compare.empty()) return WriteComparison(connection, options, *gnuplot);
-  v1::GetJobRequest get;
-  get.set_job_id(options.job_id);
+  if (!options.compare.empty()) return WriteComparison(client, options, *gnuplot);
   v1::Job job;
-  if (absl::Status s = Call(connection, options.job_id, &v1::Coordinator::Stub::GetJob, get, &job);
-      !s.ok()) {
+  if (absl::Status s = Take(client, options.job_id, client.GetJob(options.job_id), &job); !s.ok()) {
     return s;
   }
 
@@ -191,9 +177,9 @@ absl::StatusOr<std::vector<std::string>> WriteReport(const Connection& connectio
   page.spec_json = ProtoToJson(job.spec()).dump(2);
   absl::Status added;
   if (job.spec().has_mrac()) {
-    added = AddMrac(connection, options, job, page);
+    added = AddMrac(client, options, job, page);
   } else if (job.spec().has_path()) {
-    added = AddPath(connection, options, job, page);
+    added = AddPath(client, options, job, page);
   } else {
     added = absl::InvalidArgumentError(absl::StrCat(
         "JOB: job ", job.id(), " is a benchmark job; reports are for MRAC tuning and path jobs"));

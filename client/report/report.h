@@ -9,7 +9,7 @@
 
 #include "absl/status/statusor.h"
 #include "client/report/html.h"
-#include "client/rpc/connection.h"
+#include "client/rpc/coordinator_client.h"
 
 namespace pumatune::cli::report {
 
@@ -27,7 +27,7 @@ struct ReportOptions {
 // a kind without figures (benchmark), --points outside the path, more than kMaxCompared jobs or
 // a job compared that is not an MRAC tuning job; FAILED_PRECONDITION: gnuplot is
 // missing, or the job has no committed generation yet; otherwise the coordinator's errors.
-absl::StatusOr<std::vector<std::string>> WriteReport(const Connection& connection,
+absl::StatusOr<std::vector<std::string>> WriteReport(const CoordinatorClient& client,
                                                      const ReportOptions& options);
 
 // Writes each plot's gnuplot script to `dir` and runs `gnuplot` on it, then writes index.html;

@@ -1,7 +1,6 @@
 #include "client/report/resimulation.h"
 
 #include "absl/strings/str_cat.h"
-#include "pumatune/v1/coordinator.grpc.pb.h"
 #include "worker/sim/diagnostics_layout.h"
 #include "worker/sim/trace.h"
 
@@ -53,7 +52,7 @@ absl::StatusOr<Trace> SimulateLocally(const robot::Model& model, const sim::Scen
   return trace;
 }
 
-absl::StatusOr<Trace> TraceOnCoordinator(const Connection& connection, int64_t job_id,
+absl::StatusOr<Trace> TraceOnCoordinator(const CoordinatorClient& client, int64_t job_id,
                                          const std::vector<double>& genome,
                                          const std::string& scenario, int run,
                                          const v1::Individual& best) {
@@ -64,11 +63,9 @@ absl::StatusOr<Trace> TraceOnCoordinator(const Connection& connection, int64_t j
   for (double gene : genome) request.add_genome(gene);
   request.set_scenario(scenario);
   request.set_stride(kStride);
-  v1::TraceGenomeResponse response;
-  const grpc::Status status =
-      v1::Coordinator::NewStub(connection.channel())
-          ->TraceGenome(connection.UnaryContext().get(), request, &response);
-  if (!status.ok()) return connection.Error(status, std::to_string(job_id));
+  const absl::StatusOr<v1::TraceGenomeResponse> called = client.TraceGenome(request);
+  if (!called.ok()) return client.connection().Error(called.status(), std::to_string(job_id));
+  const v1::TraceGenomeResponse& response = *called;
   Trace trace;
   trace.J = response.fitness();
   trace.diagnostics = *diagnostics;

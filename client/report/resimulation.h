@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
-#include "client/rpc/connection.h"
+#include "client/rpc/coordinator_client.h"
 #include "pumatune/v1/ga.pb.h"
 #include "worker/control/gains.h"
 #include "worker/robot/model.h"
@@ -53,7 +53,7 @@ absl::StatusOr<Trace> SimulateLocally(const robot::Model& model, const sim::Scen
 // On the coordinator: TraceGenome of `genome` (problem units) on the job's scenario `scenario`
 // and its first plant; its diagnostics are those the worker stored with `best` for run `run`
 // (the layout of sim::DiagnosticNames), as TraceGenome returns none.
-absl::StatusOr<Trace> TraceOnCoordinator(const Connection& connection, int64_t job_id,
+absl::StatusOr<Trace> TraceOnCoordinator(const CoordinatorClient& client, int64_t job_id,
                                          const std::vector<double>& genome,
                                          const std::string& scenario, int run,
                                          const v1::Individual& best);

@@ -76,8 +76,10 @@ std::unique_ptr<grpc::ClientContext> Connection::UnaryContext() const {
   return context;
 }
 
-absl::Status Connection::Error(const grpc::Status& status, const std::string& job) const {
-  return StatusFromGrpc(status, options_.address, !options_.token.empty(), job);
+absl::Status Connection::Error(const absl::Status& status, const std::string& job) const {
+  const grpc::Status call(static_cast<grpc::StatusCode>(static_cast<int>(status.code())),
+                          std::string(status.message()));
+  return StatusFromGrpc(call, options_.address, !options_.token.empty(), job);
 }
 
 absl::Status StatusFromGrpc(const grpc::Status& status, const std::string& address, bool has_token,

@@ -47,8 +47,9 @@ class Connection {
   // job; cancel it with TryCancel().
   std::unique_ptr<grpc::ClientContext> StreamContext() const;
 
-  // The status of a failed call, as StatusFromGrpc with this connection's address and token.
-  absl::Status Error(const grpc::Status& status, const std::string& job = "") const;
+  // A failed call's status for the user (`status` as CoordinatorClient returns it: the gRPC code
+  // and the server's message), as StatusFromGrpc with this connection's address and token.
+  absl::Status Error(const absl::Status& status, const std::string& job = "") const;
 
  private:
   Connection(ConnectionOptions options, std::shared_ptr<grpc::Channel> channel)

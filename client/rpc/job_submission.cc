@@ -1,13 +1,12 @@
 #include "client/rpc/job_submission.h"
 
 #include <iostream>
-#include <memory>
+#include <string>
 
 #include "absl/random/random.h"
 #include "absl/strings/str_format.h"
 #include "absl/time/clock.h"
 #include "client/output/proto_json.h"
-#include "pumatune/v1/coordinator.grpc.pb.h"
 
 namespace pumatune::cli {
 namespace {
@@ -17,28 +16,21 @@ constexpr int kSubmitAttempts = 3;
 
 }  // namespace
 
-absl::StatusOr<v1::Job> SubmitJob(const Connection& connection, const v1::JobSpec& spec) {
-  v1::SubmitJobRequest request;
-  *request.mutable_spec() = spec;
+absl::StatusOr<v1::Job> SubmitJob(const CoordinatorClient& client, const v1::JobSpec& spec) {
   // One id for this submission and its retries, so that a retry of one whose reply was lost
   // gets the job it created rather than a second one.
   absl::BitGen random;
-  request.set_request_id(absl::StrFormat("cli-%016x%016x", absl::Uniform<uint64_t>(random),
-                                         absl::Uniform<uint64_t>(random)));
-  const std::unique_ptr<v1::Coordinator::Stub> stub =
-      v1::Coordinator::NewStub(connection.channel());
-  grpc::Status status;
+  const std::string request_id = absl::StrFormat("cli-%016x%016x", absl::Uniform<uint64_t>(random),
+                                                 absl::Uniform<uint64_t>(random));
+  absl::Status status;
   for (int attempt = 1; attempt <= kSubmitAttempts; ++attempt) {
-    v1::Job job;
-    status = stub->SubmitJob(connection.UnaryContext().get(), request, &job);
-    if (status.ok()) return job;
-    if (status.error_code() != grpc::StatusCode::UNAVAILABLE &&
-        status.error_code() != grpc::StatusCode::DEADLINE_EXCEEDED) {
-      break;
-    }
+    absl::StatusOr<v1::Job> job = client.Submit(spec, request_id);
+    if (job.ok()) return job;
+    status = job.status();
+    if (!absl::IsUnavailable(status) && !absl::IsDeadlineExceeded(status)) break;
     absl::SleepFor(absl::Milliseconds(500) * attempt);
   }
-  return connection.Error(status);
+  return client.connection().Error(status);
 }
 
 void PrintSubmitted(const v1::Job& job, bool json, bool watch) {

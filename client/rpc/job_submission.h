@@ -2,13 +2,15 @@
 #pragma once
 
 #include "absl/status/statusor.h"
-#include "client/rpc/connection.h"
+#include "client/rpc/coordinator_client.h"
 #include "pumatune/v1/job.pb.h"
 
 namespace pumatune::cli {
 
-// The job as the coordinator stored it, or the connection's error.
-absl::StatusOr<v1::Job> SubmitJob(const Connection& connection, const v1::JobSpec& spec);
+// The job as the coordinator stored it, or the call's error as Connection::Error gives it. A call
+// whose reply did not arrive (UNAVAILABLE, DEADLINE_EXCEEDED) is sent again, with the same
+// request id.
+absl::StatusOr<v1::Job> SubmitJob(const CoordinatorClient& client, const v1::JobSpec& spec);
 
 // Prints the job's id, or with `json` the Job: indented, or on one line when `watch` will follow
 // it with JSON lines.

@@ -9,7 +9,6 @@
 #include "client/output/job_state.h"
 #include "client/output/proto_json.h"
 #include "client/output/watch_view.h"
-#include "pumatune/v1/coordinator.grpc.pb.h"
 
 namespace pumatune::cli {
 namespace {
@@ -51,18 +50,13 @@ WatchOutput ChooseWatchOutput(bool json) {
   return isatty(STDOUT_FILENO) ? WatchOutput::kLive : WatchOutput::kLines;
 }
 
-absl::Status WatchJobToEnd(const Connection& connection, int64_t job_id, WatchOutput output,
+absl::Status WatchJobToEnd(const CoordinatorClient& client, int64_t job_id, WatchOutput output,
                            std::ostream& out) {
-  const auto stub = v1::Coordinator::NewStub(connection.channel());
-  const std::unique_ptr<grpc::ClientContext> context = connection.StreamContext();
-  v1::WatchJobRequest request;
-  request.set_job_id(job_id);
-  const auto reader = stub->WatchJob(context.get(), request);
-
+  ServerStream<v1::WatchJobResponse> stream = client.WatchJob(job_id);
   Printer printer(output, out);
   std::optional<WatchView> view;
   v1::WatchJobResponse response;
-  while (reader->Read(&response)) {
+  while (stream.Read(response)) {
     if (output == WatchOutput::kJson) out << ProtoToJson(response).dump() << std::endl;
     if (response.has_snapshot()) {
       view.emplace(response.snapshot());
@@ -79,8 +73,8 @@ absl::Status WatchJobToEnd(const Connection& connection, int64_t job_id, WatchOu
     // Plain lines repeat the view only after a generation, which is when it changes.
     if (output == WatchOutput::kLive || !line) printer.View(*view);
   }
-  const grpc::Status status = reader->Finish();
-  if (!status.ok()) return connection.Error(status, absl::StrCat(job_id));
+  const absl::Status status = stream.Finish();
+  if (!status.ok()) return client.connection().Error(status, absl::StrCat(job_id));
   if (!view || !IsFinal(view->state())) {
     return absl::UnavailableError(
         absl::StrCat("the watch of job ", job_id, " ended before the job did"));

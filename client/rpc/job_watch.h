@@ -6,7 +6,7 @@
 #include <ostream>
 
 #include "absl/status/status.h"
-#include "client/rpc/connection.h"
+#include "client/rpc/coordinator_client.h"
 
 namespace pumatune::cli {
 
@@ -18,8 +18,8 @@ enum class WatchOutput {
 
 // Reads the stream until the job ends (the stream has no deadline; interrupting the process
 // ends it). OK if the job SUCCEEDED; otherwise an error naming its final state and reason, or
-// the connection's error.
-absl::Status WatchJobToEnd(const Connection& connection, int64_t job_id, WatchOutput output,
+// the call's error as Connection::Error gives it.
+absl::Status WatchJobToEnd(const CoordinatorClient& client, int64_t job_id, WatchOutput output,
                            std::ostream& out);
 
 // kJson if `json`, else kLive when stdout is a terminal and kLines when it is not.

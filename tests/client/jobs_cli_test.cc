@@ -149,25 +149,21 @@ class JobCommands : public ClusterTest {
   // Follows WatchJob until job `id` is RUNNING (without a worker it stays so).
   absl::Status WaitForRunning(int64_t id, absl::Duration timeout = kStartTimeout) {
     CoordinatorClient client = Client();
-    const std::unique_ptr<grpc::ClientContext> context = client.Context(timeout);
-    v1::WatchJobRequest request;
-    request.set_job_id(id);
-    const auto reader = client.stub().WatchJob(context.get(), request);
+    cli::ServerStream<v1::WatchJobResponse> stream = client.WatchJob(id, absl::Now() + timeout);
     v1::WatchJobResponse response;
-    while (reader->Read(&response)) {
+    while (stream.Read(response)) {
       const v1::JobState state = response.has_snapshot() ? response.snapshot().state()
                                  : response.event().kind() == v1::JOB_EVENT_KIND_STATE
                                      ? response.event().state()
                                      : v1::JOB_STATE_UNSPECIFIED;
       if (state == v1::JOB_STATE_RUNNING) {
-        context->TryCancel();
-        reader->Finish();
+        stream.Cancel();
+        stream.Finish().IgnoreError();
         return absl::OkStatus();
       }
       if (IsFinal(state)) break;
     }
-    const grpc::Status status = reader->Finish();
-    if (!status.ok()) return ToAbsl(status);
+    if (absl::Status status = stream.Finish(); !status.ok()) return status;
     return absl::FailedPreconditionError(absl::StrCat("job ", id, " ended without running"));
   }
 

@@ -9,8 +9,10 @@ add_library(pumatune_integration_harness STATIC
   job_specs.cc
   job_result.cc)
 target_include_directories(pumatune_integration_harness PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(pumatune_integration_harness PUBLIC pumatune_proto pumatune_cli gRPC::grpc++
-  SQLite::SQLite3 absl::status absl::statusor absl::strings absl::time GTest::gtest)
+# coordinator_client.h is the CLI's typed client (client/rpc/coordinator_client.h) with waits.
+target_link_libraries(pumatune_integration_harness PUBLIC pumatune_proto pumatune_cli_rpc
+  pumatune_cli  # job_specs.cc: the presets
+  gRPC::grpc++ SQLite::SQLite3 absl::status absl::statusor absl::strings absl::time GTest::gtest)
 target_compile_definitions(pumatune_integration_harness PRIVATE
   PUMATUNE_COORDINATOR_BINARY="$<TARGET_FILE:pumatune-coordinator>"
   PUMATUNE_WORKER_BINARY="$<TARGET_FILE:pumatune-worker>"

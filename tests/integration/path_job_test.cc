@@ -51,8 +51,9 @@ absl::StatusOr<PathResult> FetchPath(CoordinatorClient& client, int64_t job_id) 
   v1::GetPathRequest request;
   request.set_job_id(job_id);
   for (uint32_t k = 1; k <= job->path().points(); ++k) request.add_history_points(k);
-  const grpc::Status status = client.stub().GetPath(client.Context().get(), request, &result.path);
-  if (!status.ok()) return ToAbsl(status);
+  absl::StatusOr<v1::GetPathResponse> path = client.GetPath(request);
+  if (!path.ok()) return path.status();
+  result.path = *std::move(path);
   return result;
 }
 
@@ -287,13 +288,11 @@ TEST_F(PathJobTest, BadPathSpecsAndRequestsAreRefusedNamingTheField) {
   v1::GetPathRequest request;
   request.set_job_id(job.id());
   request.add_history_points(5);
-  v1::GetPathResponse response;
-  grpc::Status status = client.stub().GetPath(client.Context().get(), request, &response);
-  EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
-  EXPECT_EQ(status.error_message(), "history_points[0]: points are 1..4, got 5");
+  const absl::Status past_the_end = client.GetPath(request).status();
+  EXPECT_EQ(past_the_end.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(past_the_end.message(), "history_points[0]: points are 1..4, got 5");
   request.set_job_id(job.id() + 100);
-  status = client.stub().GetPath(client.Context().get(), request, &response);
-  EXPECT_EQ(status.error_code(), grpc::StatusCode::NOT_FOUND);
+  EXPECT_EQ(client.GetPath(request).status().code(), absl::StatusCode::kNotFound);
 }
 
 TEST_F(PathJobTest, TheCliPlansShowsAndListsTheHistoryOfAPathJob) {

@@ -27,10 +27,8 @@ TEST_F(ReplySizeTest, AHistoryLargerThanOneReplyIsPagedAndTheCliFollowsThePages)
   ASSERT_OK_AND_ASSIGN(const v1::Job end, client.WaitForEnd(job.id(), kJobTimeout));
   ASSERT_EQ(end.state(), v1::JOB_STATE_SUCCEEDED) << end.reason();
 
-  v1::GetGenerationsRequest request;
-  request.set_job_id(job.id());
-  v1::GetGenerationsResponse first;
-  ASSERT_TRUE(client.stub().GetGenerations(client.Context().get(), request, &first).ok());
+  ASSERT_OK_AND_ASSIGN(const v1::GetGenerationsResponse first,
+                       client.GetGenerationsPage(job.id(), 0));
   ASSERT_TRUE(first.has_next_generation()) << first.generations_size() << " generations in one";
   EXPECT_LE(first.ByteSizeLong(), kMaxReplyBytes);
   EXPECT_EQ(first.next_generation(), static_cast<uint32_t>(first.generations_size()));
