@@ -66,6 +66,11 @@ add_library(pumatune_flags INTERFACE)
 target_include_directories(pumatune_flags INTERFACE ${PROJECT_SOURCE_DIR})
 target_link_libraries(pumatune_flags INTERFACE CLI11::CLI11 absl::status absl::strings)
 
+# What every pumatune server's main needs besides its flags: log lines and stop signals.
+add_library(pumatune_process process/stop_signals.cc)
+target_include_directories(pumatune_process PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(pumatune_process PUBLIC absl::strings absl::synchronization Threads::Threads)
+
 # Prometheus metrics (prometheus-cpp; no gRPC): the worker's, and the HTTP endpoint both the
 # worker and the coordinator serve them on.
 add_library(pumatune_metrics metrics/endpoint.cc metrics/worker_metrics.cc)
@@ -78,14 +83,13 @@ add_library(pumatune_worker_service
   service/backoff.cc
   service/task_pool.cc
   service/worker_options.cc
-  service/stop_signals.cc
   service/health_server.cc
   service/session.cc
   service/worker_client.cc
   service/run_worker.cc)
 target_include_directories(pumatune_worker_service PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pumatune_worker_service PUBLIC pumatune_problems pumatune_flags
-                      pumatune_metrics gRPC::grpc++ CLI11::CLI11)
+                      pumatune_process pumatune_metrics gRPC::grpc++ CLI11::CLI11)
 target_compile_definitions(pumatune_worker_service PRIVATE PUMATUNE_VERSION="${PROJECT_VERSION}")
 add_executable(pumatune-worker service/main.cc)
 target_link_libraries(pumatune-worker PRIVATE pumatune_worker_service)

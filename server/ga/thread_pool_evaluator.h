@@ -12,7 +12,8 @@ namespace pumatune::ga {
 // In-process BatchEvaluator (pagmo's thread_bfe): each batch is shared by `threads` workers
 // that take candidates in index order and write results by index. The fitness function is
 // called concurrently and must be thread-safe. An exception from it fails the batch with
-// InternalError naming the lowest failing candidate.
+// InternalError naming the lowest failing candidate. Not a task pool (worker::TaskPool,
+// server::BoundedExecutor): its threads live for one batch and share it by index.
 class ThreadPoolEvaluator : public BatchEvaluator {
  public:
   using Fitness = std::function<Evaluation(absl::Span<const double> genome)>;

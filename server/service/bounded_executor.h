@@ -1,7 +1,8 @@
 // A fixed set of threads for work that must not run on a gRPC thread (TraceGenome's simulation),
 // which also bounds how much of it runs at once: a task offered while every thread has one is
 // refused rather than queued, so that a flood of calls neither starves the jobs nor piles up
-// work. No gRPC here.
+// work. No gRPC here. Its own pool because it refuses where worker::TaskPool queues and
+// ga::ThreadPoolEvaluator joins one batch.
 //
 // Thread safety: TrySubmit and WaitIdle may be called from any thread, but not once the
 // destructor has begun. The destructor waits for every task accepted to finish, then joins the

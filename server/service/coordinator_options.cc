@@ -7,6 +7,7 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "worker/flags/flag_or_env.h"
+#include "worker/flags/token.h"
 
 namespace pumatune::server {
 namespace {
@@ -57,24 +58,9 @@ absl::Status Resolve(const CLI::App& app, const Given& given, CoordinatorOptions
     if (!s.ok()) return s;
   }
 
-  // The shared token, given or read from the first line of a file (kept out of ps); not both.
-  const std::optional<Raw> token = Lookup(app, "--token", given.token, "PUMATUNE_TOKEN");
-  if (token.has_value()) o.token = token->value;
-  const std::optional<Raw> token_file =
-      Lookup(app, "--token-file", given.token_file, "PUMATUNE_TOKEN_FILE");
-  if (token_file.has_value() && !token_file->value.empty()) {
-    if (!o.token.empty()) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("--token", token.has_value() ? SourceNote(*token) : "", " and --token-file",
-                       SourceNote(*token_file), ": give one or neither"));
-    }
-    std::ifstream in(token_file->value);
-    if (!in || !std::getline(in, o.token) || o.token.empty()) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("--token-file: cannot read a token from the first line of '",
-                       token_file->value, "'", SourceNote(*token_file)));
-    }
-  }
+  absl::StatusOr<std::string> token = flags::ResolveToken(app, given.token, given.token_file);
+  if (!token.ok()) return token.status();
+  o.token = *std::move(token);
   if (std::optional<Raw> raw =
           Lookup(app, "--worker-tokens", given.worker_tokens, "PUMATUNE_WORKER_TOKENS_FILE")) {
     o.worker_tokens = raw->value;  // read and checked when the coordinator starts (auth.h)

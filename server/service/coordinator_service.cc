@@ -9,33 +9,37 @@
 #include "server/service/status.h"
 
 namespace pumatune::server {
+namespace {
+
+// A unary call: the token checked first, then `call`'s result as the reply or its error as the
+// status.
+template <typename Response, typename Call>
+grpc::Status Unary(const TokenCheck& token, const grpc::ServerContext& context, Response* response,
+                   Call call) {
+  if (grpc::Status s = token.Check(context); !s.ok()) return s;
+  absl::StatusOr<Response> result = call();
+  if (!result.ok()) return ToGrpc(result.status());
+  *response = *std::move(result);
+  return grpc::Status::OK;
+}
+
+}  // namespace
 
 grpc::Status CoordinatorService::SubmitJob(grpc::ServerContext* context,
                                            const v1::SubmitJobRequest* request, v1::Job* response) {
-  if (grpc::Status s = token_.Check(*context); !s.ok()) return s;
-  absl::StatusOr<v1::Job> job = jobs_->Submit(request->spec(), request->request_id());
-  if (!job.ok()) return ToGrpc(job.status());
-  *response = *std::move(job);
-  return grpc::Status::OK;
+  return Unary(token_, *context, response,
+               [&] { return jobs_->Submit(request->spec(), request->request_id()); });
 }
 
 grpc::Status CoordinatorService::GetJob(grpc::ServerContext* context,
                                         const v1::GetJobRequest* request, v1::Job* response) {
-  if (grpc::Status s = token_.Check(*context); !s.ok()) return s;
-  absl::StatusOr<v1::Job> job = queries_.Job(request->job_id());
-  if (!job.ok()) return ToGrpc(job.status());
-  *response = *std::move(job);
-  return grpc::Status::OK;
+  return Unary(token_, *context, response, [&] { return queries_.Job(request->job_id()); });
 }
 
 grpc::Status CoordinatorService::ListJobs(grpc::ServerContext* context,
                                           const v1::ListJobsRequest* request,
                                           v1::ListJobsResponse* response) {
-  if (grpc::Status s = token_.Check(*context); !s.ok()) return s;
-  absl::StatusOr<v1::ListJobsResponse> jobs = queries_.ListJobs(*request);
-  if (!jobs.ok()) return ToGrpc(jobs.status());
-  *response = *std::move(jobs);
-  return grpc::Status::OK;
+  return Unary(token_, *context, response, [&] { return queries_.ListJobs(*request); });
 }
 
 grpc::Status CoordinatorService::WatchJob(grpc::ServerContext* context,
@@ -79,44 +83,31 @@ grpc::Status CoordinatorService::WatchJob(grpc::ServerContext* context,
 
 grpc::Status CoordinatorService::CancelJob(grpc::ServerContext* context,
                                            const v1::CancelJobRequest* request, v1::Job* response) {
-  if (grpc::Status s = token_.Check(*context); !s.ok()) return s;
-  if (const std::string why = WhyNotPrintable(request->reason(), kMaxReasonLength); !why.empty()) {
-    return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "reason: " + why);
-  }
-  absl::StatusOr<v1::Job> job = jobs_->Cancel(request->job_id(), request->reason());
-  if (!job.ok()) return ToGrpc(job.status());
-  *response = *std::move(job);
-  return grpc::Status::OK;
+  return Unary(token_, *context, response, [&]() -> absl::StatusOr<v1::Job> {
+    if (const std::string why = WhyNotPrintable(request->reason(), kMaxReasonLength);
+        !why.empty()) {
+      return absl::InvalidArgumentError("reason: " + why);
+    }
+    return jobs_->Cancel(request->job_id(), request->reason());
+  });
 }
 
 grpc::Status CoordinatorService::GetGenerations(grpc::ServerContext* context,
                                                 const v1::GetGenerationsRequest* request,
                                                 v1::GetGenerationsResponse* response) {
-  if (grpc::Status s = token_.Check(*context); !s.ok()) return s;
-  absl::StatusOr<v1::GetGenerationsResponse> generations = queries_.Generations(*request);
-  if (!generations.ok()) return ToGrpc(generations.status());
-  *response = *std::move(generations);
-  return grpc::Status::OK;
+  return Unary(token_, *context, response, [&] { return queries_.Generations(*request); });
 }
 
 grpc::Status CoordinatorService::GetIndividuals(grpc::ServerContext* context,
                                                 const v1::GetIndividualsRequest* request,
                                                 v1::GetIndividualsResponse* response) {
-  if (grpc::Status s = token_.Check(*context); !s.ok()) return s;
-  absl::StatusOr<v1::GetIndividualsResponse> individuals = queries_.Individuals(*request);
-  if (!individuals.ok()) return ToGrpc(individuals.status());
-  *response = *std::move(individuals);
-  return grpc::Status::OK;
+  return Unary(token_, *context, response, [&] { return queries_.Individuals(*request); });
 }
 
 grpc::Status CoordinatorService::GetBest(grpc::ServerContext* context,
                                          const v1::GetBestRequest* request,
                                          v1::GetBestResponse* response) {
-  if (grpc::Status s = token_.Check(*context); !s.ok()) return s;
-  absl::StatusOr<v1::GetBestResponse> best = queries_.Best(request->job_id());
-  if (!best.ok()) return ToGrpc(best.status());
-  *response = *std::move(best);
-  return grpc::Status::OK;
+  return Unary(token_, *context, response, [&] { return queries_.Best(request->job_id()); });
 }
 
 grpc::ServerUnaryReactor* CoordinatorService::TraceGenome(grpc::CallbackServerContext* context,
@@ -150,31 +141,19 @@ grpc::ServerUnaryReactor* CoordinatorService::TraceGenome(grpc::CallbackServerCo
 grpc::Status CoordinatorService::GetValidation(grpc::ServerContext* context,
                                                const v1::GetValidationRequest* request,
                                                v1::Validation* response) {
-  if (grpc::Status s = token_.Check(*context); !s.ok()) return s;
-  absl::StatusOr<v1::Validation> validation = queries_.Validation(request->job_id());
-  if (!validation.ok()) return ToGrpc(validation.status());
-  *response = *std::move(validation);
-  return grpc::Status::OK;
+  return Unary(token_, *context, response, [&] { return queries_.Validation(request->job_id()); });
 }
 
 grpc::Status CoordinatorService::GetParetoFront(grpc::ServerContext* context,
                                                 const v1::GetParetoFrontRequest* request,
                                                 v1::GetParetoFrontResponse* response) {
-  if (grpc::Status s = token_.Check(*context); !s.ok()) return s;
-  absl::StatusOr<v1::GetParetoFrontResponse> front = queries_.ParetoFront(*request);
-  if (!front.ok()) return ToGrpc(front.status());
-  *response = *std::move(front);
-  return grpc::Status::OK;
+  return Unary(token_, *context, response, [&] { return queries_.ParetoFront(*request); });
 }
 
 grpc::Status CoordinatorService::GetPath(grpc::ServerContext* context,
                                          const v1::GetPathRequest* request,
                                          v1::GetPathResponse* response) {
-  if (grpc::Status s = token_.Check(*context); !s.ok()) return s;
-  absl::StatusOr<v1::GetPathResponse> path = queries_.Path(*request);
-  if (!path.ok()) return ToGrpc(path.status());
-  *response = *std::move(path);
-  return grpc::Status::OK;
+  return Unary(token_, *context, response, [&] { return queries_.Path(*request); });
 }
 
 }  // namespace pumatune::server

@@ -1,7 +1,7 @@
 // The client-facing gRPC service (proto/pumatune/v1/coordinator.proto): a thin adapter over the
 // JobManager (writes) and JobQueries (reads). Every call checks the token first. TraceGenome uses
 // gRPC's callback API: its simulation runs on traces_, off the gRPC threads, and the server's
-// Shutdown waits for it to finish; the service must outlive the server (coordinator_server.cc).
+// Shutdown waits for it to finish; the service must outlive the server (coordinator.cc).
 #pragma once
 
 #include "pumatune/v1/coordinator.grpc.pb.h"

@@ -3,19 +3,19 @@
 
 #include <grpcpp/grpcpp.h>
 
-#include <cstdio>
 #include <string>
 
 #include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
 #include "server/store/sqlite/status.h"
+#include "worker/process/log.h"
 
 namespace pumatune::server {
 
 // A store error's statement (sqlite::SqliteContext) stays out of the reply and goes to the log.
 inline grpc::Status ToGrpc(const absl::Status& status) {
   if (const std::string context = store::sqlite::SqliteContext(status); !context.empty()) {
-    std::fprintf(stderr, "pumatune-coordinator: %s (in: %s)\n",
-                 std::string(status.message()).c_str(), context.c_str());
+    process::Log(absl::StrCat(status.message(), " (in: ", context, ")"));
   }
   return grpc::Status(static_cast<grpc::StatusCode>(status.code()), std::string(status.message()));
 }

@@ -18,4 +18,5 @@ target_link_libraries(pumatune_store
   PUBLIC pumatune_proto absl::status absl::statusor absl::strings absl::span
          absl::synchronization
   PRIVATE SQLite::SQLite3 absl::time absl::cord
-          pumatune_problems)  # migration 9 fills stored specs (problems::FillDefaults)
+          pumatune_problems  # migration 9 fills stored specs (problems::FillDefaults)
+          pumatune_process)  # its storage faults are logged

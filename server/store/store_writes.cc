@@ -4,7 +4,6 @@
 // through the same Noted.
 #include <sqlite3.h>
 
-#include <cstdio>
 #include <filesystem>
 
 #include "absl/strings/str_cat.h"
@@ -12,14 +11,14 @@
 #include "server/store/schema.h"
 #include "server/store/sqlite/status.h"
 #include "server/store/sqlite/transaction.h"
+#include "worker/process/log.h"
 
 namespace pumatune::store {
 
 absl::Status JobStore::Noted(absl::Status status) {
   if (sqlite::IsStorageFault(status)) {
     if (write_fault_.ok()) {
-      std::fprintf(stderr, "pumatune-coordinator: %s (in: %s)\n",
-                   std::string(status.message()).c_str(), sqlite::SqliteContext(status).c_str());
+      process::Log(absl::StrCat(status.message(), " (in: ", sqlite::SqliteContext(status), ")"));
     }
     write_fault_ = status;
     writable_ = false;

@@ -8,12 +8,15 @@
 #include "absl/strings/str_cat.h"
 #include "worker/metrics/endpoint.h"
 #include "worker/metrics/worker_metrics.h"
+#include "worker/process/log.h"
+#include "worker/process/stop_signals.h"
 #include "worker/service/health_server.h"
-#include "worker/service/log.h"
-#include "worker/service/stop_signals.h"
 #include "worker/service/worker_client.h"
 
 namespace pumatune::worker {
+
+using process::Log;
+using process::StopSignalThread;
 
 int RunWorker(const WorkerOptions& options) {
   std::unique_ptr<HealthServer> health;
@@ -46,6 +49,10 @@ int RunWorker(const WorkerOptions& options) {
       },
       *metrics);
   StopSignalThread signals([&](int signo) {
+    if (signo == SIGHUP) {
+      Log("SIGHUP ignored, still working (SIGTERM stops)");
+      return;
+    }
     Log(absl::StrCat(sigdescr_np(signo), ": finishing the work in flight (again to drop it)"));
     client.Stop();
   });

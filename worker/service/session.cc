@@ -10,9 +10,11 @@
 #include "absl/time/time.h"
 #include "grpcpp/client_context.h"
 #include "worker/problems/problem_registry.h"
-#include "worker/service/log.h"
+#include "worker/process/log.h"
 
 namespace pumatune::worker {
+
+using process::Log;
 namespace {
 
 // Welcome.heartbeat_interval_s when the coordinator leaves it at 0.

@@ -1,5 +1,6 @@
 // A fixed set of threads running queued jobs in order of submission: the worker's evaluation
-// capacity, announced to the coordinator as Hello.threads.
+// capacity, announced to the coordinator as Hello.threads. Its own pool because it queues (the
+// coordinator bounds what a worker holds) where server::BoundedExecutor refuses.
 #pragma once
 
 #include <deque>

@@ -10,10 +10,12 @@
 #include "grpcpp/create_channel.h"
 #include "grpcpp/security/credentials.h"
 #include "grpcpp/support/channel_arguments.h"
+#include "worker/process/log.h"
 #include "worker/service/backoff.h"
-#include "worker/service/log.h"
 
 namespace pumatune::worker {
+
+using process::Log;
 namespace {
 
 // The channel's own reconnection follows the same schedule as ours, so that a coordinator that

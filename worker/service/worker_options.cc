@@ -13,24 +13,18 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/string_view.h"
 #include "worker/flags/flag_or_env.h"
+#include "worker/flags/token.h"
 
 namespace pumatune::worker {
 namespace {
 
 using flags::BadValue;
 using flags::IsHostPort;
+using flags::IsPrintableToken;
 using flags::ListenAddress;
 using flags::Lookup;
 using flags::Raw;
 using flags::SourceNote;
-
-// gRPC's metadata values and our names: printable ASCII without spaces.
-bool IsPrintableToken(const std::string& value) {
-  for (char c : value) {
-    if (c < 0x21 || c > 0x7e) return false;
-  }
-  return true;
-}
 
 std::string DefaultName() {
   char host[256] = {};
@@ -59,34 +53,9 @@ absl::Status Resolve(const CLI::App& app, const WorkerOptions& flags, const std:
     }
     options.threads = n;
   }
-  // The shared token, given or read from the first line of a file (a Docker secret, kept out of
-  // ps and of the environment); not both, as the coordinator's --token-file.
-  const std::optional<Raw> token = Lookup(app, "--token", flags.token, "PUMATUNE_TOKEN");
-  if (token.has_value()) {
-    if (!IsPrintableToken(token->value)) {
-      return BadValue("--token", {"…", token->source}, "expected printable ASCII without spaces");
-    }
-    options.token = token->value;
-  }
-  const std::optional<Raw> file = Lookup(app, "--token-file", token_file, "PUMATUNE_TOKEN_FILE");
-  if (file.has_value() && !file->value.empty()) {
-    if (!options.token.empty()) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("--token", token.has_value() ? SourceNote(*token) : "", " and --token-file",
-                       SourceNote(*file), ": give one or neither"));
-    }
-    std::ifstream in(file->value);
-    std::string first_line;
-    if (!in || !std::getline(in, first_line) || first_line.empty()) {
-      return BadValue("--token-file", *file,
-                      "expected a readable file with the token on its first line");
-    }
-    if (!IsPrintableToken(first_line)) {
-      return BadValue("--token-file", *file,
-                      "expected printable ASCII without spaces on the file's first line");
-    }
-    options.token = first_line;
-  }
+  absl::StatusOr<std::string> token = flags::ResolveToken(app, flags.token, token_file);
+  if (!token.ok()) return token.status();
+  options.token = *std::move(token);
   for (absl::Status s : {
            ListenAddress(app, "--health-listen", flags.health_listen, "PUMATUNE_HEALTH_LISTEN",
                          options.health_listen),

@@ -242,8 +242,14 @@ TEST_F(CoordinatorOptionsTest, BadFlagsAndValuesExitTwoNamingTheFlag) {
       {{"--token", "a", "--token-file", token_file},
        "--token and --token-file: give one or neither"},
       {{"--token-file", "/nonexistent/token"},
-       "--token-file: cannot read a token from the first line of '/nonexistent/token'"},
-      {{"--token-file", empty_file}, "--token-file: cannot read a token from the first line of"},
+       "--token-file: expected a readable file with the token on its first line, got "
+       "'/nonexistent/token'"},
+      {{"--token-file", empty_file},
+       "--token-file: expected a readable file with the token on its first line"},
+      // As the worker's: gRPC sends a token as metadata, printable ASCII without spaces.
+      {{"--token", "two words"}, "--token: expected printable ASCII without spaces, got '…'"},
+      {{"--token-file", WriteFile("spaced", "two words\n")},
+       "--token-file: expected printable ASCII without spaces on the file's first line"},
       {{"--tls-cert", "cert.pem"}, "--tls-cert and --tls-key: give both or neither"},
       {{"--tls-key=key.pem"}, "--tls-key and --tls-cert: give both or neither"},
       {{"--metrics-listen=9464"},
@@ -292,8 +298,8 @@ TEST_F(CoordinatorOptionsTest, BadValuesFromTheEnvironmentNameTheVariableToo) {
       {"PUMATUNE_TOKEN_FILE",
        "/nonexistent/t",
        {},
-       "--token-file: cannot read a token from the first line of '/nonexistent/t' (from "
-       "PUMATUNE_TOKEN_FILE)"},
+       "--token-file: expected a readable file with the token on its first line, got "
+       "'/nonexistent/t' (from PUMATUNE_TOKEN_FILE)"},
       {"PUMATUNE_TOKEN",
        "a",
        {"--token-file", WriteFile("t2", "t\n")},

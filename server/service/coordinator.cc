@@ -1,32 +1,18 @@
-#include "server/service/coordinator_server.h"
+#include "server/service/coordinator.h"
 
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
-#include <grpcpp/grpcpp.h>
 #include <grpcpp/health_check_service_interface.h>
-#include <signal.h>
 
-#include <atomic>
-#include <cstdio>
 #include <fstream>
 #include <optional>
 #include <sstream>
-#include <thread>
 #include <utility>
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
-#include "server/dashboard/dashboard_server.h"
-#include "server/dashboard/routes.h"
-#include "server/jobs/job_manager.h"
-#include "server/metrics/coordinator_metrics.h"
-#include "server/pool/worker_pool.h"
-#include "server/service/coordinator_service.h"
-#include "server/service/worker_pool_service.h"
-#include "server/store/db_lock.h"
-#include "server/store/job_store.h"
-#include "worker/metrics/endpoint.h"
+#include "worker/process/log.h"
 
 namespace pumatune::server {
 namespace {
@@ -107,8 +93,7 @@ void SetServing(grpc::Server* server, bool serving) {
 
 }  // namespace
 
-absl::Status RunCoordinator(const CoordinatorOptions& options) {
-  // Taken before the store opens (and migrates) the file, released after it closes.
+absl::StatusOr<std::unique_ptr<Coordinator>> Coordinator::Start(const CoordinatorOptions& options) {
   absl::StatusOr<store::DbLock> db_lock = store::DbLock::Acquire(options.db);
   if (!db_lock.ok()) {
     return absl::Status(db_lock.status().code(),
@@ -121,138 +106,143 @@ absl::Status RunCoordinator(const CoordinatorOptions& options) {
   }
   absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> credentials = Credentials(options);
   if (!credentials.ok()) return credentials.status();
+  std::unique_ptr<Coordinator> coordinator(
+      new Coordinator(options, *std::move(db_lock), *std::move(store)));
+  if (absl::Status s = coordinator->Serve(*std::move(credentials)); !s.ok()) return s;
+  return coordinator;
+}
 
-  const auto metrics = std::make_shared<CoordinatorMetrics>();
-  WorkerPool pool({.task_deadline = options.task_deadline,
-                   .tasks_per_thread = 2,
-                   .on_attempt = [&metrics](const Attempt& a) { metrics->AttemptRecorded(a); }});
-  JobManager jobs(store->get(), &pool,
-                  {.max_running_jobs = options.max_running_jobs, .metrics = metrics.get()});
-  metrics->set_gauges([&pool, &store] {
+Coordinator::Coordinator(const CoordinatorOptions& options, store::DbLock db_lock,
+                         std::unique_ptr<store::JobStore> store)
+    : options_(options),
+      db_lock_(std::move(db_lock)),
+      store_(std::move(store)),
+      metrics_(std::make_shared<CoordinatorMetrics>()) {
+  pool_ = std::make_unique<WorkerPool>(WorkerPoolOptions{
+      .task_deadline = options_.task_deadline,
+      .tasks_per_thread = 2,
+      .on_attempt = [metrics = metrics_.get()](const Attempt& a) { metrics->AttemptRecorded(a); }});
+  jobs_ = std::make_unique<JobManager>(
+      store_.get(), pool_.get(),
+      JobManagerOptions{.max_running_jobs = options_.max_running_jobs, .metrics = metrics_.get()});
+  metrics_->set_gauges([this] {
     CoordinatorGauges gauges;
     // A store that cannot be read leaves the job gauges at their last values, and counts.
-    absl::StatusOr<std::array<int64_t, 6>> jobs_by_state = store->get()->CountJobsByState();
+    absl::StatusOr<std::array<int64_t, 6>> jobs_by_state = store_->CountJobsByState();
     gauges.jobs_by_state = jobs_by_state.ok() ? std::optional(*jobs_by_state) : std::nullopt;
-    const PoolStats stats = pool.Stats();
+    const PoolStats stats = pool_->Stats();
     gauges.workers_connected = stats.workers_connected;
     gauges.candidates_pending = stats.candidates_pending;
-    gauges.store_writable = store->get()->writable();
+    gauges.store_writable = store_->writable();
     return gauges;
   });
-  DashboardRoutes dashboard_routes(store->get(), options.token);
-  std::unique_ptr<DashboardServer> dashboard;
-  if (!options.http_listen.empty()) {
+  dashboard_routes_ = std::make_unique<DashboardRoutes>(store_.get(), options_.token);
+}
+
+absl::Status Coordinator::Serve(std::shared_ptr<grpc::ServerCredentials> credentials) {
+  if (!options_.http_listen.empty()) {
     absl::StatusOr<std::unique_ptr<DashboardServer>> started =
-        DashboardServer::Start(options.http_listen, &dashboard_routes);
+        DashboardServer::Start(options_.http_listen, dashboard_routes_.get());
     if (!started.ok()) return started.status();
-    dashboard = *std::move(started);
+    dashboard_ = *std::move(started);
   }
-  std::unique_ptr<metrics::Endpoint> metrics_endpoint;
-  if (!options.metrics_listen.empty()) {
+  if (!options_.metrics_listen.empty()) {
     absl::StatusOr<std::unique_ptr<metrics::Endpoint>> started =
-        metrics::Endpoint::Start(options.metrics_listen, metrics);
+        metrics::Endpoint::Start(options_.metrics_listen, metrics_);
     if (!started.ok()) return started.status();
-    metrics_endpoint = *std::move(started);
+    metrics_endpoint_ = *std::move(started);
   }
-  CoordinatorService coordinator_service(&jobs, TokenCheck(options.token), options.db);
+  coordinator_service_ =
+      std::make_unique<CoordinatorService>(jobs_.get(), TokenCheck(options_.token), options_.db);
   WorkerTokens worker_tokens;
-  if (!options.worker_tokens.empty()) {
-    absl::StatusOr<WorkerTokens> loaded = WorkerTokens::Load(options.worker_tokens);
+  if (!options_.worker_tokens.empty()) {
+    absl::StatusOr<WorkerTokens> loaded = WorkerTokens::Load(options_.worker_tokens);
     if (!loaded.ok()) return loaded.status();
     worker_tokens = *std::move(loaded);
   }
-  WorkerPoolService worker_service(&pool, store->get(), TokenCheck(options.token), kHeartbeat,
-                                   {.max_streams = options.max_worker_streams},
-                                   std::move(worker_tokens));
+  worker_service_ = std::make_unique<WorkerPoolService>(
+      pool_.get(), store_.get(), TokenCheck(options_.token), kHeartbeat,
+      WorkerStreamLimits{.max_streams = options_.max_worker_streams}, std::move(worker_tokens));
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
-  int client_port = 0, worker_port = 0;
-  std::unique_ptr<grpc::Server> clients =
-      StartServer(options.listen, *credentials, &coordinator_service, &client_port);
-  if (!clients || client_port == 0) {
-    return absl::UnavailableError(absl::StrCat("--listen: cannot listen on ", options.listen));
+  clients_ = StartServer(options_.listen, credentials, coordinator_service_.get(), &client_port_);
+  if (!clients_ || client_port_ == 0) {
+    return absl::UnavailableError(absl::StrCat("--listen: cannot listen on ", options_.listen));
   }
-  std::unique_ptr<grpc::Server> workers =
-      StartServer(options.worker_listen, *credentials, &worker_service, &worker_port);
-  if (!workers || worker_port == 0) {
-    clients->Shutdown();
+  workers_ = StartServer(options_.worker_listen, credentials, worker_service_.get(), &worker_port_);
+  if (!workers_ || worker_port_ == 0) {
     return absl::UnavailableError(
-        absl::StrCat("--worker-listen: cannot listen on ", options.worker_listen));
+        absl::StrCat("--worker-listen: cannot listen on ", options_.worker_listen));
   }
-  if (absl::Status s = jobs.Start(); !s.ok()) {
-    clients->Shutdown();
-    workers->Shutdown();
-    return s;
-  }
+  if (absl::Status s = jobs_->Start(); !s.ok()) return s;
 
-  std::atomic<bool> stopping{false};
-  std::thread deadlines([&] {
-    while (!stopping.load()) {
-      absl::SleepFor(kDeadlineCheck);
-      pool.CheckDeadlines(absl::Now());
-      worker_service.CloseSilentStreams(absl::Now());
-    }
-  });
+  deadlines_ = std::thread([this] { CheckDeadlines(); });
   // Health is NOT_SERVING while the store cannot write (a full disk, a read-only file), and the
   // store is probed until it can. Its own thread: a probe may wait busy_timeout.
-  absl::Mutex health_mu;
-  bool serving = true;  // Cleared at SIGTERM, after which the store's health sets nothing.
-  store->get()->ProbeWrite().IgnoreError();
-  const bool initially_writable = store->get()->writable();
-  SetServing(clients.get(), initially_writable);
-  SetServing(workers.get(), true);
-  std::thread store_health([&] {
-    bool writable = initially_writable;  // what health says
-    while (!stopping.load()) {
-      absl::SleepFor(kDeadlineCheck);
-      if (!store->get()->writable()) store->get()->ProbeWrite().IgnoreError();
-      absl::MutexLock lock(&health_mu);
-      if (store->get()->writable() != writable && serving) {
-        writable = !writable;
-        SetServing(clients.get(), writable);
-        std::fprintf(stderr, "pumatune-coordinator: %s\n",
-                     writable ? "the database can be written again: SERVING, jobs resume"
-                              : "the database cannot be written: NOT_SERVING, jobs wait");
-      }
-    }
-  });
-  std::printf("listening clients=%s:%d workers=%s:%d db=%s", HostOf(options.listen).c_str(),
-              client_port, HostOf(options.worker_listen).c_str(), worker_port, options.db.c_str());
-  if (dashboard) std::printf(" http=%s:%d", HostOf(options.http_listen).c_str(), dashboard->port());
-  if (metrics_endpoint) {
-    std::printf(" metrics=%s:%d", HostOf(options.metrics_listen).c_str(), metrics_endpoint->port());
-  }
-  std::printf("\n");
-  std::fflush(stdout);
+  store_->ProbeWrite().IgnoreError();
+  const bool writable = store_->writable();
+  SetServing(clients_.get(), writable);
+  SetServing(workers_.get(), true);
+  store_health_ = std::thread([this, writable] { WatchStore(writable); });
+  return absl::OkStatus();
+}
 
-  sigset_t signals;
-  sigemptyset(&signals);
-  sigaddset(&signals, SIGTERM);
-  sigaddset(&signals, SIGINT);
-  sigaddset(&signals, SIGHUP);
-  int signal = 0;
-  // SIGHUP (a closed terminal, a reload by habit) does not stop the jobs: it is logged.
-  while (sigwait(&signals, &signal) == 0 && signal == SIGHUP) {
-    std::fprintf(stderr, "pumatune-coordinator: SIGHUP ignored, still serving (SIGTERM stops)\n");
+void Coordinator::CheckDeadlines() {
+  while (!stopping_.load()) {
+    absl::SleepFor(kDeadlineCheck);
+    pool_->CheckDeadlines(absl::Now());
+    worker_service_->CloseSilentStreams(absl::Now());
   }
-  std::fprintf(stderr, "pumatune-coordinator: signal %d, shutting down\n", signal);
+}
+
+void Coordinator::WatchStore(bool writable) {
+  while (!stopping_.load()) {
+    absl::SleepFor(kDeadlineCheck);
+    if (!store_->writable()) store_->ProbeWrite().IgnoreError();
+    absl::MutexLock lock(&health_mu_);
+    if (store_->writable() != writable && serving_) {
+      writable = !writable;
+      SetServing(clients_.get(), writable);
+      process::Log(writable ? "the database can be written again: SERVING, jobs resume"
+                            : "the database cannot be written: NOT_SERVING, jobs wait");
+    }
+  }
+}
+
+std::string Coordinator::ListeningLine() const {
+  std::string line = absl::StrCat("listening clients=", HostOf(options_.listen), ":", client_port_,
+                                  " workers=", HostOf(options_.worker_listen), ":", worker_port_,
+                                  " db=", options_.db);
+  if (dashboard_)
+    absl::StrAppend(&line, " http=", HostOf(options_.http_listen), ":", dashboard_->port());
+  if (metrics_endpoint_) {
+    absl::StrAppend(&line, " metrics=", HostOf(options_.metrics_listen), ":",
+                    metrics_endpoint_->port());
+  }
+  return line;
+}
+
+void Coordinator::Stop() {
+  if (stopped_) return;
+  stopped_ = true;
   {
-    absl::MutexLock lock(&health_mu);
-    serving = false;
-    SetServing(clients.get(), false);
+    absl::MutexLock lock(&health_mu_);
+    serving_ = false;
+    if (clients_) SetServing(clients_.get(), false);
   }
-  SetServing(workers.get(), false);
-  jobs.Shutdown();
+  if (workers_) SetServing(workers_.get(), false);
+  jobs_->Shutdown();
   // One deadline for both servers: their open streams are cancelled together.
   const auto drained = std::chrono::system_clock::now() + absl::ToChronoSeconds(kServerDrain);
-  std::thread drain_workers([&] { workers->Shutdown(drained); });
-  clients->Shutdown(drained);
+  std::thread drain_workers([this, drained] {
+    if (workers_) workers_->Shutdown(drained);
+  });
+  if (clients_) clients_->Shutdown(drained);
   drain_workers.join();
-  stopping = true;
-  deadlines.join();
-  store_health.join();
-  return absl::OkStatus();
+  stopping_ = true;
+  if (deadlines_.joinable()) deadlines_.join();
+  if (store_health_.joinable()) store_health_.join();
 }
 
 }  // namespace pumatune::server

@@ -1,4 +1,4 @@
-#include "worker/service/stop_signals.h"
+#include "worker/process/stop_signals.h"
 
 #include <pthread.h>
 #include <signal.h>
@@ -6,7 +6,7 @@
 #include <ctime>
 #include <utility>
 
-namespace pumatune::worker {
+namespace pumatune::process {
 namespace {
 
 sigset_t StopSignals() {
@@ -14,6 +14,7 @@ sigset_t StopSignals() {
   sigemptyset(&set);
   sigaddset(&set, SIGTERM);
   sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGHUP);
   return set;
 }
 
@@ -40,4 +41,4 @@ StopSignalThread::~StopSignalThread() {
   thread_.join();
 }
 
-}  // namespace pumatune::worker
+}  // namespace pumatune::process
