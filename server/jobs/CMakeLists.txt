@@ -8,7 +8,7 @@ add_library(pumatune_jobs
   spec/printable_text.cc spec/seed_from.cc spec/compiled_jobs.cc
   run/tuning_run.cc run/path_job.cc run/run_context.cc run/engine_state.cc run/attempt_records.cc
   run/verification.cc
-  queries/job_queries.cc queries/pareto_query.cc)
+  queries/job_queries.cc queries/pareto_query.cc queries/island_search.cc)
 target_include_directories(pumatune_jobs PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pumatune_jobs PUBLIC pumatune_ga pumatune_pool pumatune_store
                       pumatune_problems pumatune_path pumatune_path_planner pumatune_proto)

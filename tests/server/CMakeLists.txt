@@ -26,6 +26,7 @@ pumatune_add_test(pool_test SOURCES pool/pool_test.cc LIBS pumatune_pool)
 pumatune_add_test(point_planner_test SOURCES path/point_planner_test.cc
                   LIBS pumatune_path_planner pumatune_path)
 pumatune_add_test(job_queries_test SOURCES jobs/job_queries_test.cc LIBS pumatune_jobs)
+pumatune_add_test(island_search_test SOURCES jobs/island_search_test.cc LIBS pumatune_jobs)
 pumatune_add_test(seed_from_test SOURCES jobs/seed_from_test.cc LIBS pumatune_jobs)
 pumatune_add_test(job_spec_test SOURCES jobs/job_spec_test.cc LIBS pumatune_jobs)
 pumatune_add_test(job_manager_test SOURCES jobs/job_manager_test.cc LIBS pumatune_jobs)

@@ -10,6 +10,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
+#include "server/jobs/queries/island_search.h"
 #include "server/jobs/spec/job_spec.h"
 #include "worker/control/gains.h"
 #include "worker/problems/tuning_from_proto.h"
@@ -128,6 +129,7 @@ absl::StatusOr<v1::GetGenerationsResponse> JobQueries::Generations(
   absl::StatusOr<std::vector<v1::GenerationRecord>> records =
       store_->GetGenerations(request.job_id());
   if (!records.ok()) return records.status();
+  for (v1::GenerationRecord& record : *records) FillIslandSearch(record);
   v1::GetGenerationsResponse response;
   if (std::optional<uint32_t> next =
           FillReply(*records, request.from_generation(), response.mutable_generations())) {

@@ -12,6 +12,7 @@
 #include "server/ga/nsga2/front.h"
 #include "server/ga/nsga2/sorting.h"
 #include "server/ga/nsga2_island.h"
+#include "server/ga/population/ids.h"
 #include "server/jobs/queries/job_queries.h"
 #include "server/jobs/spec/job_spec.h"
 
@@ -106,6 +107,7 @@ absl::StatusOr<v1::GetParetoFrontResponse> JobQueries::ParetoFront(
     point.mutable_objectives()->Add(fi.begin(), fi.end());
     front_f.insert(front_f.end(), fi.begin(), fi.end());
     point.set_violation(violation[i]);
+    point.set_born(ga::ParseId(point.individual().id()).generation);
     point.mutable_gains()->Resize(problem.n_genes(), 0.0);
     problem.DecodeRows(point.individual().genome(),
                        absl::MakeSpan(point.mutable_gains()->mutable_data(), problem.n_genes()));

@@ -10,6 +10,7 @@
 #include "absl/time/clock.h"
 #include "server/ga/engine.h"
 #include "server/ga/stop_reason.h"
+#include "server/jobs/queries/island_search.h"
 #include "server/jobs/run/attempt_records.h"
 #include "server/jobs/run/engine_state.h"
 #include "server/jobs/run/verification.h"
@@ -138,7 +139,10 @@ absl::StatusOr<std::string> RunTuningJob(int64_t job_id, const CompiledJob& comp
     }
     if (context.metrics != nullptr)
       context.metrics->GenerationCommitted(absl::Now() - commit_start);
-    for (const v1::JobEvent& e : pending) context.hub->Publish(e);
+    for (v1::JobEvent& e : pending) {
+      if (e.has_generation()) FillIslandSearch(*e.mutable_generation());
+      context.hub->Publish(e);
+    }
     pending.clear();
   });
 

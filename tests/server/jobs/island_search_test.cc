@@ -1,0 +1,56 @@
+// FillIslandSearch: the typed summary of each island's search, decoded from the packed states the
+// engine stores (cmaes::Pack, ga::PackPolish), as the CLI and the dashboard read it.
+#include "server/jobs/queries/island_search.h"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "server/ga/cmaes/cmaes.h"
+#include "server/ga/hybrid_polish.h"
+
+namespace pumatune::server {
+namespace {
+
+TEST(IslandSearch, GaCmaesAndPolishAreDecodedAndABrokenStateIsUnreadable) {
+  v1::GenerationRecord record;
+  for (int i = 0; i < 4; ++i) record.add_islands()->set_island(i);
+  ga::cmaes::Options options;
+  ga::cmaes::State cmaes = ga::cmaes::Start(options, std::vector<double>(3, 0.5), 7);
+  cmaes.sigma = 0.0213;
+  cmaes.restarts = 2;
+  const std::vector<double> packed = ga::cmaes::Pack(cmaes);
+  record.mutable_islands(1)->mutable_cmaes_state()->Add(packed.begin(), packed.end());
+  ga::PolishState polish;
+  polish.budget = 10;
+  polish.search = ga::polish::StartPatternSearch(
+      ga::PatternOptions(ga::PolishOptions{0.1, 0.0125, 1e-6}, 10), {0.5, 0.5, 0.5}, 1.0);
+  const std::vector<double> polished = ga::PackPolish(polish);
+  record.mutable_islands(2)->mutable_polish_state()->Add(polished.begin(), polished.end());
+  record.mutable_islands(3)->mutable_cmaes_state()->Add(packed.begin(), packed.begin() + 5);
+
+  FillIslandSearch(record);
+  const v1::IslandSearch& ga = record.islands(0).search();
+  EXPECT_EQ(ga.kind(), v1::IslandSearch::KIND_GA);
+  EXPECT_FALSE(ga.unreadable());
+  const v1::IslandSearch& c = record.islands(1).search();
+  EXPECT_EQ(c.kind(), v1::IslandSearch::KIND_CMAES);
+  EXPECT_FALSE(c.unreadable());
+  EXPECT_EQ(c.lambda(), 7u);
+  EXPECT_EQ(c.sigma(), 0.0213);
+  EXPECT_EQ(c.restarts(), 2u);
+  const v1::IslandSearch& p = record.islands(2).search();
+  EXPECT_EQ(p.kind(), v1::IslandSearch::KIND_POLISH);
+  EXPECT_FALSE(p.unreadable());
+  EXPECT_EQ(p.mesh(), 0.0125);
+  EXPECT_EQ(p.iteration(), static_cast<uint32_t>(polish.search.iteration));
+  EXPECT_EQ(p.evaluations(), static_cast<uint64_t>(polish.search.evaluations));
+  EXPECT_EQ(p.budget(), 10u);
+  const v1::IslandSearch& broken = record.islands(3).search();
+  EXPECT_EQ(broken.kind(), v1::IslandSearch::KIND_CMAES);
+  EXPECT_TRUE(broken.unreadable());
+  EXPECT_EQ(broken.lambda(), 0u);
+}
+
+}  // namespace
+}  // namespace pumatune::server
