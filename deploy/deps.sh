@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs every Debian bookworm package that pumatune's build, tests and main job need.
 #   bash deploy/deps.sh            everything
-#   bash deploy/deps.sh --build    only what building the binaries needs (the image's build stage)
+#   bash deploy/deps.sh --build    only what building and running the binaries needs (the main
+#                                  job, and the image's build stage)
 # Idempotent: prints nothing and installs nothing when all is present.
 set -euo pipefail
 

@@ -9,7 +9,7 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
-bash deploy/deps.sh
+bash deploy/deps.sh --build  # the test suite's tools (Chromium, promtool, pagmo2, ...) are not needed
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j"$(nproc)" --target pumatune pumatune-coordinator pumatune-worker >/dev/null
 

@@ -148,9 +148,39 @@ std::vector<Engine::Offspring> Engine::NextIslands(int generation) const {
 absl::Status Engine::Score(const std::vector<Candidate>& candidates,
                            std::vector<IslandState>& islands, GenerationEvent& event,
                            const TrustedFn& trusted) {
+  Batch batch = Gather(candidates, islands, event);
+  const int n_batch = static_cast<int>(batch.results.size());
+  if (n_batch > 0) {
+    std::vector<double> values(batch.genomes.size());
+    problem_.DecodeRows(batch.genomes, absl::MakeSpan(values));
+    const absl::Time start = absl::Now();
+    absl::Status status =
+        evaluator_->Evaluate(values, problem_.n_genes(), absl::MakeSpan(batch.results));
+    event.evaluation_time = absl::Now() - start;
+    if (!status.ok()) {
+      return absl::Status(status.code(),
+                          absl::StrFormat("generation %d: %s", event.generation, status.message()));
+    }
+  }
+  if (absl::Status s = Apply(batch, candidates, islands, event.generation); !s.ok()) return s;
+  if (absl::Status s = VerifyTrusted(batch, candidates, islands, event.generation, trusted);
+      !s.ok()) {
+    return s;
+  }
   const int n = problem_.n_genes();
-  std::vector<double> batch;
-  std::vector<int> batch_of(candidates.size(), -1);
+  for (int b = 0; b < n_batch; ++b) {
+    cache_.Insert(absl::MakeConstSpan(batch.genomes).subspan(static_cast<size_t>(b) * n, n),
+                  std::move(batch.results[b]));
+  }
+  event.evaluations = n_batch;
+  return absl::OkStatus();
+}
+
+Engine::Batch Engine::Gather(const std::vector<Candidate>& candidates,
+                             std::vector<IslandState>& islands, GenerationEvent& event) const {
+  const int n = problem_.n_genes();
+  Batch batch;
+  batch.of.assign(candidates.size(), -1);
   absl::flat_hash_map<std::string, int> pending;
   for (size_t c = 0; c < candidates.size(); ++c) {
     IslandState& island = islands[candidates[c].island];
@@ -165,47 +195,41 @@ absl::Status Engine::Score(const std::vector<Candidate>& candidates,
     const auto [it, inserted] =
         pending.try_emplace(FitnessCache::Key(row), static_cast<int>(pending.size()));
     if (inserted) {
-      batch.insert(batch.end(), row.begin(), row.end());
+      batch.genomes.insert(batch.genomes.end(), row.begin(), row.end());
       ++event.islands[candidates[c].island].evaluations;
     } else {
       ++event.cache_hits;
     }
-    batch_of[c] = it->second;
+    batch.of[c] = it->second;
   }
+  batch.results.resize(pending.size());
+  return batch;
+}
 
-  const int n_batch = static_cast<int>(pending.size());
-  std::vector<Evaluation> results(n_batch);
-  if (n_batch > 0) {
-    std::vector<double> values(batch.size());
-    problem_.DecodeRows(batch, absl::MakeSpan(values));
-    const absl::Time start = absl::Now();
-    absl::Status status = evaluator_->Evaluate(values, n, absl::MakeSpan(results));
-    event.evaluation_time = absl::Now() - start;
-    if (!status.ok()) {
-      return absl::Status(status.code(),
-                          absl::StrFormat("generation %d: %s", event.generation, status.message()));
+absl::Status Engine::Apply(const Batch& batch, const std::vector<Candidate>& candidates,
+                           std::vector<IslandState>& islands, int generation) const {
+  for (size_t b = 0; b < batch.results.size(); ++b) {
+    if (!std::isfinite(batch.results[b].fitness)) {
+      return absl::InternalError(
+          absl::StrFormat("generation %d: fitness must be finite, got %g for batch candidate %d",
+                          generation, batch.results[b].fitness, b));
     }
   }
-  const auto check_and_apply = [&]() -> absl::Status {
-    for (int b = 0; b < n_batch; ++b) {
-      if (!std::isfinite(results[b].fitness)) {
-        return absl::InternalError(
-            absl::StrFormat("generation %d: fitness must be finite, got %g for batch candidate %d",
-                            event.generation, results[b].fitness, b));
-      }
-    }
-    for (size_t c = 0; c < candidates.size(); ++c) {
-      if (batch_of[c] < 0) continue;
-      IslandState& island = islands[candidates[c].island];
-      island.scores[candidates[c].slot] = results[batch_of[c]].fitness;
-      island.diagnostics[candidates[c].slot] = results[batch_of[c]].diagnostics;
-    }
-    return absl::OkStatus();
-  };
-  if (absl::Status s = check_and_apply(); !s.ok()) return s;
+  for (size_t c = 0; c < candidates.size(); ++c) {
+    if (batch.of[c] < 0) continue;
+    IslandState& island = islands[candidates[c].island];
+    island.scores[candidates[c].slot] = batch.results[batch.of[c]].fitness;
+    island.diagnostics[candidates[c].slot] = batch.results[batch.of[c]].diagnostics;
+  }
+  return absl::OkStatus();
+}
 
-  // Result verification: a corrected result can move other candidates into the trusted ranks,
-  // so the trusted set is recomputed until every candidate in it has been confirmed.
+// A corrected result can move other candidates into the trusted ranks, so the trusted set is
+// recomputed until every candidate in it has been confirmed.
+absl::Status Engine::VerifyTrusted(Batch& batch, const std::vector<Candidate>& candidates,
+                                   std::vector<IslandState>& islands, int generation,
+                                   const TrustedFn& trusted) {
+  const int n_batch = static_cast<int>(batch.results.size());
   std::vector<bool> confirmed(n_batch, false);
   while (options_.verify != VerifyPolicy::kNone && n_batch > 0) {
     std::vector<int> must;
@@ -217,24 +241,19 @@ absl::Status Engine::Score(const std::vector<Candidate>& candidates,
     }
     std::vector<int> which;
     for (int c : must) {
-      const int b = batch_of[c];
+      const int b = batch.of[c];
       if (b < 0 || confirmed[b]) continue;
       confirmed[b] = true;
       which.push_back(b);
     }
     if (which.empty()) break;
     std::sort(which.begin(), which.end());
-    if (absl::Status s = evaluator_->Verify(which, absl::MakeSpan(results)); !s.ok()) {
-      return absl::Status(
-          s.code(), absl::StrFormat("generation %d: verifying: %s", event.generation, s.message()));
+    if (absl::Status s = evaluator_->Verify(which, absl::MakeSpan(batch.results)); !s.ok()) {
+      return absl::Status(s.code(),
+                          absl::StrFormat("generation %d: verifying: %s", generation, s.message()));
     }
-    if (absl::Status s = check_and_apply(); !s.ok()) return s;
+    if (absl::Status s = Apply(batch, candidates, islands, generation); !s.ok()) return s;
   }
-  for (int b = 0; b < n_batch; ++b) {
-    cache_.Insert(absl::MakeConstSpan(batch).subspan(static_cast<size_t>(b) * n, n),
-                  std::move(results[b]));
-  }
-  event.evaluations = n_batch;
   return absl::OkStatus();
 }
 

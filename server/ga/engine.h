@@ -101,6 +101,21 @@ class Engine {
   // corrected results change which candidates those are.
   absl::Status Score(const std::vector<Candidate>& candidates, std::vector<IslandState>& islands,
                      GenerationEvent& event, const TrustedFn& trusted);
+  // Score's parts. The candidates' genomes that the cache does not hold, each once (cache hits
+  // are scored at once); their results written to the islands (INTERNAL for a fitness that is
+  // not finite); the confirmation of the trusted candidates' results.
+  struct Batch {
+    std::vector<double> genomes;      // search space, row-major
+    std::vector<int> of;              // per candidate: its row in the batch, or -1 (a cache hit)
+    std::vector<Evaluation> results;  // per row
+  };
+  Batch Gather(const std::vector<Candidate>& candidates, std::vector<IslandState>& islands,
+               GenerationEvent& event) const;
+  absl::Status Apply(const Batch& batch, const std::vector<Candidate>& candidates,
+                     std::vector<IslandState>& islands, int generation) const;
+  absl::Status VerifyTrusted(Batch& batch, const std::vector<Candidate>& candidates,
+                             std::vector<IslandState>& islands, int generation,
+                             const TrustedFn& trusted);
 
   Problem problem_;
   Options options_;

@@ -26,15 +26,15 @@ bool SameResult(const ga::Evaluation& a, const ga::Evaluation& b) {
   return true;
 }
 
+}  // namespace
+
 // One result's votes: who answered what, the producer first.
-struct Ballot {
+struct RemoteEvaluator::Ballot {
   using Vote = std::pair<std::string, ga::Evaluation>;
   int index = 0;
   std::vector<Vote> votes;
   int agreed = -1;  // the vote that a later one repeated, or -1
 };
-
-}  // namespace
 
 std::string DescribeTally(const VerifyTally& t) {
   return absl::StrFormat(
@@ -85,7 +85,11 @@ absl::Status RemoteEvaluator::Verify(absl::Span<const int> which, absl::Span<ga:
     if (confirmed_[i]) continue;
     ballots.push_back({i, {{producers_[i], out[i]}}});
   }
-  // Rounds of replicas: each open ballot asks one more worker, one that has not voted on it.
+  if (absl::Status s = Vote(ballots, out); !s.ok()) return s;
+  return Redo(Count(ballots, out), out);
+}
+
+absl::Status RemoteEvaluator::Vote(std::vector<Ballot>& ballots, absl::Span<ga::Evaluation> out) {
   std::vector<Ballot*> open;
   for (Ballot& b : ballots) open.push_back(&b);
   while (!open.empty()) {
@@ -146,7 +150,11 @@ absl::Status RemoteEvaluator::Verify(absl::Span<const int> which, absl::Span<ga:
     open = std::move(still_open);
   }
 
-  // The agreed result stands; whoever answered otherwise lied.
+  return absl::OkStatus();
+}
+
+std::map<std::string, std::string> RemoteEvaluator::Count(std::vector<Ballot>& ballots,
+                                                          absl::Span<ga::Evaluation> out) {
   std::map<std::string, std::string> convicted;  // worker id → why
   for (Ballot& b : ballots) {
     if (b.agreed < 0) continue;
@@ -166,6 +174,11 @@ absl::Status RemoteEvaluator::Verify(absl::Span<const int> which, absl::Span<ga:
     producers_[b.index] = agreeing[0];
     confirmed_[b.index] = true;
   }
+  return convicted;
+}
+
+absl::Status RemoteEvaluator::Redo(const std::map<std::string, std::string>& convicted,
+                                   absl::Span<ga::Evaluation> out) {
   if (convicted.empty()) return absl::OkStatus();
   for (const auto& [worker, why] : convicted) {
     pool_->Quarantine(worker, why);

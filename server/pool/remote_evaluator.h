@@ -16,6 +16,8 @@
 #pragma once
 
 #include <functional>
+#include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -56,7 +58,19 @@ class RemoteEvaluator final : public ga::BatchEvaluator {
   const VerifyTally& tally() const { return tally_; }
 
  private:
+  struct Ballot;
+
   absl::Span<const double> Genome(int i) const;
+  // Verify's three steps. Vote: rounds of replicas, each open ballot asking one more worker that
+  // has not voted on it, until two agree, none is left (the worse of two disagreeing results
+  // stands), or kMaxVoters disagree (DATA_LOSS). Count: the agreed results stand, and whoever
+  // answered otherwise is convicted (worker → why). Redo: the convicted are quarantined and the
+  // unconfirmed results they produced are evaluated again by others.
+  absl::Status Vote(std::vector<Ballot>& ballots, absl::Span<ga::Evaluation> out);
+  std::map<std::string, std::string> Count(std::vector<Ballot>& ballots,
+                                           absl::Span<ga::Evaluation> out);
+  absl::Status Redo(const std::map<std::string, std::string>& convicted,
+                    absl::Span<ga::Evaluation> out);
   // Evaluates the batch's genomes `which` again, each barred from `barred[j]`; out[j] and
   // producers[j] for which[j].
   absl::Status Replicate(absl::Span<const int> which,

@@ -148,37 +148,7 @@ std::vector<ga::Gene> JointGenes(const robot::Model& model) {
   return genes;
 }
 
-// GaOptions and Stopping of a filled spec (problems::FillDefaults): every field with a default
-// is set.
-absl::StatusOr<ga::Options> GaOptions(const v1::JobSpec& spec) {
-  const v1::GaOptions& ga = spec.ga();
-  ga::Options o;
-  o.seed = spec.seed();
-  o.islands = static_cast<int>(ga.islands());
-  if (o.islands > kMaxIslands) {
-    return Invalid("ga.islands",
-                   absl::StrFormat("must be at most %d, got %d", kMaxIslands, o.islands));
-  }
-  o.population_size = static_cast<int>(ga.population_size());
-  if (o.population_size < 2 || o.population_size > kMaxPopulation) {
-    return Invalid("ga.population_size", absl::StrFormat("must be in [2, %d], got %d",
-                                                         kMaxPopulation, o.population_size));
-  }
-  if (o.islands * o.population_size > kMaxCandidatesPerGeneration) {
-    return Invalid("ga",
-                   absl::StrFormat("islands × population_size must be at most %d, got %d",
-                                   kMaxCandidatesPerGeneration, o.islands * o.population_size));
-  }
-  if (static_cast<int>(ga.elite_count()) >= o.population_size) {
-    return Invalid("ga.elite_count", absl::StrFormat("must be below population_size %d, got %d",
-                                                     o.population_size, ga.elite_count()));
-  }
-  o.elite_count = static_cast<int>(ga.elite_count());
-  if (absl::Status s = CheckRange("ga.crossover_fraction", ga.crossover_fraction(), 0, 1);
-      !s.ok()) {
-    return s;
-  }
-  o.crossover_fraction = ga.crossover_fraction();
+absl::Status MutationFromProto(const v1::GaOptions& ga, ga::Options& o) {
   switch (ga.mutation().kind()) {
     case v1::MUTATION_KIND_UNSPECIFIED:
     case v1::MUTATION_KIND_GAUSSIAN:
@@ -220,6 +190,10 @@ absl::StatusOr<ga::Options> GaOptions(const v1::JobSpec& spec) {
     return s;
   }
   o.mutation.shrink = ga.mutation().shrink();
+  return absl::OkStatus();
+}
+
+absl::Status MigrationFromProto(const v1::GaOptions& ga, ga::Options& o) {
   switch (ga.migration().direction()) {
     case v1::MIGRATION_DIRECTION_UNSPECIFIED:
     case v1::MIGRATION_DIRECTION_FORWARD:
@@ -243,8 +217,10 @@ absl::StatusOr<ga::Options> GaOptions(const v1::JobSpec& spec) {
     return s;
   }
   o.migration.fraction = ga.migration().fraction();
+  return absl::OkStatus();
+}
 
-  const v1::Stopping& stop = spec.stopping();
+absl::Status StoppingFromProto(const v1::Stopping& stop, ga::Options& o) {
   if (stop.generations() > static_cast<uint32_t>(kMaxGenerations)) {
     return Invalid("stopping.generations", absl::StrFormat("must be at most %d, got %d",
                                                            kMaxGenerations, stop.generations()));
@@ -291,6 +267,44 @@ absl::StatusOr<ga::Options> GaOptions(const v1::JobSpec& spec) {
         absl::StrFormat("must be at most %d, got %d", kMaxEvaluations, stop.max_evaluations()));
   }
   o.stopping.max_evaluations = static_cast<int64_t>(stop.max_evaluations());
+  return absl::OkStatus();
+}
+
+// GaOptions and Stopping of a filled spec (problems::FillDefaults): every field with a default
+// is set.
+absl::StatusOr<ga::Options> GaOptions(const v1::JobSpec& spec) {
+  const v1::GaOptions& ga = spec.ga();
+  ga::Options o;
+  o.seed = spec.seed();
+  o.islands = static_cast<int>(ga.islands());
+  if (o.islands > kMaxIslands) {
+    return Invalid("ga.islands",
+                   absl::StrFormat("must be at most %d, got %d", kMaxIslands, o.islands));
+  }
+  o.population_size = static_cast<int>(ga.population_size());
+  if (o.population_size < 2 || o.population_size > kMaxPopulation) {
+    return Invalid("ga.population_size", absl::StrFormat("must be in [2, %d], got %d",
+                                                         kMaxPopulation, o.population_size));
+  }
+  if (o.islands * o.population_size > kMaxCandidatesPerGeneration) {
+    return Invalid("ga",
+                   absl::StrFormat("islands × population_size must be at most %d, got %d",
+                                   kMaxCandidatesPerGeneration, o.islands * o.population_size));
+  }
+  if (static_cast<int>(ga.elite_count()) >= o.population_size) {
+    return Invalid("ga.elite_count", absl::StrFormat("must be below population_size %d, got %d",
+                                                     o.population_size, ga.elite_count()));
+  }
+  o.elite_count = static_cast<int>(ga.elite_count());
+  if (absl::Status s = CheckRange("ga.crossover_fraction", ga.crossover_fraction(), 0, 1);
+      !s.ok()) {
+    return s;
+  }
+  o.crossover_fraction = ga.crossover_fraction();
+  for (absl::Status s : {MutationFromProto(ga, o), MigrationFromProto(ga, o),
+                         StoppingFromProto(spec.stopping(), o)}) {
+    if (!s.ok()) return s;
+  }
   return o;
 }
 

@@ -52,15 +52,14 @@ absl::Status Nsga2FromProto(const v1::Nsga2Options& p, ga::Nsga2Options& o) {
   return absl::OkStatus();
 }
 
-}  // namespace
-
-absl::Status SearchOptionsFromProto(const v1::GaOptions& ga, int n_genes, ga::Options& o) {
+// ga.algorithms, one per island or none; `any_cmaes` tells whether one is CMA-ES.
+absl::Status AlgorithmsFromProto(const v1::GaOptions& ga, ga::Options& o, bool& any_cmaes) {
   if (ga.algorithms_size() != 0 && ga.algorithms_size() != o.islands) {
     return Invalid("ga.algorithms",
                    absl::StrFormat("must be empty (all GA) or name one per island (%d), got %d",
                                    o.islands, ga.algorithms_size()));
   }
-  bool any_cmaes = false;
+  any_cmaes = false;
   o.algorithms.clear();
   for (int k = 0; k < ga.algorithms_size(); ++k) {
     switch (ga.algorithms(k)) {
@@ -86,6 +85,10 @@ absl::Status SearchOptionsFromProto(const v1::GaOptions& ga, int n_genes, ga::Op
                        absl::StrCat("unknown algorithm ", ga.algorithms(k)));
     }
   }
+  return absl::OkStatus();
+}
+
+absl::Status VerifyFromProto(const v1::GaOptions& ga, ga::Options& o) {
   switch (ga.verify()) {
     case v1::VERIFY_POLICY_UNSPECIFIED:
     case v1::VERIFY_POLICY_ELITES:
@@ -100,6 +103,10 @@ absl::Status SearchOptionsFromProto(const v1::GaOptions& ga, int n_genes, ga::Op
     default:
       return Invalid("ga.verify", absl::StrCat("unknown policy ", ga.verify()));
   }
+  return absl::OkStatus();
+}
+
+absl::Status CmaesFromProto(const v1::GaOptions& ga, ga::Options& o) {
   const v1::CmaesOptions& c = ga.cmaes();
   if (c.lambda() == 1 || c.lambda() > static_cast<uint32_t>(kMaxPopulation)) {
     return Invalid("ga.cmaes.lambda",
@@ -140,7 +147,10 @@ absl::Status SearchOptionsFromProto(const v1::GaOptions& ga, int n_genes, ga::Op
                      absl::StrCat("must be BOUND_HANDLING_REFLECT or BOUND_HANDLING_CLIP, got ",
                                   v1::BoundHandling_Name(c.bounds())));
   }
-  if (absl::Status s = Nsga2FromProto(ga.nsga2(), o.multi_objective.nsga2); !s.ok()) return s;
+  return absl::OkStatus();
+}
+
+absl::Status PolishFromProto(const v1::GaOptions& ga, ga::Options& o) {
   const v1::PolishOptions& polish = ga.polish();
   if (absl::Status s = CheckRange("ga.polish.budget_fraction", polish.budget_fraction(), 0, 1);
       !s.ok()) {
@@ -164,22 +174,37 @@ absl::Status SearchOptionsFromProto(const v1::GaOptions& ga, int n_genes, ga::Op
     o.polish.mesh_tolerance = polish.mesh_tolerance();
   }
   o.polish.combined_search = polish.combined_search();
-  if (any_cmaes) {
-    const int largest = LargestCmaesIsland(o, n_genes);
-    if (largest > kMaxPopulation + 1) {
-      return Invalid(
-          "ga.cmaes",
-          absl::StrFormat("lambda after max_restarts growths must be at most %d", kMaxPopulation));
-    }
-    const int64_t total = static_cast<int64_t>(o.islands) * std::max(largest, o.population_size);
-    if (total > kMaxCandidatesPerGeneration) {
-      return Invalid("ga.cmaes",
-                     absl::StrFormat("islands × the largest island (%d after IPOP's growths of "
-                                     "lambda) must be at most %d, got %d",
-                                     largest, kMaxCandidatesPerGeneration, total));
-    }
+  return absl::OkStatus();
+}
+
+// The CMA-ES islands' largest lambda after IPOP's growths, within the limits.
+absl::Status CheckCmaesSizes(const ga::Options& o, int n_genes) {
+  const int largest = LargestCmaesIsland(o, n_genes);
+  if (largest > kMaxPopulation + 1) {
+    return Invalid(
+        "ga.cmaes",
+        absl::StrFormat("lambda after max_restarts growths must be at most %d", kMaxPopulation));
+  }
+  const int64_t total = static_cast<int64_t>(o.islands) * std::max(largest, o.population_size);
+  if (total > kMaxCandidatesPerGeneration) {
+    return Invalid("ga.cmaes",
+                   absl::StrFormat("islands × the largest island (%d after IPOP's growths of "
+                                   "lambda) must be at most %d, got %d",
+                                   largest, kMaxCandidatesPerGeneration, total));
   }
   return absl::OkStatus();
+}
+
+}  // namespace
+
+absl::Status SearchOptionsFromProto(const v1::GaOptions& ga, int n_genes, ga::Options& o) {
+  bool any_cmaes = false;
+  for (absl::Status s :
+       {AlgorithmsFromProto(ga, o, any_cmaes), VerifyFromProto(ga, o), CmaesFromProto(ga, o),
+        Nsga2FromProto(ga.nsga2(), o.multi_objective.nsga2), PolishFromProto(ga, o)}) {
+    if (!s.ok()) return s;
+  }
+  return any_cmaes ? CheckCmaesSizes(o, n_genes) : absl::OkStatus();
 }
 
 }  // namespace pumatune::server
