@@ -20,6 +20,7 @@ add_library(pumatune_cli
   output/path_history_rows.cc
   output/json_output.cc
   output/text_table.cc
+  output/fitness_text.cc
   output/best_runs.cc
   output/validation_table.cc
   model/quantity.cc

@@ -11,6 +11,7 @@
 #include "client/args/pick_arg.h"
 #include "client/commands/registry.h"
 #include "client/files/gains_file.h"
+#include "client/output/fitness_text.h"
 #include "client/output/pareto_rows.h"
 #include "client/output/text_table.h"
 #include "client/rpc/best_gains.h"
@@ -55,19 +56,20 @@ absl::StatusOr<v1::GetBestResponse> PickedBest(const CoordinatorClient& client, 
   return best;
 }
 
+// The gains are an MRAC tuning job's (BestGainsOf), whose fitness encodes a hard violation.
 void PrintBest(const nlohmann::ordered_json& document) {
+  const std::string fitness = FormatFitness(document["fitness"].get<double>(), /*encoded=*/true);
   if (document.contains("pick")) {
     std::cout << "job " << document["job"] << ": the " << document["pick"].get<std::string>()
-              << " pick of the Pareto front, fitness " << FormatNumber(document["fitness"])
-              << " (island " << document["island"] << ")";
+              << " pick of the Pareto front, fitness " << fitness << " (island "
+              << document["island"] << ")";
     for (const auto& [name, value] : document["objectives"].items()) {
       std::cout << ", " << name << " " << FormatNumber(value);
     }
     std::cout << "\n";
   } else {
-    std::cout << "job " << document["job"] << ": best fitness " << FormatNumber(document["fitness"])
-              << " (generation " << document["generation"] << ", island " << document["island"]
-              << ")\n";
+    std::cout << "job " << document["job"] << ": best fitness " << fitness << " (generation "
+              << document["generation"] << ", island " << document["island"] << ")\n";
   }
   if (document.contains("verification")) {
     const nlohmann::ordered_json& v = document["verification"];

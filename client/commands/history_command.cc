@@ -9,6 +9,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "client/commands/registry.h"
+#include "client/output/fitness_text.h"
 #include "client/output/history_rows.h"
 #include "client/output/path_history_rows.h"
 #include "client/rpc/connection.h"
@@ -61,7 +62,8 @@ absl::Status RunHistory(const HistoryOptions& o) {
   if (o.json) {
     std::cout << HistoryJson(id, *history).dump(2) << "\n";
   } else {
-    std::cout << (o.csv ? HistoryCsv(*history) : HistoryTable(*history));
+    std::cout << (o.csv ? HistoryCsv(*history)
+                        : HistoryTable(*history, EncodesViolation(job->spec())));
   }
   return absl::OkStatus();
 }

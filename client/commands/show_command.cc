@@ -14,7 +14,6 @@
 #include "client/rpc/connection.h"
 #include "client/rpc/coordinator_client.h"
 #include "client/rpc/job_target.h"
-#include "worker/sim/tuning.h"
 
 namespace pumatune::cli {
 namespace {
@@ -55,9 +54,6 @@ void PrintJob(const v1::Job& job) {
     field("points", PathResultSummary(job.path()));
   } else {
     field("best", BestFitness(job));
-    if (job.has_generation() && job.spec().has_mrac() && job.best_fitness() >= sim::kInfeasible) {
-      field("", Feasibility(job.best_fitness()));
-    }
   }
   if (job.has_verification()) field("verified", VerificationSummary(job.verification()));
 }

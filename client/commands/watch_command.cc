@@ -1,6 +1,7 @@
 // `pumatune watch JOB`: follows a job to its end: a progress bar, the ETA and a per-island table,
-// redrawn in place on a terminal; --json prints one JSON object per stream message. Exit code 0
-// only if the job SUCCEEDED.
+// redrawn in place on a terminal; elsewhere (a pipe, a file) one line per generation with the
+// evaluations, the best and the ETA (client/output/watch_view.h); --json prints one JSON object
+// per stream message. Exit code 0 only if the job SUCCEEDED.
 #include <iostream>
 #include <memory>
 #include <string>

@@ -4,6 +4,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "client/output/fitness_text.h"
 #include "client/output/text_table.h"
 #include "worker/problems/tuning_from_proto.h"
 #include "worker/sim/tuning.h"
@@ -47,12 +48,7 @@ absl::StatusOr<std::string> BestRunsTable(const v1::MracTuning& mrac, const v1::
   }
   return absl::StrCat(table.Format(), "objective ", FormatNumber(best.diagnostics(size - 2)),
                       ", hard violation ", FormatNumber(best.diagnostics(size - 1)), ": ",
-                      Feasibility(best.fitness()), "\n");
-}
-
-std::string Feasibility(double fitness) {
-  if (fitness < sim::kInfeasible) return "feasible";
-  return absl::StrCat("infeasible: hard violation ", FormatNumber(fitness / sim::kInfeasible - 1));
+                      HardViolation(best.fitness()) ? "infeasible" : "feasible", "\n");
 }
 
 }  // namespace pumatune::cli

@@ -12,10 +12,9 @@
 
 namespace pumatune::cli {
 
-// FAILED_PRECONDITION when the diagnostics do not have the layout of `mrac`'s problem.
+// The table, then "objective 0.0123, hard violation 0: feasible" (or "...: infeasible", read
+// from the fitness as client/output/fitness_text.h reads it). FAILED_PRECONDITION when the
+// diagnostics do not have the layout of `mrac`'s problem.
 absl::StatusOr<std::string> BestRunsTable(const v1::MracTuning& mrac, const v1::Individual& best);
-
-// "feasible", or "infeasible: hard violation 8.12", from a fitness (sim::kInfeasible).
-std::string Feasibility(double fitness);
 
 }  // namespace pumatune::cli

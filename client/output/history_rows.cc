@@ -1,14 +1,15 @@
 #include "client/output/history_rows.h"
 
+#include <array>
 #include <utility>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
+#include "client/output/fitness_text.h"
 #include "client/output/search_label.h"
 #include "client/output/text_table.h"
-#include "worker/sim/tuning.h"
 
 namespace pumatune::cli {
 namespace {
@@ -38,28 +39,18 @@ std::string HistoryCsv(const v1::GetGenerationsResponse& history) {
   return csv;
 }
 
-std::string HistoryTable(const v1::GetGenerationsResponse& history) {
-  // A job whose best was infeasible at some point gets the best's hard violation
-  // (sim::kInfeasible) as a last column, 0 where it is feasible.
-  bool infeasible = false;
-  ForEachRow(history, [&infeasible](const v1::GenerationRecord&, const v1::IslandStats& i) {
-    infeasible = infeasible || i.best() >= sim::kInfeasible;
-  });
+std::string HistoryTable(const v1::GetGenerationsResponse& history, bool encoded) {
   // Jobs with CMA-ES islands or a polish say what ran where.
   const bool search = AnyBeyondGa(history);
   std::vector<std::string> columns = kColumns;
-  if (infeasible) columns.push_back("hard_violation");
   if (search) columns.push_back("search");
   TextTable table(columns);
   ForEachRow(history, [&](const v1::GenerationRecord& g, const v1::IslandStats& i) {
-    std::vector<std::string> row = {absl::StrCat(g.generation()),  absl::StrCat(i.island()),
-                                    FormatNumber(i.best()),        FormatNumber(i.mean()),
-                                    FormatNumber(i.worst()),       FormatNumber(i.std()),
-                                    absl::StrCat(i.evaluations()), FormatNumber(i.wall_time_s())};
-    if (infeasible) {
-      row.push_back(
-          FormatNumber(i.best() >= sim::kInfeasible ? i.best() / sim::kInfeasible - 1 : 0.0));
-    }
+    const std::array<std::string, 4> fitness = IslandCells(i, encoded);  // best, mean, worst, std
+    std::vector<std::string> row = {absl::StrCat(g.generation()), absl::StrCat(i.island())};
+    row.insert(row.end(), fitness.begin(), fitness.end());
+    row.push_back(absl::StrCat(i.evaluations()));
+    row.push_back(FormatNumber(i.wall_time_s()));
     if (search) row.push_back(SearchLabel(i));
     table.AddRow(std::move(row));
   });

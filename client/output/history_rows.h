@@ -13,9 +13,10 @@ namespace pumatune::cli {
 // CSV with that header; numbers with round-trip precision (%.17g).
 std::string HistoryCsv(const v1::GetGenerationsResponse& history);
 
-// An aligned table with the same columns, numbers to 6 significant digits, and for a job whose
-// best broke hard requirements in some generation, the best's total violation (0 once feasible).
-std::string HistoryTable(const v1::GetGenerationsResponse& history);
+// An aligned table with the same columns, numbers to 6 significant digits. With `encoded` (an
+// MRAC tuning job's history, client/output/fitness_text.h) an island's infeasible fitness reads
+// as such, "infeasible, violation 0.31" (IslandCells), never as the raw penalty.
+std::string HistoryTable(const v1::GetGenerationsResponse& history, bool encoded);
 
 // {"job": ID, "rows": [{"generation": 0, "island": 0, "best": ..., "wall_time_s": ...}, ...]}.
 nlohmann::ordered_json HistoryJson(int64_t job_id, const v1::GetGenerationsResponse& history);

@@ -12,6 +12,7 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_replace.h"
+#include "client/output/fitness_text.h"
 #include "client/output/job_state.h"
 #include "client/output/text_table.h"
 #include "worker/problems/tuning_mapping.h"
@@ -103,7 +104,8 @@ std::string BestFitness(const v1::Job& job) {
     if (job.path().planned() == 0) return "-";
     return absl::StrCat("max error ", FormatNumber(1e3 * job.path().max_position_error_m()), " mm");
   }
-  return job.has_generation() ? FormatNumber(job.best_fitness()) : "-";
+  if (!job.has_generation()) return "-";
+  return FormatFitness(job.best_fitness(), EncodesViolation(job.spec()));
 }
 
 std::string VerificationSummary(const v1::Verification& v) {

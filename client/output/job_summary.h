@@ -20,8 +20,9 @@ std::string FormatTimestamp(const google::protobuf::Timestamp& t);
 // for a path job the points planned, "12/148 points".
 std::string GenerationProgress(const v1::Job& job);
 
-// The best fitness, or "-" before the first committed generation; for a path job the largest
-// waypoint error so far, "max error 0.41 mm", or "-" before the first point.
+// The best fitness as FormatFitness gives it ("infeasible, violation 0.31" for an MRAC tuning
+// job's infeasible best), or "-" before the first committed generation; for a path job the
+// largest waypoint error so far, "max error 0.41 mm", or "-" before the first point.
 std::string BestFitness(const v1::Job& job);
 
 // A job's verification: verified or not, J at the tighter tolerances, the difference.

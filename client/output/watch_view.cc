@@ -1,11 +1,13 @@
 #include "client/output/watch_view.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
+#include "client/output/fitness_text.h"
 #include "client/output/job_state.h"
 #include "client/output/search_label.h"
 #include "client/output/text_table.h"
@@ -23,16 +25,35 @@ std::string Bar(uint32_t done, uint32_t total) {
   return absl::StrCat("[", std::string(filled, '#'), std::string(kBarWidth - filled, '-'), "]");
 }
 
+// The islands' generations done when `g` generations are committed, the last `polish`'s.
+uint32_t IslandsDone(uint32_t g, const ga::PolishState& polish) {
+  return g - std::min<uint32_t>(g, polish.search.iteration);
+}
+
 }  // namespace
 
 WatchView::WatchView(const v1::Job& snapshot)
     : job_id_(snapshot.id()),
       path_(snapshot.spec().has_path()),
+      encoded_(EncodesViolation(snapshot.spec())),
       total_(path_ ? snapshot.path().points() : TotalGenerations(snapshot.spec())),
       state_(snapshot.state()),
       reason_(snapshot.reason()) {
-  if (snapshot.has_generation()) generation_ = snapshot.generation();
+  if (snapshot.has_generation()) {
+    generation_ = snapshot_generation_ = snapshot.generation();
+    best_ = snapshot.best_fitness();
+  }
+  if (snapshot.has_polish_from() && snapshot.polish_from() >= 1) {
+    polish_from_ = snapshot.polish_from();
+  }
   if (path_ && snapshot.path().planned() > 0) generation_ = snapshot.path().planned();
+}
+
+void WatchView::AddEarlierGenerations(const v1::GetGenerationsResponse& history) {
+  if (!snapshot_generation_) return;
+  for (const v1::GenerationRecord& record : history.generations()) {
+    if (record.generation() <= *snapshot_generation_) evaluations_ += record.evaluations();
+  }
 }
 
 std::optional<std::string> WatchView::Add(const v1::JobEvent& event) {
@@ -44,6 +65,10 @@ std::optional<std::string> WatchView::Add(const v1::JobEvent& event) {
                           reason_.empty() ? "" : ": " + reason_);
     case v1::JOB_EVENT_KIND_GENERATION:
       last_ = event.generation();
+      evaluations_ += last_.evaluations();
+      for (const v1::IslandStats& island : last_.islands()) {
+        best_ = best_ ? std::min(*best_, island.best()) : island.best();
+      }
       Progress(last_.generation(), event);
       return std::nullopt;
     case v1::JOB_EVENT_KIND_WAYPOINT:
@@ -80,11 +105,17 @@ std::vector<std::string> WatchView::Lines() const {
   // Generations past the islands' are the hybrid polish's iterations: the bar and the count are
   // the islands', then the polish's polls and evaluations of its budget.
   if (const std::optional<ga::PolishState> polish = PolishOf(last_)) {
-    const uint32_t islands_done = g - std::min<uint32_t>(g, polish->search.iteration);
+    const uint32_t islands_done = IslandsDone(g, *polish);
     lines.push_back(absl::StrFormat("job %d %s  %s  %d/%d + polish %d (%d of %d evaluations)",
                                     job_id_, StateName(state_), Bar(islands_done, total_),
                                     islands_done, total_, polish->search.iteration,
                                     polish->search.evaluations, polish->budget));
+  } else if (last_.islands().empty() && polish_from_ && *polish_from_ <= g) {
+    // A snapshot in (or after) the polish, before any event: its iterations, as `show` counts.
+    const uint32_t islands_done = *polish_from_ - 1;
+    lines.push_back(absl::StrFormat("job %d %s  %s  %d/%d + polish %d", job_id_, StateName(state_),
+                                    Bar(islands_done, total_), islands_done, total_,
+                                    g - islands_done));
   } else {
     lines.push_back(absl::StrFormat("job %d %s  %s  %s/%d%s  ETA %s", job_id_, StateName(state_),
                                     Bar(g, total_), generation_ ? absl::StrCat(g) : "-", total_,
@@ -97,14 +128,34 @@ std::vector<std::string> WatchView::Lines() const {
   if (last_.islands().empty()) return lines;
   TextTable table({"island", "best", "mean", "worst", "std"});
   for (const v1::IslandStats& island : last_.islands()) {
-    table.AddRow({absl::StrCat(island.island()), FormatNumber(island.best()),
-                  FormatNumber(island.mean()), FormatNumber(island.worst()),
-                  FormatNumber(island.std())});
+    const std::array<std::string, 4> cells = IslandCells(island, encoded_);
+    table.AddRow({absl::StrCat(island.island()), cells[0], cells[1], cells[2], cells[3]});
   }
   for (absl::string_view line : absl::StrSplit(table.Format(), '\n', absl::SkipEmpty())) {
     lines.emplace_back(line);
   }
   return lines;
+}
+
+std::string WatchView::StepLine() const {
+  const std::optional<double> eta = EtaSeconds();
+  const std::string eta_text = absl::StrCat("  ETA ", eta ? FormatDuration(*eta) : "-");
+  if (path_) return absl::StrCat("job ", job_id_, " ", last_waypoint_, eta_text);
+  const uint32_t g = generation_.value_or(0);
+  std::string best = "-";
+  if (best_) {
+    best = FormatFitness(*best_, encoded_);
+    if (encoded_ && !HardViolation(*best_)) absl::StrAppend(&best, " (feasible)");
+  }
+  if (const std::optional<ga::PolishState> polish = PolishOf(last_)) {
+    return absl::StrFormat(
+        "job %d generation %d/%d + polish %d (%d of %d evaluations)  "
+        "evaluations %d  best %s",
+        job_id_, IslandsDone(g, *polish), total_, polish->search.iteration,
+        polish->search.evaluations, polish->budget, evaluations_, best);
+  }
+  return absl::StrFormat("job %d generation %d/%d  evaluations %d  best %s%s", job_id_, g, total_,
+                         evaluations_, best, eta_text);
 }
 
 std::string FormatDuration(double seconds) {

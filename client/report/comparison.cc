@@ -7,6 +7,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
+#include "client/output/fitness_text.h"
 #include "client/output/text_table.h"
 #include "client/report/mrac_figures.h"
 #include "client/report/resimulation.h"
@@ -128,7 +129,7 @@ absl::Status AddComparison(const std::vector<ComparedJob>& jobs, const std::stri
     js.rows.push_back(std::move(row));
     compared.rows.push_back(
         {Label(c.job), v1::JobState_Name(c.job.state()), std::to_string(c.job.spec().seed()),
-         FormatNumber(c.best.best().fitness()),
+         FormatFitness(c.best.best().fitness(), /*encoded=*/true),
          c.job.has_generation() ? std::to_string(c.job.generation() + 1) : "0"});
   }
   page.sections.push_back(

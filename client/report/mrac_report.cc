@@ -7,6 +7,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
+#include "client/output/fitness_text.h"
 #include "client/output/text_table.h"
 #include "client/report/scenario_metrics.h"
 #include "client/rpc/best_gains.h"
@@ -258,8 +259,9 @@ absl::StatusOr<MracReport> WriteMracData(const CoordinatorClient& client, const 
       {"Fitness per generation (Fig. 4)",
        absl::StrFormat("The best individual: fitness %s (generation %d, island %d). Its gains "
                        "re-simulated on the job's scenarios give Σ weight·J = %s.",
-                       FormatNumber(in.best.best().fitness()), in.best.best().generation(),
-                       in.best.best().island(), FormatNumber(weighted_J)),
+                       FormatFitness(in.best.best().fitness(), /*encoded=*/true),
+                       in.best.best().generation(), in.best.best().island(),
+                       FormatNumber(weighted_J)),
        {FitnessPlot(in.generations)}});
   const Run& step = find(kStep.id);
   const Run& table4 = find(kStepTable4.id);

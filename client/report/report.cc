@@ -6,6 +6,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "client/output/fitness_text.h"
 #include "client/output/job_state.h"
 #include "client/output/proto_json.h"
 #include "client/output/text_table.h"
@@ -76,7 +77,7 @@ absl::Status AddMrac(const CoordinatorClient& client, const ReportOptions& optio
                         "the paper's step, sinusoid and disturbance scenarios, "
                         "simulated with the job's best gains whatever it was tuned "
                         "on"});
-  page.facts.push_back({"best fitness", FormatNumber(in.best.best().fitness())});
+  page.facts.push_back({"best fitness", FormatFitness(in.best.best().fitness(), /*encoded=*/true)});
   // The job's validation (server/jobs/job_manager.h ValidateBest): stored when it succeeded.
   const absl::StatusOr<v1::Validation> validated = client.GetValidation(job.id());
   if (validated.ok()) {

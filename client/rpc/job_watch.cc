@@ -13,14 +13,16 @@
 namespace pumatune::cli {
 namespace {
 
-// Prints the view, redrawing it in place on a terminal.
+// Prints lines, and on a terminal the view below them, redrawn in place.
 class Printer {
  public:
   Printer(WatchOutput output, std::ostream& out) : output_(output), out_(out) {}
 
+  // Flushed: a log or a pipe gets each line as it happens.
   void Line(const std::string& line) {
     Erase();
     out_ << line << "\n";
+    out_.flush();
   }
 
   void View(const WatchView& view) {
@@ -59,8 +61,17 @@ absl::Status WatchJobToEnd(const CoordinatorClient& client, int64_t job_id, Watc
   while (stream.Read(response)) {
     if (output == WatchOutput::kJson) out << ProtoToJson(response).dump() << std::endl;
     if (response.has_snapshot()) {
-      view.emplace(response.snapshot());
-      if (output != WatchOutput::kJson) printer.View(*view);
+      const v1::Job& snapshot = response.snapshot();
+      view.emplace(snapshot);
+      if (output == WatchOutput::kLive) printer.View(*view);
+      if (output != WatchOutput::kLines) continue;
+      printer.Line(view->Lines().front());
+      // The lines count the job's evaluations, those before the watch began too.
+      if (snapshot.has_generation() && !snapshot.spec().has_path()) {
+        const absl::StatusOr<v1::GetGenerationsResponse> history = client.GetGenerations(job_id);
+        if (!history.ok()) return client.connection().Error(history.status(), absl::StrCat(job_id));
+        view->AddEarlierGenerations(*history);
+      }
       continue;
     }
     if (!view) {
@@ -70,8 +81,11 @@ absl::Status WatchJobToEnd(const CoordinatorClient& client, int64_t job_id, Watc
     const std::optional<std::string> line = view->Add(response.event());
     if (output == WatchOutput::kJson) continue;
     if (line) printer.Line(*line);
-    // Plain lines repeat the view only after a generation, which is when it changes.
-    if (output == WatchOutput::kLive || !line) printer.View(*view);
+    if (output == WatchOutput::kLive) {
+      printer.View(*view);
+    } else if (!line) {
+      printer.Line(view->StepLine());  // a generation or a planned point
+    }
   }
   const absl::Status status = stream.Finish();
   if (!status.ok()) return client.connection().Error(status, absl::StrCat(job_id));

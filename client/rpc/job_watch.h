@@ -12,7 +12,8 @@ namespace pumatune::cli {
 
 enum class WatchOutput {
   kLive,   // A terminal: the view redrawn in place, state lines and messages above it.
-  kLines,  // Plain lines: the view after the snapshot and after each generation.
+  kLines,  // Plain lines: the progress line of the snapshot, then one line per generation or
+           // planned point (WatchView::StepLine), state transitions and messages.
   kJson,   // One JSON object per stream message: {"snapshot": Job} or {"event": JobEvent}.
 };
 

@@ -10,6 +10,7 @@ pumatune_add_test(client_jobs_test
   SOURCES files/presets_test.cc files/job_file_test.cc rpc/connection_test.cc
           rpc/best_gains_test.cc output/watch_view_test.cc output/history_rows_test.cc
           output/job_state_test.cc output/job_summary_test.cc output/best_runs_test.cc
+          output/fitness_text_test.cc
   LIBS pumatune_cli)
 
 pumatune_add_test(client_cli_test

@@ -8,8 +8,10 @@
 #include <signal.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -21,6 +23,7 @@
 #include "absl/strings/str_split.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
+#include "client/output/fitness_text.h"
 #include "nlohmann/json.hpp"
 #include "tests/integration/cluster.h"
 #include "tests/integration/job_specs.h"
@@ -393,26 +396,34 @@ TEST_F(JobCommands, SubmitAndWatchToTheEnd) {
   if (queued) {
     EXPECT_NE(c.out.find("\njob 1 RUNNING: started\n"), std::string::npos) << c.out;
   }
-  EXPECT_NE(c.out.find("[##############################]  2/2  ETA 0:00"), std::string::npos)
-      << c.out;
   ASSERT_OK_AND_ASSIGN(const v1::Job end, Client().GetJob(1));
   EXPECT_EQ(end.state(), v1::JOB_STATE_SUCCEEDED);
   EXPECT_EQ(lines.back(), "job 1 SUCCEEDED: " + end.reason());
   EXPECT_EQ(c.out.find("\x1b["), std::string::npos);  // not a terminal: no cursor movement
 
-  // The last table shown is generation 2's, as stored.
+  // Then one line per generation, no table: the evaluations so far, the job's best so far as
+  // an MRAC job's fitness reads (client/output/fitness_text.h), and the ETA.
   ASSERT_OK_AND_ASSIGN(const v1::GetGenerationsResponse history, Client().GetGenerations(1));
   ASSERT_EQ(history.generations_size(), 3);
-  const v1::IslandStats& island = history.generations(2).islands(0);
-  const std::vector<std::string> header = Words(lines[lines.size() - 3]);
-  EXPECT_EQ(header, (std::vector<std::string>{"island", "best", "mean", "worst", "std"}));
-  const std::vector<std::string> row = Words(lines[lines.size() - 2]);
-  ASSERT_EQ(row.size(), 5u) << lines[lines.size() - 2];
-  EXPECT_EQ(row[0], "0");
-  ExpectSixDigits(row[1], island.best());
-  ExpectSixDigits(row[2], island.mean());
-  ExpectSixDigits(row[3], island.worst());
-  ExpectSixDigits(row[4], island.std());
+  std::vector<std::string> generations;
+  for (const std::string& line : lines) {
+    if (absl::StartsWith(line, "job 1 generation ")) generations.push_back(line);
+  }
+  ASSERT_EQ(generations.size(), 3u) << c.out;
+  uint64_t evaluations = 0;
+  double best = std::numeric_limits<double>::infinity();
+  for (int g = 0; g < 3; ++g) {
+    evaluations += history.generations(g).evaluations();
+    for (const v1::IslandStats& island : history.generations(g).islands()) {
+      best = std::min(best, island.best());
+    }
+    const std::string prefix = absl::StrFormat(
+        "job 1 generation %d/2  evaluations %d  best %s%s  ETA ", g, evaluations,
+        cli::FormatFitness(best, true), cli::HardViolation(best) ? "" : " (feasible)");
+    EXPECT_TRUE(absl::StartsWith(generations[g], prefix)) << generations[g] << "\n" << prefix;
+  }
+  EXPECT_TRUE(absl::EndsWith(generations[0], "ETA -")) << generations[0];
+  EXPECT_TRUE(absl::EndsWith(generations[2], "ETA 0:00")) << generations[2];
 }
 
 // A multi-objective MRAC job: its front as a table, CSV and JSON that agree with the RPC, and

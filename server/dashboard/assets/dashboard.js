@@ -24,6 +24,22 @@ function number(x) {
   return a !== 0 && (a < 1e-3 || a >= 1e5) ? x.toExponential(4).replace(/\.?0+e/, "e")
                                             : String(+x.toPrecision(6));
 }
+// An MRAC tuning job's fitness encodes its hard requirements (worker/sim/tuning.h): a genome
+// that violates them by H in total scores kInfeasible · (1 + H), a feasible one its objective
+// capped at kInfeasible. Above kInfeasible a fitness is a penalty: it reads as the violation H,
+// as the CLI prints it (client/output/fitness_text.h). Benchmark fitness is a plain number.
+const kInfeasible = 1e9;
+function encodesViolation(spec) { return !!(spec && spec.mrac); }
+function violationOf(fitness) {
+  return typeof fitness === "number" && fitness > kInfeasible ? fitness / kInfeasible - 1 : null;
+}
+function fitnessText(spec, fitness) {
+  const violation = encodesViolation(spec) ? violationOf(fitness) : null;
+  return violation === null ? number(fitness) : `infeasible, violation ${number(violation)}`;
+}
+function bestText(job) {
+  return job.generation === undefined ? "-" : fitnessText(job.spec, job.bestFitness);
+}
 function kindOf(spec) {
   if (spec.path) return "path";
   if (spec.benchmark) return "benchmark";
@@ -66,12 +82,14 @@ async function refreshJobs() {
     cell(row, job.spec ? kindOf(job.spec) : "?");
     cell(row, stateOf(job)).className = `state-${stateOf(job)}`;
     cell(row, progressOf(job), true);
-    cell(row, job.generation === undefined ? "-" : number(job.bestFitness), true);
+    cell(row, bestText(job), true);
     cell(row, (job.updatedAt || "").replace("T", " ").replace(/\..*|Z/, ""));
   }
 }
 
 // ---- #/jobs/ID : one job ----
+// The fitness per island on a log axis; for an MRAC tuning job, while an island's best is
+// infeasible, its hard violation on an axis of its own (the right one) instead of the penalty.
 function makeFitnessChart() {
   return new Chart(document.getElementById("fitness"), {
     type: "line",
@@ -81,29 +99,50 @@ function makeFitnessChart() {
       scales: {x: {type: "linear", title: {display: true, text: "generation"},
         ticks: {precision: 0}},
       y: {type: "logarithmic", title: {display: true, text: "fitness"},
-        ticks: {callback: (value) => number(value)}}}},
+        ticks: {callback: (value) => number(value)}},
+      violation: {type: "logarithmic", position: "right", display: "auto",
+        title: {display: true, text: "hard violation of an infeasible best"},
+        grid: {drawOnChartArea: false}, ticks: {callback: (value) => number(value)}}}},
   });
 }
 
 const kColors = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2",
   "#7f7f7f"];
 
-// Appends generations to the chart: per island a solid best and a dashed mean.
-function addGenerations(chart, generations) {
+// Island i's dataset of `what` ("best", "mean" or "violation"), made on first use.
+function datasetOf(chart, i, what) {
+  const key = `${i} ${what}`;
+  let dataset = chart.data.datasets.find((d) => d.key === key);
+  if (!dataset) {
+    const color = kColors[i % kColors.length];
+    dataset = {key, label: `island ${i} ${what === "violation" ? "best's violation" : what}`,
+      data: [], borderColor: color, backgroundColor: color, pointRadius: 0,
+      borderWidth: what === "mean" ? 1 : 2,
+      borderDash: what === "mean" ? [6, 4] : what === "violation" ? [2, 2] : [],
+      yAxisID: what === "violation" ? "violation" : "y"};
+    chart.data.datasets.push(dataset);
+  }
+  return dataset;
+}
+
+// Appends generations to the chart: per island a solid best and a dashed mean; with `encoded`
+// (an MRAC tuning job) penalties are left off the fitness axis, and an infeasible best's
+// violation is dotted on the violation axis.
+function addGenerations(chart, generations, encoded) {
+  if (encoded) {
+    chart.options.plugins.title.text =
+        "best and mean fitness per island; dotted, on the right: an infeasible best's violation";
+  }
   for (const g of generations) {
     for (const island of g.islands || []) {
       const i = island.island || 0;
-      while (chart.data.datasets.length < 2 * (i + 1)) {
-        const k = chart.data.datasets.length;
-        const j = Math.floor(k / 2), color = kColors[j % kColors.length];
-        chart.data.datasets.push({label: `island ${j} ${k % 2 === 0 ? "best" : "mean"}`,
-          data: [], borderColor: color, backgroundColor: color, pointRadius: 0,
-          borderWidth: k % 2 === 0 ? 2 : 1, borderDash: k % 2 === 0 ? [] : [6, 4]});
-      }
       const x = g.generation || 0;
+      const fitness = (value) => value > 0 && !(encoded && violationOf(value) !== null);
       // A log axis takes positive values only.
-      if (island.best > 0) chart.data.datasets[2 * i].data.push({x, y: island.best});
-      if (island.mean > 0) chart.data.datasets[2 * i + 1].data.push({x, y: island.mean});
+      if (fitness(island.best)) datasetOf(chart, i, "best").data.push({x, y: island.best});
+      if (fitness(island.mean)) datasetOf(chart, i, "mean").data.push({x, y: island.mean});
+      const violation = encoded ? violationOf(island.best) : null;
+      if (violation > 0) datasetOf(chart, i, "violation").data.push({x, y: violation});
     }
   }
   chart.update();
@@ -206,7 +245,7 @@ async function refreshJob(state) {
       `job ${job.id}${job.spec && job.spec.name ? ` (${job.spec.name})` : ""}`;
   const summary = document.getElementById("job-summary");
   summary.textContent = `${job.spec ? kindOf(job.spec) : "?"} · ${stateOf(job)} · ` +
-      `${progressOf(job)} · best ${job.generation === undefined ? "-" : number(job.bestFitness)}`;
+      `${progressOf(job)} · best ${bestText(job)}`;
   summary.className = `state-${stateOf(job)}`;
   document.getElementById("job-reason").textContent = job.reason || "";
   const path = job.spec && job.spec.path;
@@ -220,7 +259,7 @@ async function refreshJob(state) {
       const page = await api(`/api/jobs/${state.id}/generations?from=${from}`);
       const generations = page.generations || [];
       if (generations.length === 0) break;
-      addGenerations(state.chart, generations);
+      addGenerations(state.chart, generations, encodesViolation(job.spec));
       from = generations[generations.length - 1].generation + 1;
       if (!page.nextGeneration) break;
     }

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
 #include "client/output/text_table.h"
 #include "worker/problems/tuning_from_proto.h"
 #include "worker/robot/dynamics.h"
@@ -55,8 +56,9 @@ TEST(BestRuns, OneRowPerRunWithItsTermsAndViolations) {
       << *table;
   EXPECT_TRUE(absl::StrContains(*table, FormatNumber(best.diagnostics(7)))) << *table;
   EXPECT_TRUE(absl::StrContains(*table, "settling <= 0.1 s: ")) << *table;
-  EXPECT_TRUE(absl::StrContains(
-      *table, "infeasible: hard violation " + FormatNumber(best.diagnostics().rbegin()[0])))
+  EXPECT_TRUE(absl::EndsWith(
+      *table, absl::StrCat(", hard violation ", FormatNumber(best.diagnostics().rbegin()[0]),
+                           ": infeasible\n")))
       << *table;
 }
 
@@ -65,11 +67,6 @@ TEST(BestRuns, DiagnosticsOfAnotherLayoutAreRefused) {
   v1::Individual best = EvaluatedBest(mrac);
   best.mutable_diagnostics()->RemoveLast();
   EXPECT_EQ(BestRunsTable(mrac, best).status().code(), absl::StatusCode::kFailedPrecondition);
-}
-
-TEST(Feasibility, ReadsTheViolationBackFromTheFitness) {
-  EXPECT_EQ(Feasibility(0.5), "feasible");
-  EXPECT_EQ(Feasibility(sim::kInfeasible * (1 + 2.5)), "infeasible: hard violation 2.5");
 }
 
 }  // namespace

@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+#include <vector>
+
+#include "absl/strings/str_split.h"
 #include "server/ga/cmaes/cmaes.h"
 #include "server/ga/hybrid_polish.h"
 #include "worker/sim/tuning.h"
@@ -47,7 +51,7 @@ TEST(History, JsonRows) {
 }
 
 TEST(History, TableHasTheSameColumns) {
-  const std::string table = HistoryTable(TwoGenerationsOfTwoIslands());
+  const std::string table = HistoryTable(TwoGenerationsOfTwoIslands(), false);
   EXPECT_EQ(table.substr(0, table.find('\n')),
             "generation  island  best      mean  worst   std  evaluations  wall_time_s");
   EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 5);
@@ -71,32 +75,63 @@ TEST(History, TableSaysWhichSearchRanWhereWhenNotOnlyTheGa) {
   const std::vector<double> polished = ga::PackPolish(polish);
   history.mutable_generations(1)->mutable_islands(0)->mutable_polish_state()->Add(polished.begin(),
                                                                                   polished.end());
-  const std::string table = HistoryTable(history);
+  const std::string table = HistoryTable(history, false);
   EXPECT_NE(table.find("search\n"), std::string::npos) << table;
   EXPECT_NE(table.find("  ga\n"), std::string::npos) << table;
   EXPECT_NE(table.find("  cmaes lambda 7 sigma 0.0213, restart 2\n"), std::string::npos) << table;
   EXPECT_NE(table.find("  polish mesh 0.0125\n"), std::string::npos) << table;
   // A state that does not decode is named, not fatal.
   history.mutable_generations(1)->mutable_islands(1)->mutable_cmaes_state()->Truncate(5);
-  EXPECT_NE(HistoryTable(history).find("  cmaes ?\n"), std::string::npos);
+  EXPECT_NE(HistoryTable(history, false).find("  cmaes ?\n"), std::string::npos);
   // So is a polish state whose gene count, after PackPolish's layout tag, is not whole.
   history.mutable_generations(1)->mutable_islands(0)->set_polish_state(4, 3.5);
-  EXPECT_NE(HistoryTable(history).find("  polish ?\n"), std::string::npos);
+  EXPECT_NE(HistoryTable(history, false).find("  polish ?\n"), std::string::npos);
   // The GA-only table keeps its columns.
-  EXPECT_EQ(HistoryTable(TwoGenerationsOfTwoIslands()).find("search"), std::string::npos);
+  EXPECT_EQ(HistoryTable(TwoGenerationsOfTwoIslands(), false).find("search"), std::string::npos);
 }
 
-TEST(History, TableShowsTheBestsHardViolationWhileInfeasible) {
+// An MRAC tuning job's history: island 1 of generation 0 wholly infeasible, island 0 of
+// generation 1 feasible at its best only.
+v1::GetGenerationsResponse PartlyInfeasible() {
   v1::GetGenerationsResponse history = TwoGenerationsOfTwoIslands();
-  history.mutable_generations(0)->mutable_islands(1)->set_best(sim::kInfeasible * (1 + 2.5));
-  const std::string table = HistoryTable(history);
-  EXPECT_NE(table.find("wall_time_s  hard_violation\n"), std::string::npos) << table;
-  EXPECT_NE(table.find("  2.5\n"), std::string::npos) << table;
-  EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 5);
-  // The feasible rows say 0; the CSV keeps its columns.
-  EXPECT_NE(table.find("1.5               0\n"), std::string::npos) << table;
-  EXPECT_EQ(HistoryCsv(history).substr(0, HistoryCsv(history).find('\n')),
-            "generation,island,best,mean,worst,std,evaluations,wall_time_s");
+  v1::IslandStats& infeasible = *history.mutable_generations(0)->mutable_islands(1);
+  infeasible.set_best(sim::kInfeasible * (1 + 2.5));
+  infeasible.set_mean(sim::kInfeasible * (1 + 4));
+  infeasible.set_worst(sim::kInfeasible * (1 + 8));
+  infeasible.set_std(1.5 * sim::kInfeasible);
+  v1::IslandStats& mixed = *history.mutable_generations(1)->mutable_islands(0);
+  mixed.set_mean(0.5 * sim::kInfeasible);
+  mixed.set_worst(sim::kInfeasible * (1 + 0.31));
+  mixed.set_std(0.9 * sim::kInfeasible);
+  return history;
+}
+
+TEST(History, AnMracJobsTableReadsInfeasibleFitnessAsSuch) {
+  const v1::GetGenerationsResponse history = PartlyInfeasible();
+  const std::vector<std::string> lines = absl::StrSplit(HistoryTable(history, true), '\n');
+  EXPECT_EQ(lines,
+            (std::vector<std::string>{"generation  island                       best        mean   "
+                                      "    worst   std  evaluations  wall_time_s",
+                                      "0                0                        0.1    0.333333   "
+                                      "        5  0.25           70          1.5",
+                                      "0                1  infeasible, violation 2.5  infeasible  "
+                                      "infeasible     -           70          1.5",
+                                      "1                0                        1.1           -  "
+                                      "infeasible     -           60          1.5",
+                                      "1                1                        2.1    0.333333   "
+                                      "        5  0.25           60          1.5",
+                                      ""}));
+}
+
+TEST(History, CsvJsonAndABenchmarksTableKeepTheRawValues) {
+  const v1::GetGenerationsResponse history = PartlyInfeasible();
+  EXPECT_NE(HistoryCsv(history).find("\n0,1,3500000000,5000000000,9000000000,1500000000,70,1.5\n"),
+            std::string::npos)
+      << HistoryCsv(history);
+  EXPECT_EQ(HistoryJson(7, history)["rows"][1]["best"], 3.5e9);
+  const std::string table = HistoryTable(history, false);
+  EXPECT_EQ(table.find("infeasible"), std::string::npos) << table;
+  EXPECT_NE(table.find("3.5e+09"), std::string::npos) << table;
 }
 
 TEST(History, EmptyHistoryIsTheHeaderAlone) {
