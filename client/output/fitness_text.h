@@ -2,7 +2,7 @@
 // (worker/sim/tuning.h): a genome that violates them by H in total scores sim::kInfeasible ·
 // (1 + H), a feasible one its objective capped at sim::kInfeasible. A raw value above
 // sim::kInfeasible is therefore a penalty, not a cost, and is printed as the violation it
-// encodes, "infeasible, violation 0.31"; every command (watch, show, history, jobs, best) prints
+// encodes, "infeasible, violation 0.31"; watch, show, history, jobs, best and the report print
 // fitness through this file. Other jobs' fitness (benchmarks) is a plain number.
 #pragma once
 
