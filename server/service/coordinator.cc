@@ -223,7 +223,7 @@ std::string Coordinator::ListeningLine() const {
   return line;
 }
 
-void Coordinator::Stop() {
+void Coordinator::Stop(absl::string_view why) {
   if (stopped_) return;
   stopped_ = true;
   {
@@ -232,6 +232,7 @@ void Coordinator::Stop() {
     if (clients_) SetServing(clients_.get(), false);
   }
   if (workers_) SetServing(workers_.get(), false);
+  if (!why.empty()) process::Log(absl::StrCat(why, ", shutting down"));
   jobs_->Shutdown();
   // One deadline for both servers: their open streams are cancelled together.
   const auto drained = std::chrono::system_clock::now() + absl::ToChronoSeconds(kServerDrain);

@@ -13,6 +13,7 @@
 
 #include "absl/base/thread_annotations.h"
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 #include "absl/synchronization/mutex.h"
 #include "server/dashboard/dashboard_server.h"
 #include "server/dashboard/routes.h"
@@ -42,9 +43,10 @@ class Coordinator {
   // " metrics=HOST:PORT" when they serve: the ports bound.
   std::string ListeningLine() const;
 
-  // Goes NOT_SERVING, stops dispatching (running jobs stay RUNNING, to resume), lets the
-  // generation being committed finish, and shuts the servers down within 3 s. Idempotent.
-  void Stop();
+  // Goes NOT_SERVING, then logs "WHY, shutting down" when `why` is given, stops dispatching
+  // (running jobs stay RUNNING, to resume), lets the generation being committed finish, and shuts
+  // the servers down within 3 s. Idempotent.
+  void Stop(absl::string_view why = "");
 
  private:
   Coordinator(const CoordinatorOptions& options, store::DbLock db_lock,

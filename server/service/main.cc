@@ -36,17 +36,17 @@ int main(int argc, char** argv) {
   std::fflush(stdout);
 
   absl::Notification stop;
-  {
-    pumatune::process::StopSignalThread signals([&stop](int signo) {
-      if (signo == SIGHUP) {
-        Log("SIGHUP ignored, still serving (SIGTERM stops)");
-      } else if (!stop.HasBeenNotified()) {
-        Log(absl::StrCat("signal ", signo, ", shutting down"));
-        stop.Notify();
-      }
-    });
-    stop.WaitForNotification();
-  }
-  (*coordinator)->Stop();
+  int stop_signal = 0;  // written before stop is notified, read after
+  pumatune::process::StopSignalThread signals([&](int signo) {
+    if (signo == SIGHUP) {
+      Log("SIGHUP ignored, still serving (SIGTERM stops)");
+    } else if (!stop.HasBeenNotified()) {
+      stop_signal = signo;
+      stop.Notify();
+    }
+  });
+  stop.WaitForNotification();
+  // NOT_SERVING before the line that says so.
+  (*coordinator)->Stop(absl::StrCat("signal ", stop_signal));
   return 0;
 }
