@@ -113,7 +113,8 @@ absl::Status JobManager::ResolveGains(v1::PathPlanning& path) {
     return absl::InvalidArgumentError(
         absl::StrCat(field, ": job ", source->id(), " is not an MRAC tuning job"));
   }
-  absl::StatusOr<std::optional<v1::Individual>> best = store_->BestIndividual(source->id());
+  absl::StatusOr<std::optional<v1::Individual>> best =
+      store_->generations().BestIndividual(source->id());
   if (!best.ok()) return best.status();
   if (!best->has_value()) {
     return absl::InvalidArgumentError(

@@ -147,7 +147,8 @@ grpc::Status WorkerPoolService::Connect(
   StreamLink link(context, stream);
   const std::string worker_id = absl::StrCat("w", next_worker_.fetch_add(1), "-", name);
   if (store_ != nullptr) {
-    if (absl::Status s = store_->RecordWorker(worker_id, context->peer(), threads, absl::Now());
+    if (absl::Status s =
+            store_->workers().RecordWorker(worker_id, context->peer(), threads, absl::Now());
         !s.ok()) {
       return grpc::Status(grpc::StatusCode::UNAVAILABLE, std::string(s.message()));
     }

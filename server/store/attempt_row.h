@@ -1,5 +1,5 @@
-// A row of the evaluation_attempts table (SCHEMA.md), which JobStore's generation commits and
-// PathStore's waypoint commits write with the work the attempts served.
+// A row of the evaluation_attempts table (SCHEMA.md; WorkerStore's), which GenerationStore's
+// generation commits and PathStore's waypoint commits write with the work the attempts served.
 #pragma once
 
 #include <cstdint>
@@ -15,7 +15,7 @@ struct AttemptRow {
   int64_t job_id = 0;
   uint64_t task_id = 0;
   uint32_t attempt = 0;
-  std::string worker_id;  // of a worker recorded with RecordWorker
+  std::string worker_id;  // of a worker recorded with WorkerStore::RecordWorker
   absl::Time started_at;
   absl::Time finished_at;
   std::string outcome;

@@ -13,19 +13,18 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "absl/synchronization/mutex.h"
-#include "absl/time/time.h"
 #include "absl/types/span.h"
-#include "pumatune/v1/ga.pb.h"
 #include "pumatune/v1/job.pb.h"
 #include "server/store/attempt_row.h"
+#include "server/store/generation_store.h"
+#include "server/store/job_rows.h"
 #include "server/store/path_store.h"
+#include "server/store/result_store.h"
 #include "server/store/sqlite/database.h"
 #include "server/store/sqlite/statement.h"
+#include "server/store/worker_store.h"
 
 namespace pumatune::store {
-
-// Job.verification from the two fitnesses: their relative difference, verified within 1 %.
-v1::Verification MakeVerification(double fitness, double fitness_verify);
 
 struct JobFilter {
   v1::JobState state = v1::JOB_STATE_UNSPECIFIED;  // UNSPECIFIED: any state.
@@ -42,13 +41,6 @@ struct JobPage {
   std::string next_page_token;  // Empty on the last page.
 };
 
-// A committed generation as stored: its record (stats and migrations) and every individual, by
-// island then slot. What a job resumes from.
-struct StoredGeneration {
-  v1::GenerationRecord record;
-  std::vector<v1::Individual> individuals;
-};
-
 // The connection's settings, as SQLite reports them.
 struct StoreSettings {
   std::string journal_mode;  // "wal".
@@ -57,24 +49,26 @@ struct StoreSettings {
   int64_t user_version = 0;  // kSchemaVersion.
 };
 
-// The coordinator's SQLite history (SPEC 7 Storage; SCHEMA.md): jobs, their events, and each
-// generation's stats, individuals and migrations; a path job's waypoints and track through
-// paths() (path_store.h), on the same connection. WAL mode, foreign keys on, busy_timeout 5 s,
-// synchronous NORMAL (a committed generation survives the process being killed; a power cut may
-// lose the last few).
+// The coordinator's SQLite history (SPEC 7 Storage; SCHEMA.md): the file, its one connection and
+// its write-fault tracking, and the tables jobs, job_events and submit_requests; the other tables
+// through a sub-store each, on the same connection, which reaches the job rows through JobRows:
+// generations() (generation_store.h: a tuning job's generations, individuals and migrations),
+// results() (result_store.h: the verification and validation of a job's best), workers()
+// (worker_store.h: the workers and the evaluation attempts) and paths() (path_store.h: a path
+// job's waypoints and track). WAL mode, foreign keys on, busy_timeout 5 s, synchronous NORMAL (a
+// committed generation survives the process being killed; a power cut may lose the last few).
 //
 // Thread safety: every method may be called from any thread; a mutex inside serialises them, and
-// those of paths(), on the one connection, which owns its prepared statements. A JobStore must be
-// the file's only writer (SPEC 7: one writer); readers such as the sqlite3 shell may open the file
-// meanwhile.
+// those of the sub-stores, on the one connection; each store owns its prepared statements. A
+// JobStore must be the file's only writer (SPEC 7: one writer); readers such as the sqlite3 shell
+// may open the file meanwhile.
 //
-// Errors: NOT_FOUND for an unknown job or generation, INVALID_ARGUMENT for malformed input,
-// FAILED_PRECONDITION for a forbidden state transition, ALREADY_EXISTS for a generation
-// committed twice; SQLite failures carry their code (sqlite::SqliteCode) and never the SQL text. A
-// failed write changes nothing. A storage fault (sqlite::IsStorageFault: disk full, read-only,
-// I/O error) is UNAVAILABLE and makes writable() false until ProbeWrite succeeds, whether the write
-// was the JobStore's or its PathStore's.
-class JobStore final : private PathStore::Jobs {
+// Errors: NOT_FOUND for an unknown job, INVALID_ARGUMENT for malformed input, FAILED_PRECONDITION
+// for a forbidden state transition; SQLite failures carry their code (sqlite::SqliteCode) and
+// never the SQL text. A failed write changes nothing. A storage fault (sqlite::IsStorageFault:
+// disk full, read-only, I/O error) is UNAVAILABLE and makes writable() false until ProbeWrite
+// succeeds, whether the write was the JobStore's or one of its sub-stores'.
+class JobStore final : private JobRows {
  public:
   // Opens or creates `path` and applies the migrations it lacks (schema.h). DATA_LOSS for a file
   // that fails PRAGMA quick_check.
@@ -105,46 +99,8 @@ class JobStore final : private PathStore::Jobs {
   absl::Status SetState(int64_t job_id, v1::JobState state, absl::string_view reason,
                         v1::JobEvent* stored = nullptr);
 
-  // In one transaction: the record's island stats (islands[i].island == i) and migrations, the
-  // individuals (generation == record.generation, island < islands), and `events` (their kind,
-  // message and state; the store numbers and stamps them). The generation must be the job's next:
-  // 0, then the last committed + 1. ALREADY_EXISTS, changing nothing, for one committed before.
-  // The evaluation attempts that led to it go into the same transaction. `events` come back
-  // numbered (seq) and stamped (time) as stored. FAILED_PRECONDITION, changing nothing, unless
-  // the job is RUNNING.
-  absl::Status CommitGeneration(const v1::GenerationRecord& record,
-                                absl::Span<const v1::Individual> individuals,
-                                absl::Span<v1::JobEvent> events,
-                                absl::Span<const AttemptRow> attempts = {});
-
-  // A worker that connected at `time`, or was seen again then (last_seen).
-  absl::Status RecordWorker(const std::string& worker_id, const std::string& address, int threads,
-                            absl::Time time);
-
-  // The lowest-fitness individual of every committed generation (ties: earliest generation, then
-  // island, then slot); nullopt before generation 0 is committed.
-  absl::StatusOr<std::optional<v1::Individual>> BestIndividual(int64_t job_id);
-
-  // Stores (or replaces) the verification of a job's best: its fitness as found and at
-  // tolerances 100 times tighter. Job.verification reads it back through MakeVerification.
-  absl::Status RecordVerification(int64_t job_id, double fitness, double fitness_verify);
-
-  // Stores (or replaces, in one transaction) the validation of a job's best, one row per run
-  // (validation_records.cc).
-  absl::Status RecordValidation(int64_t job_id, const v1::Validation& validation);
-  // Nullopt when none was recorded.
-  absl::StatusOr<std::optional<v1::Validation>> GetValidation(int64_t job_id);
-
-  // Nullopt before generation 0 is committed.
-  absl::StatusOr<std::optional<int>> LastCommittedGeneration(int64_t job_id);
-
-  absl::StatusOr<StoredGeneration> LoadGeneration(int64_t job_id, int generation);
-
   // A job whose row does not decode is listed with Job.damage set (GetJob on it is DATA_LOSS).
   absl::StatusOr<JobPage> ListJobs(const JobFilter& filter, const PageRequest& page);
-
-  // Every committed generation's record, in order.
-  absl::StatusOr<std::vector<v1::GenerationRecord>> GetGenerations(int64_t job_id);
 
   // The QUEUED and RUNNING jobs, oldest first: what a restarted coordinator resumes.
   absl::StatusOr<std::vector<v1::Job>> UnfinishedJobs();
@@ -158,7 +114,7 @@ class JobStore final : private PathStore::Jobs {
 
   absl::StatusOr<StoreSettings> Settings();
 
-  // False since a write failed with a storage fault, until ProbeWrite succeeds (store_writes.cc).
+  // False since a write failed with a storage fault, until ProbeWrite succeeds (write_faults.cc).
   bool writable() const;
   // The storage fault that made the store unwritable; OK while it is writable.
   absl::Status write_fault();
@@ -170,6 +126,14 @@ class JobStore final : private PathStore::Jobs {
   // unwritable until ProbeWrite succeeds. Other statuses are ignored.
   void ReportFault(const absl::Status& status);
 
+  // A tuning job's GA history (generation_store.h): generations, individuals, migrations. A job's
+  // Job carries its best individual and polish_from.
+  GenerationStore& generations() { return generations_; }
+  // The verification and validation of a job's best (result_store.h). A job's Job carries its
+  // verification.
+  ResultStore& results() { return results_; }
+  // The workers and the evaluation attempts (worker_store.h); a commit's attempts go in with it.
+  WorkerStore& workers() { return workers_; }
   // The path-job half (SPEC 6; path_store.h): waypoints, their GA history and the tracked path.
   // A path job's Job carries its PathSummary.
   PathStore& paths() { return paths_; }
@@ -184,23 +148,11 @@ class JobStore final : private PathStore::Jobs {
                                           bool* existed) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   absl::Status SetStateLocked(int64_t job_id, v1::JobState state, absl::string_view reason,
                               v1::JobEvent* stored) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
-  absl::Status CommitGenerationLocked(const v1::GenerationRecord& record,
-                                      absl::Span<const v1::Individual> individuals,
-                                      absl::Span<v1::JobEvent> events,
-                                      absl::Span<const AttemptRow> attempts)
-      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
-  absl::Status RecordWorkerLocked(const std::string& worker_id, const std::string& address,
-                                  int threads, absl::Time time) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
-  absl::Status RecordVerificationLocked(int64_t job_id, double fitness, double fitness_verify)
-      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
-  absl::Status RecordValidationLocked(int64_t job_id, const v1::Validation& validation)
-      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   // Returns `status`; a storage fault makes the store unwritable and is logged once.
   absl::Status Noted(absl::Status status) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) override;
 
+  // The job of a kJobColumns row, with what the sub-stores read into it.
   absl::StatusOr<v1::Job> ReadJob(sqlite::Statement& row) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
-  // Sets job.polish_from from the generations that hold a polish state, if any.
-  absl::Status ReadPolishFrom(v1::Job& job) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   // The rows' jobs; a row that does not decode (DATA_LOSS) gives a DamagedJob.
   absl::StatusOr<std::vector<v1::Job>> ReadJobs(sqlite::Statement& rows, int limit)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
@@ -212,6 +164,9 @@ class JobStore final : private PathStore::Jobs {
   absl::Status CheckRunning(int64_t job_id) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) override;
   // NOT_FOUND for an unknown job.
   absl::Status CheckExists(int64_t job_id) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) override;
+  // From the job's row (kSelectJob), as GetJob reads Job.generation.
+  absl::StatusOr<std::optional<int64_t>> LastGeneration(int64_t job_id)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) override;
   absl::StatusOr<std::optional<int64_t>> JobOfRequestLocked(const std::string& request_id,
                                                             const std::string& spec)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
@@ -220,9 +175,7 @@ class JobStore final : private PathStore::Jobs {
   // As AppendEvent for each, all stamped `time_ms`.
   absl::Status AppendEvents(int64_t job_id, int64_t time_ms, absl::Span<v1::JobEvent> events)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) override;
-  absl::StatusOr<std::vector<v1::GenerationRecord>> ReadGenerations(int64_t job_id,
-                                                                    std::optional<int> generation)
-      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  // WorkerStore's InsertAttempts, the table being the WorkerStore's.
   absl::Status InsertAttempts(absl::Span<const AttemptRow> attempts)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) override;
   // Sets the job's updated_at.
@@ -234,7 +187,11 @@ class JobStore final : private PathStore::Jobs {
   sqlite::Database db_ ABSL_GUARDED_BY(mu_);
   // Declared after db_, so finalized before it closes.
   std::unique_ptr<Statements> statements_ ABSL_GUARDED_BY(mu_);
-  // On db_ under mu_, with this store as its PathStore::Jobs; declared after db_ too.
+  // On db_ under mu_, with this store as their JobRows; declared after db_ too, so that their
+  // statements are finalized before it closes.
+  GenerationStore generations_;
+  ResultStore results_;
+  WorkerStore workers_;
   PathStore paths_;
   absl::Status write_fault_ ABSL_GUARDED_BY(mu_);
   std::atomic<bool> writable_{true};

@@ -51,8 +51,8 @@ struct PathStore::Statements {
   Statement& operator[](PathQuery query) { return prepared[query]; }
 };
 
-PathStore::PathStore(absl::Mutex* mu, sqlite::Database* db, Jobs* jobs)
-    : mu_(mu), db_(db), jobs_(jobs) {}
+PathStore::PathStore(absl::Mutex* mu, sqlite::Database* db, JobRows* rows)
+    : mu_(mu), db_(db), rows_(rows) {}
 
 PathStore::~PathStore() = default;
 
@@ -97,13 +97,10 @@ absl::Status PathStore::Prepare() {
       "(SELECT t_stop FROM path_tracking WHERE job_id = ?1) "
       "FROM path_track WHERE job_id = ?1",
   };
-  auto statements = std::make_unique<Statements>();
-  for (const std::string& text : sql) {
-    absl::StatusOr<Statement> statement = Statement::Prepare(*db_, text);
-    if (!statement.ok()) return statement.status();
-    statements->prepared.push_back(*std::move(statement));
-  }
-  statements_ = std::move(statements);
+  absl::StatusOr<std::vector<Statement>> prepared = Statement::PrepareAll(*db_, sql);
+  if (!prepared.ok()) return prepared.status();
+  statements_ = std::make_unique<Statements>();
+  statements_->prepared = *std::move(prepared);
   return absl::OkStatus();
 }
 
@@ -112,13 +109,13 @@ absl::Status PathStore::CommitWaypoint(int64_t job_id, const v1::Waypoint& waypo
                                        absl::Span<v1::JobEvent> events,
                                        absl::Span<const AttemptRow> attempts) {
   absl::MutexLock lock(mu_);
-  return jobs_->Noted(CommitWaypointLocked(job_id, waypoint, history, events, attempts));
+  return rows_->Noted(CommitWaypointLocked(job_id, waypoint, history, events, attempts));
 }
 
 absl::Status PathStore::CommitTrack(int64_t job_id, absl::Span<const v1::TrackedSample> track,
                                     bool diverged, double t_stop, absl::Span<v1::JobEvent> events) {
   absl::MutexLock lock(mu_);
-  return jobs_->Noted(CommitTrackLocked(job_id, track, diverged, t_stop, events));
+  return rows_->Noted(CommitTrackLocked(job_id, track, diverged, t_stop, events));
 }
 
 absl::Status PathStore::CommitWaypointLocked(int64_t job_id, const v1::Waypoint& waypoint,
@@ -137,7 +134,7 @@ absl::Status PathStore::CommitWaypointLocked(int64_t job_id, const v1::Waypoint&
   }
   absl::StatusOr<sqlite::Transaction> transaction = sqlite::Transaction::Begin(*db_);
   if (!transaction.ok()) return transaction.status();
-  if (absl::Status s = jobs_->CheckRunning(job_id); !s.ok()) return s;
+  if (absl::Status s = rows_->CheckRunning(job_id); !s.ok()) return s;
   {
     Statement& last = (*statements_)[kLastWaypoint];
     Statement::Scope scope(last);
@@ -195,16 +192,16 @@ absl::Status PathStore::CommitWaypointLocked(int64_t job_id, const v1::Waypoint&
       return status;
     }
   }
-  if (absl::Status status = jobs_->InsertAttempts(attempts); !status.ok()) return status;
+  if (absl::Status status = rows_->InsertAttempts(attempts); !status.ok()) return status;
   const int64_t now = absl::ToUnixMillis(absl::Now());
-  if (absl::Status status = jobs_->AppendEvents(job_id, now, events); !status.ok()) return status;
-  if (absl::Status status = jobs_->TouchJob(job_id, now); !status.ok()) return status;
+  if (absl::Status status = rows_->AppendEvents(job_id, now, events); !status.ok()) return status;
+  if (absl::Status status = rows_->TouchJob(job_id, now); !status.ok()) return status;
   return transaction->Commit();
 }
 
 absl::StatusOr<std::vector<v1::Waypoint>> PathStore::GetWaypoints(int64_t job_id) {
   absl::MutexLock lock(mu_);
-  if (absl::Status s = jobs_->CheckExists(job_id); !s.ok()) return s;
+  if (absl::Status s = rows_->CheckExists(job_id); !s.ok()) return s;
   Statement& select = (*statements_)[kSelectWaypoints];
   Statement::Scope scope(select);
   select.Bind(1, job_id);
@@ -235,7 +232,7 @@ absl::StatusOr<std::vector<v1::Waypoint>> PathStore::GetWaypoints(int64_t job_id
 absl::StatusOr<std::vector<v1::PathPointGeneration>> PathStore::GetPointHistory(
     int64_t job_id, absl::Span<const uint32_t> points) {
   absl::MutexLock lock(mu_);
-  if (absl::Status s = jobs_->CheckExists(job_id); !s.ok()) return s;
+  if (absl::Status s = rows_->CheckExists(job_id); !s.ok()) return s;
   std::vector<v1::PathPointGeneration> history;
   for (uint32_t point : points) {
     Statement& select = (*statements_)[kSelectPointHistory];
@@ -261,7 +258,7 @@ absl::Status PathStore::CommitTrackLocked(int64_t job_id, absl::Span<const v1::T
                                           absl::Span<v1::JobEvent> events) {
   absl::StatusOr<sqlite::Transaction> transaction = sqlite::Transaction::Begin(*db_);
   if (!transaction.ok()) return transaction.status();
-  if (absl::Status s = jobs_->CheckExists(job_id); !s.ok()) return s;
+  if (absl::Status s = rows_->CheckExists(job_id); !s.ok()) return s;
   {
     Statement& clear = (*statements_)[kDeleteTrack];
     Statement::Scope scope(clear);
@@ -296,14 +293,14 @@ absl::Status PathStore::CommitTrackLocked(int64_t job_id, absl::Span<const v1::T
     }
   }
   const int64_t now = absl::ToUnixMillis(absl::Now());
-  if (absl::Status status = jobs_->AppendEvents(job_id, now, events); !status.ok()) return status;
-  if (absl::Status status = jobs_->TouchJob(job_id, now); !status.ok()) return status;
+  if (absl::Status status = rows_->AppendEvents(job_id, now, events); !status.ok()) return status;
+  if (absl::Status status = rows_->TouchJob(job_id, now); !status.ok()) return status;
   return transaction->Commit();
 }
 
 absl::StatusOr<std::vector<v1::TrackedSample>> PathStore::GetTrack(int64_t job_id) {
   absl::MutexLock lock(mu_);
-  if (absl::Status s = jobs_->CheckExists(job_id); !s.ok()) return s;
+  if (absl::Status s = rows_->CheckExists(job_id); !s.ok()) return s;
   Statement& select = (*statements_)[kSelectTrack];
   Statement::Scope scope(select);
   select.Bind(1, job_id);

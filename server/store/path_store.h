@@ -11,6 +11,7 @@
 #include "absl/types/span.h"
 #include "pumatune/v1/job.pb.h"
 #include "server/store/attempt_row.h"
+#include "server/store/job_rows.h"
 #include "server/store/sqlite/database.h"
 
 namespace pumatune::store {
@@ -21,38 +22,17 @@ namespace pumatune::store {
 // path job's Job (JobStore::GetJob, ListJobs) carries the PathSummary read from these tables.
 //
 // A PathStore belongs to a JobStore (JobStore::paths()) and works on its connection under its
-// mutex: the file keeps one connection and one writer (SPEC 7), and a path commit is one
-// transaction with the job's events, evaluation attempts and updated_at, as a generation's is.
+// mutex, through JobRows for the job rows it shares: the file keeps one connection and one writer
+// (SPEC 7), and a path commit is one transaction with the job's events, evaluation attempts and
+// updated_at, as a generation's is.
 //
 // Thread safety: every method may be called from any thread; the JobStore's mutex serialises
-// them with the JobStore's own.
+// them with the JobStore's own and those of its other sub-stores.
 //
 // Errors: as JobStore's. NOT_FOUND for an unknown job; a storage fault on a path write is
 // UNAVAILABLE and makes the JobStore unwritable (JobStore::writable) as one on any write does.
 class PathStore {
  public:
-  // What a PathStore uses of the JobStore that owns it, and nothing more: the job rows that a path
-  // commit shares with every other commit, and the store's write-fault tracking. JobStore
-  // implements it on the shared connection; each method is called with the store's mutex held.
-  class Jobs {
-   public:
-    // NOT_FOUND for an unknown job.
-    virtual absl::Status CheckExists(int64_t job_id) = 0;
-    // NOT_FOUND for an unknown job; FAILED_PRECONDITION unless it is RUNNING.
-    virtual absl::Status CheckRunning(int64_t job_id) = 0;
-    // Stores `events` (their kind, message and state), numbered (seq) and stamped `time_ms`.
-    virtual absl::Status AppendEvents(int64_t job_id, int64_t time_ms,
-                                      absl::Span<v1::JobEvent> events) = 0;
-    virtual absl::Status InsertAttempts(absl::Span<const AttemptRow> attempts) = 0;
-    // Sets the job's updated_at.
-    virtual absl::Status TouchJob(int64_t job_id, int64_t time_ms) = 0;
-    // Returns `status`; a storage fault makes the store unwritable and is logged once.
-    virtual absl::Status Noted(absl::Status status) = 0;
-
-   protected:
-    ~Jobs() = default;
-  };
-
   PathStore(const PathStore&) = delete;
   PathStore& operator=(const PathStore&) = delete;
   ~PathStore();
@@ -81,8 +61,8 @@ class PathStore {
 
   struct Statements;
 
-  // `mu` and `db` are the JobStore's mutex and connection, `jobs` the JobStore.
-  PathStore(absl::Mutex* mu, sqlite::Database* db, Jobs* jobs);
+  // `mu` and `db` are the JobStore's mutex and connection, `rows` the JobStore.
+  PathStore(absl::Mutex* mu, sqlite::Database* db, JobRows* rows);
 
   // Prepares the path statements on the connection: once, by JobStore::Open, before any other
   // method is called.
@@ -91,7 +71,7 @@ class PathStore {
   // Fills job.path from the path tables.
   absl::Status ReadSummary(v1::Job& job) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
 
-  // The bodies of the writes, which take the lock and pass their status to Jobs::Noted.
+  // The bodies of the writes, which take the lock and pass their status to JobRows::Noted.
   absl::Status CommitWaypointLocked(int64_t job_id, const v1::Waypoint& waypoint,
                                     absl::Span<const v1::PathPointGeneration> history,
                                     absl::Span<v1::JobEvent> events,
@@ -103,7 +83,7 @@ class PathStore {
 
   absl::Mutex* const mu_;
   sqlite::Database* const db_ ABSL_PT_GUARDED_BY(mu_);
-  Jobs* const jobs_ ABSL_PT_GUARDED_BY(mu_);
+  JobRows* const rows_ ABSL_PT_GUARDED_BY(mu_);
   std::unique_ptr<Statements> statements_ ABSL_GUARDED_BY(mu_);
 };
 

@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   const std::string worker = "w1-bench";
-  (void)(*store)->RecordWorker(worker, "ipv4:127.0.0.1:1", 2, absl::Now());
+  (void)(*store)->workers().RecordWorker(worker, "ipv4:127.0.0.1:1", 2, absl::Now());
 
   constexpr int kPopulation = 70, kGenes = 35, kDiagnostics = 39, kAttempts = 60;
   absl::Duration total;
@@ -76,7 +76,8 @@ int main(int argc, char** argv) {
     event.set_kind(v1::JOB_EVENT_KIND_GENERATION);
     event.set_message("generation committed");
     const absl::Time start = absl::Now();
-    if (absl::Status s = (*store)->CommitGeneration(record, individuals, {&event, 1}, attempts);
+    if (absl::Status s =
+            (*store)->generations().CommitGeneration(record, individuals, {&event, 1}, attempts);
         !s.ok()) {
       std::fprintf(stderr, "%s\n", std::string(s.message()).c_str());
       return 1;

@@ -127,7 +127,7 @@ absl::StatusOr<v1::ListJobsResponse> JobQueries::ListJobs(const v1::ListJobsRequ
 absl::StatusOr<v1::GetGenerationsResponse> JobQueries::Generations(
     const v1::GetGenerationsRequest& request) {
   absl::StatusOr<std::vector<v1::GenerationRecord>> records =
-      store_->GetGenerations(request.job_id());
+      store_->generations().GetGenerations(request.job_id());
   if (!records.ok()) return records.status();
   for (v1::GenerationRecord& record : *records) FillIslandSearch(record);
   v1::GetGenerationsResponse response;
@@ -145,13 +145,14 @@ absl::StatusOr<v1::GetIndividualsResponse> JobQueries::Individuals(
   if (request.has_generation()) {
     generation = static_cast<int>(request.generation());
   } else {
-    absl::StatusOr<std::optional<int>> last = store_->LastCommittedGeneration(request.job_id());
+    absl::StatusOr<std::optional<int>> last =
+        store_->generations().LastCommittedGeneration(request.job_id());
     if (!last.ok()) return last.status();
     if (!last->has_value()) return response;
     generation = **last;
   }
   absl::StatusOr<store::StoredGeneration> stored =
-      store_->LoadGeneration(request.job_id(), generation);
+      store_->generations().LoadGeneration(request.job_id(), generation);
   if (!stored.ok()) return stored.status();
   std::vector<v1::Individual> selected;
   for (v1::Individual& ind : stored->individuals) {
@@ -215,7 +216,7 @@ absl::StatusOr<v1::GetBestResponse> JobQueries::Best(int64_t job_id) {
         absl::StrCat("job_id: job ", job->id(),
                      " is a path job, which has waypoints (GetPath), not a best genome"));
   }
-  absl::StatusOr<std::optional<v1::Individual>> best = store_->BestIndividual(job_id);
+  absl::StatusOr<std::optional<v1::Individual>> best = store_->generations().BestIndividual(job_id);
   if (!best.ok()) return best.status();
   if (!best->has_value()) {
     return absl::FailedPreconditionError(
@@ -283,7 +284,8 @@ absl::StatusOr<v1::TraceGenomeResponse> JobQueries::Trace(const v1::TraceGenomeR
 }
 
 absl::StatusOr<v1::Validation> JobQueries::Validation(int64_t job_id) {
-  absl::StatusOr<std::optional<v1::Validation>> validation = store_->GetValidation(job_id);
+  absl::StatusOr<std::optional<v1::Validation>> validation =
+      store_->results().GetValidation(job_id);
   if (!validation.ok()) return validation.status();
   if (!validation->has_value()) {
     return absl::FailedPreconditionError(absl::StrCat(

@@ -57,7 +57,8 @@ absl::StatusOr<v1::GetParetoFrontResponse> JobQueries::ParetoFront(
   if (request.has_generation()) {
     generation = static_cast<int>(request.generation());
   } else {
-    absl::StatusOr<std::optional<int>> last = store_->LastCommittedGeneration(job->id());
+    absl::StatusOr<std::optional<int>> last =
+        store_->generations().LastCommittedGeneration(job->id());
     if (!last.ok()) return last.status();
     if (!last->has_value()) {
       return absl::FailedPreconditionError(
@@ -65,7 +66,8 @@ absl::StatusOr<v1::GetParetoFrontResponse> JobQueries::ParetoFront(
     }
     generation = **last;
   }
-  absl::StatusOr<store::StoredGeneration> stored = store_->LoadGeneration(job->id(), generation);
+  absl::StatusOr<store::StoredGeneration> stored =
+      store_->generations().LoadGeneration(job->id(), generation);
   if (!stored.ok()) return stored.status();
 
   // Each individual once (a migrant is stored on both islands), then its objectives.

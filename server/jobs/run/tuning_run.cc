@@ -27,9 +27,11 @@ absl::StatusOr<ga::Engine> StartEngine(int64_t job_id, const CompiledJob& compil
                                        std::vector<v1::JobEvent>& pending,
                                        const RunContext& context) {
   if (!last.has_value()) return ga::Engine::Create(compiled.problem, compiled.options, evaluator);
-  absl::StatusOr<std::vector<v1::GenerationRecord>> records = context.store->GetGenerations(job_id);
+  absl::StatusOr<std::vector<v1::GenerationRecord>> records =
+      context.store->generations().GetGenerations(job_id);
   if (!records.ok()) return records.status();
-  absl::StatusOr<store::StoredGeneration> stored = context.store->LoadGeneration(job_id, *last);
+  absl::StatusOr<store::StoredGeneration> stored =
+      context.store->generations().LoadGeneration(job_id, *last);
   if (!stored.ok()) return stored.status();
   absl::StatusOr<ga::State> state =
       FromRows(compiled.options, compiled.problem.n_genes(), *records, stored->individuals);
@@ -46,7 +48,8 @@ absl::StatusOr<std::string> VerifyBest(int64_t job_id, const CompiledJob& compil
                                        const ga::Outcome& outcome, const RunContext& context) {
   absl::StatusOr<double> J_verify = VerifyFitness(compiled.worker_problem.mrac(), outcome.genome);
   if (!J_verify.ok()) return J_verify.status();
-  if (absl::Status s = context.store->RecordVerification(job_id, outcome.fitness, *J_verify);
+  if (absl::Status s =
+          context.store->results().RecordVerification(job_id, outcome.fitness, *J_verify);
       !s.ok()) {
     return s;
   }
@@ -62,7 +65,9 @@ absl::StatusOr<std::string> ValidateBest(int64_t job_id, const CompiledJob& comp
   absl::StatusOr<v1::Validation> validation =
       problems::ValidateGenome(compiled.worker_problem.mrac(), outcome.genome);
   if (!validation.ok()) return validation.status();
-  if (absl::Status s = context.store->RecordValidation(job_id, *validation); !s.ok()) return s;
+  if (absl::Status s = context.store->results().RecordValidation(job_id, *validation); !s.ok()) {
+    return s;
+  }
   int stopped = 0, over_limit = 0;
   for (const v1::ValidationRow& row : validation->rows()) {
     if (row.diverged() || row.stiff()) ++stopped;
@@ -110,7 +115,8 @@ absl::StatusOr<std::string> RunTuningJob(int64_t job_id, const CompiledJob& comp
   RemoteEvaluator evaluator(context.pool, job_id, problem, compiled.check, context.stop);
   const int n_genes = compiled.problem.n_genes();
 
-  absl::StatusOr<std::optional<int>> last = context.store->LastCommittedGeneration(job_id);
+  absl::StatusOr<std::optional<int>> last =
+      context.store->generations().LastCommittedGeneration(job_id);
   if (!last.ok()) return last.status();
   // Events that go into the next generation's transaction, ahead of its GENERATION event.
   std::vector<v1::JobEvent> pending;
@@ -131,8 +137,8 @@ absl::StatusOr<std::string> RunTuningJob(int64_t job_id, const CompiledJob& comp
     generation_event.set_message(absl::StrCat("generation ", event.generation, " committed"));
     *generation_event.mutable_generation() = rows.record;
     const absl::Time commit_start = absl::Now();
-    absl::Status s = context.store->CommitGeneration(rows.record, rows.individuals,
-                                                     absl::MakeSpan(pending), attempts);
+    absl::Status s = context.store->generations().CommitGeneration(
+        rows.record, rows.individuals, absl::MakeSpan(pending), attempts);
     if (!s.ok()) {
       commit_error = s;
       return;

@@ -80,13 +80,14 @@ absl::StatusOr<std::vector<double>> SeedPopulation(store::JobStore& store, Compi
                      ", and its population may still change; seed from a SUCCEEDED, FAILED or "
                      "CANCELLED job"));
   }
-  absl::StatusOr<std::optional<int>> last = store.LastCommittedGeneration(id);
+  absl::StatusOr<std::optional<int>> last = store.generations().LastCommittedGeneration(id);
   if (!last.ok()) return last.status();
   if (!last->has_value()) {
     return Invalid(kJobField, absl::StrCat("job ", id, " has no committed generation"));
   }
   if (absl::Status s = CheckSameGenes(id, compiled->problem, job.problem); !s.ok()) return s;
-  absl::StatusOr<store::StoredGeneration> final_population = store.LoadGeneration(id, **last);
+  absl::StatusOr<store::StoredGeneration> final_population =
+      store.generations().LoadGeneration(id, **last);
   if (!final_population.ok()) return final_population.status();
 
   // The store gives them by island, then slot: a stable sort keeps that order among equal ones.

@@ -17,6 +17,18 @@ absl::StatusOr<Statement> Statement::Prepare(Database& db, absl::string_view sql
   return Statement(stmt);
 }
 
+absl::StatusOr<std::vector<Statement>> Statement::PrepareAll(Database& db,
+                                                             absl::Span<const std::string> sql) {
+  std::vector<Statement> prepared;
+  prepared.reserve(sql.size());
+  for (const std::string& text : sql) {
+    absl::StatusOr<Statement> statement = Prepare(db, text);
+    if (!statement.ok()) return statement.status();
+    prepared.push_back(*std::move(statement));
+  }
+  return prepared;
+}
+
 Statement::Statement(Statement&& other) noexcept
     : stmt_(std::exchange(other.stmt_, nullptr)), bind_status_(std::move(other.bind_status_)) {}
 
@@ -59,7 +71,6 @@ Statement& Statement::BindBlob(int index, absl::string_view bytes) {
                                    SQLITE_TRANSIENT),
                index);
 }
-
 
 absl::StatusOr<bool> Statement::Step() {
   if (!bind_status_.ok()) return bind_status_;

@@ -2,10 +2,12 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
+#include "absl/types/span.h"
 #include "server/store/sqlite/database.h"
 
 struct sqlite3_stmt;
@@ -22,6 +24,10 @@ namespace pumatune::store::sqlite {
 class Statement {
  public:
   static absl::StatusOr<Statement> Prepare(Database& db, absl::string_view sql);
+  // Each of `sql` prepared, in order: the statements that a store keeps for the connection's life
+  // and indexes by an enum of its own. The first failure, if any.
+  static absl::StatusOr<std::vector<Statement>> PrepareAll(Database& db,
+                                                           absl::Span<const std::string> sql);
 
   Statement(Statement&& other) noexcept;
   Statement& operator=(Statement&& other) noexcept;

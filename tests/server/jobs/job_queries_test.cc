@@ -76,7 +76,9 @@ class JobQueriesTest : public ::testing::Test {
     v1::JobEvent event;
     event.set_kind(v1::JOB_EVENT_KIND_GENERATION);
     event.set_message("generation 0");
-    EXPECT_TRUE(store_->CommitGeneration(record, {individual}, absl::MakeSpan(&event, 1)).ok());
+    EXPECT_TRUE(store_->generations()
+                    .CommitGeneration(record, {individual}, absl::MakeSpan(&event, 1))
+                    .ok());
     return id;
   }
 
@@ -116,7 +118,7 @@ class JobQueriesTest : public ::testing::Test {
         individual.mutable_genome()->Resize(genes, 1.0 * k);
       }
     }
-    ASSERT_TRUE(store_->CommitGeneration(record, individuals, {}).ok());
+    ASSERT_TRUE(store_->generations().CommitGeneration(record, individuals, {}).ok());
   }
 
   std::filesystem::path path_;
@@ -138,7 +140,7 @@ TEST_F(JobQueriesTest, TheBestIsDecodedToProblemUnits) {
   EXPECT_EQ(best.parameterization(), v1::PARAMETERIZATION_DIAGONAL);
   EXPECT_EQ(best.best().fitness(), 0.25);
   EXPECT_FALSE(best.has_verification());
-  ASSERT_TRUE(store_->RecordVerification(id, 0.25, 0.2501).ok());
+  ASSERT_TRUE(store_->results().RecordVerification(id, 0.25, 0.2501).ok());
   EXPECT_TRUE(queries.Best(id)->verification().verified());
 }
 
@@ -317,7 +319,7 @@ TEST_F(JobQueriesTest, GenerationsArePagedWithinOneReplyAndReassembleToAll) {
     request.set_from_generation(page->next_generation());
   }
   EXPECT_EQ(starts, (std::vector<uint32_t>{0, 3}));
-  const std::vector<v1::GenerationRecord> stored = *store_->GetGenerations(id);
+  const std::vector<v1::GenerationRecord> stored = *store_->generations().GetGenerations(id);
   ASSERT_EQ(all.size(), stored.size());
   for (size_t g = 0; g < all.size(); ++g) {
     EXPECT_EQ(all[g].SerializeAsString(), stored[g].SerializeAsString()) << g;
@@ -355,7 +357,7 @@ TEST_F(JobQueriesTest, IndividualsArePagedWithinOneReplyAndFilteredByIsland) {
     request.set_from_index(page->next_index());
   }
   EXPECT_EQ(starts, (std::vector<uint32_t>{0, 7}));
-  const store::StoredGeneration stored = *store_->LoadGeneration(id, 1);
+  const store::StoredGeneration stored = *store_->generations().LoadGeneration(id, 1);
   ASSERT_EQ(all.size(), stored.individuals.size());
   for (size_t i = 0; i < all.size(); ++i) {
     EXPECT_EQ(all[i].SerializeAsString(), stored.individuals[i].SerializeAsString()) << i;

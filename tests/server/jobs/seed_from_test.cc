@@ -87,7 +87,7 @@ class SeedFromTest : public ::testing::Test {
       individual.set_fitness(m.fitness);
     }
     for (uint32_t k = 0; k < slots.size(); ++k) record.add_islands()->set_island(k);
-    ASSERT_TRUE(store_->CommitGeneration(record, individuals, {}).ok());
+    ASSERT_TRUE(store_->generations().CommitGeneration(record, individuals, {}).ok());
   }
 
   // A job that ran `generations` (each the members, their genes shifted by the generation, so

@@ -245,7 +245,7 @@ TEST_F(StoreTest, CommitsAndLoadsGenerationsBitExactly) {
   absl::StatusOr<int64_t> id = store->CreateJob(Spec("job", 1));
   ASSERT_TRUE(id.ok());
   ASSERT_TRUE(store->SetState(*id, v1::JOB_STATE_RUNNING, "").ok());
-  absl::StatusOr<std::optional<int>> last = store->LastCommittedGeneration(*id);
+  absl::StatusOr<std::optional<int>> last = store->generations().LastCommittedGeneration(*id);
   ASSERT_TRUE(last.ok());
   EXPECT_FALSE(last->has_value());
 
@@ -253,15 +253,15 @@ TEST_F(StoreTest, CommitsAndLoadsGenerationsBitExactly) {
   for (uint32_t g = 0; g < 3; ++g) {
     generations.push_back(MakeGeneration(*id, g));
     v1::JobEvent events[] = {Event("generation " + std::to_string(g))};
-    absl::Status status =
-        store->CommitGeneration(generations[g].record, generations[g].individuals, events);
+    absl::Status status = store->generations().CommitGeneration(generations[g].record,
+                                                                generations[g].individuals, events);
     ASSERT_TRUE(status.ok()) << status;
   }
-  last = store->LastCommittedGeneration(*id);
+  last = store->generations().LastCommittedGeneration(*id);
   ASSERT_TRUE(last.ok());
   EXPECT_EQ(*last, 2);
 
-  absl::StatusOr<StoredGeneration> loaded = store->LoadGeneration(*id, 1);
+  absl::StatusOr<StoredGeneration> loaded = store->generations().LoadGeneration(*id, 1);
   ASSERT_TRUE(loaded.ok()) << loaded.status();
   EXPECT_EQ(loaded->record.SerializeAsString(), generations[1].record.SerializeAsString());
   ASSERT_EQ(loaded->individuals.size(), generations[1].individuals.size());
@@ -275,9 +275,11 @@ TEST_F(StoreTest, CommitsAndLoadsGenerationsBitExactly) {
     ExpectBitEqual(a.genome(), b.genome());
     ExpectBitEqual(a.diagnostics(), b.diagnostics());
   }
-  EXPECT_EQ(store->LoadGeneration(*id, 3).status().code(), absl::StatusCode::kNotFound);
+  EXPECT_EQ(store->generations().LoadGeneration(*id, 3).status().code(),
+            absl::StatusCode::kNotFound);
 
-  absl::StatusOr<std::vector<v1::GenerationRecord>> history = store->GetGenerations(*id);
+  absl::StatusOr<std::vector<v1::GenerationRecord>> history =
+      store->generations().GetGenerations(*id);
   ASSERT_TRUE(history.ok());
   ASSERT_EQ(history->size(), 3u);
   for (uint32_t g = 0; g < 3; ++g) {
@@ -299,30 +301,30 @@ TEST_F(StoreTest, AFailedCommitChangesNothing) {
   ASSERT_TRUE(store->SetState(*id, v1::JOB_STATE_RUNNING, "").ok());
   Generation g0 = MakeGeneration(*id, 0);
   v1::JobEvent events[] = {Event("generation 0")};
-  ASSERT_TRUE(store->CommitGeneration(g0.record, g0.individuals, events).ok());
+  ASSERT_TRUE(store->generations().CommitGeneration(g0.record, g0.individuals, events).ok());
 
   // The same generation again.
-  EXPECT_EQ(store->CommitGeneration(g0.record, g0.individuals, events).code(),
+  EXPECT_EQ(store->generations().CommitGeneration(g0.record, g0.individuals, events).code(),
             absl::StatusCode::kAlreadyExists);
   // A gap.
   Generation g2 = MakeGeneration(*id, 2);
-  EXPECT_EQ(store->CommitGeneration(g2.record, g2.individuals, events).code(),
+  EXPECT_EQ(store->generations().CommitGeneration(g2.record, g2.individuals, events).code(),
             absl::StatusCode::kFailedPrecondition);
   // Generation 1 failing half-way: its last individual takes a slot already written.
   Generation g1 = MakeGeneration(*id, 1);
   g1.individuals.back().set_slot(0);
-  absl::Status status = store->CommitGeneration(g1.record, g1.individuals, events);
+  absl::Status status = store->generations().CommitGeneration(g1.record, g1.individuals, events);
   EXPECT_EQ(status.code(), absl::StatusCode::kAlreadyExists) << status;
   // An unknown job, and malformed input.
   Generation orphan = MakeGeneration(999, 0);
-  EXPECT_EQ(store->CommitGeneration(orphan.record, orphan.individuals, events).code(),
+  EXPECT_EQ(store->generations().CommitGeneration(orphan.record, orphan.individuals, events).code(),
             absl::StatusCode::kNotFound);
   g1 = MakeGeneration(*id, 1);
   g1.individuals[0].set_island(2);
-  EXPECT_EQ(store->CommitGeneration(g1.record, g1.individuals, events).code(),
+  EXPECT_EQ(store->generations().CommitGeneration(g1.record, g1.individuals, events).code(),
             absl::StatusCode::kInvalidArgument);
 
-  absl::StatusOr<std::optional<int>> last = store->LastCommittedGeneration(*id);
+  absl::StatusOr<std::optional<int>> last = store->generations().LastCommittedGeneration(*id);
   ASSERT_TRUE(last.ok());
   EXPECT_EQ(*last, 0);
   store.reset();
@@ -342,7 +344,7 @@ TEST_F(StoreTest, ACommitIntoAJobThatIsNotRunningChangesNothing) {
   const int64_t events = Count(path_, "job_events");
   for (const int64_t id : {queued, failed}) {
     const Generation g0 = MakeGeneration(id, 0);
-    const absl::Status s = store->CommitGeneration(g0.record, g0.individuals, {});
+    const absl::Status s = store->generations().CommitGeneration(g0.record, g0.individuals, {});
     EXPECT_EQ(s.code(), absl::StatusCode::kFailedPrecondition) << s;
     EXPECT_NE(s.message().find("not RUNNING: nothing is committed"), std::string::npos) << s;
   }
@@ -362,7 +364,7 @@ TEST_F(StoreTest, ReopeningKeepsEverything) {
     ASSERT_TRUE(store->SetState(running, v1::JOB_STATE_RUNNING, "").ok());
     ASSERT_TRUE(store->SetState(done, v1::JOB_STATE_CANCELLED, "by test").ok());
     g0 = MakeGeneration(running, 0);
-    ASSERT_TRUE(store->CommitGeneration(g0.record, g0.individuals, {}).ok());
+    ASSERT_TRUE(store->generations().CommitGeneration(g0.record, g0.individuals, {}).ok());
   }
   std::unique_ptr<JobStore> store = OpenStore();
   ASSERT_NE(store, nullptr);
@@ -374,7 +376,7 @@ TEST_F(StoreTest, ReopeningKeepsEverything) {
   EXPECT_EQ((*unfinished)[0].generation(), 0u);
   EXPECT_EQ((*unfinished)[1].id(), queued);
   EXPECT_EQ((*unfinished)[1].spec().SerializeAsString(), Spec("queued", 2).SerializeAsString());
-  absl::StatusOr<StoredGeneration> loaded = store->LoadGeneration(running, 0);
+  absl::StatusOr<StoredGeneration> loaded = store->generations().LoadGeneration(running, 0);
   ASSERT_TRUE(loaded.ok());
   EXPECT_EQ(loaded->record.SerializeAsString(), g0.record.SerializeAsString());
   EXPECT_EQ(loaded->individuals.size(), 4u);
@@ -387,19 +389,19 @@ TEST_F(StoreTest, BestIndividualIsTheLowestFitnessOfAnyGeneration) {
   std::unique_ptr<JobStore> store = OpenStore();
   const int64_t id = *store->CreateJob(Spec("best", 1));
   ASSERT_TRUE(store->SetState(id, v1::JOB_STATE_RUNNING, "").ok());
-  EXPECT_FALSE(store->BestIndividual(id)->has_value());
+  EXPECT_FALSE(store->generations().BestIndividual(id)->has_value());
   for (uint32_t g = 0; g < 2; ++g) {
     Generation gen = MakeGeneration(id, g);
     if (g == 1) gen.individuals[3].set_fitness(-1);  // island 1, slot 1
-    ASSERT_TRUE(store->CommitGeneration(gen.record, gen.individuals, {}).ok());
+    ASSERT_TRUE(store->generations().CommitGeneration(gen.record, gen.individuals, {}).ok());
   }
-  const v1::Individual best = **store->BestIndividual(id);
+  const v1::Individual best = **store->generations().BestIndividual(id);
   EXPECT_EQ(best.fitness(), -1);
   EXPECT_EQ(best.generation(), 1u);
   EXPECT_EQ(best.island(), 1u);
   EXPECT_EQ(best.slot(), 1u);
   EXPECT_EQ(best.diagnostics_size(), 2);
-  EXPECT_EQ(store->BestIndividual(999).status().code(), absl::StatusCode::kNotFound);
+  EXPECT_EQ(store->generations().BestIndividual(999).status().code(), absl::StatusCode::kNotFound);
 }
 
 TEST_F(StoreTest, ResumeStateRoundTrips) {
@@ -407,8 +409,8 @@ TEST_F(StoreTest, ResumeStateRoundTrips) {
   const int64_t id = *store->CreateJob(Spec("resume", 1));
   ASSERT_TRUE(store->SetState(id, v1::JOB_STATE_RUNNING, "").ok());
   const Generation g0 = MakeGeneration(id, 0);
-  ASSERT_TRUE(store->CommitGeneration(g0.record, g0.individuals, {}).ok());
-  const StoredGeneration loaded = *store->LoadGeneration(id, 0);
+  ASSERT_TRUE(store->generations().CommitGeneration(g0.record, g0.individuals, {}).ok());
+  const StoredGeneration loaded = *store->generations().LoadGeneration(id, 0);
   for (int k = 0; k < 2; ++k) {
     EXPECT_EQ(std::bit_cast<uint64_t>(loaded.record.islands(k).best_before_migration()),
               std::bit_cast<uint64_t>(g0.record.islands(k).best_before_migration()));
@@ -424,8 +426,8 @@ TEST_F(StoreTest, ACmaesIslandsStateRoundTripsBitForBitAndAGaIslandsStaysNull) {
   const std::vector<double> packed = {1.0, -0.0, std::numeric_limits<double>::denorm_min(),
                                       1.0 / 3.0, std::nextafter(1.0, 2.0)};
   g0.record.mutable_islands(1)->mutable_cmaes_state()->Add(packed.begin(), packed.end());
-  ASSERT_TRUE(store->CommitGeneration(g0.record, g0.individuals, {}).ok());
-  const StoredGeneration loaded = *store->LoadGeneration(id, 0);
+  ASSERT_TRUE(store->generations().CommitGeneration(g0.record, g0.individuals, {}).ok());
+  const StoredGeneration loaded = *store->generations().LoadGeneration(id, 0);
   EXPECT_TRUE(loaded.record.islands(0).cmaes_state().empty());
   ASSERT_EQ(loaded.record.islands(1).cmaes_state_size(), static_cast<int>(packed.size()));
   for (size_t i = 0; i < packed.size(); ++i) {
@@ -447,7 +449,8 @@ TEST_F(StoreTest, AJobSaysWhichGenerationItsPolishStartedAt) {
     Generation generation = MakeGeneration(id, g);
     // Generations 4 and 5 are polish iterations on island 1, as Engine::PolishStep records them.
     if (g >= 4) generation.record.mutable_islands(1)->add_polish_state(0.5);
-    ASSERT_TRUE(store->CommitGeneration(generation.record, generation.individuals, {}).ok());
+    ASSERT_TRUE(
+        store->generations().CommitGeneration(generation.record, generation.individuals, {}).ok());
     const v1::Job job = *store->GetJob(id);
     EXPECT_EQ(job.generation(), g);
     EXPECT_EQ(job.has_polish_from(), g >= 4) << g;
@@ -506,7 +509,7 @@ TEST_F(StoreTest, AFileOfSchemaFourKeepsItsGenerationsAndGainsTheCmaesColumn) {
     id = *store->CreateJob(Spec("ga", 1));
     ASSERT_TRUE(store->SetState(id, v1::JOB_STATE_RUNNING, "").ok());
     const Generation g0 = MakeGeneration(id, 0);
-    ASSERT_TRUE(store->CommitGeneration(g0.record, g0.individuals, {}).ok());
+    ASSERT_TRUE(store->generations().CommitGeneration(g0.record, g0.individuals, {}).ok());
   }
   {
     absl::StatusOr<sqlite::Database> db = sqlite::Database::Open(path_);
@@ -515,7 +518,7 @@ TEST_F(StoreTest, AFileOfSchemaFourKeepsItsGenerationsAndGainsTheCmaesColumn) {
   std::unique_ptr<JobStore> store = OpenStore();
   ASSERT_NE(store, nullptr);
   EXPECT_EQ(store->Settings()->user_version, kSchemaVersion);
-  const StoredGeneration loaded = *store->LoadGeneration(id, 0);
+  const StoredGeneration loaded = *store->generations().LoadGeneration(id, 0);
   ASSERT_EQ(loaded.record.islands_size(), 2);
   EXPECT_TRUE(loaded.record.islands(1).cmaes_state().empty());
   EXPECT_EQ(loaded.individuals.size(), 4u);
@@ -526,8 +529,8 @@ TEST_F(StoreTest, AttemptsGoInWithTheirGenerationAndLateAnswersReplaceTheirRow) 
   const int64_t id = *store->CreateJob(Spec("attempts", 1));
   ASSERT_TRUE(store->SetState(id, v1::JOB_STATE_RUNNING, "").ok());
   const absl::Time t = absl::FromUnixSeconds(1700000000);
-  ASSERT_TRUE(store->RecordWorker("w1@ipv4:127.0.0.1:1", "ipv4:127.0.0.1:1", 2, t).ok());
-  ASSERT_TRUE(store->RecordWorker("w1@ipv4:127.0.0.1:1", "ipv4:127.0.0.1:1", 2, t).ok());
+  ASSERT_TRUE(store->workers().RecordWorker("w1@ipv4:127.0.0.1:1", "ipv4:127.0.0.1:1", 2, t).ok());
+  ASSERT_TRUE(store->workers().RecordWorker("w1@ipv4:127.0.0.1:1", "ipv4:127.0.0.1:1", 2, t).ok());
   const Generation g0 = MakeGeneration(id, 0);
   const std::vector<AttemptRow> attempts = {
       {id, 1, 1, "w1@ipv4:127.0.0.1:1", t, t, "OK"},
@@ -536,14 +539,14 @@ TEST_F(StoreTest, AttemptsGoInWithTheirGenerationAndLateAnswersReplaceTheirRow) 
       {id, 2, 1, "w1@ipv4:127.0.0.1:1", t, t + absl::Seconds(1), "LATE"},
       {id, 4, 1, "w1@ipv4:127.0.0.1:1", t, t, "REJECTED"},  // schema 6
   };
-  ASSERT_TRUE(store->CommitGeneration(g0.record, g0.individuals, {}, attempts).ok());
+  ASSERT_TRUE(store->generations().CommitGeneration(g0.record, g0.individuals, {}, attempts).ok());
   EXPECT_EQ(Count(path_, "workers"), 1);
   EXPECT_EQ(Count(path_, "evaluation_attempts"), 4);
   // An attempt by an unknown worker fails the whole commit.
   const Generation g1 = MakeGeneration(id, 1);
   const std::vector<AttemptRow> orphan = {{id, 3, 1, "nobody", t, t, "OK"}};
-  EXPECT_FALSE(store->CommitGeneration(g1.record, g1.individuals, {}, orphan).ok());
-  EXPECT_EQ(*store->LastCommittedGeneration(id), std::optional<int>(0));
+  EXPECT_FALSE(store->generations().CommitGeneration(g1.record, g1.individuals, {}, orphan).ok());
+  EXPECT_EQ(*store->generations().LastCommittedGeneration(id), std::optional<int>(0));
 }
 
 // Path jobs (SPEC 6): waypoints in order with their GA history, the tracked path, the summary.
@@ -712,19 +715,20 @@ TEST_F(StoreTest, AVerificationIsStoredWithItsJobAndSurvivesAnUpgradeFromSchemaT
     ASSERT_NE(store, nullptr);
     id = *store->CreateJob(Spec("verified", 1));
     EXPECT_FALSE(store->GetJob(id)->has_verification());
-    ASSERT_TRUE(store->RecordVerification(id, 2.0e-4, 2.01e-4).ok());
+    ASSERT_TRUE(store->results().RecordVerification(id, 2.0e-4, 2.01e-4).ok());
     const v1::Verification v = store->GetJob(id)->verification();
     EXPECT_EQ(v.fitness(), 2.0e-4);
     EXPECT_EQ(v.fitness_verify(), 2.01e-4);
     EXPECT_NEAR(v.rel_diff(), 0.01 / 2.01, 1e-12);
     EXPECT_TRUE(v.verified());
     // Replaced, not duplicated; and listed jobs carry it too.
-    ASSERT_TRUE(store->RecordVerification(id, 2.0e-4, 3.0e-4).ok());
+    ASSERT_TRUE(store->results().RecordVerification(id, 2.0e-4, 3.0e-4).ok());
     absl::StatusOr<JobPage> page = store->ListJobs({}, {});
     ASSERT_TRUE(page.ok());
     ASSERT_EQ(page->jobs.size(), 1u);
     EXPECT_FALSE(page->jobs[0].verification().verified());
-    EXPECT_EQ(store->RecordVerification(id + 1, 1, 1).code(), absl::StatusCode::kNotFound);
+    EXPECT_EQ(store->results().RecordVerification(id + 1, 1, 1).code(),
+              absl::StatusCode::kNotFound);
   }
   {
     // Back to version 2: no verification table.
@@ -738,7 +742,7 @@ TEST_F(StoreTest, AVerificationIsStoredWithItsJobAndSurvivesAnUpgradeFromSchemaT
   ASSERT_NE(store, nullptr);
   EXPECT_EQ(store->Settings()->user_version, kSchemaVersion);
   EXPECT_FALSE(store->GetJob(id)->has_verification());
-  ASSERT_TRUE(store->RecordVerification(id, 1.0, 1.0).ok());
+  ASSERT_TRUE(store->results().RecordVerification(id, 1.0, 1.0).ok());
   EXPECT_EQ(store->GetJob(id)->verification().rel_diff(), 0.0);
 }
 
@@ -760,21 +764,22 @@ TEST_F(StoreTest, AValidationIsStoredRowByRowReplacedWholeAndSurvivesAnUpgradeFr
     std::unique_ptr<JobStore> store = OpenStore();
     ASSERT_NE(store, nullptr);
     id = *store->CreateJob(Spec("validated", 1));
-    ASSERT_TRUE(store->GetValidation(id).ok());
-    EXPECT_FALSE(store->GetValidation(id)->has_value());
-    ASSERT_TRUE(store->RecordValidation(id, validation).ok());
-    absl::StatusOr<std::optional<v1::Validation>> read = store->GetValidation(id);
+    ASSERT_TRUE(store->results().GetValidation(id).ok());
+    EXPECT_FALSE(store->results().GetValidation(id)->has_value());
+    ASSERT_TRUE(store->results().RecordValidation(id, validation).ok());
+    absl::StatusOr<std::optional<v1::Validation>> read = store->results().GetValidation(id);
     ASSERT_TRUE(read.ok() && read->has_value());
     EXPECT_EQ((*read)->SerializeAsString(), validation.SerializeAsString());
     // Replaced whole: a shorter validation leaves no rows of the longer one.
     v1::Validation shorter;
     *shorter.add_rows() = validation.rows(2);
-    ASSERT_TRUE(store->RecordValidation(id, shorter).ok());
-    ASSERT_EQ((*store->GetValidation(id))->rows_size(), 1);
-    EXPECT_EQ((*store->GetValidation(id))->rows(0).scenario(), "disturbance");
-    EXPECT_EQ(store->RecordValidation(id + 1, validation).code(), absl::StatusCode::kNotFound);
-    EXPECT_EQ(store->GetValidation(id + 1).status().code(), absl::StatusCode::kNotFound);
-    ASSERT_TRUE(store->RecordValidation(id, validation).ok());
+    ASSERT_TRUE(store->results().RecordValidation(id, shorter).ok());
+    ASSERT_EQ((*store->results().GetValidation(id))->rows_size(), 1);
+    EXPECT_EQ((*store->results().GetValidation(id))->rows(0).scenario(), "disturbance");
+    EXPECT_EQ(store->results().RecordValidation(id + 1, validation).code(),
+              absl::StatusCode::kNotFound);
+    EXPECT_EQ(store->results().GetValidation(id + 1).status().code(), absl::StatusCode::kNotFound);
+    ASSERT_TRUE(store->results().RecordValidation(id, validation).ok());
   }
   {
     // The queryable columns hold what the rows say.
@@ -792,7 +797,7 @@ TEST_F(StoreTest, AValidationIsStoredRowByRowReplacedWholeAndSurvivesAnUpgradeFr
   std::unique_ptr<JobStore> store = OpenStore();
   ASSERT_NE(store, nullptr);
   EXPECT_EQ(store->Settings()->user_version, kSchemaVersion);
-  EXPECT_FALSE(store->GetValidation(id)->has_value());
+  EXPECT_FALSE(store->results().GetValidation(id)->has_value());
   // A row that does not parse is data loss, not a crash.
   {
     absl::StatusOr<sqlite::Database> db = sqlite::Database::Open(path_);
@@ -800,7 +805,7 @@ TEST_F(StoreTest, AValidationIsStoredRowByRowReplacedWholeAndSurvivesAnUpgradeFr
                                       ", 0, 'step', 'x', 'nominal', 0, 0, x'ffff')"))
                     .ok());
   }
-  EXPECT_EQ(store->GetValidation(id).status().code(), absl::StatusCode::kDataLoss);
+  EXPECT_EQ(store->results().GetValidation(id).status().code(), absl::StatusCode::kDataLoss);
 }
 
 TEST(MakeVerificationTest, VerifiedMeansWithinOnePercent) {
