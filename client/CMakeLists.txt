@@ -72,7 +72,6 @@ target_include_directories(pumatune_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pumatune_cli PUBLIC pumatune_cli_rpc pumatune_sim pumatune_control
                       pumatune_robot pumatune_proto
                       pumatune_problems  # report/: TuningFromProto, as the worker
-                      pumatune_ga  # output/search_label.cc: the stored CMA-ES and polish states
                       CLI11::CLI11 nlohmann_json::nlohmann_json absl::status absl::statusor
                       absl::strings absl::str_format absl::random_random absl::time
                       SQLite::SQLite3)  # commands/backup_command.cc: checks the copy

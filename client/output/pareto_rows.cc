@@ -6,7 +6,6 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "client/output/text_table.h"
-#include "server/ga/population/ids.h"
 
 namespace pumatune::cli {
 namespace {
@@ -44,8 +43,7 @@ std::string ParetoTable(int64_t job_id, const v1::GetParetoFrontResponse& front,
   for (int i = 0; i < front.points_size(); ++i) {
     const v1::ParetoPoint& p = front.points(i);
     std::vector<std::string> row = {i == static_cast<int>(front.picked()) ? "*" : "",
-                                    absl::StrCat(p.individual().island()),
-                                    absl::StrCat(ga::ParseId(p.individual().id()).generation)};
+                                    absl::StrCat(p.individual().island()), absl::StrCat(p.born())};
     for (double f : p.objectives()) row.push_back(FormatNumber(f));
     if (violation) row.push_back(FormatNumber(p.violation()));
     row.push_back(FormatNumber(p.individual().fitness()));
@@ -85,7 +83,7 @@ nlohmann::ordered_json ParetoJson(int64_t job_id, const v1::GetParetoFrontRespon
     }
     points.push_back({{"id", p.individual().id()},
                       {"island", p.individual().island()},
-                      {"born", ga::ParseId(p.individual().id()).generation},
+                      {"born", p.born()},
                       {"fitness", p.individual().fitness()},
                       {"violation", p.violation()},
                       {"objectives", objectives},

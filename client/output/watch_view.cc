@@ -26,8 +26,8 @@ std::string Bar(uint32_t done, uint32_t total) {
 }
 
 // The islands' generations done when `g` generations are committed, the last `polish`'s.
-uint32_t IslandsDone(uint32_t g, const ga::PolishState& polish) {
-  return g - std::min<uint32_t>(g, polish.search.iteration);
+uint32_t IslandsDone(uint32_t g, const v1::IslandSearch& polish) {
+  return g - std::min<uint32_t>(g, polish.iteration());
 }
 
 }  // namespace
@@ -104,12 +104,12 @@ std::vector<std::string> WatchView::Lines() const {
   std::vector<std::string> lines;
   // Generations past the islands' are the hybrid polish's iterations: the bar and the count are
   // the islands', then the polish's polls and evaluations of its budget.
-  if (const std::optional<ga::PolishState> polish = PolishOf(last_)) {
+  if (const std::optional<v1::IslandSearch> polish = PolishOf(last_)) {
     const uint32_t islands_done = IslandsDone(g, *polish);
     lines.push_back(absl::StrFormat("job %d %s  %s  %d/%d + polish %d (%d of %d evaluations)",
                                     job_id_, StateName(state_), Bar(islands_done, total_),
-                                    islands_done, total_, polish->search.iteration,
-                                    polish->search.evaluations, polish->budget));
+                                    islands_done, total_, polish->iteration(),
+                                    polish->evaluations(), polish->budget()));
   } else if (last_.islands().empty() && polish_from_ && *polish_from_ <= g) {
     // A snapshot in (or after) the polish, before any event: its iterations, as `show` counts.
     const uint32_t islands_done = *polish_from_ - 1;
@@ -147,12 +147,12 @@ std::string WatchView::StepLine() const {
     best = FormatFitness(*best_, encoded_);
     if (encoded_ && !HardViolation(*best_)) absl::StrAppend(&best, " (feasible)");
   }
-  if (const std::optional<ga::PolishState> polish = PolishOf(last_)) {
+  if (const std::optional<v1::IslandSearch> polish = PolishOf(last_)) {
     return absl::StrFormat(
         "job %d generation %d/%d + polish %d (%d of %d evaluations)  "
         "evaluations %d  best %s",
-        job_id_, IslandsDone(g, *polish), total_, polish->search.iteration,
-        polish->search.evaluations, polish->budget, evaluations_, best);
+        job_id_, IslandsDone(g, *polish), total_, polish->iteration(), polish->evaluations(),
+        polish->budget(), evaluations_, best);
   }
   return absl::StrFormat("job %d generation %d/%d  evaluations %d  best %s%s", job_id_, g, total_,
                          evaluations_, best, eta_text);

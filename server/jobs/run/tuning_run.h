@@ -8,8 +8,8 @@
 #include <string>
 
 #include "absl/status/statusor.h"
-#include "server/jobs/spec/job_spec.h"
 #include "server/jobs/run/run_context.h"
+#include "server/jobs/spec/job_spec.h"
 
 namespace pumatune::server {
 

@@ -6,8 +6,6 @@
 #include <vector>
 
 #include "absl/strings/str_split.h"
-#include "server/ga/cmaes/cmaes.h"
-#include "server/ga/hybrid_polish.h"
 #include "worker/sim/tuning.h"
 
 namespace pumatune::cli {
@@ -57,34 +55,35 @@ TEST(History, TableHasTheSameColumns) {
   EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 5);
 }
 
+// The islands' searches as the coordinator summarises them (IslandStats.search, which
+// tests/server/jobs/island_search_test.cc decodes from the packed states).
 TEST(History, TableSaysWhichSearchRanWhereWhenNotOnlyTheGa) {
   v1::GetGenerationsResponse history = TwoGenerationsOfTwoIslands();
-  ga::cmaes::Options options;
-  ga::cmaes::State cmaes = ga::cmaes::Start(options, std::vector<double>(3, 0.5), 7);
-  cmaes.sigma = 0.0213;
-  cmaes.restarts = 2;
-  const std::vector<double> packed = ga::cmaes::Pack(cmaes);
-  for (int g = 0; g < 2; ++g) {
-    history.mutable_generations(g)->mutable_islands(1)->mutable_cmaes_state()->Add(packed.begin(),
-                                                                                   packed.end());
+  for (v1::GenerationRecord& g : *history.mutable_generations()) {
+    for (v1::IslandStats& i : *g.mutable_islands()) {
+      i.mutable_search()->set_kind(v1::IslandSearch::KIND_GA);
+    }
   }
-  ga::PolishState polish;
-  polish.budget = 10;
-  polish.search = ga::polish::StartPatternSearch(
-      ga::PatternOptions(ga::PolishOptions{0.1, 0.0125, 1e-6}, 10), {0.5, 0.5, 0.5}, 1.0);
-  const std::vector<double> polished = ga::PackPolish(polish);
-  history.mutable_generations(1)->mutable_islands(0)->mutable_polish_state()->Add(polished.begin(),
-                                                                                  polished.end());
+  for (int g = 0; g < 2; ++g) {
+    v1::IslandSearch& cmaes = *history.mutable_generations(g)->mutable_islands(1)->mutable_search();
+    cmaes.set_kind(v1::IslandSearch::KIND_CMAES);
+    cmaes.set_lambda(7);
+    cmaes.set_sigma(0.0213);
+    cmaes.set_restarts(2);
+  }
+  v1::IslandSearch& polish = *history.mutable_generations(1)->mutable_islands(0)->mutable_search();
+  polish.set_kind(v1::IslandSearch::KIND_POLISH);
+  polish.set_mesh(0.0125);
+  polish.set_budget(10);
   const std::string table = HistoryTable(history, false);
   EXPECT_NE(table.find("search\n"), std::string::npos) << table;
   EXPECT_NE(table.find("  ga\n"), std::string::npos) << table;
   EXPECT_NE(table.find("  cmaes lambda 7 sigma 0.0213, restart 2\n"), std::string::npos) << table;
   EXPECT_NE(table.find("  polish mesh 0.0125\n"), std::string::npos) << table;
-  // A state that does not decode is named, not fatal.
-  history.mutable_generations(1)->mutable_islands(1)->mutable_cmaes_state()->Truncate(5);
+  // A state the coordinator could not decode is named, not fatal.
+  history.mutable_generations(1)->mutable_islands(1)->mutable_search()->set_unreadable(true);
   EXPECT_NE(HistoryTable(history, false).find("  cmaes ?\n"), std::string::npos);
-  // So is a polish state whose gene count, after PackPolish's layout tag, is not whole.
-  history.mutable_generations(1)->mutable_islands(0)->set_polish_state(4, 3.5);
+  polish.set_unreadable(true);
   EXPECT_NE(HistoryTable(history, false).find("  polish ?\n"), std::string::npos);
   // The GA-only table keeps its columns.
   EXPECT_EQ(HistoryTable(TwoGenerationsOfTwoIslands(), false).find("search"), std::string::npos);

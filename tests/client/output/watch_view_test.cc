@@ -2,7 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include "server/ga/hybrid_polish.h"
 #include "worker/sim/tuning.h"
 
 namespace pumatune::cli {
@@ -42,6 +41,17 @@ v1::JobEvent Generation(uint32_t g, double time_s, int islands) {
   return event;
 }
 
+// The polish's third poll, as the coordinator summarises it (IslandStats.search).
+v1::IslandSearch ThirdPoll() {
+  v1::IslandSearch polish;
+  polish.set_kind(v1::IslandSearch::KIND_POLISH);
+  polish.set_mesh(0.05);
+  polish.set_iteration(3);
+  polish.set_evaluations(12);
+  polish.set_budget(247);
+  return polish;
+}
+
 TEST(WatchView, ProgressBarAndNoEtaBeforeTwoGenerations) {
   WatchView view(Running(20));
   EXPECT_EQ(view.Lines(), std::vector<std::string>{
@@ -70,17 +80,8 @@ TEST(WatchView, ThePolishCountsItsPollsAfterTheIslandsGenerations) {
   WatchView view(Running(20));
   view.Add(Generation(11, 1000, 2));
   view.Add(Generation(12, 1002, 2));  // the islands stall here, 8 generations early
-  ga::PolishState polish;
-  polish.budget = 247;
-  polish.search.center = {0.5, 0.25};
-  polish.search.f_center = 1e-4;
-  polish.search.mesh = 0.05;
-  polish.search.iteration = 3;
-  polish.search.evaluations = 12;
   v1::JobEvent third_poll = Generation(15, 1010, 2);
-  for (double x : ga::PackPolish(polish)) {
-    third_poll.mutable_generation()->mutable_islands(1)->add_polish_state(x);
-  }
+  *third_poll.mutable_generation()->mutable_islands(1)->mutable_search() = ThirdPoll();
   view.Add(third_poll);
   const std::vector<std::string> lines = view.Lines();
   EXPECT_EQ(lines[0],
@@ -168,16 +169,8 @@ TEST(WatchView, ALineFromTheMiddleOfAJobCountsTheEvaluationsBeforeIt) {
 TEST(WatchView, ThePolishsLineCountsItsEvaluationsWithoutAnEta) {
   WatchView view(Running(20));
   view.Add(Generation(12, 1000, 1));
-  ga::PolishState polish;
-  polish.budget = 247;
-  polish.search.center = {0.5, 0.25};
-  polish.search.mesh = 0.05;
-  polish.search.iteration = 3;
-  polish.search.evaluations = 12;
   v1::JobEvent third_poll = Generation(15, 1010, 1);
-  for (double x : ga::PackPolish(polish)) {
-    third_poll.mutable_generation()->mutable_islands(0)->add_polish_state(x);
-  }
+  *third_poll.mutable_generation()->mutable_islands(0)->mutable_search() = ThirdPoll();
   view.Add(third_poll);
   EXPECT_EQ(view.StepLine(),
             "job 7 generation 12/20 + polish 3 (12 of 247 evaluations)  evaluations 28  best "

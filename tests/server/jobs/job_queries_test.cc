@@ -13,6 +13,7 @@
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "server/jobs/queries/island_search.h"
 #include "server/jobs/spec/job_spec.h"
 #include "worker/control/gains.h"
 #include "worker/problems/spec_defaults.h"
@@ -319,7 +320,9 @@ TEST_F(JobQueriesTest, GenerationsArePagedWithinOneReplyAndReassembleToAll) {
     request.set_from_generation(page->next_generation());
   }
   EXPECT_EQ(starts, (std::vector<uint32_t>{0, 3}));
-  const std::vector<v1::GenerationRecord> stored = *store_->generations().GetGenerations(id);
+  // As stored, with the islands' search summaries that every reply carries.
+  std::vector<v1::GenerationRecord> stored = *store_->generations().GetGenerations(id);
+  for (v1::GenerationRecord& record : stored) FillIslandSearch(record);
   ASSERT_EQ(all.size(), stored.size());
   for (size_t g = 0; g < all.size(); ++g) {
     EXPECT_EQ(all[g].SerializeAsString(), stored[g].SerializeAsString()) << g;
