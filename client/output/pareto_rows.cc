@@ -5,6 +5,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
+#include "client/output/fitness_text.h"
 #include "client/output/text_table.h"
 
 namespace pumatune::cli {
@@ -46,7 +47,9 @@ std::string ParetoTable(int64_t job_id, const v1::GetParetoFrontResponse& front,
                                     absl::StrCat(p.individual().island()), absl::StrCat(p.born())};
     for (double f : p.objectives()) row.push_back(FormatNumber(f));
     if (violation) row.push_back(FormatNumber(p.violation()));
-    row.push_back(FormatNumber(p.individual().fitness()));
+    // Only an MRAC job has hard requirements, and a point that violates them a penalty for its
+    // fitness (fitness_text.h).
+    row.push_back(FormatFitness(p.individual().fitness(), p.violation() > 0));
     table.AddRow(std::move(row));
   }
   return out + table.Format();
