@@ -64,19 +64,7 @@ enum GenerationQuery : int {
 
 }  // namespace
 
-// The prepared statements of the generation tables, indexed by GenerationQuery.
-struct GenerationStore::Statements {
-  std::vector<Statement> prepared;
-  Statement& operator[](GenerationQuery query) { return prepared[query]; }
-};
-
-GenerationStore::GenerationStore(absl::Mutex* mu, sqlite::Database* db, JobRows* rows)
-    : mu_(mu), db_(db), rows_(rows) {}
-
-GenerationStore::~GenerationStore() = default;
-
 absl::Status GenerationStore::Prepare() {
-  absl::MutexLock lock(mu_);
   // In GenerationQuery order.
   const std::string sql[kGenerationQueryCount] = {
       // kBestIndividual
@@ -110,11 +98,7 @@ absl::Status GenerationStore::Prepare() {
       "SELECT MIN(generation) FROM generations INDEXED BY generations_polished "
       "WHERE job_id = ?1 AND polish_state IS NOT NULL",
   };
-  absl::StatusOr<std::vector<Statement>> prepared = Statement::PrepareAll(*db_, sql);
-  if (!prepared.ok()) return prepared.status();
-  statements_ = std::make_unique<Statements>();
-  statements_->prepared = *std::move(prepared);
-  return absl::OkStatus();
+  return PrepareStatements(sql);
 }
 
 absl::Status GenerationStore::CommitGeneration(const v1::GenerationRecord& record,
@@ -151,7 +135,7 @@ absl::Status GenerationStore::CommitGenerationLocked(const v1::GenerationRecord&
   }
 
   for (const v1::IslandStats& island : record.islands()) {
-    Statement& insert = (*statements_)[kInsertGeneration];
+    Statement& insert = statement(kInsertGeneration);
     Statement::Scope scope(insert);
     // Absent states stay NULL (Reset leaves every parameter NULL).
     if (!island.cmaes_state().empty()) insert.BindBlob(12, EncodeDoubles(island.cmaes_state()));
@@ -173,7 +157,7 @@ absl::Status GenerationStore::CommitGenerationLocked(const v1::GenerationRecord&
     }
   }
   for (const v1::Individual& individual : individuals) {
-    Statement& insert = (*statements_)[kInsertIndividual];
+    Statement& insert = statement(kInsertIndividual);
     Statement::Scope scope(insert);
     if (absl::Status status = insert.Bind(1, job_id)
                                   .Bind(2, generation)
@@ -189,7 +173,7 @@ absl::Status GenerationStore::CommitGenerationLocked(const v1::GenerationRecord&
     }
   }
   for (const v1::MigrationRecord& migration : record.migrations()) {
-    Statement& insert = (*statements_)[kInsertMigration];
+    Statement& insert = statement(kInsertMigration);
     Statement::Scope scope(insert);
     if (absl::Status status = insert.Bind(1, job_id)
                                   .Bind(2, generation)
@@ -202,17 +186,14 @@ absl::Status GenerationStore::CommitGenerationLocked(const v1::GenerationRecord&
       return status;
     }
   }
-  if (absl::Status status = rows_->InsertAttempts(attempts); !status.ok()) return status;
-  const int64_t now = absl::ToUnixMillis(absl::Now());
-  if (absl::Status status = rows_->AppendEvents(job_id, now, events); !status.ok()) return status;
-  if (absl::Status status = rows_->TouchJob(job_id, now); !status.ok()) return status;
+  if (absl::Status status = rows_->EndCommit(job_id, events, attempts); !status.ok()) return status;
   return transaction->Commit();
 }
 
 absl::StatusOr<std::optional<v1::Individual>> GenerationStore::BestIndividual(int64_t job_id) {
   absl::MutexLock lock(mu_);
   if (absl::Status s = rows_->CheckExists(job_id); !s.ok()) return s;
-  Statement& best = (*statements_)[kBestIndividual];
+  Statement& best = statement(kBestIndividual);
   Statement::Scope scope(best);
   absl::StatusOr<bool> found = best.Bind(1, job_id).Step();
   if (!found.ok()) return found.status();
@@ -250,7 +231,7 @@ absl::StatusOr<StoredGeneration> GenerationStore::LoadGeneration(int64_t job_id,
         absl::StrCat("job ", job_id, " has no generation ", generation, " committed"));
   }
   StoredGeneration stored{.record = std::move(records->front()), .individuals = {}};
-  Statement& select = (*statements_)[kSelectIndividuals];
+  Statement& select = statement(kSelectIndividuals);
   Statement::Scope scope(select);
   select.Bind(1, job_id).Bind(2, static_cast<int64_t>(generation));
   for (;;) {
@@ -281,7 +262,7 @@ absl::StatusOr<std::vector<v1::GenerationRecord>> GenerationStore::GetGeneration
 
 absl::Status GenerationStore::ReadSummary(v1::Job& job) {
   {
-    Statement& polish = (*statements_)[kPolishFrom];
+    Statement& polish = statement(kPolishFrom);
     Statement::Scope scope(polish);
     absl::StatusOr<bool> found = polish.Bind(1, job.id()).Step();
     if (!found.ok()) return found.status();
@@ -289,7 +270,7 @@ absl::Status GenerationStore::ReadSummary(v1::Job& job) {
       job.set_polish_from(static_cast<uint32_t>(polish.ColumnInt64(0)));
     }
   }
-  Statement& best = (*statements_)[kBestIndividual];
+  Statement& best = statement(kBestIndividual);
   Statement::Scope scope(best);
   absl::StatusOr<bool> found = best.Bind(1, job.id()).Step();
   if (!found.ok()) return found.status();
@@ -305,7 +286,7 @@ absl::StatusOr<std::vector<v1::GenerationRecord>> GenerationStore::ReadGeneratio
     int64_t job_id, std::optional<int> generation) {
   std::vector<v1::GenerationRecord> records;
   {
-    Statement& select = (*statements_)[kSelectGenerations];
+    Statement& select = statement(kSelectGenerations);
     Statement::Scope scope(select);
     select.Bind(1, job_id);
     if (generation) select.Bind(2, static_cast<int64_t>(*generation));
@@ -343,7 +324,7 @@ absl::StatusOr<std::vector<v1::GenerationRecord>> GenerationStore::ReadGeneratio
       record.set_evaluations(record.evaluations() + island.evaluations());
     }
   }
-  Statement& select = (*statements_)[kSelectMigrations];
+  Statement& select = statement(kSelectMigrations);
   Statement::Scope scope(select);
   select.Bind(1, job_id);
   if (generation) select.Bind(2, static_cast<int64_t>(*generation));

@@ -15,6 +15,7 @@
 #include "server/store/attempt_row.h"
 #include "server/store/job_rows.h"
 #include "server/store/sqlite/database.h"
+#include "server/store/table_store.h"
 
 namespace pumatune::store {
 
@@ -44,11 +45,10 @@ struct StoredGeneration {
 // order, ALREADY_EXISTS for a generation committed twice; a failed commit changes nothing. A
 // storage fault on a commit is UNAVAILABLE and makes the JobStore unwritable (JobStore::writable)
 // as one on any write does.
-class GenerationStore {
+class GenerationStore : private TableStore {
  public:
   GenerationStore(const GenerationStore&) = delete;
   GenerationStore& operator=(const GenerationStore&) = delete;
-  ~GenerationStore();
 
   // In one transaction: the record's island stats (islands[i].island == i) and migrations, the
   // individuals (generation == record.generation, island < islands), and `events` (their kind,
@@ -77,10 +77,8 @@ class GenerationStore {
  private:
   friend class JobStore;  // which prepares and owns it, and reads the summary into its jobs
 
-  struct Statements;
-
-  // `mu` and `db` are the JobStore's mutex and connection, `rows` the JobStore.
-  GenerationStore(absl::Mutex* mu, sqlite::Database* db, JobRows* rows);
+  GenerationStore(absl::Mutex* mu, sqlite::Database* db, JobRows* rows)
+      : TableStore(mu, db, rows) {}
 
   // Prepares the generation statements on the connection: once, by JobStore::Open, before any
   // other method is called.
@@ -101,11 +99,6 @@ class GenerationStore {
   absl::StatusOr<std::vector<v1::GenerationRecord>> ReadGenerations(int64_t job_id,
                                                                     std::optional<int> generation)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
-
-  absl::Mutex* const mu_;
-  sqlite::Database* const db_ ABSL_PT_GUARDED_BY(mu_);
-  JobRows* const rows_ ABSL_PT_GUARDED_BY(mu_);
-  std::unique_ptr<Statements> statements_ ABSL_GUARDED_BY(mu_);
 };
 
 }  // namespace pumatune::store

@@ -27,13 +27,11 @@ class JobRows {
   // The job's last committed generation as its jobs row reads it (Job.generation); nullopt before
   // generation 0 is committed. NOT_FOUND for an unknown job.
   virtual absl::StatusOr<std::optional<int64_t>> LastGeneration(int64_t job_id) = 0;
-  // Stores `events` (their kind, message and state), numbered (seq) and stamped `time_ms`.
-  virtual absl::Status AppendEvents(int64_t job_id, int64_t time_ms,
-                                    absl::Span<v1::JobEvent> events) = 0;
-  // Stores the evaluation attempts that served a commit (WorkerStore's table).
-  virtual absl::Status InsertAttempts(absl::Span<const AttemptRow> attempts) = 0;
-  // Sets the job's updated_at.
-  virtual absl::Status TouchJob(int64_t job_id, int64_t time_ms) = 0;
+  // What every commit ends with, in its transaction: the evaluation attempts that served it
+  // (WorkerStore's table), `events` (their kind, message and state) numbered (seq) and stamped
+  // now, and the job's updated_at, now too.
+  virtual absl::Status EndCommit(int64_t job_id, absl::Span<v1::JobEvent> events,
+                                 absl::Span<const AttemptRow> attempts) = 0;
   // Returns `status`; a storage fault makes the store unwritable and is logged once.
   virtual absl::Status Noted(absl::Status status) = 0;
 

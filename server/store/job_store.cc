@@ -314,8 +314,12 @@ absl::Status JobStore::SetStateLocked(int64_t job_id, v1::JobState state, absl::
   return absl::OkStatus();
 }
 
-absl::Status JobStore::InsertAttempts(absl::Span<const AttemptRow> attempts) {
-  return workers_.InsertAttempts(attempts);
+absl::Status JobStore::EndCommit(int64_t job_id, absl::Span<v1::JobEvent> events,
+                                 absl::Span<const AttemptRow> attempts) {
+  if (absl::Status status = workers_.InsertAttempts(attempts); !status.ok()) return status;
+  const int64_t now = absl::ToUnixMillis(absl::Now());
+  if (absl::Status status = AppendEvents(job_id, now, events); !status.ok()) return status;
+  return TouchJob(job_id, now);
 }
 
 absl::Status JobStore::TouchJob(int64_t job_id, int64_t time_ms) {

@@ -174,12 +174,12 @@ class JobStore final : private JobRows {
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   // As AppendEvent for each, all stamped `time_ms`.
   absl::Status AppendEvents(int64_t job_id, int64_t time_ms, absl::Span<v1::JobEvent> events)
-      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) override;
-  // WorkerStore's InsertAttempts, the table being the WorkerStore's.
-  absl::Status InsertAttempts(absl::Span<const AttemptRow> attempts)
-      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) override;
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   // Sets the job's updated_at.
-  absl::Status TouchJob(int64_t job_id, int64_t time_ms)
+  absl::Status TouchJob(int64_t job_id, int64_t time_ms) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  // The attempts through WorkerStore's InsertAttempts, the table being the WorkerStore's.
+  absl::Status EndCommit(int64_t job_id, absl::Span<v1::JobEvent> events,
+                         absl::Span<const AttemptRow> attempts)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) override;
 
   const std::string path_;

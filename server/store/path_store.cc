@@ -45,19 +45,7 @@ enum PathQuery : int {
 
 }  // namespace
 
-// The prepared statements of the path tables, indexed by PathQuery.
-struct PathStore::Statements {
-  std::vector<Statement> prepared;
-  Statement& operator[](PathQuery query) { return prepared[query]; }
-};
-
-PathStore::PathStore(absl::Mutex* mu, sqlite::Database* db, JobRows* rows)
-    : mu_(mu), db_(db), rows_(rows) {}
-
-PathStore::~PathStore() = default;
-
 absl::Status PathStore::Prepare() {
-  absl::MutexLock lock(mu_);
   // In PathQuery order.
   const std::string sql[kPathQueryCount] = {
       // kLastWaypoint
@@ -97,11 +85,7 @@ absl::Status PathStore::Prepare() {
       "(SELECT t_stop FROM path_tracking WHERE job_id = ?1) "
       "FROM path_track WHERE job_id = ?1",
   };
-  absl::StatusOr<std::vector<Statement>> prepared = Statement::PrepareAll(*db_, sql);
-  if (!prepared.ok()) return prepared.status();
-  statements_ = std::make_unique<Statements>();
-  statements_->prepared = *std::move(prepared);
-  return absl::OkStatus();
+  return PrepareStatements(sql);
 }
 
 absl::Status PathStore::CommitWaypoint(int64_t job_id, const v1::Waypoint& waypoint,
@@ -136,7 +120,7 @@ absl::Status PathStore::CommitWaypointLocked(int64_t job_id, const v1::Waypoint&
   if (!transaction.ok()) return transaction.status();
   if (absl::Status s = rows_->CheckRunning(job_id); !s.ok()) return s;
   {
-    Statement& last = (*statements_)[kLastWaypoint];
+    Statement& last = statement(kLastWaypoint);
     Statement::Scope scope(last);
     absl::StatusOr<bool> row = last.Bind(1, job_id).Step();
     if (!row.ok()) return row.status();
@@ -152,7 +136,7 @@ absl::Status PathStore::CommitWaypointLocked(int64_t job_id, const v1::Waypoint&
     }
   }
   {
-    Statement& insert = (*statements_)[kInsertWaypoint];
+    Statement& insert = statement(kInsertWaypoint);
     Statement::Scope scope(insert);
     const v1::Point3& p = waypoint.target();
     const v1::Point3& r = waypoint.reached();
@@ -179,7 +163,7 @@ absl::Status PathStore::CommitWaypointLocked(int64_t job_id, const v1::Waypoint&
     }
   }
   for (const v1::PathPointGeneration& g : history) {
-    Statement& insert = (*statements_)[kInsertPointGeneration];
+    Statement& insert = statement(kInsertPointGeneration);
     Statement::Scope scope(insert);
     if (absl::Status status = insert.Bind(1, job_id)
                                   .Bind(2, static_cast<int64_t>(g.point()))
@@ -192,17 +176,14 @@ absl::Status PathStore::CommitWaypointLocked(int64_t job_id, const v1::Waypoint&
       return status;
     }
   }
-  if (absl::Status status = rows_->InsertAttempts(attempts); !status.ok()) return status;
-  const int64_t now = absl::ToUnixMillis(absl::Now());
-  if (absl::Status status = rows_->AppendEvents(job_id, now, events); !status.ok()) return status;
-  if (absl::Status status = rows_->TouchJob(job_id, now); !status.ok()) return status;
+  if (absl::Status status = rows_->EndCommit(job_id, events, attempts); !status.ok()) return status;
   return transaction->Commit();
 }
 
 absl::StatusOr<std::vector<v1::Waypoint>> PathStore::GetWaypoints(int64_t job_id) {
   absl::MutexLock lock(mu_);
   if (absl::Status s = rows_->CheckExists(job_id); !s.ok()) return s;
-  Statement& select = (*statements_)[kSelectWaypoints];
+  Statement& select = statement(kSelectWaypoints);
   Statement::Scope scope(select);
   select.Bind(1, job_id);
   std::vector<v1::Waypoint> waypoints;
@@ -235,7 +216,7 @@ absl::StatusOr<std::vector<v1::PathPointGeneration>> PathStore::GetPointHistory(
   if (absl::Status s = rows_->CheckExists(job_id); !s.ok()) return s;
   std::vector<v1::PathPointGeneration> history;
   for (uint32_t point : points) {
-    Statement& select = (*statements_)[kSelectPointHistory];
+    Statement& select = statement(kSelectPointHistory);
     Statement::Scope scope(select);
     select.Bind(1, job_id).Bind(2, static_cast<int64_t>(point));
     while (true) {
@@ -260,12 +241,12 @@ absl::Status PathStore::CommitTrackLocked(int64_t job_id, absl::Span<const v1::T
   if (!transaction.ok()) return transaction.status();
   if (absl::Status s = rows_->CheckExists(job_id); !s.ok()) return s;
   {
-    Statement& clear = (*statements_)[kDeleteTrack];
+    Statement& clear = statement(kDeleteTrack);
     Statement::Scope scope(clear);
     if (absl::Status status = clear.Bind(1, job_id).Run(); !status.ok()) return status;
   }
   {
-    Statement& upsert = (*statements_)[kUpsertTracking];
+    Statement& upsert = statement(kUpsertTracking);
     Statement::Scope scope(upsert);
     if (absl::Status status =
             upsert.Bind(1, job_id).Bind(2, static_cast<int64_t>(diverged)).Bind(3, t_stop).Run();
@@ -275,7 +256,7 @@ absl::Status PathStore::CommitTrackLocked(int64_t job_id, absl::Span<const v1::T
   }
   for (size_t i = 0; i < track.size(); ++i) {
     const v1::TrackedSample& s = track[i];
-    Statement& insert = (*statements_)[kInsertTrackSample];
+    Statement& insert = statement(kInsertTrackSample);
     Statement::Scope scope(insert);
     if (absl::Status status = insert.Bind(1, job_id)
                                   .Bind(2, static_cast<int64_t>(i))
@@ -292,16 +273,14 @@ absl::Status PathStore::CommitTrackLocked(int64_t job_id, absl::Span<const v1::T
       return status;
     }
   }
-  const int64_t now = absl::ToUnixMillis(absl::Now());
-  if (absl::Status status = rows_->AppendEvents(job_id, now, events); !status.ok()) return status;
-  if (absl::Status status = rows_->TouchJob(job_id, now); !status.ok()) return status;
+  if (absl::Status status = rows_->EndCommit(job_id, events, {}); !status.ok()) return status;
   return transaction->Commit();
 }
 
 absl::StatusOr<std::vector<v1::TrackedSample>> PathStore::GetTrack(int64_t job_id) {
   absl::MutexLock lock(mu_);
   if (absl::Status s = rows_->CheckExists(job_id); !s.ok()) return s;
-  Statement& select = (*statements_)[kSelectTrack];
+  Statement& select = statement(kSelectTrack);
   Statement::Scope scope(select);
   select.Bind(1, job_id);
   std::vector<v1::TrackedSample> track;
@@ -323,7 +302,7 @@ absl::Status PathStore::ReadSummary(v1::Job& job) {
   v1::PathSummary* summary = job.mutable_path();
   summary->set_points(path.waypoints_size() > 0 ? path.waypoints_size() : path.points());
   {
-    Statement& select = (*statements_)[kWaypointSummary];
+    Statement& select = statement(kWaypointSummary);
     Statement::Scope scope(select);
     absl::StatusOr<bool> row = select.Bind(1, job.id()).Step();
     if (!row.ok()) return row.status();
@@ -333,7 +312,7 @@ absl::Status PathStore::ReadSummary(v1::Job& job) {
     summary->set_rms_position_error_m(Rms(select, 3));
     summary->set_planning_time_s(select.ColumnDouble(4));
   }
-  Statement& select = (*statements_)[kTrackSummary];
+  Statement& select = statement(kTrackSummary);
   Statement::Scope scope(select);
   absl::StatusOr<bool> row = select.Bind(1, job.id()).Step();
   if (!row.ok()) return row.status();

@@ -13,6 +13,7 @@
 #include "server/store/attempt_row.h"
 #include "server/store/job_rows.h"
 #include "server/store/sqlite/database.h"
+#include "server/store/table_store.h"
 
 namespace pumatune::store {
 
@@ -31,11 +32,10 @@ namespace pumatune::store {
 //
 // Errors: as JobStore's. NOT_FOUND for an unknown job; a storage fault on a path write is
 // UNAVAILABLE and makes the JobStore unwritable (JobStore::writable) as one on any write does.
-class PathStore {
+class PathStore : private TableStore {
  public:
   PathStore(const PathStore&) = delete;
   PathStore& operator=(const PathStore&) = delete;
-  ~PathStore();
 
   // In one transaction: `waypoint` (its index must be the job's next: 0 for the start
   // configuration, then the last committed + 1; ALREADY_EXISTS, changing nothing, for one
@@ -59,10 +59,7 @@ class PathStore {
  private:
   friend class JobStore;  // which prepares and owns it, and reads the summary into its jobs
 
-  struct Statements;
-
-  // `mu` and `db` are the JobStore's mutex and connection, `rows` the JobStore.
-  PathStore(absl::Mutex* mu, sqlite::Database* db, JobRows* rows);
+  PathStore(absl::Mutex* mu, sqlite::Database* db, JobRows* rows) : TableStore(mu, db, rows) {}
 
   // Prepares the path statements on the connection: once, by JobStore::Open, before any other
   // method is called.
@@ -80,11 +77,6 @@ class PathStore {
   absl::Status CommitTrackLocked(int64_t job_id, absl::Span<const v1::TrackedSample> track,
                                  bool diverged, double t_stop, absl::Span<v1::JobEvent> events)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
-
-  absl::Mutex* const mu_;
-  sqlite::Database* const db_ ABSL_PT_GUARDED_BY(mu_);
-  JobRows* const rows_ ABSL_PT_GUARDED_BY(mu_);
-  std::unique_ptr<Statements> statements_ ABSL_GUARDED_BY(mu_);
 };
 
 }  // namespace pumatune::store

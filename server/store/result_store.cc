@@ -39,30 +39,14 @@ v1::Verification MakeVerification(double fitness, double fitness_verify) {
   return v;
 }
 
-// The prepared statements of the result tables, indexed by ResultQuery.
-struct ResultStore::Statements {
-  std::vector<Statement> prepared;
-  Statement& operator[](ResultQuery query) { return prepared[query]; }
-};
-
-ResultStore::ResultStore(absl::Mutex* mu, sqlite::Database* db, JobRows* rows)
-    : mu_(mu), db_(db), rows_(rows) {}
-
-ResultStore::~ResultStore() = default;
-
 absl::Status ResultStore::Prepare() {
-  absl::MutexLock lock(mu_);
   // In ResultQuery order.
   const std::string sql[kResultQueryCount] = {
       // kUpsertVerification
       "INSERT OR REPLACE INTO job_verifications (job_id, fitness, fitness_verify) "
       "VALUES (?1, ?2, ?3)",
   };
-  absl::StatusOr<std::vector<Statement>> prepared = Statement::PrepareAll(*db_, sql);
-  if (!prepared.ok()) return prepared.status();
-  statements_ = std::make_unique<Statements>();
-  statements_->prepared = *std::move(prepared);
-  return absl::OkStatus();
+  return PrepareStatements(sql);
 }
 
 absl::Status ResultStore::RecordVerification(int64_t job_id, double fitness,
@@ -79,7 +63,7 @@ absl::Status ResultStore::RecordValidation(int64_t job_id, const v1::Validation&
 absl::Status ResultStore::RecordVerificationLocked(int64_t job_id, double fitness,
                                                    double fitness_verify) {
   if (absl::Status s = rows_->CheckExists(job_id); !s.ok()) return s;
-  Statement& upsert = (*statements_)[kUpsertVerification];
+  Statement& upsert = statement(kUpsertVerification);
   Statement::Scope scope(upsert);
   return upsert.Bind(1, job_id).Bind(2, fitness).Bind(3, fitness_verify).Run();
 }

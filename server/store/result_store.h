@@ -11,6 +11,7 @@
 #include "pumatune/v1/job.pb.h"
 #include "server/store/job_rows.h"
 #include "server/store/sqlite/database.h"
+#include "server/store/table_store.h"
 
 namespace pumatune::store {
 
@@ -33,11 +34,10 @@ v1::Verification MakeVerification(double fitness, double fitness_verify);
 // Errors: as JobStore's. NOT_FOUND for an unknown job, DATA_LOSS for a stored validation row that
 // does not parse; a failed write changes nothing. A storage fault on a write is UNAVAILABLE and
 // makes the JobStore unwritable (JobStore::writable) as one on any write does.
-class ResultStore {
+class ResultStore : private TableStore {
  public:
   ResultStore(const ResultStore&) = delete;
   ResultStore& operator=(const ResultStore&) = delete;
-  ~ResultStore();
 
   // Stores (or replaces) the verification of a job's best: its fitness as found and at
   // tolerances 100 times tighter. Job.verification reads it back through MakeVerification.
@@ -51,10 +51,7 @@ class ResultStore {
  private:
   friend class JobStore;  // which prepares and owns it
 
-  struct Statements;
-
-  // `mu` and `db` are the JobStore's mutex and connection, `rows` the JobStore.
-  ResultStore(absl::Mutex* mu, sqlite::Database* db, JobRows* rows);
+  ResultStore(absl::Mutex* mu, sqlite::Database* db, JobRows* rows) : TableStore(mu, db, rows) {}
 
   // Prepares the verification statement on the connection: once, by JobStore::Open, before any
   // other method is called. A validation is written once per job, so its statements are
@@ -66,11 +63,6 @@ class ResultStore {
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   absl::Status RecordValidationLocked(int64_t job_id, const v1::Validation& validation)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
-
-  absl::Mutex* const mu_;
-  sqlite::Database* const db_ ABSL_PT_GUARDED_BY(mu_);
-  JobRows* const rows_ ABSL_PT_GUARDED_BY(mu_);
-  std::unique_ptr<Statements> statements_ ABSL_GUARDED_BY(mu_);
 };
 
 }  // namespace pumatune::store

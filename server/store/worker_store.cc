@@ -21,19 +21,7 @@ enum WorkerQuery : int {
 
 }  // namespace
 
-// The prepared statements of the worker tables, indexed by WorkerQuery.
-struct WorkerStore::Statements {
-  std::vector<Statement> prepared;
-  Statement& operator[](WorkerQuery query) { return prepared[query]; }
-};
-
-WorkerStore::WorkerStore(absl::Mutex* mu, sqlite::Database* db, JobRows* rows)
-    : mu_(mu), db_(db), rows_(rows) {}
-
-WorkerStore::~WorkerStore() = default;
-
 absl::Status WorkerStore::Prepare() {
-  absl::MutexLock lock(mu_);
   // In WorkerQuery order.
   const std::string sql[kWorkerQueryCount] = {
       // kUpsertWorker
@@ -43,11 +31,7 @@ absl::Status WorkerStore::Prepare() {
       "INSERT OR REPLACE INTO evaluation_attempts (job_id, task_id, attempt, worker_id, "
       "started_at, finished_at, outcome) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)",
   };
-  absl::StatusOr<std::vector<Statement>> prepared = Statement::PrepareAll(*db_, sql);
-  if (!prepared.ok()) return prepared.status();
-  statements_ = std::make_unique<Statements>();
-  statements_->prepared = *std::move(prepared);
-  return absl::OkStatus();
+  return PrepareStatements(sql);
 }
 
 absl::Status WorkerStore::RecordWorker(const std::string& worker_id, const std::string& address,
@@ -59,7 +43,7 @@ absl::Status WorkerStore::RecordWorker(const std::string& worker_id, const std::
 absl::Status WorkerStore::RecordWorkerLocked(const std::string& worker_id,
                                              const std::string& address, int threads,
                                              absl::Time time) {
-  Statement& upsert = (*statements_)[kUpsertWorker];
+  Statement& upsert = statement(kUpsertWorker);
   Statement::Scope scope(upsert);
   return upsert.BindText(1, worker_id)
       .BindText(2, address)
@@ -70,7 +54,7 @@ absl::Status WorkerStore::RecordWorkerLocked(const std::string& worker_id,
 
 absl::Status WorkerStore::InsertAttempts(absl::Span<const AttemptRow> attempts) {
   for (const AttemptRow& a : attempts) {
-    Statement& insert = (*statements_)[kInsertAttempt];
+    Statement& insert = statement(kInsertAttempt);
     Statement::Scope scope(insert);
     if (absl::Status status = insert.Bind(1, a.job_id)
                                   .Bind(2, static_cast<int64_t>(a.task_id))

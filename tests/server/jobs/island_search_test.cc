@@ -31,25 +31,25 @@ TEST(IslandSearch, GaCmaesAndPolishAreDecodedAndABrokenStateIsUnreadable) {
 
   FillIslandSearch(record);
   const v1::IslandSearch& ga = record.islands(0).search();
-  EXPECT_EQ(ga.kind(), v1::IslandSearch::KIND_GA);
+  EXPECT_EQ(ga.kind_case(), v1::IslandSearch::KIND_NOT_SET);
   EXPECT_FALSE(ga.unreadable());
   const v1::IslandSearch& c = record.islands(1).search();
-  EXPECT_EQ(c.kind(), v1::IslandSearch::KIND_CMAES);
+  ASSERT_TRUE(c.has_cmaes());
   EXPECT_FALSE(c.unreadable());
-  EXPECT_EQ(c.lambda(), 7u);
-  EXPECT_EQ(c.sigma(), 0.0213);
-  EXPECT_EQ(c.restarts(), 2u);
+  EXPECT_EQ(c.cmaes().lambda(), 7u);
+  EXPECT_EQ(c.cmaes().sigma(), 0.0213);
+  EXPECT_EQ(c.cmaes().restarts(), 2u);
   const v1::IslandSearch& p = record.islands(2).search();
-  EXPECT_EQ(p.kind(), v1::IslandSearch::KIND_POLISH);
+  ASSERT_TRUE(p.has_polish());
   EXPECT_FALSE(p.unreadable());
-  EXPECT_EQ(p.mesh(), 0.0125);
-  EXPECT_EQ(p.iteration(), static_cast<uint32_t>(polish.search.iteration));
-  EXPECT_EQ(p.evaluations(), static_cast<uint64_t>(polish.search.evaluations));
-  EXPECT_EQ(p.budget(), 10u);
+  EXPECT_EQ(p.polish().mesh(), 0.0125);
+  EXPECT_EQ(p.polish().iteration(), static_cast<uint32_t>(polish.search.iteration));
+  EXPECT_EQ(p.polish().evaluations(), static_cast<uint64_t>(polish.search.evaluations));
+  EXPECT_EQ(p.polish().budget(), 10u);
   const v1::IslandSearch& broken = record.islands(3).search();
-  EXPECT_EQ(broken.kind(), v1::IslandSearch::KIND_CMAES);
+  ASSERT_TRUE(broken.has_cmaes());
   EXPECT_TRUE(broken.unreadable());
-  EXPECT_EQ(broken.lambda(), 0u);
+  EXPECT_EQ(broken.cmaes().lambda(), 0u);
 }
 
 }  // namespace
