@@ -7,26 +7,28 @@ namespace pumatune::cli {
 
 std::string SearchLabel(const v1::IslandStats& island) {
   const v1::IslandSearch& s = island.search();
-  switch (s.kind()) {
-    case v1::IslandSearch::KIND_POLISH:
-      return s.unreadable() ? "polish ?" : absl::StrCat("polish mesh ", FormatNumber(s.mesh()));
-    case v1::IslandSearch::KIND_CMAES: {
+  switch (s.kind_case()) {
+    case v1::IslandSearch::kPolish:
+      return s.unreadable() ? "polish ?"
+                            : absl::StrCat("polish mesh ", FormatNumber(s.polish().mesh()));
+    case v1::IslandSearch::kCmaes: {
       if (s.unreadable()) return "cmaes ?";
-      std::string label =
-          absl::StrCat("cmaes lambda ", s.lambda(), " sigma ", FormatNumber(s.sigma()));
-      if (s.restarts() > 0) absl::StrAppend(&label, ", restart ", s.restarts());
+      std::string label = absl::StrCat("cmaes lambda ", s.cmaes().lambda(), " sigma ",
+                                       FormatNumber(s.cmaes().sigma()));
+      if (s.cmaes().restarts() > 0) absl::StrAppend(&label, ", restart ", s.cmaes().restarts());
       return label;
     }
-    default:
-      return "ga";
+    case v1::IslandSearch::KIND_NOT_SET:
+      break;
   }
+  return "ga";
 }
 
-std::optional<v1::IslandSearch> PolishOf(const v1::GenerationRecord& generation) {
+std::optional<v1::IslandSearch::Polish> PolishOf(const v1::GenerationRecord& generation) {
   for (const v1::IslandStats& island : generation.islands()) {
-    if (island.search().kind() != v1::IslandSearch::KIND_POLISH) continue;
+    if (!island.search().has_polish()) continue;
     if (island.search().unreadable()) return std::nullopt;
-    return island.search();
+    return island.search().polish();
   }
   return std::nullopt;
 }
@@ -34,10 +36,7 @@ std::optional<v1::IslandSearch> PolishOf(const v1::GenerationRecord& generation)
 bool AnyBeyondGa(const v1::GetGenerationsResponse& history) {
   for (const v1::GenerationRecord& g : history.generations()) {
     for (const v1::IslandStats& i : g.islands()) {
-      if (i.search().kind() == v1::IslandSearch::KIND_CMAES ||
-          i.search().kind() == v1::IslandSearch::KIND_POLISH) {
-        return true;
-      }
+      if (i.search().kind_case() != v1::IslandSearch::KIND_NOT_SET) return true;
     }
   }
   return false;

@@ -17,7 +17,7 @@ std::string SearchLabel(const v1::IslandStats& island);
 
 // The hybrid polish's summary in a generation of it (the island that receives its points), or
 // nullopt for a generation of the islands or a state that does not decode.
-std::optional<v1::IslandSearch> PolishOf(const v1::GenerationRecord& generation);
+std::optional<v1::IslandSearch::Polish> PolishOf(const v1::GenerationRecord& generation);
 
 // Whether any island of `history` ran something other than the GA.
 bool AnyBeyondGa(const v1::GetGenerationsResponse& history);

@@ -26,7 +26,7 @@ std::string Bar(uint32_t done, uint32_t total) {
 }
 
 // The islands' generations done when `g` generations are committed, the last `polish`'s.
-uint32_t IslandsDone(uint32_t g, const v1::IslandSearch& polish) {
+uint32_t IslandsDone(uint32_t g, const v1::IslandSearch::Polish& polish) {
   return g - std::min<uint32_t>(g, polish.iteration());
 }
 
@@ -104,7 +104,7 @@ std::vector<std::string> WatchView::Lines() const {
   std::vector<std::string> lines;
   // Generations past the islands' are the hybrid polish's iterations: the bar and the count are
   // the islands', then the polish's polls and evaluations of its budget.
-  if (const std::optional<v1::IslandSearch> polish = PolishOf(last_)) {
+  if (const std::optional<v1::IslandSearch::Polish> polish = PolishOf(last_)) {
     const uint32_t islands_done = IslandsDone(g, *polish);
     lines.push_back(absl::StrFormat("job %d %s  %s  %d/%d + polish %d (%d of %d evaluations)",
                                     job_id_, StateName(state_), Bar(islands_done, total_),
@@ -147,7 +147,7 @@ std::string WatchView::StepLine() const {
     best = FormatFitness(*best_, encoded_);
     if (encoded_ && !HardViolation(*best_)) absl::StrAppend(&best, " (feasible)");
   }
-  if (const std::optional<v1::IslandSearch> polish = PolishOf(last_)) {
+  if (const std::optional<v1::IslandSearch::Polish> polish = PolishOf(last_)) {
     return absl::StrFormat(
         "job %d generation %d/%d + polish %d (%d of %d evaluations)  "
         "evaluations %d  best %s",

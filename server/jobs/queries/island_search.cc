@@ -16,7 +16,7 @@ int CmaesGenes(absl::Span<const double> packed) {
 v1::IslandSearch Summary(const v1::IslandStats& island) {
   v1::IslandSearch search;
   if (!island.polish_state().empty()) {
-    search.set_kind(v1::IslandSearch::KIND_POLISH);
+    v1::IslandSearch::Polish& summary = *search.mutable_polish();
     const int n = ga::PackedPolishGenes(island.polish_state());
     absl::StatusOr<ga::PolishState> polish =
         n >= 1 ? ga::UnpackPolish(island.polish_state(), n)
@@ -25,14 +25,14 @@ v1::IslandSearch Summary(const v1::IslandStats& island) {
       search.set_unreadable(true);
       return search;
     }
-    search.set_mesh(polish->search.mesh);
-    search.set_iteration(polish->search.iteration);
-    search.set_evaluations(polish->search.evaluations);
-    search.set_budget(polish->budget);
+    summary.set_mesh(polish->search.mesh);
+    summary.set_iteration(polish->search.iteration);
+    summary.set_evaluations(polish->search.evaluations);
+    summary.set_budget(polish->budget);
     return search;
   }
   if (!island.cmaes_state().empty()) {
-    search.set_kind(v1::IslandSearch::KIND_CMAES);
+    v1::IslandSearch::Cmaes& summary = *search.mutable_cmaes();
     const int n = CmaesGenes(island.cmaes_state());
     absl::StatusOr<ga::cmaes::State> cmaes =
         n >= 1 ? ga::cmaes::Unpack(island.cmaes_state(), n)
@@ -41,13 +41,12 @@ v1::IslandSearch Summary(const v1::IslandStats& island) {
       search.set_unreadable(true);
       return search;
     }
-    search.set_lambda(cmaes->lambda);
-    search.set_sigma(cmaes->sigma);
-    search.set_restarts(cmaes->restarts);
+    summary.set_lambda(cmaes->lambda);
+    summary.set_sigma(cmaes->sigma);
+    summary.set_restarts(cmaes->restarts);
     return search;
   }
-  search.set_kind(v1::IslandSearch::KIND_GA);
-  return search;
+  return search;  // the GA's
 }
 
 }  // namespace

@@ -59,22 +59,16 @@ TEST(History, TableHasTheSameColumns) {
 // tests/server/jobs/island_search_test.cc decodes from the packed states).
 TEST(History, TableSaysWhichSearchRanWhereWhenNotOnlyTheGa) {
   v1::GetGenerationsResponse history = TwoGenerationsOfTwoIslands();
-  for (v1::GenerationRecord& g : *history.mutable_generations()) {
-    for (v1::IslandStats& i : *g.mutable_islands()) {
-      i.mutable_search()->set_kind(v1::IslandSearch::KIND_GA);
-    }
-  }
   for (int g = 0; g < 2; ++g) {
-    v1::IslandSearch& cmaes = *history.mutable_generations(g)->mutable_islands(1)->mutable_search();
-    cmaes.set_kind(v1::IslandSearch::KIND_CMAES);
+    v1::IslandSearch::Cmaes& cmaes =
+        *history.mutable_generations(g)->mutable_islands(1)->mutable_search()->mutable_cmaes();
     cmaes.set_lambda(7);
     cmaes.set_sigma(0.0213);
     cmaes.set_restarts(2);
   }
   v1::IslandSearch& polish = *history.mutable_generations(1)->mutable_islands(0)->mutable_search();
-  polish.set_kind(v1::IslandSearch::KIND_POLISH);
-  polish.set_mesh(0.0125);
-  polish.set_budget(10);
+  polish.mutable_polish()->set_mesh(0.0125);
+  polish.mutable_polish()->set_budget(10);
   const std::string table = HistoryTable(history, false);
   EXPECT_NE(table.find("search\n"), std::string::npos) << table;
   EXPECT_NE(table.find("  ga\n"), std::string::npos) << table;

@@ -43,13 +43,13 @@ v1::JobEvent Generation(uint32_t g, double time_s, int islands) {
 
 // The polish's third poll, as the coordinator summarises it (IslandStats.search).
 v1::IslandSearch ThirdPoll() {
-  v1::IslandSearch polish;
-  polish.set_kind(v1::IslandSearch::KIND_POLISH);
+  v1::IslandSearch search;
+  v1::IslandSearch::Polish& polish = *search.mutable_polish();
   polish.set_mesh(0.05);
   polish.set_iteration(3);
   polish.set_evaluations(12);
   polish.set_budget(247);
-  return polish;
+  return search;
 }
 
 TEST(WatchView, ProgressBarAndNoEtaBeforeTwoGenerations) {
