@@ -1,5 +1,6 @@
 #include "client/report/mrac_report.h"
 
+#include <algorithm>
 #include <map>
 #include <set>
 
@@ -157,31 +158,35 @@ std::string DiagnosticsDat(const std::vector<const Run*>& runs) {
                   rows);
 }
 
-}  // namespace
+// What every re-simulation of one report shares.
+struct Resim {
+  const CoordinatorClient& client;
+  const MracJob& in;
+  const problems::Tuning& mrac;
+  const BestGains& best;
+  bool local;
+};
 
-absl::StatusOr<MracReport> WriteMracData(const CoordinatorClient& client, const MracJob& in,
-                                         bool local, const std::string& dir) {
-  const int64_t id = in.job.id();
-  absl::StatusOr<problems::Tuning> mrac = problems::TuningFromProto(in.job.spec().mrac());
-  if (!mrac.ok()) return mrac.status();
-  const absl::StatusOr<BestGains> best = BestGainsOf(id, in.best);
-  if (!best.ok()) return best.status();
-  const std::vector<double> genome(in.best.gains().begin(), in.best.gains().end());
-  const sim::SimOptions& options = mrac->problem.options;
-  const sim::FitnessReference reference = options.fitness_reference;
-  const double g = mrac->model.gravity().norm();
-
-  // The job's own scenarios, then the paper's that are not among them.
+// The job's own scenarios, re-simulated, with what the report says of them.
+struct JobRuns {
   std::vector<Run> runs;
-  std::vector<std::string> tuned_on;
+  std::vector<std::string> tuned_on;  // each scenario's label and weight
+  double weighted_J = 0;              // Σ weight·J over the job's scenarios
+};
+
+absl::StatusOr<JobRuns> RunJobScenarios(const Resim& r) {
+  const int64_t id = r.in.job.id();
+  const std::vector<double> genome(r.in.best.gains().begin(), r.in.best.gains().end());
+  const sim::SimOptions& options = r.mrac.problem.options;
+  const double g = r.mrac.model.gravity().norm();
+  JobRuns out;
   std::set<std::string> names, ids;
-  double weighted_J = 0;
-  for (size_t k = 0; k < mrac->problem.scenarios.size(); ++k) {
-    const sim::WeightedScenario& ws = mrac->problem.scenarios[k];
+  for (size_t k = 0; k < r.mrac.problem.scenarios.size(); ++k) {
+    const sim::WeightedScenario& ws = r.mrac.problem.scenarios[k];
     Run run;
     run.scenario = ws.scenario;
     run.label = Label(ws.scenario);
-    tuned_on.push_back(absl::StrFormat("%s (weight %g)", run.label, ws.weight));
+    out.tuned_on.push_back(absl::StrFormat("%s (weight %g)", run.label, ws.weight));
     const PaperRun* paper = PaperRunOf(ws.scenario, g);
     run.id = paper != nullptr && !ids.contains(paper->id)
                  ? paper->id
@@ -190,82 +195,79 @@ absl::StatusOr<MracReport> WriteMracData(const CoordinatorClient& client, const 
     const bool first_of_name = names.insert(ws.scenario.name).second;
     const bool fits = FitsOneReply(ws.scenario);
     absl::StatusOr<Trace> trace =
-        local || !first_of_name || !fits
-            ? SimulateLocally(mrac->plants[0], ws.scenario, best->gains, options)
-            : TraceOnCoordinator(client, id, genome, ws.scenario.name,
-                                 static_cast<int>(k) * sim::VariantCount(mrac->problem),
-                                 in.best.best());
+        r.local || !first_of_name || !fits
+            ? SimulateLocally(r.mrac.plants[0], ws.scenario, r.best.gains, options)
+            : TraceOnCoordinator(r.client, id, genome, ws.scenario.name,
+                                 static_cast<int>(k) * sim::VariantCount(r.mrac.problem),
+                                 r.in.best.best());
     if (!trace.ok()) return trace.status();
-    run.source = local ? kInProcess : !first_of_name ? kSameName : !fits ? kTooLong : kCoordinator;
+    run.source = r.local          ? kInProcess
+                 : !first_of_name ? kSameName
+                 : !fits          ? kTooLong
+                                  : kCoordinator;
     run.trace = *std::move(trace);
-    run.tau_max = mrac->model.tau_max();
-    weighted_J += ws.weight * run.trace.J;
+    run.tau_max = r.mrac.model.tau_max();
+    out.weighted_J += ws.weight * run.trace.J;
     ids.insert(run.id);
-    runs.push_back(std::move(run));
+    out.runs.push_back(std::move(run));
   }
-  const size_t job_runs = runs.size();
+  return out;
+}
+
+// The paper's runs that are not among the job's, re-simulated in process on the nominal model.
+absl::Status AddPaperRuns(const Resim& r, std::vector<Run>& runs) {
+  const double g = r.mrac.model.gravity().norm();
   for (const PaperRun& paper : kPaperRuns) {
-    if (ids.contains(paper.id)) continue;
+    if (std::any_of(runs.begin(), runs.end(), [&](const Run& run) { return run.id == paper.id; })) {
+      continue;
+    }
     Run run;
     run.id = paper.id;
     run.scenario = *sim::BuiltinScenario(paper.scenario, g);
     run.scenario.actuators.mode = paper.mode;
     run.label = Label(run.scenario);
-    absl::StatusOr<Trace> trace = SimulateLocally(mrac->model, run.scenario, best->gains, options);
+    absl::StatusOr<Trace> trace =
+        SimulateLocally(r.mrac.model, run.scenario, r.best.gains, r.mrac.problem.options);
     if (!trace.ok()) return trace.status();
-    run.source = local ? kInProcess : kNotTheJobs;
+    run.source = r.local ? kInProcess : kNotTheJobs;
     run.trace = *std::move(trace);
-    run.tau_max = mrac->model.tau_max();
-    ids.insert(run.id);
+    run.tau_max = r.mrac.model.tau_max();
     runs.push_back(std::move(run));
   }
-  const auto find = [&runs](const char* run_id) -> const Run& {
-    for (const Run& run : runs) {
-      if (run.id == run_id) return run;
-    }
-    return runs.front();  // unreachable: every paper run was added above
-  };
+  return absl::OkStatus();
+}
 
-  // Each disturbed run again without its load, for the deviation the load causes.
+// Each disturbed run again without its load, for the deviation the load causes: on the job's
+// first plant for the first `job_runs` runs, else on the nominal model.
+absl::StatusOr<std::map<std::string, Trace>> Undisturbed(const Resim& r,
+                                                         const std::vector<Run>& runs,
+                                                         size_t job_runs) {
   std::map<std::string, Trace> undisturbed;
   for (size_t k = 0; k < runs.size(); ++k) {
     if (runs[k].scenario.disturbances.empty()) continue;
     sim::Scenario without = runs[k].scenario;
     without.disturbances.clear();
-    absl::StatusOr<Trace> trace = SimulateLocally(k < job_runs ? mrac->plants[0] : mrac->model,
-                                                  without, best->gains, options);
+    absl::StatusOr<Trace> trace = SimulateLocally(k < job_runs ? r.mrac.plants[0] : r.mrac.model,
+                                                  without, r.best.gains, r.mrac.problem.options);
     if (!trace.ok()) return trace.status();
     undisturbed.emplace(runs[k].id, *std::move(trace));
   }
+  return undisturbed;
+}
 
-  for (Run& run : runs) {
-    if (run.trace.cut) {
-      absl::StrAppend(&run.label, " (drawn for its first ", kMaxLocalRows,
-                      " samples; the diagnostics cover the whole run)");
-    }
-  }
-
-  MracReport report;
-  report.tuned_on = absl::StrJoin(tuned_on, "; ");
+const Run& Find(const std::vector<Run>& runs, const char* run_id) {
   for (const Run& run : runs) {
-    if (absl::Status s = WriteTextFile(dir, run.dat(), RunDat(run, reference)); !s.ok()) return s;
+    if (run.id == run_id) return run;
   }
-  if (absl::Status s = WriteTextFile(dir, "fig04_fitness.dat", FitnessDat(in.generations));
-      !s.ok()) {
-    return s;
-  }
+  return runs.front();  // unreachable: AddPaperRuns added every paper run
+}
 
-  report.sections.push_back(
-      {"Fitness per generation (Fig. 4)",
-       absl::StrFormat("The best individual: fitness %s (generation %d, island %d). Its gains "
-                       "re-simulated on the job's scenarios give Σ weight·J = %s.",
-                       FormatFitness(in.best.best().fitness(), /*encoded=*/true),
-                       in.best.best().generation(), in.best.best().island(),
-                       FormatNumber(weighted_J)),
-       {FitnessPlot(in.generations)}});
-  const Run& step = find(kStep.id);
-  const Run& table4 = find(kStepTable4.id);
-  report.sections.push_back(
+// The sections of the paper's Figs. 5–19: its step, sinusoid and disturbance runs.
+std::vector<Section> PaperSections(const std::vector<Run>& runs, sim::FitnessReference reference) {
+  std::vector<Section> sections;
+  const Run& step = Find(runs, kStep.id);
+  const Run& table4 = Find(runs, kStepTable4.id);
+  sections.push_back(
       {"Step response (Figs. 5–10)",
        "The step of SPEC 3 (θd jumps at t = 0 to (0.8, −0.5, 0.6, 0.5, 0.5, 0.5) rad). Figs. 5–8 "
        "with unlimited actuators (the paper's \"more powerful actuators\"), Figs. 9–10 with the "
@@ -276,8 +278,8 @@ absl::StatusOr<MracReport> WriteMracData(const CoordinatorClient& client, const 
         TorquePlot(step, "Fig. 8", 3), TorquePlot(step, "Fig. 8", 3, kStart),
         TorquePlot(table4, "Fig. 9", 0), TorquePlot(table4, "Fig. 9", 0, kStart),
         TorquePlot(table4, "Fig. 10", 3), TorquePlot(table4, "Fig. 10", 3, kStart)}});
-  const Run& sinusoid = find(kSinusoid.id);
-  report.sections.push_back(
+  const Run& sinusoid = Find(runs, kSinusoid.id);
+  sections.push_back(
       {"Sinusoid tracking (Figs. 11–15)",
        "θd(t) = q(0) + 0.5 rad · sin(2π · 0.5 Hz · t) on every joint, unlimited actuators.",
        {DesiredPlot(sinusoid, "Fig. 11"), ErrorPlot(sinusoid, "Fig. 12", 0),
@@ -285,8 +287,8 @@ absl::StatusOr<MracReport> WriteMracData(const CoordinatorClient& client, const 
         ModelErrorPlot(sinusoid, "Fig. 13", 3, reference), TorquePlot(sinusoid, "Fig. 14", 0),
         TorquePlot(sinusoid, "Fig. 14", 0, kStart), TorquePlot(sinusoid, "Fig. 15", 3),
         TorquePlot(sinusoid, "Fig. 15", 3, kStart)}});
-  const Run& disturbance = find(kDisturbance.id);
-  report.sections.push_back(
+  const Run& disturbance = Find(runs, kDisturbance.id);
+  sections.push_back(
       {"Disturbance rejection (Figs. 16–19)",
        "The step, plus a downward force of 10 kg · g on the flange during 2.6 s ≤ t < 2.7 s, "
        "unlimited actuators.",
@@ -297,11 +299,19 @@ absl::StatusOr<MracReport> WriteMracData(const CoordinatorClient& client, const 
         ModelErrorPlot(disturbance, "Fig. 17", 3, reference), TorquePlot(disturbance, "Fig. 18", 0),
         TorquePlot(disturbance, "Fig. 18", 0, kLoad), TorquePlot(disturbance, "Fig. 19", 3),
         TorquePlot(disturbance, "Fig. 19", 3, kLoad)}});
+  return sections;
+}
+
+// A section for each of the first `job_runs` runs that is none of the paper's, drawn as
+// Figs. 5–8.
+std::vector<Section> JobScenarioSections(const std::vector<Run>& runs, size_t job_runs,
+                                         sim::FitnessReference reference) {
+  std::vector<Section> sections;
   for (size_t k = 0; k < job_runs; ++k) {
     const Run& run = runs[k];
     if (!absl::StartsWith(run.id, "scenario")) continue;  // drawn as a paper figure
     const std::string figure = absl::StrCat("Job scenario ", k + 1);
-    report.sections.push_back(
+    sections.push_back(
         {absl::StrCat("The job's scenario ", k + 1, ": ", run.label),
          "One of the scenarios the job was tuned on that is none of the paper's; drawn as "
          "Figs. 5–8.",
@@ -309,22 +319,75 @@ absl::StatusOr<MracReport> WriteMracData(const CoordinatorClient& client, const 
           ErrorPlot(run, figure, 3), ModelErrorPlot(run, figure, 3, reference),
           TorquePlot(run, figure, 0), TorquePlot(run, figure, 3)}});
   }
+  return sections;
+}
 
-  Table run_table{"Re-simulations of the best gains",
-                  {"run", "scenario", "J (rad·√s)", "stopped early", "how"},
-                  {}};
-  std::vector<const Run*> all;
+Table RunTable(const std::vector<Run>& runs) {
+  Table table{"Re-simulations of the best gains",
+              {"run", "scenario", "J (rad·√s)", "stopped early", "how"},
+              {}};
   for (const Run& run : runs) {
     const sim::Diagnostics& d = run.trace.diagnostics;
-    run_table.rows.push_back({run.id, run.label, FormatNumber(run.trace.J),
-                              d.diverged || d.stiff ? StopText(d) : "no", run.source});
-    all.push_back(&run);
+    table.rows.push_back({run.id, run.label, FormatNumber(run.trace.J),
+                          d.diverged || d.stiff ? StopText(d) : "no", run.source});
   }
-  report.tables = {run_table};
-  for (Table& t : DiagnosticsTables(runs, undisturbed)) report.tables.push_back(std::move(t));
+  return table;
+}
+
+}  // namespace
+
+absl::StatusOr<MracReport> WriteMracData(const CoordinatorClient& client, const MracJob& in,
+                                         bool local, const std::string& dir) {
+  absl::StatusOr<problems::Tuning> mrac = problems::TuningFromProto(in.job.spec().mrac());
+  if (!mrac.ok()) return mrac.status();
+  const absl::StatusOr<BestGains> best = BestGainsOf(in.job.id(), in.best);
+  if (!best.ok()) return best.status();
+  const Resim r{client, in, *mrac, *best, local};
+  const sim::FitnessReference reference = mrac->problem.options.fitness_reference;
+
+  absl::StatusOr<JobRuns> job = RunJobScenarios(r);
+  if (!job.ok()) return job.status();
+  std::vector<Run>& runs = job->runs;
+  const size_t job_runs = runs.size();
+  if (absl::Status s = AddPaperRuns(r, runs); !s.ok()) return s;
+  const absl::StatusOr<std::map<std::string, Trace>> undisturbed = Undisturbed(r, runs, job_runs);
+  if (!undisturbed.ok()) return undisturbed.status();
+  for (Run& run : runs) {
+    if (run.trace.cut) {
+      absl::StrAppend(&run.label, " (drawn for its first ", kMaxLocalRows,
+                      " samples; the diagnostics cover the whole run)");
+    }
+  }
+
+  for (const Run& run : runs) {
+    if (absl::Status s = WriteTextFile(dir, run.dat(), RunDat(run, reference)); !s.ok()) return s;
+  }
+  if (absl::Status s = WriteTextFile(dir, "fig04_fitness.dat", FitnessDat(in.generations));
+      !s.ok()) {
+    return s;
+  }
+  std::vector<const Run*> all;
+  for (const Run& run : runs) all.push_back(&run);
   if (absl::Status s = WriteTextFile(dir, "diagnostics.dat", DiagnosticsDat(all)); !s.ok()) {
     return s;
   }
+
+  MracReport report;
+  report.tuned_on = absl::StrJoin(job->tuned_on, "; ");
+  report.sections.push_back(
+      {"Fitness per generation (Fig. 4)",
+       absl::StrFormat("The best individual: fitness %s (generation %d, island %d). Its gains "
+                       "re-simulated on the job's scenarios give Σ weight·J = %s.",
+                       FormatFitness(in.best.best().fitness(), /*encoded=*/true),
+                       in.best.best().generation(), in.best.best().island(),
+                       FormatNumber(job->weighted_J)),
+       {FitnessPlot(in.generations)}});
+  for (Section& s : PaperSections(runs, reference)) report.sections.push_back(std::move(s));
+  for (Section& s : JobScenarioSections(runs, job_runs, reference)) {
+    report.sections.push_back(std::move(s));
+  }
+  report.tables = {RunTable(runs)};
+  for (Table& t : DiagnosticsTables(runs, *undisturbed)) report.tables.push_back(std::move(t));
   return report;
 }
 
