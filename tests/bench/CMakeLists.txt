@@ -58,6 +58,13 @@ if(Pagmo_FOUND)
     BENCH_SEARCH_BINARY="$<TARGET_FILE:bench_search>"
     PUMATUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(bench_search_merge_test bench_search)
+
+  # W virtual workers on a virtual clock, for bench_scaling (issue 37, item 4).
+  add_library(pumatune_bench_virtual_cluster STATIC virtual_cluster.cc)
+  target_include_directories(pumatune_bench_virtual_cluster PUBLIC ${PROJECT_SOURCE_DIR})
+  pumatune_add_test(virtual_cluster_test
+    SOURCES virtual_cluster_test.cc
+    LIBS pumatune_bench_virtual_cluster)
 else()
   message(STATUS "bench_search skipped: libpagmo-dev is not installed")
 endif()
