@@ -65,6 +65,24 @@ if(Pagmo_FOUND)
   pumatune_add_test(virtual_cluster_test
     SOURCES virtual_cluster_test.cc
     LIBS pumatune_bench_virtual_cluster)
+
+  # The default preset's search and pagmo2's archipelago on W virtual workers: time to a target
+  # on a virtual clock of measured evaluation costs (issue 37, item 4).
+  add_executable(bench_scaling bench_scaling.cc scaling_cost.cc scaling_default.cc
+                               scaling_pagmo.cc scaling_results.cc scaling_timeline.cc
+                               search_budget.cc pagmo_problem.cc)
+  target_link_libraries(bench_scaling PRIVATE pumatune_bench_preset_run
+                        pumatune_bench_virtual_cluster Pagmo::pagmo nlohmann_json::nlohmann_json
+                        pumatune_flags)
+
+  # bench_scaling --merge run as a process on files of rows.
+  pumatune_add_test(bench_scaling_merge_test
+    SOURCES scaling_merge_test.cc
+    LIBS pumatune_integration_harness nlohmann_json::nlohmann_json
+    LABELS cli)
+  target_compile_definitions(bench_scaling_merge_test PRIVATE
+    BENCH_SCALING_BINARY="$<TARGET_FILE:bench_scaling>")
+  add_dependencies(bench_scaling_merge_test bench_scaling)
 else()
-  message(STATUS "bench_search skipped: libpagmo-dev is not installed")
+  message(STATUS "bench_search and bench_scaling skipped: libpagmo-dev is not installed")
 endif()
