@@ -21,7 +21,7 @@ std::string SearchLabel(const v1::IslandStats& island) {
     case v1::IslandSearch::KIND_NOT_SET:
       break;
   }
-  return "ga";
+  return s.unreadable() ? "?" : "ga";
 }
 
 std::optional<v1::IslandSearch::Polish> PolishOf(const v1::GenerationRecord& generation) {
@@ -36,7 +36,9 @@ std::optional<v1::IslandSearch::Polish> PolishOf(const v1::GenerationRecord& gen
 bool AnyBeyondGa(const v1::GetGenerationsResponse& history) {
   for (const v1::GenerationRecord& g : history.generations()) {
     for (const v1::IslandStats& i : g.islands()) {
-      if (i.search().kind_case() != v1::IslandSearch::KIND_NOT_SET) return true;
+      if (i.search().kind_case() != v1::IslandSearch::KIND_NOT_SET || i.search().unreadable()) {
+        return true;
+      }
     }
   }
   return false;

@@ -22,9 +22,12 @@ add_library(pumatune_ga
   nsga2/nsga2.cc
   nsga2/front.cc
   polish/pattern_search.cc
+  unit_box.cc
+  scoring.cc
   ga_island.cc
-  cmaes_island.cc
-  nsga2_island.cc
+  cmaes/cmaes_island.cc
+  nsga2/nsga2_island.cc
+  island_algorithms.cc
   trusted_slots.cc
   stop_reason.cc
   hybrid_polish.cc

@@ -9,17 +9,16 @@
 
 #include "absl/container/flat_hash_map.h"
 #include "absl/strings/str_format.h"
-#include "server/ga/cmaes_island.h"
-#include "server/ga/ga_island.h"
 #include "server/ga/hybrid_polish.h"
+#include "server/ga/island_algorithms.h"
 #include "server/ga/migration.h"
-#include "server/ga/nsga2_island.h"
 #include "server/ga/operators/creation.h"
 #include "server/ga/operators/ranking.h"
 #include "server/ga/population/ids.h"
 #include "server/ga/population/rows.h"
 #include "server/ga/random.h"
-#include "server/ga/trusted_slots.h"
+#include "server/ga/scoring.h"
+#include "server/ga/unit_box.h"
 
 namespace pumatune::ga {
 namespace {
@@ -28,7 +27,8 @@ absl::Status BadState(const std::string& message) {
   return absl::InvalidArgumentError("resume state: " + message);
 }
 
-absl::Status ValidateState(const State& s, const Options& o, int n_genes) {
+absl::Status ValidateState(const State& s, const Options& o, int n_genes,
+                           const std::vector<std::unique_ptr<const IslandAlgorithm>>& algorithms) {
   if (s.seed != o.seed) {
     return BadState(absl::StrFormat("seed must match options.seed = %d, got %d", o.seed, s.seed));
   }
@@ -50,15 +50,29 @@ absl::Status ValidateState(const State& s, const Options& o, int n_genes) {
     return BadState(absl::StrFormat("polish must be on one of the %d islands with %d genes",
                                     o.islands, n_genes));
   }
+  // With a lag L > 1 the receivers of later generations take what was sent after generation
+  // - L + 1: every island's outbox of each such migration generation.
+  for (int sent = s.generation - o.migration.lag + 2; sent <= s.generation; ++sent) {
+    if (!SendsAt(o.migration, o.islands, sent)) continue;
+    for (int k = 0; k < o.islands; ++k) {
+      const bool found = std::any_of(s.outboxes.begin(), s.outboxes.end(), [&](const Outbox& b) {
+        return b.island == k && b.generation == sent &&
+               b.best.genomes.size() == static_cast<size_t>(b.best.size()) * n_genes;
+      });
+      if (!found) {
+        return BadState(absl::StrFormat(
+            "outboxes must hold island %d's migrants of generation %d (migration.lag %d)", k, sent,
+            o.migration.lag));
+      }
+    }
+  }
   for (size_t k = 0; k < s.islands.size(); ++k) {
     const IslandState& i = s.islands[k];
-    const bool cmaes = o.algorithm(static_cast<int>(k)) == Algorithm::kCmaes;
-    if (cmaes != i.cmaes.has_value()) {
-      return BadState(
-          absl::StrFormat("island %d must %s a CMA-ES state", k, cmaes ? "have" : "not have"));
+    const IslandAlgorithm& algorithm = *algorithms[k];
+    if (absl::Status status = algorithm.CheckState(i, static_cast<int>(k)); !status.ok()) {
+      return BadState(std::string(status.message()));
     }
-    const size_t n = cmaes && s.generation > 0 ? static_cast<size_t>(i.cmaes->lambda) + 1
-                                               : static_cast<size_t>(o.population_size);
+    const size_t n = static_cast<size_t>(algorithm.Size(i, s.generation));
     if (i.genomes.size() != n * n_genes || i.scores.size() != n || i.ids.size() != n ||
         i.diagnostics.size() != n || i.best_history.size() != history) {
       return BadState(absl::StrFormat(
@@ -85,174 +99,244 @@ absl::StatusOr<Engine> Engine::Resume(Problem problem, Options options, BatchEva
                                       State state) {
   absl::StatusOr<Engine> engine = Create(std::move(problem), std::move(options), evaluator);
   if (!engine.ok()) return engine.status();
-  if (absl::Status s = ValidateState(state, engine->options_, engine->problem_.n_genes());
+  if (absl::Status s =
+          ValidateState(state, *engine->options_, engine->problem_->n_genes(), engine->algorithms_);
       !s.ok()) {
     return s;
   }
   engine->state_ = std::move(state);
   engine->started_ = true;
+  engine->Drain();  // outboxes_ from the state's
   return engine;
 }
 
 Engine::Engine(Problem problem, Options options, BatchEvaluator* evaluator)
-    : problem_(std::move(problem)), options_(std::move(options)), evaluator_(evaluator) {
-  state_.seed = options_.seed;
+    : problem_(std::make_shared<const Problem>(std::move(problem))),
+      options_(std::make_shared<const Options>(std::move(options))),
+      evaluator_(evaluator),
+      inline_(std::make_unique<InlineExecutor>()),
+      executor_(inline_.get()),
+      busy_(options_->islands, false),
+      progress_(options_->islands) {
+  for (int k = 0; k < options_->islands; ++k) {
+    algorithms_.push_back(MakeIslandAlgorithm(options_->algorithm(k), problem_, options_));
+  }
+  state_.seed = options_->seed;
 }
 
-std::vector<Engine::Offspring> Engine::InitialIslands() const {
-  const int n = problem_.n_genes();
-  const int pop = options_.population_size;
-  const size_t given = options_.initial_population.size() / n;
-  std::vector<Offspring> islands;
-  for (int k = 0; k < options_.islands; ++k) {
-    IslandState island = EmptyIsland(pop, n);
-    Stream creation(options_.seed, k, 0, Purpose::kCreation);
-    for (int i = 0; i < pop; ++i) {
-      const size_t r = static_cast<size_t>(k) * pop + i;
-      absl::Span<double> row = Row(island, i, n);
-      if (r < given) {
-        for (int j = 0; j < n; ++j) {
-          row[j] = problem_.Encode(j, options_.initial_population[r * n + j]);
-        }
-      } else {
-        UniformCreation(problem_.lb(), problem_.ub(), creation, row);
+IslandOffspring Engine::InitialIsland(int k) const {
+  const int n = problem_->n_genes();
+  const int pop = options_->population_size;
+  const size_t given = options_->initial_population.size() / n;
+  IslandState island = EmptyIsland(pop, n);
+  Stream creation(options_->seed, k, 0, Purpose::kCreation);
+  for (int i = 0; i < pop; ++i) {
+    const size_t r = static_cast<size_t>(k) * pop + i;
+    absl::Span<double> row = Row(island, i, n);
+    if (r < given) {
+      for (int j = 0; j < n; ++j) {
+        row[j] = problem_->Encode(j, options_->initial_population[r * n + j]);
       }
-      island.ids[i] = MakeId(k, 0, i);
-    }
-    islands.push_back({std::move(island), 0, pop, {}});
-  }
-  return islands;
-}
-
-std::vector<Engine::Offspring> Engine::NextIslands(int generation) const {
-  std::vector<Offspring> next;
-  for (int k = 0; k < options_.islands; ++k) {
-    const IslandState& cur = state_.islands[k];
-    if (options_.algorithm(k) == Algorithm::kGa) {
-      next.push_back({GaOffspring(problem_, options_, cur, k, generation),
-                      options_.elite_count,
-                      options_.population_size,
-                      {}});
-    } else if (options_.algorithm(k) == Algorithm::kNsga2) {
-      next.push_back(
-          {Nsga2Offspring(problem_, options_, cur, k, generation), cur.size(), 2 * cur.size(), {}});
     } else {
-      CmaesOffspring o = CmaesIslandOffspring(problem_, options_, cur, k, generation);
-      const int lambda = o.island.size() - 1;
-      next.push_back({std::move(o.island), 0, lambda, std::move(o.repaired)});
+      UniformCreation(problem_->lb(), problem_->ub(), creation, row);
     }
+    island.ids[i] = MakeId(k, 0, i);
   }
-  return next;
+  return {std::move(island), 0, pop};
 }
 
-absl::Status Engine::Score(const std::vector<Candidate>& candidates,
-                           std::vector<IslandState>& islands, GenerationEvent& event,
-                           const TrustedFn& trusted) {
-  Batch batch = Gather(candidates, islands, event);
-  const int n_batch = static_cast<int>(batch.results.size());
-  if (n_batch > 0) {
-    std::vector<double> values(batch.genomes.size());
-    problem_.DecodeRows(batch.genomes, absl::MakeSpan(values));
-    const absl::Time start = absl::Now();
-    absl::Status status =
-        evaluator_->Evaluate(values, problem_.n_genes(), absl::MakeSpan(batch.results));
-    event.evaluation_time = absl::Now() - start;
-    if (!status.ok()) {
-      return absl::Status(status.code(),
-                          absl::StrFormat("generation %d: %s", event.generation, status.message()));
-    }
+int Engine::Latest(int k) const {
+  const auto& progress = progress_[k];
+  for (auto it = progress.rbegin(); it != progress.rend(); ++it) {
+    if (it->second.committed) return it->first;
   }
-  if (absl::Status s = Apply(batch, candidates, islands, event.generation); !s.ok()) return s;
-  if (absl::Status s = VerifyTrusted(batch, candidates, islands, event.generation, trusted);
+  return started_ ? state_.generation : -1;
+}
+
+const IslandState& Engine::Committed(int k, int generation) const {
+  return started_ && generation == state_.generation ? state_.islands[k]
+                                                     : *progress_[k].at(generation).committed;
+}
+
+void Engine::Launch() {
+  const int global = started_ ? state_.generation : -1;
+  for (int k = 0; k < options_->islands; ++k) {
+    const int g = Latest(k) + 1;
+    // Busy, or scored and waiting for its migrants.
+    if (busy_[k] || progress_[k].contains(g)) continue;
+    // The run's next generation is always started; later ones only as far as they may count.
+    if (g > global + 1 && (g > global + kMaxLead || g > options_->stopping.generations)) continue;
+    auto unit = std::make_unique<Unit>();
+    unit->island = k;
+    unit->generation = g;
+    unit->event.generation = g;
+    unit->event.islands.resize(1);
+    if (g == 0) {
+      unit->next = InitialIsland(k);
+    } else {
+      const IslandState& cur = Committed(k, g - 1);
+      unit->next = algorithms_[k]->Next(cur, k, g);
+      // The island's previous population: its elites, migrants and copies are not evaluated
+      // again (SPEC 5.6).
+      const int n = problem_->n_genes();
+      for (int i = 0; i < cur.size(); ++i) {
+        unit->cache.Insert(Row(cur, i, n), {cur.scores[i], cur.diagnostics[i]});
+      }
+    }
+    Unit* u = unit.get();
+    const int id = next_unit_++;
+    units_.emplace(id, std::move(unit));
+    busy_[k] = true;
+    executor_->Start(id, [u, problem = problem_, options = options_,
+                          algorithm = algorithms_[k].get(), evaluator = evaluator_] {
+      return ScoreUnit(*problem, *options, *algorithm, *evaluator, *u);
+    });
+  }
+}
+
+absl::Status Engine::ScoreUnit(const Problem& problem, const Options& options,
+                               const IslandAlgorithm& algorithm, BatchEvaluator& evaluator,
+                               Unit& unit) {
+  const IslandOffspring& next = unit.next;
+  std::vector<Candidate> candidates;
+  for (int i = next.first_new; i < next.end_new; ++i) candidates.push_back({0, i});
+  std::vector<IslandState> islands;
+  islands.push_back(std::move(unit.next.island));
+  const auto trusted = [&](const std::vector<IslandState>& scored) {
+    std::vector<int> must;
+    for (int slot : algorithm.Trusted(scored[0], unit.island, unit.generation)) {
+      if (slot >= next.first_new && slot < next.end_new) must.push_back(slot - next.first_new);
+    }
+    return must;
+  };
+  if (absl::Status s = Score(problem, options.verify, evaluator, unit.cache, candidates, islands,
+                             unit.event, trusted);
       !s.ok()) {
     return s;
   }
-  const int n = problem_.n_genes();
-  for (int b = 0; b < n_batch; ++b) {
-    cache_.Insert(absl::MakeConstSpan(batch.genomes).subspan(static_cast<size_t>(b) * n, n),
-                  std::move(batch.results[b]));
-  }
-  event.evaluations = n_batch;
+  IslandState& island = islands[0];
+  island.best_history.push_back(*std::min_element(island.scores.begin(), island.scores.end()));
+  algorithm.Scored(island);
+  unit.scored = std::move(island);
   return absl::OkStatus();
 }
 
-Engine::Batch Engine::Gather(const std::vector<Candidate>& candidates,
-                             std::vector<IslandState>& islands, GenerationEvent& event) const {
-  const int n = problem_.n_genes();
-  Batch batch;
-  batch.of.assign(candidates.size(), -1);
-  absl::flat_hash_map<std::string, int> pending;
-  for (size_t c = 0; c < candidates.size(); ++c) {
-    IslandState& island = islands[candidates[c].island];
-    const int slot = candidates[c].slot;
-    const absl::Span<const double> row = Row(island, slot, n);
-    if (const Evaluation* hit = cache_.Find(row)) {
-      island.scores[slot] = hit->fitness;
-      island.diagnostics[slot] = hit->diagnostics;
-      ++event.cache_hits;
-      continue;
-    }
-    const auto [it, inserted] =
-        pending.try_emplace(FitnessCache::Key(row), static_cast<int>(pending.size()));
-    if (inserted) {
-      batch.genomes.insert(batch.genomes.end(), row.begin(), row.end());
-      ++event.islands[candidates[c].island].evaluations;
-    } else {
-      ++event.cache_hits;
-    }
-    batch.of[c] = it->second;
+void Engine::Land(Unit& unit) {
+  const int k = unit.island, g = unit.generation;
+  busy_[k] = false;
+  Progress& p = progress_[k][g];
+  p.evaluations = unit.event.islands[0].evaluations;
+  p.cache_hits = unit.event.cache_hits;
+  p.evaluation_time = unit.event.evaluation_time;
+  if (SendsAt(options_->migration, options_->islands, g)) {
+    outboxes_[{k, g}] = FillOutbox(options_->migration, problem_->n_genes(), k, g, unit.scored,
+                                   algorithms_[k]->ranked());
   }
-  batch.results.resize(pending.size());
-  return batch;
+  p.scored = std::move(unit.scored);
+  TryCommit(k, g);
+  // The islands that take this generation's migrants now, or `lag` - 1 generations later.
+  if (SendsAt(options_->migration, options_->islands, g)) {
+    for (int to = 0; to < options_->islands; ++to) {
+      const std::vector<int> sources = MigrationSources(options_->migration, to, options_->islands);
+      if (std::find(sources.begin(), sources.end(), k) != sources.end()) {
+        TryCommit(to, g + options_->migration.lag - 1);
+      }
+    }
+  }
 }
 
-absl::Status Engine::Apply(const Batch& batch, const std::vector<Candidate>& candidates,
-                           std::vector<IslandState>& islands, int generation) const {
-  for (size_t b = 0; b < batch.results.size(); ++b) {
-    if (!std::isfinite(batch.results[b].fitness)) {
-      return absl::InternalError(
-          absl::StrFormat("generation %d: fitness must be finite, got %g for batch candidate %d",
-                          generation, batch.results[b].fitness, b));
+void Engine::TryCommit(int k, int generation) {
+  const auto it = progress_[k].find(generation);
+  if (it == progress_[k].end() || !it->second.scored) return;
+  Progress& p = it->second;
+  const MigrationOptions& migration = options_->migration;
+  const int sent = generation - migration.lag + 1;
+  std::vector<const Outbox*> sources;
+  if (SendsAt(migration, options_->islands, sent)) {
+    for (int from : MigrationSources(migration, k, options_->islands)) {
+      const auto outbox = outboxes_.find({from, sent});
+      if (outbox == outboxes_.end()) return;  // not yet scored
+      sources.push_back(&outbox->second);
     }
   }
-  for (size_t c = 0; c < candidates.size(); ++c) {
-    if (batch.of[c] < 0) continue;
-    IslandState& island = islands[candidates[c].island];
-    island.scores[candidates[c].slot] = batch.results[batch.of[c]].fitness;
-    island.diagnostics[candidates[c].slot] = batch.results[batch.of[c]].diagnostics;
-  }
-  return absl::OkStatus();
+  IslandState island = *std::move(p.scored);
+  p.scored.reset();
+  p.migrations = MigrateInto(migration, generation, problem_->n_genes(), k, sources, island,
+                             algorithms_[k]->ranked());
+  algorithms_[k]->Migrated(island, k, generation);
+  p.committed = std::move(island);
 }
 
-// A corrected result can move other candidates into the trusted ranks, so the trusted set is
-// recomputed until every candidate in it has been confirmed.
-absl::Status Engine::VerifyTrusted(Batch& batch, const std::vector<Candidate>& candidates,
-                                   std::vector<IslandState>& islands, int generation,
-                                   const TrustedFn& trusted) {
-  const int n_batch = static_cast<int>(batch.results.size());
-  std::vector<bool> confirmed(n_batch, false);
-  while (options_.verify != VerifyPolicy::kNone && n_batch > 0) {
-    std::vector<int> must;
-    if (options_.verify == VerifyPolicy::kAll) {
-      must.resize(candidates.size());
-      std::iota(must.begin(), must.end(), 0);
-    } else {
-      must = trusted(islands);
+bool Engine::CommitGlobal(absl::Time start) {
+  const int generation = started_ ? state_.generation + 1 : 0;
+  for (int k = 0; k < options_->islands; ++k) {
+    const auto it = progress_[k].find(generation);
+    if (it == progress_[k].end() || !it->second.committed) return false;
+  }
+  GenerationEvent event;
+  event.generation = generation;
+  event.islands.resize(options_->islands);
+  std::vector<IslandState> islands;
+  std::vector<Migration> migrations;
+  for (int k = 0; k < options_->islands; ++k) {
+    auto node = progress_[k].extract(generation);
+    Progress& p = node.mapped();
+    event.islands[k].evaluations = p.evaluations;
+    event.evaluations += p.evaluations;
+    event.cache_hits += p.cache_hits;
+    event.evaluation_time += p.evaluation_time;
+    migrations.insert(migrations.end(), p.migrations.begin(), p.migrations.end());
+    islands.push_back(*std::move(p.committed));
+  }
+  // Receivers of generations after this one take what was sent after generation - lag + 1.
+  const int oldest = generation - options_->migration.lag + 2;
+  std::erase_if(outboxes_, [&](const auto& entry) { return entry.first.second < oldest; });
+  state_.outboxes.clear();
+  for (const auto& [key, outbox] : outboxes_) {
+    if (key.second <= generation) state_.outboxes.push_back(outbox);
+  }
+  Commit(generation, std::move(islands), std::move(migrations), std::nullopt, event, start);
+  return true;
+}
+
+void Engine::Drain() {
+  executor_->Drain();
+  units_.clear();
+  for (auto& progress : progress_) progress.clear();
+  std::fill(busy_.begin(), busy_.end(), false);
+  outboxes_.clear();
+  for (const Outbox& outbox : state_.outboxes)
+    outboxes_[{outbox.island, outbox.generation}] = outbox;
+}
+
+absl::Status Engine::Step() {
+  const absl::Time start = absl::Now();
+  const int generation = started_ ? state_.generation + 1 : 0;
+  if (generation > kMaxGenerations) {
+    return absl::FailedPreconditionError(
+        absl::StrFormat("generation %d exceeds the id limit %d", generation, kMaxGenerations));
+  }
+  if (state_.polish) return PolishStep(generation, *state_.polish, start);
+  if (started_) {
+    if (std::optional<StopReason> reason = CheckStop(options_->stopping, state_, false);
+        reason && PolishFollows(options_->polish, *reason)) {
+      Drain();
+      return PolishStep(generation, StartPolish(*problem_, options_->polish, state_, *reason),
+                        start);
     }
-    std::vector<int> which;
-    for (int c : must) {
-      const int b = batch.of[c];
-      if (b < 0 || confirmed[b]) continue;
-      confirmed[b] = true;
-      which.push_back(b);
+  }
+  while (!CommitGlobal(start)) {
+    Launch();
+    if (units_.empty()) {
+      return absl::InternalError(absl::StrFormat("generation %d has nothing to run", generation));
     }
-    if (which.empty()) break;
-    std::sort(which.begin(), which.end());
-    if (absl::Status s = evaluator_->Verify(which, absl::MakeSpan(batch.results)); !s.ok()) {
-      return absl::Status(s.code(),
-                          absl::StrFormat("generation %d: verifying: %s", generation, s.message()));
+    auto [id, status] = executor_->Next();
+    auto node = units_.extract(id);
+    if (!status.ok()) {
+      Drain();
+      return status;
     }
-    if (absl::Status s = Apply(batch, candidates, islands, generation); !s.ok()) return s;
+    Land(*node.mapped());
   }
   return absl::OkStatus();
 }
@@ -260,7 +344,7 @@ absl::Status Engine::VerifyTrusted(Batch& batch, const std::vector<Candidate>& c
 void Engine::CacheCurrent() {
   cache_.Clear();
   if (!started_) return;
-  const int n = problem_.n_genes();
+  const int n = problem_->n_genes();
   for (const IslandState& island : state_.islands) {
     for (int i = 0; i < island.size(); ++i) {
       cache_.Insert(Row(island, i, n), {island.scores[i], island.diagnostics[i]});
@@ -290,77 +374,14 @@ void Engine::Commit(int generation, std::vector<IslandState> islands,
   if (observer_) observer_(event, state_);
 }
 
-absl::Status Engine::Step() {
-  const absl::Time start = absl::Now();
-  const int generation = started_ ? state_.generation + 1 : 0;
-  if (generation > kMaxGenerations) {
-    return absl::FailedPreconditionError(
-        absl::StrFormat("generation %d exceeds the id limit %d", generation, kMaxGenerations));
-  }
-  if (state_.polish) return PolishStep(generation, *state_.polish, start);
-  if (started_) {
-    if (std::optional<StopReason> reason = CheckStop(options_.stopping, state_, false);
-        reason && PolishFollows(options_.polish, *reason)) {
-      return PolishStep(generation, StartPolish(problem_, options_.polish, state_, *reason), start);
-    }
-  }
-  std::vector<Offspring> next = started_ ? NextIslands(generation) : InitialIslands();
-  CacheCurrent();
-
-  GenerationEvent event;
-  event.generation = generation;
-  event.islands.resize(options_.islands);
-  std::vector<Candidate> candidates;
-  std::vector<IslandState> islands;
-  for (int k = 0; k < options_.islands; ++k) {
-    for (int i = next[k].first_new; i < next[k].end_new; ++i) candidates.push_back({k, i});
-    islands.push_back(std::move(next[k].island));
-  }
-  const auto trusted = [&](const std::vector<IslandState>& scored) {
-    std::vector<int> must;
-    size_t first = 0;  // candidates are in island order
-    for (int k = 0; k < options_.islands; ++k) {
-      const size_t end = first + (next[k].end_new - next[k].first_new);
-      for (int slot : TrustedSlots(options_, k, generation, scored[k])) {
-        if (slot >= next[k].first_new && slot < next[k].end_new) {
-          must.push_back(static_cast<int>(first) + slot - next[k].first_new);
-        }
-      }
-      first = end;
-    }
-    return must;
-  };
-  if (absl::Status s = Score(candidates, islands, event, trusted); !s.ok()) return s;
-
-  for (IslandState& island : islands) {
-    island.best_history.push_back(*std::min_element(island.scores.begin(), island.scores.end()));
-  }
-  const bool ranked = options_.multi_objective_islands();
-  if (ranked) {
-    for (IslandState& island : islands) TellNsga2Island(options_, island);
-  }
-  std::vector<Migration> migrations =
-      Migrate(options_.migration, generation, problem_.n_genes(), islands, ranked);
-  for (int k = 0; k < options_.islands; ++k) {
-    if (options_.algorithm(k) != Algorithm::kCmaes) continue;
-    if (generation == 0) {
-      StartCmaesIsland(problem_, options_, islands[k]);
-    } else {
-      TellCmaesIsland(problem_, k, generation, next[k].repaired, islands[k]);
-    }
-  }
-  Commit(generation, std::move(islands), std::move(migrations), std::nullopt, event, start);
-  return absl::OkStatus();
-}
-
 absl::Status Engine::PolishStep(int generation, PolishState polish, absl::Time start) {
-  const int n = problem_.n_genes();
-  const int k_islands = options_.islands;
-  const polish::PatternSearchOptions search = PatternOptions(options_.polish, polish.budget);
+  const int n = problem_->n_genes();
+  const int k_islands = options_->islands;
+  const polish::PatternSearchOptions search = PatternOptions(options_->polish, polish.budget);
   const std::vector<double> u = polish::Poll(search, polish.search);
   const int k = static_cast<int>(u.size()) / n;
   IslandState polled = EmptyIsland(k, n);
-  FromUnit(problem_, u, absl::MakeSpan(polled.genomes));
+  FromUnit(*problem_, u, absl::MakeSpan(polled.genomes));
   for (int i = 0; i < k; ++i) polled.ids[i] = MakeId(polish.island, generation, i);
   CacheCurrent();
 
@@ -377,7 +398,11 @@ absl::Status Engine::PolishStep(int generation, PolishState polish, absl::Time s
     const int accepted = polish::Advance(search, polish.search, u, scored.back().scores).accepted;
     return accepted >= 0 ? std::vector<int>{accepted} : std::vector<int>{};
   };
-  if (absl::Status s = Score(candidates, islands, event, trusted); !s.ok()) return s;
+  if (absl::Status s = Score(*problem_, options_->verify, *evaluator_, cache_, candidates, islands,
+                             event, trusted);
+      !s.ok()) {
+    return s;
+  }
   polled = std::move(islands.back());
   islands.pop_back();
   event.islands[polish.island].evaluations = event.islands[k_islands].evaluations;
@@ -400,12 +425,12 @@ std::optional<StopReason> Engine::ShouldStop() const {
   if (!started_) return std::nullopt;
   const bool cancelled = cancel_ && cancel_();
   if (!state_.polish) {
-    const std::optional<StopReason> reason = CheckStop(options_.stopping, state_, cancelled);
-    if (reason && PolishFollows(options_.polish, *reason)) return std::nullopt;
+    const std::optional<StopReason> reason = CheckStop(options_->stopping, state_, cancelled);
+    if (reason && PolishFollows(options_->polish, *reason)) return std::nullopt;
     return reason;
   }
   if (cancelled) return StopReason::kCancelled;
-  if (state_.elapsed >= options_.stopping.max_time) return StopReason::kTimeLimit;
+  if (state_.elapsed >= options_->stopping.max_time) return StopReason::kTimeLimit;
   if (state_.polish->search.done) return state_.polish->reason;
   return std::nullopt;
 }
@@ -418,14 +443,17 @@ absl::StatusOr<Outcome> Engine::Run() {
     if (absl::Status s = Step(); !s.ok()) return s;
   }
   while (true) {
-    if (std::optional<StopReason> reason = ShouldStop()) return Best(*reason);
+    if (std::optional<StopReason> reason = ShouldStop()) {
+      Drain();
+      return Best(*reason);
+    }
     if (absl::Status s = Step(); !s.ok()) return s;
   }
 }
 
 Outcome Engine::Best(StopReason reason) const {
   assert(started_);
-  const int n = problem_.n_genes();
+  const int n = problem_->n_genes();
   Outcome out;
   out.reason = reason;
   out.generation = state_.generation;
@@ -446,7 +474,7 @@ Outcome Engine::Best(StopReason reason) const {
   out.id = island.ids[best_slot];
   out.diagnostics = island.diagnostics[best_slot];
   out.genome.resize(n);
-  problem_.DecodeRows(Row(island, best_slot, n), absl::MakeSpan(out.genome));
+  problem_->DecodeRows(Row(island, best_slot, n), absl::MakeSpan(out.genome));
   return out;
 }
 

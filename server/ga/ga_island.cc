@@ -1,7 +1,9 @@
 #include "server/ga/ga_island.h"
 
+#include <algorithm>
 #include <vector>
 
+#include "absl/strings/str_format.h"
 #include "server/ga/operators/counts.h"
 #include "server/ga/operators/crossover.h"
 #include "server/ga/operators/mutation.h"
@@ -11,6 +13,7 @@
 #include "server/ga/population/ids.h"
 #include "server/ga/population/rows.h"
 #include "server/ga/random.h"
+#include "server/ga/trusted_slots.h"
 
 namespace pumatune::ga {
 
@@ -54,6 +57,30 @@ IslandState GaOffspring(const Problem& problem, const Options& options, const Is
   }
   for (int i = counts.elites; i < pop; ++i) next.ids[i] = MakeId(island, generation, i);
   return next;
+}
+
+}  // namespace pumatune::ga
+
+namespace pumatune::ga {
+
+IslandOffspring GaIsland::Next(const IslandState& cur, int island, int generation) const {
+  return {GaOffspring(*problem_, *options_, cur, island, generation), options_->elite_count,
+          options_->population_size};
+}
+
+std::vector<int> GaIsland::Trusted(const IslandState& scored, int /*island*/,
+                                   int generation) const {
+  return BestTrusted(*options_, generation, scored, std::max(options_->elite_count, 1));
+}
+
+absl::Status GaIsland::CheckState(const IslandState& island, int island_index) const {
+  if (island.algorithm == nullptr) return absl::OkStatus();
+  return absl::InvalidArgumentError(
+      absl::StrFormat("island %d must not have an algorithm state", island_index));
+}
+
+int GaIsland::Size(const IslandState& /*island*/, int /*generation*/) const {
+  return options_->population_size;
 }
 
 }  // namespace pumatune::ga

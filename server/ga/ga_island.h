@@ -1,5 +1,9 @@
 #pragma once
 
+#include <memory>
+#include <vector>
+
+#include "server/ga/island_algorithm.h"
 #include "server/ga/options.h"
 #include "server/ga/population/state.h"
 #include "server/ga/problem.h"
@@ -12,5 +16,22 @@ namespace pumatune::ga {
 // of (seed, island, generation, cur).
 IslandState GaOffspring(const Problem& problem, const Options& options, const IslandState& cur,
                         int island, int generation);
+
+// MATLAB ga's island: N individuals, GaOffspring each generation, no state beyond the
+// population and its adaptive-feasible step size; it trusts its elites.
+class GaIsland final : public IslandAlgorithm {
+ public:
+  GaIsland(std::shared_ptr<const Problem> problem, std::shared_ptr<const Options> options)
+      : problem_(std::move(problem)), options_(std::move(options)) {}
+
+  IslandOffspring Next(const IslandState& cur, int island, int generation) const override;
+  std::vector<int> Trusted(const IslandState& scored, int island, int generation) const override;
+  absl::Status CheckState(const IslandState& island, int island_index) const override;
+  int Size(const IslandState& island, int generation) const override;
+
+ private:
+  std::shared_ptr<const Problem> problem_;
+  std::shared_ptr<const Options> options_;
+};
 
 }  // namespace pumatune::ga

@@ -5,9 +5,9 @@
 #include <utility>
 
 #include "absl/strings/str_format.h"
-#include "server/ga/cmaes_island.h"
 #include "server/ga/packed_values.h"
 #include "server/ga/population/rows.h"
+#include "server/ga/unit_box.h"
 
 namespace pumatune::ga {
 namespace {
@@ -107,14 +107,6 @@ absl::StatusOr<PolishState> UnpackPolish(absl::Span<const double> packed, int n)
   state.budget = static_cast<int64_t>(packed[2]);
   state.search = *std::move(search);
   return state;
-}
-
-int PackedPolishGenes(absl::Span<const double> packed) {
-  if (IsTagged(packed)) {
-    const double n = packed[kHeader + 1];
-    return IsWholeIn(n, 1, 1e6) ? static_cast<int>(n) : 0;
-  }
-  return packed.size() > kHeader + 6 ? static_cast<int>(packed.size()) - kHeader - 6 : 0;
 }
 
 }  // namespace pumatune::ga

@@ -16,7 +16,7 @@ namespace pumatune::ga {
 
 // MATLAB ga's HybridFcn, batch-parallel. Once the islands stop on generations, max evaluations
 // or stall, a complete-poll pattern search (polish/pattern_search.h) starts from the best
-// individual on the unit box of the genes (cmaes_island.h's ToUnit), with a budget of
+// individual on the unit box of the genes (unit_box.h), with a budget of
 //   max(1, round(budget_fraction * evaluations the islands spent))
 // evaluations. Each of its iterations polls up to 2n points (2n + 1 with combined_search) as
 // one batch and is one generation of the run, without migration: a point the search accepts
@@ -44,8 +44,5 @@ PolishState StartPolish(const Problem& problem, const PolishOptions& options, co
 std::vector<double> PackPolish(const PolishState& state);
 // Reads either layout; DATA_LOSS for one that does not fit n genes or holds invalid values.
 absl::StatusOr<PolishState> UnpackPolish(absl::Span<const double> packed, int n);
-// The gene count a packed state was written for (0 if it cannot be one), for readers that do not
-// know the job's problem.
-int PackedPolishGenes(absl::Span<const double> packed);
 
 }  // namespace pumatune::ga

@@ -5,6 +5,7 @@
 
 #include "absl/strings/str_format.h"
 #include "server/ga/hybrid_polish.h"
+#include "server/ga/island_algorithms.h"
 #include "server/ga/population/ids.h"
 
 namespace pumatune::ga {
@@ -106,6 +107,10 @@ absl::Status Options::Validate(const Options& o, const Problem& problem) {
   if (!InUnitInterval(o.migration.fraction)) {
     return Invalid("%s must be in [0, 1], got %g", "migration.fraction", o.migration.fraction);
   }
+  if (o.migration.lag < 1 || o.migration.lag > kMaxLag) {
+    return absl::InvalidArgumentError(
+        absl::StrFormat("migration.lag must be in [1, %d], got %d", kMaxLag, o.migration.lag));
+  }
   if (o.migration.direction == MigrationDirection::kBoth &&
       2 * std::round(o.migration.fraction * o.population_size) > o.population_size) {
     return Invalid("%s must be <= 0.5 with direction both (two neighbours), got %g",
@@ -136,10 +141,10 @@ absl::Status Options::Validate(const Options& o, const Problem& problem) {
         absl::StrFormat("algorithms must be empty (all ga) or name one per island (%d), got %d",
                         o.islands, o.algorithms.size()));
   }
-  for (size_t k = 0; k < o.algorithms.size(); ++k) {
-    if (o.algorithms[k] != Algorithm::kCmaes) continue;
-    if (absl::Status s = cmaes::Validate(o.cmaes, problem.n_genes()); !s.ok()) return s;
-    break;
+  for (const Algorithm algorithm : o.algorithms) {
+    if (absl::Status s = ValidateAlgorithmOptions(algorithm, o, problem.n_genes()); !s.ok()) {
+      return s;
+    }
   }
   if (absl::Status s = ValidateMultiObjective(o); !s.ok()) return s;
   if (absl::Status s = ValidatePolish(o.polish); !s.ok()) return s;

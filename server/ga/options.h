@@ -39,11 +39,16 @@ enum class MigrationDirection {
   kBoth,     // island k -> k - 1 and k + 1.
 };
 
-// SPEC 5 Islands; MATLAB's default interval is 20, ours is 5.
+// SPEC 5 Islands; MATLAB's default interval is 20, ours is 5. With lag L, the migrants that
+// islands send at the end of generation s arrive at the end of the receivers' generation
+// s + L - 1 (migration.h): L = 1 is MATLAB's, where they arrive at once; a larger L lets an
+// island run up to L - 1 generations ahead of its sources (engine.h).
+inline constexpr int kMaxLag = 100;
 struct MigrationOptions {
   MigrationDirection direction = MigrationDirection::kForward;
   int interval = 5;
   double fraction = 0.2;
+  int lag = 1;
 };
 
 // How the stall test (stopping.h) scales a change of the best score.
@@ -76,7 +81,7 @@ struct PolishOptions {
 enum class Algorithm {
   kGa,     // MATLAB ga (SPEC 5): elites, crossover and mutation over N individuals.
   kCmaes,  // CMA-ES with IPOP restarts (cmaes/cmaes.h), sampling lambda points per generation.
-  kNsga2,  // NSGA-II (nsga2_island.h) on the objective vectors of MultiObjective.
+  kNsga2,  // NSGA-II (nsga2/nsga2_island.h) on the objective vectors of MultiObjective.
 };
 
 // An individual's objective vector (`f`, MultiObjective::count values, each minimised) and its

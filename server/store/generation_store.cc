@@ -72,7 +72,7 @@ absl::Status GenerationStore::Prepare() {
       "WHERE job_id = ?1 ORDER BY fitness, generation, island, slot LIMIT 1",
       // kInsertGeneration
       "INSERT INTO generations (job_id, generation, island, best, mean, worst, std, "
-      "evaluations, wall_time_s, best_before_migration, step_size, cmaes_state, polish_state) "
+      "evaluations, wall_time_s, best_before_migration, step_size, algorithm_state, polish_state) "
       "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13)",
       // kInsertIndividual
       "INSERT INTO individuals (job_id, generation, island, slot, id, genome, fitness, "
@@ -82,7 +82,7 @@ absl::Status GenerationStore::Prepare() {
       "replaced_id) VALUES (?1, ?2, ?3, ?4, ?5, ?6)",
       // kSelectGenerations
       "SELECT generation, island, best, mean, worst, std, evaluations, wall_time_s, "
-      "best_before_migration, step_size, cmaes_state, polish_state FROM generations WHERE "
+      "best_before_migration, step_size, algorithm_state, polish_state FROM generations WHERE "
       "job_id = ?1 AND "
       "(?2 IS NULL OR "
       "generation = ?2) "
@@ -138,7 +138,8 @@ absl::Status GenerationStore::CommitGenerationLocked(const v1::GenerationRecord&
     Statement& insert = statement(kInsertGeneration);
     Statement::Scope scope(insert);
     // Absent states stay NULL (Reset leaves every parameter NULL).
-    if (!island.cmaes_state().empty()) insert.BindBlob(12, EncodeDoubles(island.cmaes_state()));
+    if (!island.algorithm_state().empty())
+      insert.BindBlob(12, EncodeDoubles(island.algorithm_state()));
     if (!island.polish_state().empty()) insert.BindBlob(13, EncodeDoubles(island.polish_state()));
     if (absl::Status status = insert.Bind(1, job_id)
                                   .Bind(2, generation)
@@ -312,9 +313,9 @@ absl::StatusOr<std::vector<v1::GenerationRecord>> GenerationStore::ReadGeneratio
       island.set_best_before_migration(select.ColumnDouble(8));
       island.set_step_size(select.ColumnDouble(9));
       if (!select.ColumnIsNull(10)) {
-        absl::StatusOr<std::vector<double>> cmaes = DecodeDoubles(select.ColumnBlob(10));
-        if (!cmaes.ok()) return cmaes.status();
-        island.mutable_cmaes_state()->Add(cmaes->begin(), cmaes->end());
+        absl::StatusOr<std::vector<double>> state = DecodeDoubles(select.ColumnBlob(10));
+        if (!state.ok()) return state.status();
+        island.mutable_algorithm_state()->Add(state->begin(), state->end());
       }
       if (!select.ColumnIsNull(11)) {
         absl::StatusOr<std::vector<double>> polish = DecodeDoubles(select.ColumnBlob(11));

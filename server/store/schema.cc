@@ -231,6 +231,11 @@ CREATE INDEX generations_polished ON generations (job_id, generation)
 )sql",
     // 9: no SQL; FillStoredSpecs rewrites the rows.
     "",
+    // 10: the island's algorithm state, whatever its algorithm (server/ga/island_algorithm.h);
+    // CMA-ES's, the one stateful algorithm before, keeps its bytes.
+    R"sql(
+ALTER TABLE generations RENAME COLUMN cmaes_state TO algorithm_state;
+)sql",
 };
 
 // Migration 9: every stored spec with its defaults filled in (problems::FillDefaults), as

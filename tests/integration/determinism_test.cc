@@ -30,8 +30,8 @@ TEST_F(DeterminismTest, AGaAndCmaesArchipelagoGivesTheSameBitsOnOneAndThreeWorke
   // The CMA-ES island: 14 samples and its best so far; its distribution is stored.
   EXPECT_EQ(one.last_individuals.individuals_size(), 20 + 15);
   ASSERT_EQ(one.generations.generations_size(), 7);
-  EXPECT_TRUE(one.generations.generations(6).islands(0).cmaes_state().empty());
-  EXPECT_FALSE(one.generations.generations(6).islands(1).cmaes_state().empty());
+  EXPECT_TRUE(one.generations.generations(6).islands(0).algorithm_state().empty());
+  EXPECT_FALSE(one.generations.generations(6).islands(1).algorithm_state().empty());
   ExpectSameResult(one, three);
 }
 

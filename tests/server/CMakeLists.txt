@@ -11,6 +11,7 @@ pumatune_add_test(ga_test
     ga/engine_test.cc
     ga/stopping_test.cc
     ga/archipelago_test.cc
+    ga/dataflow_test.cc
     ga/hybrid_polish_test.cc
     ga/pattern_search_test.cc
     ga/nsga2_test.cc

@@ -1,26 +1,20 @@
 #include "server/jobs/queries/island_search.h"
 
+#include <memory>
+#include <variant>
+
 #include "absl/status/statusor.h"
-#include "absl/types/span.h"
-#include "server/ga/cmaes/cmaes.h"
 #include "server/ga/hybrid_polish.h"
+#include "server/ga/island_algorithms.h"
 
 namespace pumatune::server {
 namespace {
 
-// The gene count a packed CMA-ES state was written for: cmaes::Pack stores it at [1].
-int CmaesGenes(absl::Span<const double> packed) {
-  return packed.size() > 1 && packed[1] >= 1 && packed[1] < 1e6 ? static_cast<int>(packed[1]) : 0;
-}
-
-v1::IslandSearch Summary(const v1::IslandStats& island) {
+v1::IslandSearch Summary(ga::Algorithm algorithm, int n_genes, const v1::IslandStats& island) {
   v1::IslandSearch search;
   if (!island.polish_state().empty()) {
+    absl::StatusOr<ga::PolishState> polish = ga::UnpackPolish(island.polish_state(), n_genes);
     v1::IslandSearch::Polish& summary = *search.mutable_polish();
-    const int n = ga::PackedPolishGenes(island.polish_state());
-    absl::StatusOr<ga::PolishState> polish =
-        n >= 1 ? ga::UnpackPolish(island.polish_state(), n)
-               : absl::StatusOr<ga::PolishState>(absl::DataLossError("no gene count"));
     if (!polish.ok()) {
       search.set_unreadable(true);
       return search;
@@ -31,29 +25,31 @@ v1::IslandSearch Summary(const v1::IslandStats& island) {
     summary.set_budget(polish->budget);
     return search;
   }
-  if (!island.cmaes_state().empty()) {
-    v1::IslandSearch::Cmaes& summary = *search.mutable_cmaes();
-    const int n = CmaesGenes(island.cmaes_state());
-    absl::StatusOr<ga::cmaes::State> cmaes =
-        n >= 1 ? ga::cmaes::Unpack(island.cmaes_state(), n)
-               : absl::StatusOr<ga::cmaes::State>(absl::DataLossError("no gene count"));
-    if (!cmaes.ok()) {
-      search.set_unreadable(true);
-      return search;
-    }
-    summary.set_lambda(cmaes->lambda);
-    summary.set_sigma(cmaes->sigma);
-    summary.set_restarts(cmaes->restarts);
+  if (island.algorithm_state().empty()) return search;  // the GA's or NSGA-II's
+  absl::StatusOr<std::shared_ptr<const ga::AlgorithmState>> state =
+      ga::UnpackAlgorithmState(algorithm, island.algorithm_state(), n_genes);
+  if (!state.ok()) {
+    search.set_unreadable(true);
     return search;
   }
-  return search;  // the GA's
+  const ga::SearchSummary summary = (*state)->Summary();
+  if (const auto* cmaes = std::get_if<ga::CmaesSummary>(&summary)) {
+    v1::IslandSearch::Cmaes& out = *search.mutable_cmaes();
+    out.set_lambda(cmaes->lambda);
+    out.set_sigma(cmaes->sigma);
+    out.set_restarts(cmaes->restarts);
+  }
+  return search;
 }
 
 }  // namespace
 
-void FillIslandSearch(v1::GenerationRecord& generation) {
+void FillIslandSearch(const ga::Options& options, int n_genes, v1::GenerationRecord& generation) {
   for (v1::IslandStats& island : *generation.mutable_islands()) {
-    *island.mutable_search() = Summary(island);
+    const ga::Algorithm algorithm = island.island() < static_cast<uint32_t>(options.islands)
+                                        ? options.algorithm(static_cast<int>(island.island()))
+                                        : ga::Algorithm::kGa;
+    *island.mutable_search() = Summary(algorithm, n_genes, island);
   }
 }
 

@@ -129,7 +129,11 @@ absl::StatusOr<v1::GetGenerationsResponse> JobQueries::Generations(
   absl::StatusOr<std::vector<v1::GenerationRecord>> records =
       store_->generations().GetGenerations(request.job_id());
   if (!records.ok()) return records.status();
-  for (v1::GenerationRecord& record : *records) FillIslandSearch(record);
+  absl::StatusOr<std::shared_ptr<const CompiledJob>> compiled = compiled_.Get(request.job_id());
+  if (!compiled.ok()) return compiled.status();
+  for (v1::GenerationRecord& record : *records) {
+    FillIslandSearch((*compiled)->options, (*compiled)->problem.n_genes(), record);
+  }
   v1::GetGenerationsResponse response;
   if (std::optional<uint32_t> next =
           FillReply(*records, request.from_generation(), response.mutable_generations())) {

@@ -1,11 +1,13 @@
 #include "server/jobs/run/engine_state.h"
 
 #include <algorithm>
+#include <memory>
 #include <utility>
 #include <vector>
 
 #include "absl/strings/str_format.h"
 #include "server/ga/hybrid_polish.h"
+#include "server/ga/island_algorithms.h"
 
 namespace pumatune::server {
 
@@ -29,9 +31,9 @@ GenerationRows ToRows(int64_t job_id, const ga::GenerationEvent& event, const ga
     s->set_wall_time_s(absl::ToDoubleSeconds(event.time));
     s->set_best_before_migration(island.best_history.back());
     s->set_step_size(island.step_size);
-    if (island.cmaes) {
-      const std::vector<double> packed = ga::cmaes::Pack(*island.cmaes);
-      s->mutable_cmaes_state()->Add(packed.begin(), packed.end());
+    if (island.algorithm) {
+      const std::vector<double> packed = island.algorithm->Pack();
+      s->mutable_algorithm_state()->Add(packed.begin(), packed.end());
     }
     if (state.polish && state.polish->island == static_cast<int>(k)) {
       const std::vector<double> packed = ga::PackPolish(*state.polish);
@@ -98,13 +100,14 @@ absl::StatusOr<ga::State> FromRows(const ga::Options& options, int n_genes,
     ga::IslandState& island = state.islands[k];
     const v1::IslandStats& stats = records.back().islands(k);
     island.step_size = stats.step_size();
-    if (!stats.cmaes_state().empty()) {
-      absl::StatusOr<ga::cmaes::State> cmaes = ga::cmaes::Unpack(stats.cmaes_state(), n_genes);
-      if (!cmaes.ok()) {
-        return absl::DataLossError(
-            absl::StrFormat("resume: island %d's CMA-ES state: %s", k, cmaes.status().message()));
+    if (!stats.algorithm_state().empty()) {
+      absl::StatusOr<std::shared_ptr<const ga::AlgorithmState>> algorithm =
+          ga::UnpackAlgorithmState(options.algorithm(k), stats.algorithm_state(), n_genes);
+      if (!algorithm.ok()) {
+        return absl::DataLossError(absl::StrFormat("resume: island %d's algorithm state: %s", k,
+                                                   algorithm.status().message()));
       }
-      island.cmaes = *std::move(cmaes);
+      island.algorithm = *std::move(algorithm);
     }
     if (!stats.polish_state().empty()) {
       absl::StatusOr<ga::PolishState> polish = ga::UnpackPolish(stats.polish_state(), n_genes);

@@ -146,7 +146,7 @@ absl::StatusOr<std::string> RunTuningJob(int64_t job_id, const CompiledJob& comp
     if (context.metrics != nullptr)
       context.metrics->GenerationCommitted(absl::Now() - commit_start);
     for (v1::JobEvent& e : pending) {
-      if (e.has_generation()) FillIslandSearch(*e.mutable_generation());
+      if (e.has_generation()) FillIslandSearch(compiled.options, n_genes, *e.mutable_generation());
       context.hub->Publish(e);
     }
     pending.clear();

@@ -1,11 +1,12 @@
 // Islands of different algorithms in one engine: CMA-ES islands alone and beside GA islands,
-// with migration between them (server/ga/cmaes_island.h).
+// with migration between them (server/ga/cmaes/cmaes_island.h).
 #include <algorithm>
 #include <cmath>
 #include <vector>
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "server/ga/cmaes/cmaes_island.h"
 #include "server/ga/engine.h"
 #include "server/ga/population/ids.h"
 #include "server/ga/thread_pool_evaluator.h"
@@ -69,7 +70,7 @@ TEST(Archipelago, CmaesIslandSolvesAShiftedSphereAndNeverLosesItsBest) {
   ASSERT_EQ(h.size(), 151u);
   // lambda = 4 + floor(3 ln 8) = 10 samples and the best so far.
   EXPECT_EQ(h[1].islands[0].size(), 11);
-  EXPECT_EQ(h[1].islands[0].cmaes->lambda, 10);
+  EXPECT_EQ(CmaesOf(h[1].islands[0])->lambda, 10);
   for (size_t g = 1; g < h.size(); ++g) {
     const std::vector<double>& scores = h[g].islands[0].scores;
     const double best = *std::min_element(scores.begin(), scores.end());
@@ -90,7 +91,7 @@ TEST(Archipelago, MigrantsCrossBetweenGaAndCmaesIslands) {
   ThreadPoolEvaluator pool = Pool(2, Rastrigin);
   const std::vector<State> h = History(BoxProblem(6, -5.12, 5.12), Mixed(), &pool);
   ASSERT_EQ(h.size(), 31u);
-  const int lambda = h[1].islands[1].cmaes->lambda;
+  const int lambda = CmaesOf(h[1].islands[1])->lambda;
   EXPECT_EQ(lambda, 4 + static_cast<int>(std::floor(3 * std::log(6.0))));
   int into_cmaes = 0, out_of_cmaes = 0;
   for (const Migration& m : h[3].migrations) {
@@ -164,9 +165,9 @@ TEST(Archipelago, IpopRestartsGrowLambda) {
   o.stopping.stall_generations = 1000;
   ThreadPoolEvaluator flat = Flat();
   const std::vector<State> h = History(BoxProblem(4, -1, 1), o, &flat);
-  const int lambda0 = h[1].islands[0].cmaes->lambda;
-  EXPECT_EQ(h.back().islands[0].cmaes->restarts, 2);
-  EXPECT_EQ(h.back().islands[0].cmaes->lambda, 4 * lambda0);
+  const int lambda0 = CmaesOf(h[1].islands[0])->lambda;
+  EXPECT_EQ(CmaesOf(h.back().islands[0])->restarts, 2);
+  EXPECT_EQ(CmaesOf(h.back().islands[0])->lambda, 4 * lambda0);
   EXPECT_EQ(h.back().islands[0].size(), 4 * lambda0 + 1);
 }
 
@@ -189,10 +190,10 @@ TEST(Archipelago, MaxEvaluationsBudgetsACmaesIslandWhoseRestartsGrowLambda) {
   const auto last_island =
       std::find_if(h.begin(), h.end(), [](const State& s) { return s.polish.has_value(); }) - 1;
   ASSERT_GT(last_island, h.begin());
-  EXPECT_GT(last_island->islands[0].cmaes->restarts, 0);
+  EXPECT_GT(CmaesOf(last_island->islands[0])->restarts, 0);
   EXPECT_GE(last_island->evaluations, 300);
   EXPECT_LT((last_island - 1)->evaluations, 300);
-  EXPECT_LT(last_island->evaluations, 300 + last_island->islands[0].cmaes->lambda);
+  EXPECT_LT(last_island->evaluations, 300 + CmaesOf(last_island->islands[0])->lambda);
   // The polish follows, within a quarter of the islands' evaluations.
   EXPECT_EQ((last_island + 1)->polish->budget, std::llround(0.25 * last_island->evaluations));
   EXPECT_LE(h.back().evaluations - last_island->evaluations, (last_island + 1)->polish->budget);

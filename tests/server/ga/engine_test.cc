@@ -150,20 +150,40 @@ TEST(GaEngine, ResumeRejectsAMismatchedState) {
               HasSubstr("island 1 must hold 20 genomes"));
 }
 
-// The cache holds the previous generation's populations: no batch holds a genome twice, nor one
-// that was alive in the generation before.
+// Records, per batch, how many generations were committed when it was evaluated.
+class CommitCountingEvaluator : public ScrambledEvaluator {
+ public:
+  CommitCountingEvaluator(std::function<double(absl::Span<const double>)> f,
+                          const std::vector<GenerationEvent>* events)
+      : ScrambledEvaluator(std::move(f)), events_(events) {}
+  absl::Status Evaluate(absl::Span<const double> genomes, int n_genes,
+                        absl::Span<Evaluation> out) override {
+    committed_before.push_back(static_cast<int>(events_->size()));
+    return ScrambledEvaluator::Evaluate(genomes, n_genes, out);
+  }
+  std::vector<int> committed_before;
+
+ private:
+  const std::vector<GenerationEvent>* events_;
+};
+
+// Each island's cache holds its own previous population: no batch holds a genome twice, nor one
+// alive on its island when it was evaluated. (Another island's living genome may be evaluated: an
+// island knows only its own, so that it steps without waiting for the others.)
 TEST(GaEngine, CacheNeverEvaluatesALivingGenomeAgain) {
   Options o = SmallOptions();
   o.mutation.kind = MutationKind::kAdaptiveFeasible;  // Copies parents when no trial fits.
-  ScrambledEvaluator counting(Rastrigin);
+  std::vector<GenerationEvent> events;
+  CommitCountingEvaluator counting(Rastrigin, &events);
   absl::StatusOr<Engine> engine = Engine::Create(BoxProblem(4, -5.12, 5.12), o, &counting);
   ASSERT_TRUE(engine.ok());
-  std::vector<GenerationEvent> events;
-  std::vector<std::set<std::string>> alive;
+  // Per committed generation, per island: the genomes alive.
+  std::vector<std::vector<std::set<std::string>>> alive;
   engine->set_observer([&](const GenerationEvent& e, const State& s) {
     events.push_back(e);
-    std::set<std::string>& keys = alive.emplace_back();
+    std::vector<std::set<std::string>>& islands = alive.emplace_back();
     for (const IslandState& island : s.islands) {
+      std::set<std::string>& keys = islands.emplace_back();
       for (size_t r = 0; r < island.scores.size(); ++r) {
         keys.insert(FitnessCache::Key(absl::MakeConstSpan(island.genomes).subspan(4 * r, 4)));
       }
@@ -171,29 +191,38 @@ TEST(GaEngine, CacheNeverEvaluatesALivingGenomeAgain) {
   });
   ASSERT_TRUE(engine->Run().ok());
 
-  // One batch per generation; generation 0 is the full K * N, later ones at most K * (N - E).
-  ASSERT_EQ(counting.batch_sizes.size(), 26u);
-  EXPECT_EQ(counting.batch_sizes[0], 60);
-  int64_t total = 0, hits = 0;
-  size_t row = 0;
+  // One batch per island and generation: generation 0's of N, later ones of at most N - E.
+  ASSERT_EQ(counting.batch_sizes.size(), 3u * 26);
+  EXPECT_EQ(counting.batch_sizes[0], 20);
+  int64_t total = 0, hits = 0, evaluated = 0;
   for (size_t g = 0; g < events.size(); ++g) {
-    EXPECT_EQ(events[g].evaluations, counting.batch_sizes[g]);
     if (g > 0) {
       EXPECT_EQ(events[g].evaluations + events[g].cache_hits, 3 * (20 - 3));
     }
     total += events[g].evaluations;
     hits += events[g].cache_hits;
+  }
+  size_t row = 0;
+  for (size_t b = 0; b < counting.batch_sizes.size(); ++b) {
     std::set<std::string> batch;
-    for (int b = 0; b < counting.batch_sizes[g]; ++b, ++row) {
+    for (int i = 0; i < counting.batch_sizes[b]; ++i, ++row) {
       const std::string key =
           FitnessCache::Key(absl::MakeConstSpan(counting.seen).subspan(4 * row, 4));
-      EXPECT_TRUE(batch.insert(key).second) << "genome twice in generation " << g;
-      if (g > 0) {
-        EXPECT_EQ(alive[g - 1].count(key), 0u) << "living genome evaluated again";
-      }
+      EXPECT_TRUE(batch.insert(key).second) << "genome twice in batch " << b;
+    }
+    evaluated += counting.batch_sizes[b];
+    // Its island is one whose population then holds none of its genomes.
+    if (const int committed = counting.committed_before[b]; committed > 0) {
+      const auto none_alive = [&](const std::set<std::string>& island) {
+        return std::none_of(batch.begin(), batch.end(),
+                            [&](const std::string& key) { return island.contains(key); });
+      };
+      EXPECT_TRUE(std::any_of(alive[committed - 1].begin(), alive[committed - 1].end(), none_alive))
+          << "batch " << b << " re-evaluates a genome alive on every island";
     }
   }
   EXPECT_GT(hits, 0);
+  EXPECT_EQ(total, evaluated);
   EXPECT_EQ(total, engine->state().evaluations);
 }
 
@@ -276,8 +305,10 @@ TEST(GaEngine, InitialRowsSeedTheFirstIsland) {
 class FailingEvaluator : public BatchEvaluator {
  public:
   absl::Status Evaluate(absl::Span<const double>, int, absl::Span<Evaluation> out) override {
-    if (++calls == 3) return absl::UnavailableError("worker pool lost");
-    for (Evaluation& e : out) e = {calls == 4 ? NAN : 1.0, {}};
+    // Three islands, one batch each per generation: call 7 is generation 2's first, and call
+    // 10 the first of its second try.
+    if (++calls == 7) return absl::UnavailableError("worker pool lost");
+    for (Evaluation& e : out) e = {calls == 10 ? NAN : 1.0, {}};
     return absl::OkStatus();
   }
   int calls = 0;

@@ -147,11 +147,9 @@ TEST(HybridPolish, StateRoundTripsAndBadStatesAreDataLoss) {
   ASSERT_TRUE(back.ok()) << back.status();
   EXPECT_TRUE(testing::SameBits(PackPolish(*back), packed));
   EXPECT_EQ(UnpackPolish(packed, 5).status().code(), absl::StatusCode::kDataLoss);
-  EXPECT_EQ(PackedPolishGenes(packed), 4);
   // The layout before the tag: reason, island, budget, the center, the six scalars.
   std::vector<double> before(packed.begin(), packed.begin() + 3);
   before.insert(before.end(), packed.begin() + 5, packed.begin() + 5 + 4 + 6);
-  EXPECT_EQ(PackedPolishGenes(before), 4);
   absl::StatusOr<PolishState> old = UnpackPolish(before, 4);
   ASSERT_TRUE(old.ok()) << old.status();
   EXPECT_EQ(old->search.center, p.search.center);
@@ -163,12 +161,11 @@ TEST(HybridPolish, StateRoundTripsAndBadStatesAreDataLoss) {
   bad = packed;
   bad[2] = 0;  // No budget.
   EXPECT_EQ(UnpackPolish(bad, 4).status().code(), absl::StatusCode::kDataLoss);
-  // A tagged state whose gene count is not a whole number in [1, 1e6] names no gene count, and
-  // is not read as the n it would truncate to.
+  // A tagged state whose gene count is not a whole number in [1, 1e6] is not read as the n it
+  // would truncate to.
   for (const double n : {4.5, 0.0, -4.0, 2e6, std::nan("")}) {
     bad = packed;
     bad[4] = n;
-    EXPECT_EQ(PackedPolishGenes(bad), 0) << n;
     EXPECT_EQ(UnpackPolish(bad, 4).status().code(), absl::StatusCode::kDataLoss) << n;
   }
 }

@@ -1,4 +1,4 @@
-// NSGA-II islands in the engine (server/ga/nsga2_island.h): ZDT1's front within 10,000
+// NSGA-II islands in the engine (server/ga/nsga2/nsga2_island.h): ZDT1's front within 10,000
 // evaluations, constraints, migration between NSGA-II islands, determinism and resume.
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include "gtest/gtest.h"
 #include "server/ga/engine.h"
 #include "server/ga/nsga2/front.h"
-#include "server/ga/nsga2_island.h"
+#include "server/ga/nsga2/nsga2_island.h"
 #include "server/ga/thread_pool_evaluator.h"
 #include "tests/server/ga/test_support.h"
 

@@ -96,10 +96,10 @@ inline bool SameState(const State& a, const State& b) {
     const IslandState& y = b.islands[k];
     if (!SameBits(x.genomes, y.genomes) || !SameBits(x.scores, y.scores) || x.ids != y.ids ||
         x.diagnostics.size() != y.diagnostics.size() || !SameBits(x.best_history, y.best_history) ||
-        x.step_size != y.step_size || x.cmaes.has_value() != y.cmaes.has_value()) {
+        x.step_size != y.step_size || (x.algorithm == nullptr) != (y.algorithm == nullptr)) {
       return false;
     }
-    if (x.cmaes && !SameBits(cmaes::Pack(*x.cmaes), cmaes::Pack(*y.cmaes))) return false;
+    if (x.algorithm && !SameBits(x.algorithm->Pack(), y.algorithm->Pack())) return false;
     for (size_t i = 0; i < x.diagnostics.size(); ++i) {
       if (!SameBits(x.diagnostics[i], y.diagnostics[i])) return false;
     }

@@ -95,7 +95,10 @@ TEST_F(JobManagerTest, ARetryOfAJobStoredUnfilledIsThatJob) {
   {
     absl::StatusOr<store::sqlite::Database> db = store::sqlite::Database::Open(path_.string());
     ASSERT_TRUE(db.ok()) << db.status();
-    ASSERT_TRUE(db->Exec("PRAGMA user_version = 8").ok());
+    // A file of schema 8: migration 10's rename named back too.
+    ASSERT_TRUE(db->Exec("ALTER TABLE generations RENAME COLUMN algorithm_state TO cmaes_state; "
+                         "PRAGMA user_version = 8")
+                    .ok());
   }
   store_ = *store::JobStore::Open(path_.string());
   jobs_ = std::make_unique<JobManager>(store_.get(), /*pool=*/nullptr);

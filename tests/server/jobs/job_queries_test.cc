@@ -106,7 +106,7 @@ class JobQueriesTest : public ::testing::Test {
       island.set_best(1.0 / (generation + 1));
       island.set_evaluations(per_island);
     }
-    record.mutable_islands(0)->mutable_cmaes_state()->Resize(state_doubles, 0.5 + generation);
+    record.mutable_islands(0)->mutable_algorithm_state()->Resize(state_doubles, 0.5 + generation);
     std::vector<v1::Individual> individuals;
     for (int i = 0; i < islands; ++i) {
       for (int k = 0; k < per_island; ++k) {
@@ -322,7 +322,11 @@ TEST_F(JobQueriesTest, GenerationsArePagedWithinOneReplyAndReassembleToAll) {
   EXPECT_EQ(starts, (std::vector<uint32_t>{0, 3}));
   // As stored, with the islands' search summaries that every reply carries.
   std::vector<v1::GenerationRecord> stored = *store_->generations().GetGenerations(id);
-  for (v1::GenerationRecord& record : stored) FillIslandSearch(record);
+  const absl::StatusOr<CompiledJob> compiled = CompileJob(store_->GetJob(id)->spec());
+  ASSERT_TRUE(compiled.ok()) << compiled.status();
+  for (v1::GenerationRecord& record : stored) {
+    FillIslandSearch(compiled->options, compiled->problem.n_genes(), record);
+  }
   ASSERT_EQ(all.size(), stored.size());
   for (size_t g = 0; g < all.size(); ++g) {
     EXPECT_EQ(all[g].SerializeAsString(), stored[g].SerializeAsString()) << g;

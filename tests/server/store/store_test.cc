@@ -42,9 +42,12 @@ class StoreTest : public ::testing::Test {
   std::string path_;
 };
 
-// What migrations 5 to 8 added (schema.cc), dropped to make a file of schema 4 or older.
-constexpr char kUndoSchemas5To8[] =
-    "DROP INDEX generations_polished; ALTER TABLE generations DROP COLUMN cmaes_state; "
+// What migration 10 renamed (schema.cc), named back to make a file of schema 9 or older.
+constexpr char kUndoSchema10[] =
+    "ALTER TABLE generations RENAME COLUMN algorithm_state TO cmaes_state; ";
+// What migrations 5 to 10 added (schema.cc), dropped to make a file of schema 4 or older.
+constexpr char kUndoSchemas5To10[] =
+    "DROP INDEX generations_polished; ALTER TABLE generations DROP COLUMN algorithm_state; "
     "ALTER TABLE generations DROP COLUMN polish_state; DROP TABLE submit_requests; ";
 
 v1::JobSpec Spec(const std::string& name, uint64_t seed) {
@@ -418,27 +421,43 @@ TEST_F(StoreTest, ResumeStateRoundTrips) {
   }
 }
 
-TEST_F(StoreTest, ACmaesIslandsStateRoundTripsBitForBitAndAGaIslandsStaysNull) {
+// An island's algorithm state (a CMA-ES island's, say) round-trips bit for bit, a GA island's
+// stays NULL, and a file of schema 9, which named the column cmaes_state, keeps its bytes.
+TEST_F(StoreTest, AnIslandsAlgorithmStateRoundTripsBitForBitAndAGaIslandsStaysNull) {
   std::unique_ptr<JobStore> store = OpenStore();
   const int64_t id = *store->CreateJob(Spec("cmaes", 1));
   ASSERT_TRUE(store->SetState(id, v1::JOB_STATE_RUNNING, "").ok());
   Generation g0 = MakeGeneration(id, 0);
   const std::vector<double> packed = {1.0, -0.0, std::numeric_limits<double>::denorm_min(),
                                       1.0 / 3.0, std::nextafter(1.0, 2.0)};
-  g0.record.mutable_islands(1)->mutable_cmaes_state()->Add(packed.begin(), packed.end());
+  g0.record.mutable_islands(1)->mutable_algorithm_state()->Add(packed.begin(), packed.end());
   ASSERT_TRUE(store->generations().CommitGeneration(g0.record, g0.individuals, {}).ok());
-  const StoredGeneration loaded = *store->generations().LoadGeneration(id, 0);
-  EXPECT_TRUE(loaded.record.islands(0).cmaes_state().empty());
-  ASSERT_EQ(loaded.record.islands(1).cmaes_state_size(), static_cast<int>(packed.size()));
-  for (size_t i = 0; i < packed.size(); ++i) {
-    EXPECT_EQ(std::bit_cast<uint64_t>(loaded.record.islands(1).cmaes_state(i)),
-              std::bit_cast<uint64_t>(packed[i]));
+  const auto expect_packed = [&](const StoredGeneration& loaded) {
+    EXPECT_TRUE(loaded.record.islands(0).algorithm_state().empty());
+    ASSERT_EQ(loaded.record.islands(1).algorithm_state_size(), static_cast<int>(packed.size()));
+    for (size_t i = 0; i < packed.size(); ++i) {
+      EXPECT_EQ(std::bit_cast<uint64_t>(loaded.record.islands(1).algorithm_state(i)),
+                std::bit_cast<uint64_t>(packed[i]));
+    }
+  };
+  expect_packed(*store->generations().LoadGeneration(id, 0));
+  {
+    absl::StatusOr<sqlite::Database> db = sqlite::Database::Open(path_);
+    ASSERT_TRUE(db.ok());
+    EXPECT_EQ(*db->QueryInt64("SELECT COUNT(*) FROM generations WHERE algorithm_state IS NULL"), 1);
+    EXPECT_EQ(*db->QueryInt64("SELECT length(algorithm_state) FROM generations WHERE island = 1"),
+              8 * static_cast<int64_t>(packed.size()));
   }
-  absl::StatusOr<sqlite::Database> db = sqlite::Database::Open(path_);
-  ASSERT_TRUE(db.ok());
-  EXPECT_EQ(*db->QueryInt64("SELECT COUNT(*) FROM generations WHERE cmaes_state IS NULL"), 1);
-  EXPECT_EQ(*db->QueryInt64("SELECT length(cmaes_state) FROM generations WHERE island = 1"),
-            8 * static_cast<int64_t>(packed.size()));
+  store.reset();
+  {
+    absl::StatusOr<sqlite::Database> db = sqlite::Database::Open(path_);
+    ASSERT_TRUE(db.ok());
+    ASSERT_TRUE(db->Exec(absl::StrCat(kUndoSchema10, "PRAGMA user_version = 9")).ok());
+  }
+  store = OpenStore();
+  ASSERT_NE(store, nullptr);
+  EXPECT_EQ(store->Settings()->user_version, kSchemaVersion);
+  expect_packed(*store->generations().LoadGeneration(id, 0));
 }
 
 TEST_F(StoreTest, AJobSaysWhichGenerationItsPolishStartedAt) {
@@ -465,7 +484,9 @@ TEST_F(StoreTest, AJobSaysWhichGenerationItsPolishStartedAt) {
   {
     absl::StatusOr<sqlite::Database> db = sqlite::Database::Open(path_);
     ASSERT_TRUE(db.ok()) << db.status();
-    ASSERT_TRUE(db->Exec("DROP INDEX generations_polished; PRAGMA user_version = 7").ok());
+    ASSERT_TRUE(db->Exec(absl::StrCat(kUndoSchema10,
+                                      "DROP INDEX generations_polished; PRAGMA user_version = 7"))
+                    .ok());
   }
   store = OpenStore();
   ASSERT_NE(store, nullptr);
@@ -487,8 +508,8 @@ TEST_F(StoreTest, AFileOfSchemaEightHasItsSpecsFilledOnce) {
   {
     absl::StatusOr<sqlite::Database> db = sqlite::Database::Open(path_);
     ASSERT_TRUE(db.ok()) << db.status();
-    ASSERT_TRUE(db->Exec(absl::StrCat("UPDATE jobs SET spec = x'ff' WHERE id = ", damaged,
-                                      "; PRAGMA user_version = 8"))
+    ASSERT_TRUE(db->Exec(absl::StrCat(kUndoSchema10, "UPDATE jobs SET spec = x'ff' WHERE id = ",
+                                      damaged, "; PRAGMA user_version = 8"))
                     .ok());
   }
   std::unique_ptr<JobStore> store = OpenStore();
@@ -513,14 +534,14 @@ TEST_F(StoreTest, AFileOfSchemaFourKeepsItsGenerationsAndGainsTheCmaesColumn) {
   }
   {
     absl::StatusOr<sqlite::Database> db = sqlite::Database::Open(path_);
-    ASSERT_TRUE(db->Exec(absl::StrCat(kUndoSchemas5To8, "PRAGMA user_version = 4")).ok());
+    ASSERT_TRUE(db->Exec(absl::StrCat(kUndoSchemas5To10, "PRAGMA user_version = 4")).ok());
   }
   std::unique_ptr<JobStore> store = OpenStore();
   ASSERT_NE(store, nullptr);
   EXPECT_EQ(store->Settings()->user_version, kSchemaVersion);
   const StoredGeneration loaded = *store->generations().LoadGeneration(id, 0);
   ASSERT_EQ(loaded.record.islands_size(), 2);
-  EXPECT_TRUE(loaded.record.islands(1).cmaes_state().empty());
+  EXPECT_TRUE(loaded.record.islands(1).algorithm_state().empty());
   EXPECT_EQ(loaded.individuals.size(), 4u);
 }
 
@@ -693,7 +714,7 @@ TEST_F(StoreTest, AFileOfSchemaOneGainsThePathTablesAndKeepsItsEvents) {
                                       "DROP TABLE path_track; "
                                       "DROP TABLE path_tracking; DROP TABLE path_generations; "
                                       "DROP TABLE path_waypoints; ",
-                                      kUndoSchemas5To8, "PRAGMA user_version = 1"))
+                                      kUndoSchemas5To10, "PRAGMA user_version = 1"))
                     .ok());
   }
   std::unique_ptr<JobStore> store = OpenStore();
@@ -735,7 +756,7 @@ TEST_F(StoreTest, AVerificationIsStoredWithItsJobAndSurvivesAnUpgradeFromSchemaT
     absl::StatusOr<sqlite::Database> db = sqlite::Database::Open(path_);
     ASSERT_TRUE(db.ok());
     ASSERT_TRUE(db->Exec(absl::StrCat("DROP TABLE job_validations; DROP TABLE job_verifications; ",
-                                      kUndoSchemas5To8, "PRAGMA user_version = 2"))
+                                      kUndoSchemas5To10, "PRAGMA user_version = 2"))
                     .ok());
   }
   std::unique_ptr<JobStore> store = OpenStore();
@@ -790,7 +811,7 @@ TEST_F(StoreTest, AValidationIsStoredRowByRowReplacedWholeAndSurvivesAnUpgradeFr
                               "'ACTUATOR_MODE_TABLE4' AND J > 0.25"),
               1);
     // Back to version 3: no validation table; opening migrates again.
-    ASSERT_TRUE(db->Exec(absl::StrCat("DROP TABLE job_validations; ", kUndoSchemas5To8,
+    ASSERT_TRUE(db->Exec(absl::StrCat("DROP TABLE job_validations; ", kUndoSchemas5To10,
                                       "PRAGMA user_version = 3"))
                     .ok());
   }

@@ -1,8 +1,10 @@
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "absl/types/span.h"
+#include "server/ga/island_algorithm.h"
 #include "server/ga/options.h"
 #include "server/ga/population/state.h"
 #include "server/ga/problem.h"
@@ -18,10 +20,11 @@ namespace pumatune::ga {
 // Generation 0 scores N individuals (uniform or given rows) and orders them by Survivors. Each
 // later generation:
 //   1. ranks the N survivors (RankAndCrowd, constrained by their violations);
-//   2. puts them in slots 0..N-1 and N children of nsga2.h's Offspring in slots N..2N-1,
+//   2. puts them in slots 0..N-1 and N children of nsga2.h's IslandOffspring in slots N..2N-1,
 //      unscored;
 //   3. after scoring, keeps N of the 2N by Survivors, in its order (TellNsga2Island);
 //   4. migration (ranked) copies the first slots of the neighbour over the last slots.
+// Every survivor is an elite, so it trusts them all (trusted_slots.h).
 
 // One individual's objective vector (multi_objective.count values) and violation from its
 // diagnostics; a NaN or infinity becomes the largest double, the worst value sorting can rank.
@@ -42,5 +45,23 @@ IslandState Nsga2Offspring(const Problem& problem, const Options& options, const
 
 // Step 3 (and generation 0's ordering): `next` keeps options.population_size individuals.
 void TellNsga2Island(const Options& options, IslandState& next);
+
+class Nsga2Island final : public IslandAlgorithm {
+ public:
+  Nsga2Island(std::shared_ptr<const Problem> problem, std::shared_ptr<const Options> options)
+      : problem_(std::move(problem)), options_(std::move(options)) {}
+
+  IslandOffspring Next(const IslandState& cur, int island, int generation) const override;
+  // The survivors of Scored: the slots whose ids it keeps.
+  std::vector<int> Trusted(const IslandState& scored, int island, int generation) const override;
+  void Scored(IslandState& scored) const override { TellNsga2Island(*options_, scored); }
+  bool ranked() const override { return true; }
+  absl::Status CheckState(const IslandState& island, int island_index) const override;
+  int Size(const IslandState& island, int generation) const override;
+
+ private:
+  std::shared_ptr<const Problem> problem_;
+  std::shared_ptr<const Options> options_;
+};
 
 }  // namespace pumatune::ga

@@ -1,4 +1,4 @@
-#include "server/ga/nsga2_island.h"
+#include "server/ga/nsga2/nsga2_island.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,6 +6,7 @@
 #include <string>
 
 #include "absl/container/flat_hash_set.h"
+#include "absl/strings/str_format.h"
 #include "server/ga/fitness_cache.h"
 #include "server/ga/nsga2/nsga2.h"
 #include "server/ga/nsga2/sorting.h"
@@ -81,6 +82,33 @@ void TellNsga2Island(const Options& options, IslandState& next) {
   kept.best_history = std::move(next.best_history);
   for (int s = 0; s < pop; ++s) CopyIndividual(next, survivors[s], kept, s, n);
   next = std::move(kept);
+}
+
+IslandOffspring Nsga2Island::Next(const IslandState& cur, int island, int generation) const {
+  return {Nsga2Offspring(*problem_, *options_, cur, island, generation), cur.size(),
+          2 * cur.size()};
+}
+
+std::vector<int> Nsga2Island::Trusted(const IslandState& scored, int /*island*/,
+                                      int /*generation*/) const {
+  IslandState told = scored;
+  TellNsga2Island(*options_, told);
+  const absl::flat_hash_set<uint64_t> survivors(told.ids.begin(), told.ids.end());
+  std::vector<int> slots;
+  for (int i = 0; i < scored.size(); ++i) {
+    if (survivors.contains(scored.ids[i])) slots.push_back(i);
+  }
+  return slots;
+}
+
+absl::Status Nsga2Island::CheckState(const IslandState& island, int island_index) const {
+  if (island.algorithm == nullptr) return absl::OkStatus();
+  return absl::InvalidArgumentError(
+      absl::StrFormat("island %d must not have an algorithm state", island_index));
+}
+
+int Nsga2Island::Size(const IslandState& /*island*/, int /*generation*/) const {
+  return options_->population_size;
 }
 
 }  // namespace pumatune::ga
