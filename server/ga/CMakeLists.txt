@@ -24,6 +24,7 @@ add_library(pumatune_ga
   polish/pattern_search.cc
   unit_box.cc
   scoring.cc
+  thread_unit_executor.cc
   ga_island.cc
   cmaes/cmaes_island.cc
   nsga2/nsga2_island.cc

@@ -124,6 +124,10 @@ Engine::Engine(Problem problem, Options options, BatchEvaluator* evaluator)
   state_.seed = options_->seed;
 }
 
+Engine::~Engine() {
+  if (!units_.empty()) executor_->Drain();  // a moved-from engine has none
+}
+
 IslandOffspring Engine::InitialIsland(int k) const {
   const int n = problem_->n_genes();
   const int pop = options_->population_size;

@@ -57,6 +57,10 @@ class Engine {
   using CancelFn = std::function<bool()>;
 
   static absl::StatusOr<Engine> Create(Problem problem, Options options, BatchEvaluator* evaluator);
+  // Waits for the units still running on the executor.
+  ~Engine();
+  Engine(Engine&&) = default;
+  Engine& operator=(Engine&&) = default;
   // `state` as exposed after some generation by state() or the observer of a run with the
   // same problem and options. The fitness caches only ever hold the previous generation's
   // populations, so the resumed run evaluates exactly what the uninterrupted one would.

@@ -10,6 +10,7 @@
 #include "gtest/gtest.h"
 #include "server/ga/engine.h"
 #include "server/ga/thread_pool_evaluator.h"
+#include "server/ga/thread_unit_executor.h"
 #include "server/ga/unit_executor.h"
 #include "tests/server/ga/test_support.h"
 
@@ -106,6 +107,17 @@ TEST(Dataflow, AnyCompletionOrderGivesTheSameRunWithAnyLag) {
       ExpectSameRun(inline_run, run);
       // The units did finish out of order.
       EXPECT_FALSE(std::is_sorted(shuffled.order.begin(), shuffled.order.end())) << seed;
+    }
+  }
+}
+
+// Units on threads: the islands' batches are evaluated at once, and the run is the same.
+TEST(Dataflow, UnitsOnThreadsGiveTheSameRun) {
+  for (int lag : {1, 2}) {
+    const RunRecord inline_run = RunWith(Archipelago(lag), nullptr);
+    for (int threads : {2, 4}) {
+      ThreadUnitExecutor executor(threads);
+      ExpectSameRun(inline_run, RunWith(Archipelago(lag), &executor));
     }
   }
 }
