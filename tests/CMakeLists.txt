@@ -9,6 +9,9 @@ set(PUMATUNE_TEST_ENVIRONMENT "GLIBC_TUNABLES=glibc.cpu.hwcaps=-AVX2,-FMA,-FMA4"
 function(pumatune_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
+  # A test's own code needs no speed, and -O1 compiles it faster than Release's -O3: what it
+  # measures runs in the libraries, built as the product is.
+  target_compile_options(${name} PRIVATE -O1)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
   set(labels unit)
   if(ARG_LABELS)

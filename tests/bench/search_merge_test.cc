@@ -217,11 +217,13 @@ TEST(SearchMerge, BadFilesGetExitCode2NamingTheFileTheRunAndTheField) {
   EXPECT_EQ(threads.exit_code, 2) << threads.err;
 }
 
-// The measured runs tests/bench/README.md quotes: every file still reads, and no two disagree.
+// The measured runs tests/bench/README.md quotes: every file still reads, and no two disagree
+// (bench_scaling's scaling-*.json are its own: bench_scaling_merge_test).
 TEST(SearchMerge, TheKeptResultsMerge) {
   std::vector<std::string> files;
   for (const auto& entry :
        std::filesystem::directory_iterator(PUMATUNE_SOURCE_DIR "/tests/bench/results")) {
+    if (entry.path().filename().string().starts_with("scaling-")) continue;
     files.push_back(entry.path().string());
   }
   ASSERT_FALSE(files.empty());
