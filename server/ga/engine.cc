@@ -187,14 +187,15 @@ void Engine::Launch() {
         unit->cache.Insert(Row(cur, i, n), {cur.scores[i], cur.diagnostics[i]});
       }
     }
+    unit->session = evaluator_->NewSession();
     Unit* u = unit.get();
+    BatchEvaluator* evaluator = u->session != nullptr ? u->session.get() : evaluator_;
     const int id = next_unit_++;
     units_.emplace(id, std::move(unit));
     busy_[k] = true;
-    executor_->Start(id, [u, problem = problem_, options = options_,
-                          algorithm = algorithms_[k].get(), evaluator = evaluator_] {
-      return ScoreUnit(*problem, *options, *algorithm, *evaluator, *u);
-    });
+    executor_->Start(
+        id, [u, problem = problem_, options = options_, algorithm = algorithms_[k].get(),
+             evaluator] { return ScoreUnit(*problem, *options, *algorithm, *evaluator, *u); });
   }
 }
 

@@ -99,9 +99,10 @@ class Engine {
     int island = 0;
     int generation = 0;
     IslandOffspring next;
-    FitnessCache cache;     // The island's previous population.
-    GenerationEvent event;  // Its counts, as one island.
-    IslandState scored;     // After scoring and IslandAlgorithm::Scored.
+    std::unique_ptr<BatchEvaluator> session;  // BatchEvaluator::NewSession's, if any.
+    FitnessCache cache;                       // The island's previous population.
+    GenerationEvent event;                    // Its counts, as one island.
+    IslandState scored;                       // After scoring and IslandAlgorithm::Scored.
   };
   // One island's generation past the committed state, from scored to committed.
   struct Progress {

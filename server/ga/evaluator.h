@@ -1,5 +1,6 @@
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "absl/status/status.h"
@@ -15,7 +16,8 @@ struct Evaluation {
 };
 
 // Batch fitness evaluator (pagmo's bfe): where fitness is computed, separate from how the
-// population evolves. Thread-compatible: the engine makes one call at a time.
+// population evolves. Thread-compatible: the engine makes one call at a time, or one at a time
+// per session (NewSession) when its units run on threads (unit_executor.h).
 class BatchEvaluator {
  public:
   virtual ~BatchEvaluator() = default;
@@ -34,6 +36,13 @@ class BatchEvaluator {
   virtual absl::Status Verify(absl::Span<const int> /*which*/, absl::Span<Evaluation> /*out*/) {
     return absl::OkStatus();
   }
+
+  // An evaluator for one unit of the engine (an island's generation): its Evaluate and Verify
+  // calls are that unit's batch, made from one thread, while other sessions' run beside them.
+  // nullptr (the default): the units call this evaluator itself, which must then take calls from
+  // several threads at once if they run on several (ThreadPoolEvaluator does: its batches share
+  // nothing).
+  virtual std::unique_ptr<BatchEvaluator> NewSession() { return nullptr; }
 };
 
 }  // namespace pumatune::ga

@@ -51,45 +51,89 @@ RemoteEvaluator::RemoteEvaluator(WorkerPool* pool, int64_t job_id, v1::ProblemSp
       check_(check),
       cancelled_(std::move(cancelled)) {}
 
+class RemoteEvaluator::Session final : public ga::BatchEvaluator {
+ public:
+  explicit Session(RemoteEvaluator& parent) : parent_(parent) {}
+  absl::Status Evaluate(absl::Span<const double> genomes, int n_genes,
+                        absl::Span<ga::Evaluation> out) override {
+    return parent_.EvaluateBatch(batch_, genomes, n_genes, out);
+  }
+  absl::Status Verify(absl::Span<const int> which, absl::Span<ga::Evaluation> out) override {
+    return parent_.VerifyBatch(batch_, which, out);
+  }
+
+ private:
+  RemoteEvaluator& parent_;
+  Batch batch_;
+};
+
 absl::Status RemoteEvaluator::Evaluate(absl::Span<const double> genomes, int n_genes,
                                        absl::Span<ga::Evaluation> out) {
-  genomes_.assign(genomes.begin(), genomes.end());
-  n_genes_ = n_genes;
-  confirmed_.assign(out.size(), false);
-  tally_.evaluations += static_cast<int64_t>(out.size());
+  return EvaluateBatch(batch_, genomes, n_genes, out);
+}
+
+absl::Status RemoteEvaluator::Verify(absl::Span<const int> which, absl::Span<ga::Evaluation> out) {
+  return VerifyBatch(batch_, which, out);
+}
+
+std::unique_ptr<ga::BatchEvaluator> RemoteEvaluator::NewSession() {
+  return std::make_unique<Session>(*this);
+}
+
+VerifyTally RemoteEvaluator::tally() const {
+  absl::MutexLock lock(&mu_);
+  return tally_;
+}
+
+void RemoteEvaluator::Note(std::string note) {
+  absl::MutexLock lock(&mu_);
+  notes_.push_back(std::move(note));
+}
+
+absl::Status RemoteEvaluator::EvaluateBatch(Batch& batch, absl::Span<const double> genomes,
+                                            int n_genes, absl::Span<ga::Evaluation> out) {
+  batch.genomes.assign(genomes.begin(), genomes.end());
+  batch.n_genes = n_genes;
+  batch.confirmed.assign(out.size(), false);
+  {
+    absl::MutexLock lock(&mu_);
+    tally_.evaluations += static_cast<int64_t>(out.size());
+  }
   return pool_->Evaluate(job_id_, problem_, genomes, n_genes, out, cancelled_, check_,
-                         {{}, &producers_});
+                         {{}, &batch.producers});
 }
 
-absl::Span<const double> RemoteEvaluator::Genome(int i) const {
-  return absl::MakeConstSpan(genomes_).subspan(static_cast<size_t>(i) * n_genes_, n_genes_);
+absl::Span<const double> RemoteEvaluator::Batch::Genome(int i) const {
+  return absl::MakeConstSpan(genomes).subspan(static_cast<size_t>(i) * n_genes, n_genes);
 }
 
-absl::Status RemoteEvaluator::Replicate(absl::Span<const int> which,
+absl::Status RemoteEvaluator::Replicate(const Batch& batch, absl::Span<const int> which,
                                         const std::vector<std::set<std::string>>& barred,
                                         std::vector<ga::Evaluation>& out,
                                         std::vector<std::string>& producers) {
   std::vector<double> genomes;
   for (int i : which) {
-    const absl::Span<const double> g = Genome(i);
+    const absl::Span<const double> g = batch.Genome(i);
     genomes.insert(genomes.end(), g.begin(), g.end());
   }
   out.assign(which.size(), {});
-  return pool_->Evaluate(job_id_, problem_, genomes, n_genes_, absl::MakeSpan(out), cancelled_,
+  return pool_->Evaluate(job_id_, problem_, genomes, batch.n_genes, absl::MakeSpan(out), cancelled_,
                          check_, {barred, &producers});
 }
 
-absl::Status RemoteEvaluator::Verify(absl::Span<const int> which, absl::Span<ga::Evaluation> out) {
+absl::Status RemoteEvaluator::VerifyBatch(Batch& batch, absl::Span<const int> which,
+                                          absl::Span<ga::Evaluation> out) {
   std::vector<Ballot> ballots;
   for (int i : which) {
-    if (confirmed_[i]) continue;
-    ballots.push_back({i, {{producers_[i], out[i]}}});
+    if (batch.confirmed[i]) continue;
+    ballots.push_back({i, {{batch.producers[i], out[i]}}});
   }
-  if (absl::Status s = Vote(ballots, out); !s.ok()) return s;
-  return Redo(Count(ballots, out), out);
+  if (absl::Status s = Vote(batch, ballots, out); !s.ok()) return s;
+  return Redo(batch, Count(batch, ballots, out), out);
 }
 
-absl::Status RemoteEvaluator::Vote(std::vector<Ballot>& ballots, absl::Span<ga::Evaluation> out) {
+absl::Status RemoteEvaluator::Vote(Batch& batch, std::vector<Ballot>& ballots,
+                                   absl::Span<ga::Evaluation> out) {
   std::vector<Ballot*> open;
   for (Ballot& b : ballots) open.push_back(&b);
   while (!open.empty()) {
@@ -102,7 +146,7 @@ absl::Status RemoteEvaluator::Vote(std::vector<Ballot>& ballots, absl::Span<ga::
     }
     std::vector<ga::Evaluation> replicas;
     std::vector<std::string> who;
-    if (absl::Status s = Replicate(indices, barred, replicas, who); !s.ok()) return s;
+    if (absl::Status s = Replicate(batch, indices, barred, replicas, who); !s.ok()) return s;
     std::vector<Ballot*> still_open;
     for (size_t j = 0; j < open.size(); ++j) {
       Ballot& b = *open[j];
@@ -114,8 +158,8 @@ absl::Status RemoteEvaluator::Vote(std::vector<Ballot>& ballots, absl::Span<ga::
           if (v.second.fitness > worse->second.fitness) worse = &v;
         }
         out[b.index] = worse->second;
-        producers_[b.index] = worse->first;
-        notes_.push_back(absl::StrFormat(
+        batch.producers[b.index] = worse->first;
+        Note(absl::StrFormat(
             "verification: workers disagree on batch candidate %d and no other worker is "
             "connected to decide; the worse result, fitness %.17g of worker %s, is used",
             b.index, worse->second.fitness, worse->first));
@@ -123,21 +167,32 @@ absl::Status RemoteEvaluator::Vote(std::vector<Ballot>& ballots, absl::Span<ga::
       }
       if (who[j].empty()) {
         // No connected worker is left to ask.
-        if (++tally_.unconfirmed == 1) {
-          notes_.push_back(absl::StrFormat(
+        bool first = false;
+        {
+          absl::MutexLock lock(&mu_);
+          first = ++tally_.unconfirmed == 1;
+        }
+        if (first) {
+          Note(absl::StrFormat(
               "verification: a result of worker %s could not be confirmed, no other worker is "
               "connected; such results are used unconfirmed",
               b.votes[0].first));
         }
         continue;
       }
-      ++tally_.replicas;
+      {
+        absl::MutexLock lock(&mu_);
+        ++tally_.replicas;
+      }
       for (size_t v = 0; v < b.votes.size() && b.agreed < 0; ++v) {
         if (SameResult(b.votes[v].second, replicas[j])) b.agreed = static_cast<int>(v);
       }
       b.votes.emplace_back(who[j], std::move(replicas[j]));
       if (b.agreed >= 0) continue;
-      if (b.votes.size() == 2) ++tally_.mismatches;
+      if (b.votes.size() == 2) {
+        absl::MutexLock lock(&mu_);
+        ++tally_.mismatches;
+      }
       if (static_cast<int>(b.votes.size()) >= kMaxVoters) {
         std::vector<std::string> voters;
         for (const auto& [worker, result] : b.votes) voters.push_back(worker);
@@ -153,7 +208,8 @@ absl::Status RemoteEvaluator::Vote(std::vector<Ballot>& ballots, absl::Span<ga::
   return absl::OkStatus();
 }
 
-std::map<std::string, std::string> RemoteEvaluator::Count(std::vector<Ballot>& ballots,
+std::map<std::string, std::string> RemoteEvaluator::Count(Batch& batch,
+                                                          std::vector<Ballot>& ballots,
                                                           absl::Span<ga::Evaluation> out) {
   std::map<std::string, std::string> convicted;  // worker id → why
   for (Ballot& b : ballots) {
@@ -171,45 +227,51 @@ std::map<std::string, std::string> RemoteEvaluator::Count(std::vector<Ballot>& b
           b.index, result.fitness, agreed.fitness, absl::StrJoin(agreeing, " and "));
     }
     out[b.index] = agreed;
-    producers_[b.index] = agreeing[0];
-    confirmed_[b.index] = true;
+    batch.producers[b.index] = agreeing[0];
+    batch.confirmed[b.index] = true;
   }
   return convicted;
 }
 
-absl::Status RemoteEvaluator::Redo(const std::map<std::string, std::string>& convicted,
+absl::Status RemoteEvaluator::Redo(Batch& batch,
+                                   const std::map<std::string, std::string>& convicted,
                                    absl::Span<ga::Evaluation> out) {
   if (convicted.empty()) return absl::OkStatus();
   for (const auto& [worker, why] : convicted) {
     pool_->Quarantine(worker, why);
-    notes_.push_back(absl::StrCat("worker ", worker, " quarantined by verification: ", why));
+    Note(absl::StrCat("worker ", worker, " quarantined by verification: ", why));
   }
   // Nothing a liar produced is kept unless a vote confirmed it.
   std::vector<int> redo;
-  for (size_t i = 0; i < producers_.size(); ++i) {
-    if (!confirmed_[i] && convicted.contains(producers_[i])) redo.push_back(static_cast<int>(i));
+  for (size_t i = 0; i < batch.producers.size(); ++i) {
+    if (!batch.confirmed[i] && convicted.contains(batch.producers[i])) {
+      redo.push_back(static_cast<int>(i));
+    }
   }
   if (redo.empty()) return absl::OkStatus();
   std::vector<std::set<std::string>> barred(redo.size());
-  for (size_t j = 0; j < redo.size(); ++j) barred[j] = {producers_[redo[j]]};
+  for (size_t j = 0; j < redo.size(); ++j) barred[j] = {batch.producers[redo[j]]};
   std::vector<ga::Evaluation> again;
   std::vector<std::string> who;
-  if (absl::Status s = Replicate(redo, barred, again, who); !s.ok()) return s;
+  if (absl::Status s = Replicate(batch, redo, barred, again, who); !s.ok()) return s;
   for (size_t j = 0; j < redo.size(); ++j) {
     if (who[j].empty()) {
       return absl::UnavailableError(absl::StrFormat(
           "batch candidate %d was evaluated by quarantined worker %s and no other worker is "
           "connected",
-          redo[j], producers_[redo[j]]));
+          redo[j], batch.producers[redo[j]]));
     }
     out[redo[j]] = std::move(again[j]);
-    producers_[redo[j]] = who[j];
+    batch.producers[redo[j]] = who[j];
   }
-  notes_.push_back(absl::StrFormat(
-      "verification: %d results of quarantined workers evaluated again", redo.size()));
+  Note(absl::StrFormat("verification: %d results of quarantined workers evaluated again",
+                       redo.size()));
   return absl::OkStatus();
 }
 
-std::vector<std::string> RemoteEvaluator::TakeNotes() { return std::exchange(notes_, {}); }
+std::vector<std::string> RemoteEvaluator::TakeNotes() {
+  absl::MutexLock lock(&mu_);
+  return std::exchange(notes_, {});
+}
 
 }  // namespace pumatune::server

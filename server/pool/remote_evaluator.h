@@ -17,10 +17,13 @@
 
 #include <functional>
 #include <map>
+#include <memory>
 #include <set>
 #include <string>
 #include <vector>
 
+#include "absl/base/thread_annotations.h"
+#include "absl/synchronization/mutex.h"
 #include "pumatune/v1/worker.pb.h"
 #include "server/ga/evaluator.h"
 #include "server/pool/worker_pool.h"
@@ -51,44 +54,58 @@ class RemoteEvaluator final : public ga::BatchEvaluator {
   absl::Status Evaluate(absl::Span<const double> genomes, int n_genes,
                         absl::Span<ga::Evaluation> out) override;
   absl::Status Verify(absl::Span<const int> which, absl::Span<ga::Evaluation> out) override;
+  // One unit's batch and its verification, beside other sessions' on other threads; the tally
+  // and the notes are the evaluator's.
+  std::unique_ptr<ga::BatchEvaluator> NewSession() override;
 
   // What happened since the last call that the job's events should say (mismatches,
   // quarantines, the first unconfirmed result).
   std::vector<std::string> TakeNotes();
-  const VerifyTally& tally() const { return tally_; }
+  VerifyTally tally() const;
 
  private:
+  class Session;
   struct Ballot;
+  // A batch: its genomes (row-major), who produced each result, which a vote confirmed.
+  struct Batch {
+    std::vector<double> genomes;
+    int n_genes = 0;
+    std::vector<std::string> producers;
+    std::vector<bool> confirmed;
 
-  absl::Span<const double> Genome(int i) const;
+    absl::Span<const double> Genome(int i) const;
+  };
+
+  absl::Status EvaluateBatch(Batch& batch, absl::Span<const double> genomes, int n_genes,
+                             absl::Span<ga::Evaluation> out);
+  absl::Status VerifyBatch(Batch& batch, absl::Span<const int> which,
+                           absl::Span<ga::Evaluation> out);
   // Verify's three steps. Vote: rounds of replicas, each open ballot asking one more worker that
   // has not voted on it, until two agree, none is left (the worse of two disagreeing results
   // stands), or kMaxVoters disagree (DATA_LOSS). Count: the agreed results stand, and whoever
   // answered otherwise is convicted (worker → why). Redo: the convicted are quarantined and the
   // unconfirmed results they produced are evaluated again by others.
-  absl::Status Vote(std::vector<Ballot>& ballots, absl::Span<ga::Evaluation> out);
-  std::map<std::string, std::string> Count(std::vector<Ballot>& ballots,
+  absl::Status Vote(Batch& batch, std::vector<Ballot>& ballots, absl::Span<ga::Evaluation> out);
+  std::map<std::string, std::string> Count(Batch& batch, std::vector<Ballot>& ballots,
                                            absl::Span<ga::Evaluation> out);
-  absl::Status Redo(const std::map<std::string, std::string>& convicted,
+  absl::Status Redo(Batch& batch, const std::map<std::string, std::string>& convicted,
                     absl::Span<ga::Evaluation> out);
   // Evaluates the batch's genomes `which` again, each barred from `barred[j]`; out[j] and
   // producers[j] for which[j].
-  absl::Status Replicate(absl::Span<const int> which,
+  absl::Status Replicate(const Batch& batch, absl::Span<const int> which,
                          const std::vector<std::set<std::string>>& barred,
                          std::vector<ga::Evaluation>& out, std::vector<std::string>& producers);
+  void Note(std::string note);
 
   WorkerPool* pool_;
   int64_t job_id_;
   v1::ProblemSpec problem_;
   ResultCheck check_;
   std::function<bool()> cancelled_;
-  // The last batch: its genomes (row-major), who produced each result, which a vote confirmed.
-  std::vector<double> genomes_;
-  int n_genes_ = 0;
-  std::vector<std::string> producers_;
-  std::vector<bool> confirmed_;
-  VerifyTally tally_;
-  std::vector<std::string> notes_;
+  Batch batch_;  // Evaluate's and Verify's own
+  mutable absl::Mutex mu_;
+  VerifyTally tally_ ABSL_GUARDED_BY(mu_);
+  std::vector<std::string> notes_ ABSL_GUARDED_BY(mu_);
 };
 
 }  // namespace pumatune::server

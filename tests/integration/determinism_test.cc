@@ -1,6 +1,7 @@
 // Determinism (issue 4): a job's result does not depend on how many workers evaluate it.
 #include <gtest/gtest.h>
 
+#include "absl/strings/str_cat.h"
 #include "tests/integration/cluster.h"
 #include "tests/integration/job_result.h"
 #include "tests/integration/job_specs.h"
@@ -33,6 +34,27 @@ TEST_F(DeterminismTest, AGaAndCmaesArchipelagoGivesTheSameBitsOnOneAndThreeWorke
   EXPECT_TRUE(one.generations.generations(6).islands(0).algorithm_state().empty());
   EXPECT_FALSE(one.generations.generations(6).islands(1).algorithm_state().empty());
   ExpectSameResult(one, three);
+}
+
+// Four islands, GA and CMA-ES, migrating every 2 generations: their batches are out at once
+// (engine.h's dataflow), and finish in whatever order the workers answer.
+TEST_F(DeterminismTest, AFourIslandArchipelagoGivesTheSameBitsOnOneThreeAndEightWorkers) {
+  v1::JobSpec spec = MracJob(/*seed=*/13, /*generations=*/5, /*islands=*/4, /*population=*/10);
+  spec.set_name("mrac-4-islands");
+  for (v1::IslandAlgorithm algorithm : {v1::ISLAND_ALGORITHM_GA, v1::ISLAND_ALGORITHM_CMAES,
+                                        v1::ISLAND_ALGORITHM_GA, v1::ISLAND_ALGORITHM_CMAES}) {
+    spec.mutable_ga()->add_algorithms(algorithm);
+  }
+  spec.mutable_ga()->mutable_migration()->set_interval(2);
+  ASSERT_OK_AND_ASSIGN(const JobResult one, RunUndisturbed(spec, 1, "one-worker.db"));
+  EXPECT_EQ(one.job.state(), v1::JOB_STATE_SUCCEEDED) << one.job.reason();
+  ASSERT_EQ(one.generations.generations_size(), 6);
+  EXPECT_GT(one.generations.generations(4).migrations_size(), 0);
+  for (int workers : {3, 8}) {
+    ASSERT_OK_AND_ASSIGN(const JobResult many,
+                         RunUndisturbed(spec, workers, absl::StrCat(workers, "-workers.db")));
+    ExpectSameResult(one, many);
+  }
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include "absl/time/clock.h"
 #include "server/ga/engine.h"
 #include "server/ga/stop_reason.h"
+#include "server/ga/thread_unit_executor.h"
 #include "server/jobs/queries/island_search.h"
 #include "server/jobs/run/attempt_records.h"
 #include "server/jobs/run/engine_state.h"
@@ -114,6 +115,9 @@ absl::StatusOr<std::string> RunTuningJob(int64_t job_id, const CompiledJob& comp
   problem.set_problem_id(absl::StrCat("job-", job_id));
   RemoteEvaluator evaluator(context.pool, job_id, problem, compiled.check, context.stop);
   const int n_genes = compiled.problem.n_genes();
+  // Every island's batch out at once, each on its own session of the evaluator: no worker waits
+  // while an island has work (engine.h). It outlives the engine, which drains it.
+  ga::ThreadUnitExecutor units(compiled.options.islands);
 
   absl::StatusOr<std::optional<int>> last =
       context.store->generations().LastCommittedGeneration(job_id);
@@ -123,6 +127,7 @@ absl::StatusOr<std::string> RunTuningJob(int64_t job_id, const CompiledJob& comp
   absl::StatusOr<ga::Engine> engine =
       StartEngine(job_id, compiled, *last, &evaluator, pending, context);
   if (!engine.ok()) return engine.status();
+  engine->set_executor(&units);
 
   absl::Status commit_error = absl::OkStatus();
   engine->set_cancel([&] { return context.stop() || !commit_error.ok(); });
