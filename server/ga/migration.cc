@@ -1,9 +1,11 @@
 #include "server/ga/migration.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <numeric>
 
+#include "absl/strings/str_format.h"
 #include "server/ga/operators/ranking.h"
 #include "server/ga/population/rows.h"
 
@@ -63,6 +65,47 @@ std::vector<Migration> MigrateInto(const MigrationOptions& options, int generati
     }
   }
   return records;
+}
+
+std::vector<double> PackOutbox(const Outbox& outbox, int n_genes) {
+  const IslandState& best = outbox.best;
+  std::vector<double> packed = {static_cast<double>(outbox.size), static_cast<double>(best.size())};
+  for (int i = 0; i < best.size(); ++i) {
+    packed.push_back(std::bit_cast<double>(best.ids[i]));
+    packed.push_back(best.scores[i]);
+    packed.push_back(static_cast<double>(best.diagnostics[i].size()));
+    packed.insert(packed.end(), best.diagnostics[i].begin(), best.diagnostics[i].end());
+    const absl::Span<const double> genome = Row(best, i, n_genes);
+    packed.insert(packed.end(), genome.begin(), genome.end());
+  }
+  return packed;
+}
+
+absl::StatusOr<Outbox> UnpackOutbox(absl::Span<const double> packed, int island, int generation,
+                                    int n_genes) {
+  const auto bad = [&](absl::string_view what) {
+    return absl::DataLossError(
+        absl::StrFormat("island %d's outbox of generation %d: %s", island, generation, what));
+  };
+  const auto whole = [](double v, double max) { return v >= 0 && v <= max && v == std::floor(v); };
+  if (packed.size() < 2 || !whole(packed[0], 1 << 30) || !whole(packed[1], packed[0])) {
+    return bad("no size and count");
+  }
+  const int m = static_cast<int>(packed[1]);
+  Outbox out{island, generation, static_cast<int>(packed[0]), EmptyIsland(m, n_genes)};
+  size_t at = 2;
+  for (int i = 0; i < m; ++i) {
+    if (packed.size() < at + 3 || !whole(packed[at + 2], 1 << 30)) return bad("cut short");
+    const size_t d = static_cast<size_t>(packed[at + 2]);
+    if (packed.size() < at + 3 + d + n_genes) return bad("cut short");
+    out.best.ids[i] = std::bit_cast<uint64_t>(packed[at]);
+    out.best.scores[i] = packed[at + 1];
+    out.best.diagnostics[i].assign(packed.begin() + at + 3, packed.begin() + at + 3 + d);
+    std::copy_n(packed.begin() + at + 3 + d, n_genes, Row(out.best, i, n_genes).begin());
+    at += 3 + d + n_genes;
+  }
+  if (at != packed.size()) return bad("longer than its migrants");
+  return out;
 }
 
 std::vector<Migration> Migrate(const MigrationOptions& options, int generation, int n_genes,

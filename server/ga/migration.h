@@ -2,6 +2,7 @@
 
 #include <vector>
 
+#include "absl/status/statusor.h"
 #include "absl/types/span.h"
 #include "server/ga/migration_record.h"
 #include "server/ga/options.h"
@@ -41,6 +42,13 @@ Outbox FillOutbox(const MigrationOptions& options, int n_genes, int island, int 
 std::vector<Migration> MigrateInto(const MigrationOptions& options, int generation, int n_genes,
                                    int to, absl::Span<const Outbox* const> sources,
                                    IslandState& island, bool ranked);
+
+// Bit-exact, all doubles: the sender's size N, the count m, then per migrant its id (the
+// uint64's bits), fitness, diagnostics count, diagnostics and n_genes genes.
+std::vector<double> PackOutbox(const Outbox& outbox, int n_genes);
+// What PackOutbox wrote, as island `island`'s of `generation`; DATA_LOSS for what it cannot be.
+absl::StatusOr<Outbox> UnpackOutbox(absl::Span<const double> packed, int island, int generation,
+                                    int n_genes);
 
 // All islands at once (lag 1), the records ordered by receiving island: as the outboxes of all
 // islands then MigrateInto for each island in turn.

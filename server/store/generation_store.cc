@@ -72,8 +72,8 @@ absl::Status GenerationStore::Prepare() {
       "WHERE job_id = ?1 ORDER BY fitness, generation, island, slot LIMIT 1",
       // kInsertGeneration
       "INSERT INTO generations (job_id, generation, island, best, mean, worst, std, "
-      "evaluations, wall_time_s, best_before_migration, step_size, algorithm_state, polish_state) "
-      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13)",
+      "evaluations, wall_time_s, best_before_migration, step_size, algorithm_state, polish_state, "
+      "outbox) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14)",
       // kInsertIndividual
       "INSERT INTO individuals (job_id, generation, island, slot, id, genome, fitness, "
       "diagnostics) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)",
@@ -82,7 +82,8 @@ absl::Status GenerationStore::Prepare() {
       "replaced_id) VALUES (?1, ?2, ?3, ?4, ?5, ?6)",
       // kSelectGenerations
       "SELECT generation, island, best, mean, worst, std, evaluations, wall_time_s, "
-      "best_before_migration, step_size, algorithm_state, polish_state FROM generations WHERE "
+      "best_before_migration, step_size, algorithm_state, polish_state, outbox FROM generations "
+      "WHERE "
       "job_id = ?1 AND "
       "(?2 IS NULL OR "
       "generation = ?2) "
@@ -141,6 +142,7 @@ absl::Status GenerationStore::CommitGenerationLocked(const v1::GenerationRecord&
     if (!island.algorithm_state().empty())
       insert.BindBlob(12, EncodeDoubles(island.algorithm_state()));
     if (!island.polish_state().empty()) insert.BindBlob(13, EncodeDoubles(island.polish_state()));
+    if (!island.outbox().empty()) insert.BindBlob(14, EncodeDoubles(island.outbox()));
     if (absl::Status status = insert.Bind(1, job_id)
                                   .Bind(2, generation)
                                   .Bind(3, static_cast<int64_t>(island.island()))
@@ -321,6 +323,11 @@ absl::StatusOr<std::vector<v1::GenerationRecord>> GenerationStore::ReadGeneratio
         absl::StatusOr<std::vector<double>> polish = DecodeDoubles(select.ColumnBlob(11));
         if (!polish.ok()) return polish.status();
         island.mutable_polish_state()->Add(polish->begin(), polish->end());
+      }
+      if (!select.ColumnIsNull(12)) {
+        absl::StatusOr<std::vector<double>> outbox = DecodeDoubles(select.ColumnBlob(12));
+        if (!outbox.ok()) return outbox.status();
+        island.mutable_outbox()->Add(outbox->begin(), outbox->end());
       }
       record.set_evaluations(record.evaluations() + island.evaluations());
     }

@@ -236,6 +236,11 @@ CREATE INDEX generations_polished ON generations (job_id, generation)
     R"sql(
 ALTER TABLE generations RENAME COLUMN cmaes_state TO algorithm_state;
 )sql",
+    // 11: with a migration lag of 2 or more, the migrants an island sent and a resumed run needs
+    // until they arrive (IslandStats.outbox).
+    R"sql(
+ALTER TABLE generations ADD COLUMN outbox BLOB;
+)sql",
 };
 
 // Migration 9: every stored spec with its defaults filled in (problems::FillDefaults), as

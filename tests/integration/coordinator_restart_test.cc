@@ -101,5 +101,19 @@ TEST_F(CoordinatorRestartTest, AKilledCoordinatorResumesNsga2IslandsBitForBit) {
       Nsga2MracJob(/*seed=*/24, kGenerations, /*islands=*/2, /*population=*/20));
 }
 
+// Migrants that arrive two generations after they are sent (lag 3, every 2 generations): those
+// in flight when the coordinator dies are stored with their sender and resumed.
+TEST_F(CoordinatorRestartTest, AKilledCoordinatorResumesTheMigrantsInFlightBitForBit) {
+  v1::JobSpec spec = MracJob(/*seed=*/25, kGenerations, /*islands=*/2, /*population=*/20);
+  spec.mutable_ga()->mutable_migration()->set_interval(2);
+  spec.mutable_ga()->mutable_migration()->set_lag(3);
+  ExpectResumeAfter(
+      [this] {
+        KillCoordinator();
+        return absl::OkStatus();
+      },
+      spec);
+}
+
 }  // namespace
 }  // namespace pumatune::integration

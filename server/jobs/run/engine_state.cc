@@ -5,9 +5,11 @@
 #include <utility>
 #include <vector>
 
+#include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "server/ga/hybrid_polish.h"
 #include "server/ga/island_algorithms.h"
+#include "server/ga/migration.h"
 
 namespace pumatune::server {
 
@@ -51,6 +53,12 @@ GenerationRows ToRows(int64_t job_id, const ga::GenerationEvent& event, const ga
       ind.mutable_diagnostics()->Add(island.diagnostics[slot].begin(),
                                      island.diagnostics[slot].end());
     }
+  }
+  // The migrants sent this generation that arrive later (a lag of 2 or more).
+  for (const ga::Outbox& outbox : state.outboxes) {
+    if (outbox.generation != event.generation) continue;
+    const std::vector<double> packed = ga::PackOutbox(outbox, n_genes);
+    record.mutable_islands(outbox.island)->mutable_outbox()->Add(packed.begin(), packed.end());
   }
   for (const ga::Migration& m : state.migrations) {
     v1::MigrationRecord* r = record.add_migrations();
@@ -145,6 +153,19 @@ absl::StatusOr<ga::State> FromRows(const ga::Options& options, int n_genes,
     state.migrations.push_back({static_cast<int>(m.generation()), static_cast<int>(m.from_island()),
                                 static_cast<int>(m.to_island()), m.individual_id(),
                                 m.replaced_id()});
+  }
+  // The migrants in flight: sent after generation - lag + 1 (ToRows stored them where sent).
+  const int first = std::max(0, state.generation - options.migration.lag + 2);
+  for (int k = 0; k < K; ++k) {
+    for (int g = first; g <= state.generation; ++g) {
+      const v1::IslandStats& stats = records[g].islands(k);
+      if (stats.outbox().empty()) continue;
+      absl::StatusOr<ga::Outbox> outbox = ga::UnpackOutbox(stats.outbox(), k, g, n_genes);
+      if (!outbox.ok()) {
+        return absl::DataLossError(absl::StrCat("resume: ", outbox.status().message()));
+      }
+      state.outboxes.push_back(*std::move(outbox));
+    }
   }
   return state;
 }

@@ -217,6 +217,11 @@ absl::Status MigrationFromProto(const v1::GaOptions& ga, ga::Options& o) {
     return s;
   }
   o.migration.fraction = ga.migration().fraction();
+  if (ga.migration().lag() > static_cast<uint32_t>(ga::kMaxLag)) {
+    return Invalid("ga.migration.lag", absl::StrFormat("must be at most %d, got %d", ga::kMaxLag,
+                                                       ga.migration().lag()));
+  }
+  o.migration.lag = std::max(1, static_cast<int>(ga.migration().lag()));
   return absl::OkStatus();
 }
 

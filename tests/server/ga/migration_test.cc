@@ -1,5 +1,8 @@
 #include "server/ga/migration.h"
 
+#include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "gtest/gtest.h"
@@ -72,6 +75,38 @@ TEST(GaMigration, OnlyEveryIntervalAndNeverAtGenerationZero) {
   std::vector<IslandState> one = {MakeIsland(0, {1, 2, 3, 4, 5})};
   EXPECT_TRUE(Migrate(o, 5, 1, one).empty());
   EXPECT_EQ(Migrate(o, 5, 1, islands).size(), 3u);
+}
+
+// What a resumed run needs of the migrants in flight: bit for bit, and nothing else read as one.
+TEST(GaMigration, AnOutboxPacksBitForBitAndABrokenOneIsDataLoss) {
+  IslandState island = MakeIsland(2, {0.5, -0.0, 1e-300});
+  island.diagnostics[1] = {};
+  island.ids[2] = ~uint64_t{0};
+  MigrationOptions o;
+  o.fraction = 1.0;
+  const Outbox sent = FillOutbox(o, 1, 2, 6, island, /*ranked=*/false);
+  ASSERT_EQ(sent.best.size(), 3);
+  const std::vector<double> packed = PackOutbox(sent, 1);
+  absl::StatusOr<Outbox> back = UnpackOutbox(packed, 2, 6, 1);
+  ASSERT_TRUE(back.ok()) << back.status();
+  EXPECT_EQ(back->size, 3);
+  EXPECT_EQ(back->best.ids, sent.best.ids);
+  EXPECT_EQ(back->best.genomes, sent.best.genomes);
+  EXPECT_EQ(back->best.diagnostics, sent.best.diagnostics);
+  const std::vector<double> again = PackOutbox(*back, 1);  // an id's bits may read as NaN
+  ASSERT_EQ(again.size(), packed.size());
+  EXPECT_EQ(std::memcmp(again.data(), packed.data(), packed.size() * sizeof(double)), 0);
+  EXPECT_TRUE(std::signbit(back->best.scores[0]));  // -0.0, the best, first
+  for (size_t cut : {size_t{0}, size_t{1}, packed.size() - 1}) {
+    const std::vector<double> short_one(packed.begin(), packed.begin() + cut);
+    EXPECT_EQ(UnpackOutbox(short_one, 2, 6, 1).status().code(), absl::StatusCode::kDataLoss) << cut;
+  }
+  std::vector<double> longer = packed;
+  longer.push_back(0.0);
+  EXPECT_EQ(UnpackOutbox(longer, 2, 6, 1).status().code(), absl::StatusCode::kDataLoss);
+  std::vector<double> bad_count = packed;
+  bad_count[1] = 4.0;  // More migrants than the island held.
+  EXPECT_EQ(UnpackOutbox(bad_count, 2, 6, 1).status().code(), absl::StatusCode::kDataLoss);
 }
 
 }  // namespace

@@ -95,8 +95,9 @@ TEST_F(JobManagerTest, ARetryOfAJobStoredUnfilledIsThatJob) {
   {
     absl::StatusOr<store::sqlite::Database> db = store::sqlite::Database::Open(path_.string());
     ASSERT_TRUE(db.ok()) << db.status();
-    // A file of schema 8: migration 10's rename named back too.
-    ASSERT_TRUE(db->Exec("ALTER TABLE generations RENAME COLUMN algorithm_state TO cmaes_state; "
+    // A file of schema 8: migrations 10 and 11 undone too.
+    ASSERT_TRUE(db->Exec("ALTER TABLE generations DROP COLUMN outbox; "
+                         "ALTER TABLE generations RENAME COLUMN algorithm_state TO cmaes_state; "
                          "PRAGMA user_version = 8")
                     .ok());
   }

@@ -42,13 +42,15 @@ class StoreTest : public ::testing::Test {
   std::string path_;
 };
 
-// What migration 10 renamed (schema.cc), named back to make a file of schema 9 or older.
-constexpr char kUndoSchema10[] =
+// What migrations 10 and 11 did (schema.cc), undone to make a file of schema 9 or older.
+constexpr char kUndoSchemas10To11[] =
+    "ALTER TABLE generations DROP COLUMN outbox; "
     "ALTER TABLE generations RENAME COLUMN algorithm_state TO cmaes_state; ";
-// What migrations 5 to 10 added (schema.cc), dropped to make a file of schema 4 or older.
-constexpr char kUndoSchemas5To10[] =
+// What migrations 5 to 11 added (schema.cc), dropped to make a file of schema 4 or older.
+constexpr char kUndoSchemas5To11[] =
     "DROP INDEX generations_polished; ALTER TABLE generations DROP COLUMN algorithm_state; "
-    "ALTER TABLE generations DROP COLUMN polish_state; DROP TABLE submit_requests; ";
+    "ALTER TABLE generations DROP COLUMN polish_state; ALTER TABLE generations DROP COLUMN "
+    "outbox; DROP TABLE submit_requests; ";
 
 v1::JobSpec Spec(const std::string& name, uint64_t seed) {
   v1::JobSpec spec;
@@ -452,7 +454,7 @@ TEST_F(StoreTest, AnIslandsAlgorithmStateRoundTripsBitForBitAndAGaIslandsStaysNu
   {
     absl::StatusOr<sqlite::Database> db = sqlite::Database::Open(path_);
     ASSERT_TRUE(db.ok());
-    ASSERT_TRUE(db->Exec(absl::StrCat(kUndoSchema10, "PRAGMA user_version = 9")).ok());
+    ASSERT_TRUE(db->Exec(absl::StrCat(kUndoSchemas10To11, "PRAGMA user_version = 9")).ok());
   }
   store = OpenStore();
   ASSERT_NE(store, nullptr);
@@ -484,7 +486,7 @@ TEST_F(StoreTest, AJobSaysWhichGenerationItsPolishStartedAt) {
   {
     absl::StatusOr<sqlite::Database> db = sqlite::Database::Open(path_);
     ASSERT_TRUE(db.ok()) << db.status();
-    ASSERT_TRUE(db->Exec(absl::StrCat(kUndoSchema10,
+    ASSERT_TRUE(db->Exec(absl::StrCat(kUndoSchemas10To11,
                                       "DROP INDEX generations_polished; PRAGMA user_version = 7"))
                     .ok());
   }
@@ -508,8 +510,9 @@ TEST_F(StoreTest, AFileOfSchemaEightHasItsSpecsFilledOnce) {
   {
     absl::StatusOr<sqlite::Database> db = sqlite::Database::Open(path_);
     ASSERT_TRUE(db.ok()) << db.status();
-    ASSERT_TRUE(db->Exec(absl::StrCat(kUndoSchema10, "UPDATE jobs SET spec = x'ff' WHERE id = ",
-                                      damaged, "; PRAGMA user_version = 8"))
+    ASSERT_TRUE(db->Exec(absl::StrCat(kUndoSchemas10To11,
+                                      "UPDATE jobs SET spec = x'ff' WHERE id = ", damaged,
+                                      "; PRAGMA user_version = 8"))
                     .ok());
   }
   std::unique_ptr<JobStore> store = OpenStore();
@@ -534,7 +537,7 @@ TEST_F(StoreTest, AFileOfSchemaFourKeepsItsGenerationsAndGainsTheCmaesColumn) {
   }
   {
     absl::StatusOr<sqlite::Database> db = sqlite::Database::Open(path_);
-    ASSERT_TRUE(db->Exec(absl::StrCat(kUndoSchemas5To10, "PRAGMA user_version = 4")).ok());
+    ASSERT_TRUE(db->Exec(absl::StrCat(kUndoSchemas5To11, "PRAGMA user_version = 4")).ok());
   }
   std::unique_ptr<JobStore> store = OpenStore();
   ASSERT_NE(store, nullptr);
@@ -714,7 +717,7 @@ TEST_F(StoreTest, AFileOfSchemaOneGainsThePathTablesAndKeepsItsEvents) {
                                       "DROP TABLE path_track; "
                                       "DROP TABLE path_tracking; DROP TABLE path_generations; "
                                       "DROP TABLE path_waypoints; ",
-                                      kUndoSchemas5To10, "PRAGMA user_version = 1"))
+                                      kUndoSchemas5To11, "PRAGMA user_version = 1"))
                     .ok());
   }
   std::unique_ptr<JobStore> store = OpenStore();
@@ -756,7 +759,7 @@ TEST_F(StoreTest, AVerificationIsStoredWithItsJobAndSurvivesAnUpgradeFromSchemaT
     absl::StatusOr<sqlite::Database> db = sqlite::Database::Open(path_);
     ASSERT_TRUE(db.ok());
     ASSERT_TRUE(db->Exec(absl::StrCat("DROP TABLE job_validations; DROP TABLE job_verifications; ",
-                                      kUndoSchemas5To10, "PRAGMA user_version = 2"))
+                                      kUndoSchemas5To11, "PRAGMA user_version = 2"))
                     .ok());
   }
   std::unique_ptr<JobStore> store = OpenStore();
@@ -811,7 +814,7 @@ TEST_F(StoreTest, AValidationIsStoredRowByRowReplacedWholeAndSurvivesAnUpgradeFr
                               "'ACTUATOR_MODE_TABLE4' AND J > 0.25"),
               1);
     // Back to version 3: no validation table; opening migrates again.
-    ASSERT_TRUE(db->Exec(absl::StrCat("DROP TABLE job_validations; ", kUndoSchemas5To10,
+    ASSERT_TRUE(db->Exec(absl::StrCat("DROP TABLE job_validations; ", kUndoSchemas5To11,
                                       "PRAGMA user_version = 3"))
                     .ok());
   }
