@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <vector>
 
-#include "absl/strings/str_format.h"
 #include "server/ga/operators/counts.h"
 #include "server/ga/operators/crossover.h"
 #include "server/ga/operators/mutation.h"
@@ -59,10 +58,6 @@ IslandState GaOffspring(const Problem& problem, const Options& options, const Is
   return next;
 }
 
-}  // namespace pumatune::ga
-
-namespace pumatune::ga {
-
 IslandOffspring GaIsland::Next(const IslandState& cur, int island, int generation) const {
   return {GaOffspring(*problem_, *options_, cur, island, generation), options_->elite_count,
           options_->population_size};
@@ -71,16 +66,6 @@ IslandOffspring GaIsland::Next(const IslandState& cur, int island, int generatio
 std::vector<int> GaIsland::Trusted(const IslandState& scored, int /*island*/,
                                    int generation) const {
   return BestTrusted(*options_, generation, scored, std::max(options_->elite_count, 1));
-}
-
-absl::Status GaIsland::CheckState(const IslandState& island, int island_index) const {
-  if (island.algorithm == nullptr) return absl::OkStatus();
-  return absl::InvalidArgumentError(
-      absl::StrFormat("island %d must not have an algorithm state", island_index));
-}
-
-int GaIsland::Size(const IslandState& /*island*/, int /*generation*/) const {
-  return options_->population_size;
 }
 
 }  // namespace pumatune::ga

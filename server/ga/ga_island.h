@@ -21,17 +21,10 @@ IslandState GaOffspring(const Problem& problem, const Options& options, const Is
 // population and its adaptive-feasible step size; it trusts its elites.
 class GaIsland final : public IslandAlgorithm {
  public:
-  GaIsland(std::shared_ptr<const Problem> problem, std::shared_ptr<const Options> options)
-      : problem_(std::move(problem)), options_(std::move(options)) {}
+  using IslandAlgorithm::IslandAlgorithm;
 
   IslandOffspring Next(const IslandState& cur, int island, int generation) const override;
   std::vector<int> Trusted(const IslandState& scored, int island, int generation) const override;
-  absl::Status CheckState(const IslandState& island, int island_index) const override;
-  int Size(const IslandState& island, int generation) const override;
-
- private:
-  std::shared_ptr<const Problem> problem_;
-  std::shared_ptr<const Options> options_;
 };
 
 }  // namespace pumatune::ga

@@ -4,12 +4,16 @@
 // what it remembers between generations are its algorithm's. island_algorithms.h lists them.
 #pragma once
 
+#include <memory>
+#include <utility>
 #include <vector>
 
 #include "absl/status/status.h"
 #include "absl/types/span.h"
+#include "server/ga/options.h"
 #include "server/ga/population/algorithm_state.h"
 #include "server/ga/population/state.h"
+#include "server/ga/problem.h"
 
 namespace pumatune::ga {
 
@@ -21,8 +25,12 @@ struct IslandOffspring {
   int end_new = 0;
 };
 
+// An algorithm keeps the problem and options it was made with (island_algorithms.h), as pagmo's
+// keep their parameters.
 class IslandAlgorithm {
  public:
+  IslandAlgorithm(std::shared_ptr<const Problem> problem, std::shared_ptr<const Options> options)
+      : problem_(std::move(problem)), options_(std::move(options)) {}
   virtual ~IslandAlgorithm() = default;
 
   // Generation `generation` >= 1 of island `island` from `cur`, the island as committed after
@@ -38,12 +46,18 @@ class IslandAlgorithm {
   // Whether migration takes the island's best and worst by slot (slot 0 best) rather than by
   // score (migration.h).
   virtual bool ranked() const { return false; }
-  // For a resumed state: OK if `island` has the state this algorithm keeps (and none if it keeps
-  // none), else the error, which names the island as "island K".
-  virtual absl::Status CheckState(const IslandState& island, int island_index) const = 0;
+  // For a resumed state: OK if `island` has the state this algorithm keeps, else the error, which
+  // names the island as "island K". By default an algorithm keeps none.
+  virtual absl::Status CheckState(const IslandState& island, int island_index) const;
   // How many individuals the island holds as committed after `generation`; requires
-  // CheckState's OK.
-  virtual int Size(const IslandState& island, int generation) const = 0;
+  // CheckState's OK. By default N (Options::population_size).
+  virtual int Size(const IslandState& /*island*/, int /*generation*/) const {
+    return options_->population_size;
+  }
+
+ protected:
+  std::shared_ptr<const Problem> problem_;
+  std::shared_ptr<const Options> options_;
 };
 
 }  // namespace pumatune::ga

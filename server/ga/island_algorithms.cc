@@ -2,11 +2,18 @@
 
 #include <utility>
 
+#include "absl/strings/str_format.h"
 #include "server/ga/cmaes/cmaes_island.h"
 #include "server/ga/ga_island.h"
 #include "server/ga/nsga2/nsga2_island.h"
 
 namespace pumatune::ga {
+
+absl::Status IslandAlgorithm::CheckState(const IslandState& island, int island_index) const {
+  if (island.algorithm == nullptr) return absl::OkStatus();
+  return absl::InvalidArgumentError(
+      absl::StrFormat("island %d must not have an algorithm state", island_index));
+}
 
 std::unique_ptr<const IslandAlgorithm> MakeIslandAlgorithm(Algorithm kind,
                                                            std::shared_ptr<const Problem> problem,

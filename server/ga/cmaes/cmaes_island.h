@@ -53,8 +53,7 @@ absl::StatusOr<std::shared_ptr<const AlgorithmState>> UnpackCmaesIsland(
 
 class CmaesIsland final : public IslandAlgorithm {
  public:
-  CmaesIsland(std::shared_ptr<const Problem> problem, std::shared_ptr<const Options> options)
-      : problem_(std::move(problem)), options_(std::move(options)) {}
+  using IslandAlgorithm::IslandAlgorithm;
 
   // Steps 1 and 2 for generation >= 1.
   IslandOffspring Next(const IslandState& cur, int island, int generation) const override;
@@ -64,10 +63,6 @@ class CmaesIsland final : public IslandAlgorithm {
   absl::Status CheckState(const IslandState& island, int island_index) const override;
   // N after generation 0, lambda + 1 after the others.
   int Size(const IslandState& island, int generation) const override;
-
- private:
-  std::shared_ptr<const Problem> problem_;
-  std::shared_ptr<const Options> options_;
 };
 
 }  // namespace pumatune::ga

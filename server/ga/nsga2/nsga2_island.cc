@@ -6,7 +6,6 @@
 #include <string>
 
 #include "absl/container/flat_hash_set.h"
-#include "absl/strings/str_format.h"
 #include "server/ga/fitness_cache.h"
 #include "server/ga/nsga2/nsga2.h"
 #include "server/ga/nsga2/sorting.h"
@@ -99,16 +98,6 @@ std::vector<int> Nsga2Island::Trusted(const IslandState& scored, int /*island*/,
     if (survivors.contains(scored.ids[i])) slots.push_back(i);
   }
   return slots;
-}
-
-absl::Status Nsga2Island::CheckState(const IslandState& island, int island_index) const {
-  if (island.algorithm == nullptr) return absl::OkStatus();
-  return absl::InvalidArgumentError(
-      absl::StrFormat("island %d must not have an algorithm state", island_index));
-}
-
-int Nsga2Island::Size(const IslandState& /*island*/, int /*generation*/) const {
-  return options_->population_size;
 }
 
 }  // namespace pumatune::ga

@@ -48,20 +48,13 @@ void TellNsga2Island(const Options& options, IslandState& next);
 
 class Nsga2Island final : public IslandAlgorithm {
  public:
-  Nsga2Island(std::shared_ptr<const Problem> problem, std::shared_ptr<const Options> options)
-      : problem_(std::move(problem)), options_(std::move(options)) {}
+  using IslandAlgorithm::IslandAlgorithm;
 
   IslandOffspring Next(const IslandState& cur, int island, int generation) const override;
   // The survivors of Scored: the slots whose ids it keeps.
   std::vector<int> Trusted(const IslandState& scored, int island, int generation) const override;
   void Scored(IslandState& scored) const override { TellNsga2Island(*options_, scored); }
   bool ranked() const override { return true; }
-  absl::Status CheckState(const IslandState& island, int island_index) const override;
-  int Size(const IslandState& island, int generation) const override;
-
- private:
-  std::shared_ptr<const Problem> problem_;
-  std::shared_ptr<const Options> options_;
 };
 
 }  // namespace pumatune::ga
