@@ -10,17 +10,21 @@
 //   oversized            honest, with 100,000 diagnostics more (800 kB a result);
 //   duplicate            honest, each result sent twice, and one for a task never sent;
 //   silent               sends no Hello, and waits for the coordinator to end the stream;
-//   hang                 claims 4096 threads and answers nothing.
+//   hang                 claims 4096 threads and answers nothing;
+//   slow                 honest, but answers each batch's tasks one at a time, last first, each
+//                        after (task id × 7 mod 10) × 20 ms: completions in another order.
 // Usage: rogue_worker --coordinator=HOST:PORT --name=NAME --mode=MODE [--token=TOKEN]
 // Prints (on stdout) "connected" once welcomed and "refused: <message>" when the coordinator ends
 // the stream with an error; exits 0 when the stream ends, 1 when it was refused, 2 on bad
 // arguments.
 #include <grpcpp/grpcpp.h>
 
+#include <chrono>
 #include <cstdio>
 #include <limits>
 #include <map>
 #include <string>
+#include <thread>
 
 #include "absl/strings/match.h"
 #include "pumatune/v1/worker.grpc.pb.h"
@@ -84,6 +88,18 @@ int main(int argc, char** argv) {
     }
     if (message.has_problem()) (void)registry.Add(message.problem());
     if (!message.has_batch() || mode == "hang") continue;
+    if (mode == "slow") {
+      const auto& tasks = message.batch().tasks();
+      bool written = true;
+      for (int t = tasks.size() - 1; t >= 0 && written; --t) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(tasks[t].task_id() * 7 % 10 * 20));
+        WorkerMessage one;
+        *one.mutable_results()->add_results() = registry.Evaluate(tasks[t]);
+        written = stream->Write(one);
+      }
+      if (!written) break;
+      continue;
+    }
     WorkerMessage results;
     for (const pumatune::v1::Task& task : message.batch().tasks()) {
       Result r = registry.Evaluate(task);

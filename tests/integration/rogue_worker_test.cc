@@ -87,6 +87,35 @@ class RogueWorkerTest : public ClusterTest {
 // Rastrigin-10 on 2 islands of 10 for 6 generations.
 v1::JobSpec Job() { return BenchmarkJob(/*seed=*/41, /*generations=*/6, 2, 10); }
 
+// Results that come back late and out of order (injected delays, each task's own) change
+// nothing: a four-island archipelago, whose islands' batches are out at once, ends with the
+// bits of an undisturbed run on one worker.
+TEST_F(RogueWorkerTest, DelayedResultsInAnotherOrderChangeNothing) {
+  v1::JobSpec spec = BenchmarkJob(/*seed=*/42, /*generations=*/6, /*islands=*/4, 10);
+  spec.mutable_ga()->mutable_migration()->set_interval(2);
+  ASSERT_OK_AND_ASSIGN(const JobResult undisturbed, RunUndisturbed(spec, 1, "undisturbed.db"));
+  CoordinatorConfig config;
+  config.db = "slow.db";
+  ASSERT_OK(StartCoordinator(config));
+  ASSERT_OK_AND_ASSIGN(std::unique_ptr<Process> slow1, StartRogue("slow", 1, "slow-1"));
+  ASSERT_OK_AND_ASSIGN(std::unique_ptr<Process> slow2, StartRogue("slow", 2, "slow-2"));
+  ASSERT_OK(StartWorker().status());
+  ASSERT_OK(WaitForWorkers(config.db, 3));
+  ExpectTheUndisturbedEnd(spec, undisturbed);
+  std::vector<std::string> messages, rejected;
+  Records(config.db, messages, rejected);
+  EXPECT_TRUE(rejected.empty()) << "a slow worker is no liar";
+  ASSERT_OK_AND_ASSIGN(const Database file,
+                       Database::OpenReadOnly(absl::StrCat(dir(), "/", config.db)));
+  ASSERT_OK_AND_ASSIGN(const int64_t slow_answers,
+                       file.QueryInt("SELECT COUNT(*) FROM evaluation_attempts WHERE outcome = "
+                                     "'OK' AND worker_id LIKE '%-slow-%'"));
+  EXPECT_GT(slow_answers, 0) << "the slow workers answered";
+  slow1->Kill();
+  slow2->Kill();
+  KillAll();
+}
+
 TEST_F(RogueWorkerTest, ALiarIsQuarantinedAndTheJobEndsAsIfItHadNeverBeenThere) {
   ASSERT_OK_AND_ASSIGN(const JobResult undisturbed, RunUndisturbed(Job(), 1, "undisturbed.db"));
   for (const std::string mode : {"poison", "negative", "nan", "inf", "diagnostics", "oversized"}) {
