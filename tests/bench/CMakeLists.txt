@@ -66,13 +66,21 @@ if(Pagmo_FOUND)
     SOURCES virtual_cluster_test.cc
     LIBS pumatune_bench_virtual_cluster)
 
+  # The engine's units on W virtual workers (ga::UnitExecutor), for bench_scaling's default.
+  add_library(pumatune_bench_virtual_executor STATIC virtual_executor.cc)
+  target_link_libraries(pumatune_bench_virtual_executor PUBLIC pumatune_bench_virtual_cluster
+                        pumatune_ga)
+  pumatune_add_test(virtual_executor_test
+    SOURCES virtual_executor_test.cc
+    LIBS pumatune_bench_virtual_executor pumatune_ga)
+
   # The default preset's search and pagmo2's archipelago on W virtual workers: time to a target
   # on a virtual clock of measured evaluation costs (issue 37, item 4).
   add_executable(bench_scaling bench_scaling.cc scaling_cost.cc scaling_default.cc
                                scaling_pagmo.cc scaling_results.cc scaling_timeline.cc
                                search_budget.cc pagmo_problem.cc)
   target_link_libraries(bench_scaling PRIVATE pumatune_bench_preset_run
-                        pumatune_bench_virtual_cluster Pagmo::pagmo nlohmann_json::nlohmann_json
+                        pumatune_bench_virtual_executor Pagmo::pagmo nlohmann_json::nlohmann_json
                         pumatune_flags)
 
   # bench_scaling --merge run as a process on files of rows.

@@ -2,9 +2,10 @@
 // virtual clock (issue 37, item 4). Every evaluation is computed for real, in process, on this
 // thread; its cost is its measured CPU time (and, as a second clock, its solver steps,
 // scaling_cost.h); W virtual workers take the candidates as the search releases them
-// (virtual_cluster.h), so a time is the makespan W real workers would see, without dispatch
-// costs. Two searches on the default preset's fitness (scaling_runs.h): the project's default
-// preset (`default`), and pagmo2's archipelago of W cmaes-14 islands with ring migration
+// (virtual_cluster.h, virtual_executor.h), so a time is the makespan W real workers would see,
+// without dispatch costs. Two searches on the default preset's fitness (scaling_runs.h): the
+// project's default preset (`default`), and pagmo2's archipelago of W cmaes-14 islands with ring
+// migration
 // (`pagmo-archipelago-cmaes-14`). Per (search, W, target) it prints the virtual time at which
 // the best so far first reached the target, the speedup over W = 1 of the same search, the
 // efficiency (speedup / W), the evaluations spent and the best at the end.
@@ -14,8 +15,8 @@
 //                 [--json]
 // Defaults: budget 20000, seed 1, workers 1,2,4,...,256, targets 1.17,0.815 (pagmo2's best
 // medians at 4,963 and 20,000 evaluations, tests/bench/README.md), both searches. --trace writes
-// every task's release, cost and completion per W (scaling_timeline.h). Progress goes to
-// stderr. --merge runs nothing: it reads the rows of earlier --json documents
+// every task's release, cost and completion per W on both clocks (scaling_timeline.h). Progress
+// goes to stderr. --merge runs nothing: it reads the rows of earlier --json documents
 // (scaling_results.h) and prints them as one run would, the other flags selecting rows.
 #include <algorithm>
 #include <cmath>

@@ -2,6 +2,7 @@
 
 #include <time.h>
 
+#include <string>
 #include <utility>
 
 #include "tests/bench/preset_run.h"
@@ -37,13 +38,35 @@ double StepCost(const sim::TuningProblem& problem, absl::Span<const double> diag
   return steps;
 }
 
+std::string EvaluationCache::Key(absl::Span<const double> genome) {
+  return std::string(reinterpret_cast<const char*>(genome.data()), genome.size() * sizeof(double));
+}
+
+const EvaluationCache::Entry* EvaluationCache::Find(absl::Span<const double> genome) const {
+  const auto it = entries_.find(Key(genome));
+  return it == entries_.end() ? nullptr : &it->second;
+}
+
+void EvaluationCache::Insert(absl::Span<const double> genome, Entry entry) {
+  entries_.insert_or_assign(Key(genome), std::move(entry));
+}
+
 ga::ThreadPoolEvaluator::Fitness TimedMracFitness(const problems::Tuning& mrac,
-                                                  std::vector<TaskCost>* log) {
-  return [fitness = MracFitness(mrac), &mrac, log](absl::Span<const double> genome) {
+                                                  std::vector<TaskCost>* log,
+                                                  EvaluationCache* cache) {
+  return [fitness = MracFitness(mrac), &mrac, log, cache](absl::Span<const double> genome) {
+    if (cache != nullptr) {
+      if (const EvaluationCache::Entry* hit = cache->Find(genome)) {
+        log->push_back(hit->cost);
+        return hit->evaluation;
+      }
+    }
     const double start = ThreadCpuSeconds();
     ga::Evaluation e = fitness(genome);
     const double cpu_s = ThreadCpuSeconds() - start;
-    log->push_back({e.fitness, cpu_s, StepCost(mrac.problem, e.diagnostics)});
+    const TaskCost cost{e.fitness, cpu_s, StepCost(mrac.problem, e.diagnostics)};
+    log->push_back(cost);
+    if (cache != nullptr) cache->Insert(genome, {e, cost});
     return e;
   };
 }

@@ -1,8 +1,12 @@
-// The default preset's search on W virtual workers at once (scaling_runs.h).
+// The default preset's search on W virtual workers, one engine run per W on the VirtualExecutor
+// (scaling_runs.h).
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <string>
 #include <utility>
+#include <vector>
 
 #include "server/ga/cmaes/cmaes.h"
 #include "server/ga/engine.h"
@@ -11,53 +15,10 @@
 #include "tests/bench/scaling_cost.h"
 #include "tests/bench/scaling_runs.h"
 #include "tests/bench/search_budget.h"
-#include "tests/bench/virtual_cluster.h"
+#include "tests/bench/virtual_executor.h"
 
 namespace pumatune::bench {
 namespace {
-
-// One W's timeline: its workers on both clocks and when it reached each target.
-struct Timeline {
-  int workers;
-  VirtualCluster cpu, steps;
-  TargetTimes reached;
-};
-
-// A BatchEvaluator that has `budgeted` compute each batch, then releases the batch's simulated
-// candidates (the new entries of `log`, in row order) on every timeline at the time its
-// previous batch completed (the engine's barrier), and advances it to the batch's makespan.
-// Candidates past the budget are not simulated and cost nothing.
-class VirtualClusterEvaluator : public ga::BatchEvaluator {
- public:
-  VirtualClusterEvaluator(BudgetedEvaluator* budgeted, const std::vector<TaskCost>* log,
-                          std::vector<Timeline>* timelines, Trace* trace)
-      : budgeted_(budgeted), log_(log), timelines_(timelines), trace_(trace) {}
-
-  absl::Status Evaluate(absl::Span<const double> genomes, int n_genes,
-                        absl::Span<ga::Evaluation> out) override {
-    const size_t first = log_->size();
-    if (absl::Status s = budgeted_->Evaluate(genomes, n_genes, out); !s.ok()) return s;
-    for (Timeline& t : *timelines_) {
-      const double release_cpu = t.cpu.makespan(), release_steps = t.steps.makespan();
-      for (size_t i = first; i < log_->size(); ++i) {
-        const TaskCost& c = (*log_)[i];
-        const VirtualCluster::Placement p = t.cpu.Submit(release_cpu, c.cpu_s);
-        t.steps.Submit(release_steps, c.steps);
-        trace_->Task(kDefaultSearch, t.workers, batches_, static_cast<int>(i - first), p.worker,
-                     release_cpu, c.cpu_s, p.start, p.completion, c.steps);
-      }
-    }
-    ++batches_;
-    return absl::OkStatus();
-  }
-
- private:
-  BudgetedEvaluator* budgeted_;
-  const std::vector<TaskCost>* log_;
-  std::vector<Timeline>* timelines_;
-  Trace* trace_;
-  int64_t batches_ = 0;
-};
 
 // As search_runs.cc's Generations, which sizes bench_search's `default` to a budget: the
 // generations `budget` buys at the islands' nominal rate (generation 0 evaluates N per island,
@@ -79,16 +40,64 @@ int Generations(const ga::Options& o, int n_genes, int64_t budget) {
 // The preset's options as bench_search's `default` sets them for a budget (search_runs.cc,
 // SearchEngine): its own search, seed and polish fraction a; the islands get 1 / (1 + a) of
 // the budget in generations, no fitness, time or stall limit.
-ga::Options DefaultOptions(const CompiledPreset& objective, int seed, int64_t budget) {
+ga::Options DefaultOptions(const CompiledPreset& objective, const ScalingOptions& options) {
   ga::Options o = objective.options;
-  o.seed = static_cast<uint64_t>(seed);
+  o.seed = static_cast<uint64_t>(options.seed);
   o.initial_population.clear();
   o.stopping = {};
   const double islands_share = 1.0 / (1.0 + o.polish.budget_fraction);
-  const int64_t islands_budget = std::llround(islands_share * static_cast<double>(budget));
+  const int64_t islands_budget = std::llround(islands_share * static_cast<double>(options.budget));
   o.stopping.generations = Generations(o, objective.problem.n_genes(), islands_budget);
   o.stopping.stall_generations = std::numeric_limits<int>::max();
   return o;
+}
+
+// One run on W = `workers`: its rows, its stderr line.
+absl::Status RunOnWorkers(const CompiledPreset& objective, const ScalingOptions& options,
+                          const std::string& search, int workers, EvaluationCache& cache,
+                          Trace& trace, std::vector<ScalingRow>& rows) {
+  std::vector<TaskCost> log;
+  absl::StatusOr<ga::ThreadPoolEvaluator> simulator =
+      ga::ThreadPoolEvaluator::Create(1, TimedMracFitness(objective.mrac, &log, &cache));
+  if (!simulator.ok()) return simulator.status();
+  BudgetedEvaluator budgeted(*std::move(simulator), options.budget);
+  VirtualExecutor executor(workers, &budgeted, &log);
+  executor.set_on_task(
+      [&trace, &search, workers](const TracedTask& task) { trace.Task(search, workers, task); });
+  TargetTimes reached(options.targets);
+  const int64_t computed = cache.computed();
+  {
+    absl::StatusOr<ga::Engine> engine = ga::Engine::Create(
+        objective.problem, DefaultOptions(objective, options), executor.evaluator());
+    if (!engine.ok()) return engine.status();
+    engine->set_executor(&executor);
+    engine->set_cancel([&budgeted] { return budgeted.exhausted(); });
+    // A generation is committed when its last unit lands (Next set now to that unit's
+    // completion), or when a polish batch completes: the best it leaves counts from then.
+    engine->set_observer([&](const ga::GenerationEvent&, const ga::State& state) {
+      reached.Completed(state.best_history.back(), executor.now(VirtualExecutor::Clock::kCpu),
+                        executor.now(VirtualExecutor::Clock::kSteps));
+    });
+    if (absl::StatusOr<ga::Outcome> outcome = engine->Run(); !outcome.ok()) {
+      return outcome.status();
+    }
+  }
+  double cpu_s = 0;
+  for (const TaskCost& c : log) cpu_s += c.cpu_s;
+  for (size_t k = 0; k < options.targets.size(); ++k) {
+    rows.push_back({search, workers, options.targets[k], options.seed, options.budget,
+                    reached.cpu_s(k), reached.steps(k), budgeted.used(), budgeted.best(), cpu_s});
+  }
+  std::fprintf(stderr,
+               "bench_scaling: %s, W %d: %lld evaluations (%lld computed now, the others "
+               "measured by an earlier W), %lld in units drained unfinished; makespan %.6g s, "
+               "%.6g steps\n",
+               search.c_str(), workers, static_cast<long long>(budgeted.used()),
+               static_cast<long long>(cache.computed() - computed),
+               static_cast<long long>(executor.wasted_tasks()),
+               executor.now(VirtualExecutor::Clock::kCpu),
+               executor.now(VirtualExecutor::Clock::kSteps));
+  return absl::OkStatus();
 }
 
 }  // namespace
@@ -96,38 +105,12 @@ ga::Options DefaultOptions(const CompiledPreset& objective, int seed, int64_t bu
 absl::StatusOr<std::vector<ScalingRow>> RunDefaultScaling(const CompiledPreset& objective,
                                                           const ScalingOptions& options,
                                                           Trace& trace) {
-  std::vector<TaskCost> log;
-  absl::StatusOr<ga::ThreadPoolEvaluator> simulator =
-      ga::ThreadPoolEvaluator::Create(1, TimedMracFitness(objective.mrac, &log));
-  if (!simulator.ok()) return simulator.status();
-  BudgetedEvaluator budgeted(*std::move(simulator), options.budget);
-  std::vector<Timeline> timelines;
-  for (const int w : options.workers) {
-    timelines.push_back({w, VirtualCluster(w), VirtualCluster(w), TargetTimes(options.targets)});
-  }
-  VirtualClusterEvaluator evaluator(&budgeted, &log, &timelines, &trace);
-  absl::StatusOr<ga::Engine> engine = ga::Engine::Create(
-      objective.problem, DefaultOptions(objective, options.seed, options.budget), &evaluator);
-  if (!engine.ok()) return engine.status();
-  engine->set_cancel([&budgeted] { return budgeted.exhausted(); });
-  // A generation completes, on each timeline, when its last batch does: the best it leaves
-  // counts from then.
-  engine->set_observer([&timelines](const ga::GenerationEvent&, const ga::State& state) {
-    for (Timeline& t : timelines) {
-      t.reached.Completed(state.best_history.back(), t.cpu.makespan(), t.steps.makespan());
-    }
-  });
-  if (absl::StatusOr<ga::Outcome> outcome = engine->Run(); !outcome.ok()) {
-    return outcome.status();
-  }
-  double cpu_s = 0;
-  for (const TaskCost& c : log) cpu_s += c.cpu_s;
+  const std::string search = kDefaultSearch;
+  EvaluationCache cache;  // one per search: every W asks for (nearly) the same genomes
   std::vector<ScalingRow> rows;
-  for (const Timeline& t : timelines) {
-    for (size_t k = 0; k < options.targets.size(); ++k) {
-      rows.push_back({kDefaultSearch, t.workers, options.targets[k], options.seed, options.budget,
-                      t.reached.cpu_s(k), t.reached.steps(k), budgeted.used(), budgeted.best(),
-                      cpu_s});
+  for (const int w : options.workers) {
+    if (absl::Status s = RunOnWorkers(objective, options, search, w, cache, trace, rows); !s.ok()) {
+      return s;
     }
   }
   return rows;

@@ -121,15 +121,19 @@ class ArchipelagoRun {
   }
 
   // The tasks of island k's generation that just ran (log_ from `first`): one after the other on
-  // its worker from its clock; the migrants it emitted at their end; the best they reached.
+  // its worker from its clocks; the migrants it emitted at their end; the best they reached.
   void Account(int k, size_t first) {
     IslandClock& c = islands_[static_cast<size_t>(k)];
-    const double release = c.cpu_s;
+    const double release_s = c.cpu_s, release_steps = c.steps;
     double best = std::numeric_limits<double>::infinity();
     for (size_t i = first; i < log_.size(); ++i) {
       const TaskCost& task = log_[i];
-      trace_.Task(kPagmoSearch, workers_, batches_, static_cast<int>(i - first), k, release,
-                  task.cpu_s, c.cpu_s, c.cpu_s + task.cpu_s, task.steps);
+      trace_.Task(kPagmoSearch, workers_,
+                  {batches_,
+                   k,
+                   static_cast<int>(i - first),
+                   {k, release_s, task.cpu_s, c.cpu_s, c.cpu_s + task.cpu_s},
+                   {k, release_steps, task.steps, c.steps, c.steps + task.steps}});
       c.cpu_s += task.cpu_s;
       c.steps += task.steps;
       best = std::min(best, task.fitness);
@@ -156,11 +160,12 @@ class ArchipelagoRun {
 absl::StatusOr<std::vector<ScalingRow>> RunPagmoScaling(const CompiledPreset& objective,
                                                         const ScalingOptions& options,
                                                         Trace& trace) {
+  EvaluationCache cache;  // island k's initial population is the same on every W > k
   std::vector<ScalingRow> rows;
   for (const int w : options.workers) {
     std::vector<TaskCost> log;
     absl::StatusOr<ga::ThreadPoolEvaluator> simulator =
-        ga::ThreadPoolEvaluator::Create(1, TimedMracFitness(objective.mrac, &log));
+        ga::ThreadPoolEvaluator::Create(1, TimedMracFitness(objective.mrac, &log, &cache));
     if (!simulator.ok()) return simulator.status();
     BudgetedEvaluator budgeted(*std::move(simulator), options.budget);
     TargetTimes reached(options.targets);

@@ -1,12 +1,15 @@
 // bench_scaling's two searches on virtual clocks, each evaluation computed for real in process
 // on this thread (tests/bench/README.md, "bench_scaling"):
-// - the project's default preset (ga::Engine), whose generations are batches behind a barrier:
-//   one run gives every W's timeline, each batch released on W virtual workers
-//   (virtual_cluster.h) when that W's previous batch completed;
+// - the project's default preset (ga::Engine, a deterministic dataflow of units, one island's
+//   generation each), one run per W on the VirtualExecutor (virtual_executor.h): each unit's
+//   batch released on W virtual workers (virtual_cluster.h) when the engine starts it, the
+//   steps clock deciding which unit completes first;
 // - pagmo2's archipelago of W cmaes-14 islands with ring migration, one run per W, each island
-//   on its own virtual worker, evolved one generation at a time, always the island whose clock
-//   is smallest (ties by index).
-// Both are cut at the same budget of evaluations as bench_search's runs (search_budget.h).
+//   on its own virtual worker, evolved one generation at a time, always the island whose CPU
+//   clock is smallest (ties by index).
+// Both are cut at the same budget of evaluations as bench_search's runs (search_budget.h). Each
+// search's runs share one EvaluationCache (scaling_cost.h): a genome is computed for real once,
+// and every run is charged the cost that computation measured.
 #pragma once
 
 #include <cstdint>

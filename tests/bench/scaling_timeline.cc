@@ -19,17 +19,20 @@ void TargetTimes::Completed(double best, double cpu_s, double steps) {
 Trace::Trace(std::FILE* file) : file_(file) {
   if (file_ == nullptr) return;
   std::fprintf(file_,
-               "search\tworkers\tbatch\ttask\tworker\trelease_s\tcost_s\tstart_s\tcompletion_s"
-               "\tcost_steps\n");
+               "search\tworkers\tbatch\tunit\ttask\tworker_s\trelease_s\tcost_s\tstart_s"
+               "\tcompletion_s\tworker_steps\trelease_steps\tcost_steps\tstart_steps"
+               "\tcompletion_steps\n");
 }
 
-void Trace::Task(const std::string& search, int workers, int64_t batch, int task, int worker,
-                 double release_s, double cost_s, double start_s, double completion_s,
-                 double cost_steps) {
+void Trace::Task(const std::string& search, int workers, const TracedTask& task) {
   if (file_ == nullptr) return;
-  std::fprintf(file_, "%s\t%d\t%lld\t%d\t%d\t%.17g\t%.17g\t%.17g\t%.17g\t%.17g\n", search.c_str(),
-               workers, static_cast<long long>(batch), task, worker, release_s, cost_s, start_s,
-               completion_s, cost_steps);
+  std::fprintf(file_, "%s\t%d\t%lld\t%d\t%d", search.c_str(), workers,
+               static_cast<long long>(task.batch), task.unit, task.task);
+  for (const TracedTask::Clock& c : {task.cpu, task.steps}) {
+    std::fprintf(file_, "\t%d\t%.17g\t%.17g\t%.17g\t%.17g", c.worker, c.release, c.cost, c.start,
+                 c.completion);
+  }
+  std::fprintf(file_, "\n");
 }
 
 }  // namespace pumatune::bench

@@ -29,18 +29,30 @@ class TargetTimes {
   std::vector<std::optional<double>> cpu_s_, steps_;
 };
 
+// One task's place in one schedule, on both clocks: the virtual worker it ran on, when it was
+// released, what it cost, when it started and completed (s on the CPU clock, weighted steps on
+// the steps clock).
+struct TracedTask {
+  int64_t batch = 0;  // the search's batches in the order released
+  int unit = 0;       // the engine's unit id (-1: a polish batch), or the archipelago's island
+  int task = 0;       // within the batch
+  struct Clock {
+    int worker = 0;
+    double release = 0, cost = 0, start = 0, completion = 0;
+  };
+  Clock cpu, steps;
+};
+
 // --trace: one tab-separated line per task and schedule, after a header line:
-//   search workers batch task worker release_s cost_s start_s completion_s cost_steps
-// `batch` numbers the search's batches (the default's generations, the archipelago's island
-// generations, in the order run), `task` the tasks within it, `worker` the virtual worker.
-// Times are on the CPU clock. A null file writes nothing.
+//   search workers batch unit task worker_s release_s cost_s start_s completion_s
+//   worker_steps release_steps cost_steps start_steps completion_steps
+// (TracedTask's fields; `_s` on the CPU clock, `_steps` on the steps clock). A null file writes
+// nothing.
 class Trace {
  public:
   explicit Trace(std::FILE* file);
 
-  void Task(const std::string& search, int workers, int64_t batch, int task, int worker,
-            double release_s, double cost_s, double start_s, double completion_s,
-            double cost_steps);
+  void Task(const std::string& search, int workers, const TracedTask& task);
 
  private:
   std::FILE* file_;
