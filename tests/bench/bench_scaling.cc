@@ -4,20 +4,22 @@
 // scaling_cost.h); W virtual workers take the candidates as the search releases them
 // (virtual_cluster.h, virtual_executor.h), so a time is the makespan W real workers would see,
 // without dispatch costs. Two searches on the default preset's fitness (scaling_runs.h): the
-// project's default preset (`default`), and pagmo2's archipelago of W cmaes-14 islands with ring
-// migration
+// project's default preset (`default`, or `default-Kx` on K islands of its island with
+// --islands K), and pagmo2's archipelago of W cmaes-14 islands with ring migration
 // (`pagmo-archipelago-cmaes-14`). Per (search, W, target) it prints the virtual time at which
 // the best so far first reached the target, the speedup over W = 1 of the same search, the
 // efficiency (speedup / W), the evaluations spent and the best at the end.
 //   bench_scaling [--budget N] [--seed N] [--workers W,...] [--targets F,...]
-//                 [--only default|pagmo] [--trace FILE] [--json]
+//                 [--islands K] [--algorithm cmaes|ga] [--only default|pagmo] [--trace FILE]
+//                 [--json]
 //   bench_scaling --merge FILE... [--workers W,...] [--targets F,...] [--only default|pagmo]
 //                 [--json]
 // Defaults: budget 20000, seed 1, workers 1,2,4,...,256, targets 1.17,0.815 (pagmo2's best
-// medians at 4,963 and 20,000 evaluations, tests/bench/README.md), both searches. --trace writes
-// every task's release, cost and completion per W on both clocks (scaling_timeline.h). Progress
-// goes to stderr. --merge runs nothing: it reads the rows of earlier --json documents
-// (scaling_results.h) and prints them as one run would, the other flags selecting rows.
+// medians at 4,963 and 20,000 evaluations, tests/bench/README.md), the preset's own islands,
+// both searches. --trace writes every task's release, cost and completion per W on both clocks
+// (scaling_timeline.h). Progress goes to stderr. --merge runs nothing: it reads the rows of
+// earlier --json documents (scaling_results.h) and prints them as one run would, the other
+// flags selecting rows.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -36,6 +38,7 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
 #include "client/files/presets.h"
+#include "server/ga/options.h"
 #include "tests/bench/preset_run.h"
 #include "tests/bench/scaling_results.h"
 #include "tests/bench/scaling_runs.h"
@@ -54,7 +57,9 @@ struct Flags {
   std::vector<int> workers = {1, 2, 4, 8, 16, 32, 64, 128, 256};
   std::vector<double> targets = {1.17, 0.815};
   bool workers_given = false, targets_given = false;
-  std::string only;  // "default", "pagmo" or empty: both
+  int islands = 0;        // 0: the preset's own
+  std::string algorithm;  // "cmaes", "ga" or empty: the preset's
+  std::string only;       // "default", "pagmo" or empty: both
   std::string trace;
   bool json = false;
 };
@@ -123,6 +128,17 @@ std::optional<int> ParseFlags(int argc, char** argv, Flags& flags) {
   app.add_option("--targets", targets, "Target fitness values [default: 1.17,0.815]")
       ->type_name("F,...")
       ->check(ListOf<double>(ParseTarget, "finite numbers"));
+  CLI::Option* islands =
+      app.add_option("--islands", flags.islands,
+                     "Run the default search on K islands of its island (ring migration, as the "
+                     "preset migrates), named default-Kx [default: the preset's own]")
+          ->type_name("K")
+          ->transform(pumatune::flags::IntegerAtLeast(1));
+  CLI::Option* algorithm =
+      app.add_option("--algorithm", flags.algorithm,
+                     "The islands' algorithm: the preset's CMA-ES island, or GA islands of its "
+                     "population (default-Kx-ga) [default: cmaes]")
+          ->check(CLI::IsMember({"cmaes", "ga"}));
   app.add_option("--only", flags.only, "Run (or merge) one search only [default: both]")
       ->check(CLI::IsMember({"default", "pagmo"}));
   CLI::Option* trace =
@@ -138,7 +154,9 @@ std::optional<int> ParseFlags(int argc, char** argv, Flags& flags) {
       ->check(CLI::Validator(CLI::ExistingFile).description(""))
       ->excludes(budget)
       ->excludes(seed)
-      ->excludes(trace);
+      ->excludes(trace)
+      ->excludes(islands)
+      ->excludes(algorithm);
   app.add_flag("--json", flags.json, "Print the rows as one JSON document instead of the tables");
   if (std::optional<int> exit_code = pumatune::flags::Parse(app, argc, argv)) return exit_code;
   flags.workers_given = app.count("--workers") > 0;
@@ -181,10 +199,11 @@ void PrintTables(const std::vector<bench::ScalingRow>& rows) {
 }
 
 void Print(const Flags& flags, std::vector<bench::ScalingRow> rows) {
-  // Searches as run (default first), then seed, budget, workers, and targets from the highest.
+  // Searches as run (the default's first), then seed, budget, workers, and targets from the
+  // highest.
   std::stable_sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) {
-    return std::make_tuple(a.search != bench::kDefaultSearch, a.search, a.seed, a.budget, a.workers,
-                           -a.target) < std::make_tuple(b.search != bench::kDefaultSearch, b.search,
+    return std::make_tuple(!bench::IsDefaultSearch(a.search), a.search, a.seed, a.budget, a.workers,
+                           -a.target) < std::make_tuple(!bench::IsDefaultSearch(b.search), b.search,
                                                         b.seed, b.budget, b.workers, -b.target);
   });
   if (flags.json) {
@@ -212,7 +231,11 @@ int Run(const Flags& flags) {
     }
   }
   bench::Trace trace(trace_file);
-  const bench::ScalingOptions options{flags.workers, flags.targets, flags.budget, flags.seed};
+  bench::ScalingOptions options{flags.workers, flags.targets, flags.budget, flags.seed};
+  if (flags.islands > 0 || !flags.algorithm.empty()) {
+    options.islands = flags.islands > 0 ? flags.islands : objective->options.islands;
+    options.algorithm = flags.algorithm == "ga" ? ga::Algorithm::kGa : ga::Algorithm::kCmaes;
+  }
   std::vector<bench::ScalingRow> rows;
   using RunFn = absl::StatusOr<std::vector<bench::ScalingRow>> (*)(
       const bench::CompiledPreset&, const bench::ScalingOptions&, bench::Trace&);
@@ -253,7 +276,7 @@ bool Selected(const Flags& flags, const bench::ScalingRow& r) {
   const auto listed = [](const auto& list, const auto& item) {
     return std::find(list.begin(), list.end(), item) != list.end();
   };
-  return (flags.only.empty() || (flags.only == "default") == (r.search == bench::kDefaultSearch)) &&
+  return (flags.only.empty() || (flags.only == "default") == bench::IsDefaultSearch(r.search)) &&
          (!flags.workers_given || listed(flags.workers, r.workers)) &&
          (!flags.targets_given || listed(flags.targets, r.target));
 }

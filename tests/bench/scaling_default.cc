@@ -11,6 +11,7 @@
 #include "server/ga/cmaes/cmaes.h"
 #include "server/ga/engine.h"
 #include "server/ga/evaluator.h"
+#include "server/ga/options.h"
 #include "server/ga/thread_pool_evaluator.h"
 #include "tests/bench/scaling_cost.h"
 #include "tests/bench/scaling_runs.h"
@@ -39,11 +40,17 @@ int Generations(const ga::Options& o, int n_genes, int64_t budget) {
 
 // The preset's options as bench_search's `default` sets them for a budget (search_runs.cc,
 // SearchEngine): its own search, seed and polish fraction a; the islands get 1 / (1 + a) of
-// the budget in generations, no fitness, time or stall limit.
+// the budget in generations, no fitness, time or stall limit. With options.islands > 0, that
+// many islands of options.algorithm, migrating as the preset says on a ring.
 ga::Options DefaultOptions(const CompiledPreset& objective, const ScalingOptions& options) {
   ga::Options o = objective.options;
   o.seed = static_cast<uint64_t>(options.seed);
   o.initial_population.clear();
+  if (options.islands > 0) {
+    o.islands = options.islands;
+    o.algorithms.assign(static_cast<size_t>(options.islands), options.algorithm);
+    o.migration.direction = ga::MigrationDirection::kForward;
+  }
   o.stopping = {};
   const double islands_share = 1.0 / (1.0 + o.polish.budget_fraction);
   const int64_t islands_budget = std::llround(islands_share * static_cast<double>(options.budget));
@@ -105,7 +112,10 @@ absl::Status RunOnWorkers(const CompiledPreset& objective, const ScalingOptions&
 absl::StatusOr<std::vector<ScalingRow>> RunDefaultScaling(const CompiledPreset& objective,
                                                           const ScalingOptions& options,
                                                           Trace& trace) {
-  const std::string search = kDefaultSearch;
+  const std::string search =
+      options.islands > 0
+          ? DefaultSearchName(options.islands, options.algorithm == ga::Algorithm::kGa)
+          : std::string(kDefaultSearch);
   EvaluationCache cache;  // one per search: every W asks for (nearly) the same genomes
   std::vector<ScalingRow> rows;
   for (const int w : options.workers) {

@@ -1,7 +1,7 @@
 // bench_scaling --merge, run as a process on files of rows: the speedups it prints are those of
-// the rows (t(1) / t(W) on each clock, none without a W = 1 row or a time), a row recorded twice
-// must agree on what its seed determines, and a bad file gets exit code 2 naming the file, the
-// row and the field.
+// the rows (t(1) / t(W) on each clock, none without a W = 1 row or a time; per search, the
+// islands' searches default-Kx included), a row recorded twice must agree on what its seed
+// determines, and a bad file gets exit code 2 naming the file, the row and the field.
 #include <sys/wait.h>
 
 #include <fstream>
@@ -136,6 +136,36 @@ TEST(ScalingMerge, SelectsRowsByTheFlags) {
   EXPECT_EQ(seed.exit_code, 2) << seed.err;  // --merge runs nothing
 }
 
+// default-8x (bench_scaling --islands 8) is a search of its own, selected by --only default:
+// its speedups are over its own W = 1.
+TEST(ScalingMerge, AnIslandsSearchIsADefaultSearchOfItsOwn) {
+  const std::string islands =
+      WriteRows("islands.json", nlohmann::json::array({Row("default-8x", 1, 1.0, 16.0, 1600.0),
+                                                       Row("default-8x", 4, 1.0, 5.0, 400.0),
+                                                       Row("default-8x-ga", 4, 1.0, 6.0, 500.0)}));
+  std::vector<std::string> files = KnownRows();
+  files.push_back(islands);
+  const Completed c = RunBenchScaling(MergeArgs(files, {"--json", "--only", "default"}));
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  const nlohmann::json rows = nlohmann::json::parse(c.out)["rows"];
+  ASSERT_EQ(rows.size(), 7u);  // the four of default, three of the islands' searches
+  EXPECT_DOUBLE_EQ(Find(rows, "default-8x", 4, 1.0)["speedup"].get<double>(), 16.0 / 5.0);
+  EXPECT_DOUBLE_EQ(Find(rows, "default-8x", 4, 1.0)["speedup_steps"].get<double>(), 4.0);
+  EXPECT_TRUE(Find(rows, "default-8x-ga", 4, 1.0)["speedup"].is_null());
+  EXPECT_DOUBLE_EQ(Find(rows, "default", 4, 1.0)["speedup"].get<double>(), 10.0 / 4.0);
+
+  const Completed table = RunBenchScaling(MergeArgs(files));
+  ASSERT_EQ(table.exit_code, 0) << table.err;
+  const size_t at = table.out.find("\ndefault-8x, seed 1, budget 100\n");
+  EXPECT_NE(at, std::string::npos) << table.out;
+  EXPECT_LT(at, table.out.find("\npagmo-archipelago-cmaes-14, seed 1, budget 100\n"));
+  const Completed pagmo = RunBenchScaling(MergeArgs(files, {"--json", "--only", "pagmo"}));
+  ASSERT_EQ(pagmo.exit_code, 0) << pagmo.err;
+  EXPECT_EQ(nlohmann::json::parse(pagmo.out)["rows"].size(), 1u);
+  // --merge runs nothing: no islands to choose.
+  EXPECT_EQ(RunBenchScaling(MergeArgs(files, {"--islands", "8"})).exit_code, 2);
+}
+
 TEST(ScalingMerge, ARowRecordedTwiceMustAgreeOnWhatItsSeedDetermines) {
   const std::vector<std::string> files = KnownRows();
   // Another CPU time for the same row is a measurement: the first file's is kept.
@@ -184,6 +214,12 @@ TEST(ScalingMerge, BadFilesGetExitCode2NamingTheFileTheRowAndTheField) {
       {nlohmann::json{{"rows", {missing}}}.dump(), "rows[0].steps_to_target: missing"},
       {nlohmann::json{{"rows", with("search", "pagmo")}}.dump(),
        "rows[0].search: unknown, 'pagmo'"},
+      {nlohmann::json{{"rows", with("search", "default-08x")}}.dump(),
+       "rows[0].search: unknown, 'default-08x'"},
+      {nlohmann::json{{"rows", with("search", "default-0x")}}.dump(),
+       "rows[0].search: unknown, 'default-0x'"},
+      {nlohmann::json{{"rows", with("search", "default-x-ga")}}.dump(),
+       "rows[0].search: unknown, 'default-x-ga'"},
       {nlohmann::json{{"rows", with("workers", 0)}}.dump(), "rows[0].workers: outside 1..1048576"},
       {nlohmann::json{{"rows", with("evaluations", 101)}}.dump(),
        "rows[0].evaluations: outside 0..budget"},

@@ -5,8 +5,10 @@
 #include <utility>
 
 #include "absl/status/status.h"
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/string_view.h"
+#include "absl/strings/strip.h"
 #include "client/files/text_file.h"
 
 namespace pumatune::bench {
@@ -53,7 +55,7 @@ absl::StatusOr<ScalingRow> RowFromJson(const nlohmann::json& j) {
   absl::StatusOr<nlohmann::json> f = Field(j, "search", &nlohmann::json::is_string, "a string");
   if (!f.ok()) return f.status();
   r.search = f->get<std::string>();
-  if (r.search != kDefaultSearch && r.search != kPagmoSearch) {
+  if (!IsDefaultSearch(r.search) && r.search != kPagmoSearch) {
     return absl::InvalidArgumentError(absl::StrCat("search: unknown, '", r.search, "'"));
   }
   struct Integer {
@@ -97,6 +99,19 @@ absl::StatusOr<ScalingRow> RowFromJson(const nlohmann::json& j) {
 }
 
 }  // namespace
+
+std::string DefaultSearchName(int islands, bool ga) {
+  return absl::StrCat(kDefaultSearch, "-", islands, "x", ga ? "-ga" : "");
+}
+
+bool IsDefaultSearch(absl::string_view search) {
+  if (search == kDefaultSearch) return true;
+  if (!absl::ConsumePrefix(&search, "default-")) return false;
+  absl::ConsumeSuffix(&search, "-ga");
+  int islands = 0;  // written as StrCat writes it: no sign, no leading zeros
+  return absl::ConsumeSuffix(&search, "x") && absl::SimpleAtoi(search, &islands) && islands >= 1 &&
+         absl::StrCat(islands) == search;
+}
 
 std::vector<Speedup> Speedups(const std::vector<ScalingRow>& rows) {
   using Key = std::tuple<std::string, double, int, int64_t>;  // search, target, seed, budget

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 #include "nlohmann/json.hpp"
 
 namespace pumatune::bench {
@@ -16,8 +17,14 @@ namespace pumatune::bench {
 inline constexpr char kDefaultSearch[] = "default";
 inline constexpr char kPagmoSearch[] = "pagmo-archipelago-cmaes-14";
 
+// The default preset's search on K islands of its CMA-ES island, "default-Kx", or of GA islands,
+// "default-Kx-ga" (bench_scaling --islands K [--algorithm ga]).
+std::string DefaultSearchName(int islands, bool ga);
+// Whether `search` is kDefaultSearch or one that DefaultSearchName gives.
+bool IsDefaultSearch(absl::string_view search);
+
 struct ScalingRow {
-  std::string search;  // kDefaultSearch or kPagmoSearch
+  std::string search;  // kDefaultSearch, DefaultSearchName's or kPagmoSearch
   int workers = 1;
   double target = 0;
   int seed = 1;
