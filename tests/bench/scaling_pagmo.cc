@@ -1,4 +1,5 @@
 // pagmo2's archipelago of cmaes-14 islands on W virtual workers, one run per W (scaling_runs.h).
+// Which island evolves next is decided on the steps clock; both clocks' times are reported.
 #include <cstdint>
 #include <deque>
 #include <exception>
@@ -35,7 +36,7 @@ pagmo::algorithm Cmaes14(unsigned seed) {
 }
 
 // One island's virtual worker: its clocks (the sums of its evaluations' costs so far) and the
-// migrants it has emitted, each with the CPU-clock time it was emitted at.
+// migrants it has emitted, each with the steps-clock time it was emitted at.
 struct IslandClock {
   double cpu_s = 0, steps = 0;
   bool evolving = true;  // false once cmaes stopped on its tolerances (an evolve without samples)
@@ -75,7 +76,7 @@ class ArchipelagoRun {
     while (!budgeted_.exhausted()) {
       const int k = Next();
       if (k < 0) break;  // every island stopped on its tolerances
-      SetMigrantsAsOf(islands_[static_cast<size_t>(k)].cpu_s);
+      SetMigrantsAsOf(islands_[static_cast<size_t>(k)].steps);
       const size_t first = log_.size();
       archipelago_[static_cast<size_t>(k)].evolve(1);
       archipelago_[static_cast<size_t>(k)].wait_check();
@@ -91,12 +92,15 @@ class ArchipelagoRun {
   const TargetTimes& reached() const { return reached_; }
 
  private:
-  // The evolving island whose CPU clock is smallest, ties by index; -1 if none is evolving.
+  // The evolving island whose steps clock is smallest, ties by index; -1 if none is evolving.
+  // The steps clock decides the schedule, and so which migrants each island sees: it is a
+  // function of the genomes alone, so the run repeats bit for bit (the CPU clock, measured,
+  // would let two close islands swap on a re-run).
   int Next() const {
     int next = -1;
     for (int k = 0; k < workers_; ++k) {
       const IslandClock& c = islands_[static_cast<size_t>(k)];
-      if (c.evolving && (next < 0 || c.cpu_s < islands_[static_cast<size_t>(next)].cpu_s)) {
+      if (c.evolving && (next < 0 || c.steps < islands_[static_cast<size_t>(next)].steps)) {
         next = k;
       }
     }
@@ -104,11 +108,13 @@ class ArchipelagoRun {
   }
 
   // Puts in the archipelago's migrant database, for each island, what it held at virtual time
-  // `t`: the last migrants the island emitted at or before t (none before its first). pagmo's
-  // islands replace their entry after each evolve and read their sources' before it
-  // (migrant_handling::preserve, the default), so an island that evolves from t sees what W
-  // real workers would have let it see then, not what islands that ran later (from earlier
-  // clocks) emitted after t. Drops what no later island, which starts at t or after, can see.
+  // `t` on the steps clock: the last migrants the island emitted at or before t (none before
+  // its first). pagmo's islands replace their entry after each evolve and read their sources'
+  // before it (migrant_handling::preserve, the default), so an island that evolves from t sees
+  // what W real workers would have let it see then, not what islands that ran later (from
+  // earlier clocks) emitted after t. Drops what no later island, which starts at t or after, can
+  // see. (On the CPU clock, which follows the same schedule, an island may take a migrant a
+  // little before its source's CPU clock emitted it, where the two clocks disagree.)
   void SetMigrantsAsOf(double t) {
     pagmo::archipelago::migrants_db_t db = archipelago_.get_migrants_db();
     for (size_t j = 0; j < islands_.size(); ++j) {
@@ -139,7 +145,7 @@ class ArchipelagoRun {
       best = std::min(best, task.fitness);
     }
     ++batches_;
-    c.emitted.emplace_back(c.cpu_s, archipelago_.get_migrants_db()[static_cast<size_t>(k)]);
+    c.emitted.emplace_back(c.steps, archipelago_.get_migrants_db()[static_cast<size_t>(k)]);
     if (first < log_.size()) reached_.Completed(best, c.cpu_s, c.steps);
   }
 

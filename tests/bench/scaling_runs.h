@@ -5,7 +5,7 @@
 //   batch released on W virtual workers (virtual_cluster.h) when the engine starts it, the
 //   steps clock deciding which unit completes first; optionally on K islands (--islands);
 // - pagmo2's archipelago of W cmaes-14 islands with ring migration, one run per W, each island
-//   on its own virtual worker, evolved one generation at a time, always the island whose CPU
+//   on its own virtual worker, evolved one generation at a time, always the island whose steps
 //   clock is smallest (ties by index).
 // Both are cut at the same budget of evaluations as bench_search's runs (search_budget.h). Each
 // search's runs share one EvaluationCache (scaling_cost.h): a genome is computed for real once,
