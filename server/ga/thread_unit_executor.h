@@ -1,9 +1,9 @@
 #pragma once
 
 #include <deque>
+#include <map>
 #include <thread>
 #include <utility>
-#include <vector>
 
 #include "absl/base/thread_annotations.h"
 #include "absl/status/status.h"
@@ -12,14 +12,14 @@
 
 namespace pumatune::ga {
 
-// Runs units on `threads` threads of its own, in the order started, so that the batches of
-// several islands are out at once: each unit's batch blocks its thread in the evaluator, which
-// must then be safe to call from several threads (ThreadPoolEvaluator is). A unit's status is
-// collected by Next in the order units finish.
+// Runs each unit on a thread of its own from Start to its end, so that the batches of several
+// islands are out at once (an engine has at most one unit per island started): each unit's batch
+// blocks its thread in the evaluator, which must then take calls from several threads
+// (BatchEvaluator::NewSession). Next returns units in the order they finish.
 class ThreadUnitExecutor final : public UnitExecutor {
  public:
-  explicit ThreadUnitExecutor(int threads);
-  ~ThreadUnitExecutor() override;
+  ThreadUnitExecutor() = default;
+  ~ThreadUnitExecutor() override { Drain(); }
   ThreadUnitExecutor(const ThreadUnitExecutor&) = delete;
   ThreadUnitExecutor& operator=(const ThreadUnitExecutor&) = delete;
 
@@ -28,17 +28,11 @@ class ThreadUnitExecutor final : public UnitExecutor {
   void Drain() override;
 
  private:
-  void Loop();
-  bool HasWorkOrStop() const ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
-    return stopping_ || !queued_.empty();
-  }
+  bool AnyDone() const ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) { return !done_.empty(); }
 
   absl::Mutex mu_;
-  std::deque<std::pair<int, Work>> queued_ ABSL_GUARDED_BY(mu_);
   std::deque<std::pair<int, absl::Status>> done_ ABSL_GUARDED_BY(mu_);
-  int running_ ABSL_GUARDED_BY(mu_) = 0;
-  bool stopping_ ABSL_GUARDED_BY(mu_) = false;
-  std::vector<std::thread> threads_;
+  std::map<int, std::thread> running_;  // By id, until Next or Drain joins it.
 };
 
 }  // namespace pumatune::ga

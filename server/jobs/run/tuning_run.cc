@@ -117,7 +117,7 @@ absl::StatusOr<std::string> RunTuningJob(int64_t job_id, const CompiledJob& comp
   const int n_genes = compiled.problem.n_genes();
   // Every island's batch out at once, each on its own session of the evaluator: no worker waits
   // while an island has work (engine.h). It outlives the engine, which drains it.
-  ga::ThreadUnitExecutor units(compiled.options.islands);
+  ga::ThreadUnitExecutor units;
 
   absl::StatusOr<std::optional<int>> last =
       context.store->generations().LastCommittedGeneration(job_id);

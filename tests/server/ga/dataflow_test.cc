@@ -115,8 +115,8 @@ TEST(Dataflow, AnyCompletionOrderGivesTheSameRunWithAnyLag) {
 TEST(Dataflow, UnitsOnThreadsGiveTheSameRun) {
   for (int lag : {1, 2}) {
     const RunRecord inline_run = RunWith(Archipelago(lag), nullptr);
-    for (int threads : {2, 4}) {
-      ThreadUnitExecutor executor(threads);
+    for (int repeat = 0; repeat < 3; ++repeat) {
+      ThreadUnitExecutor executor;
       ExpectSameRun(inline_run, RunWith(Archipelago(lag), &executor));
     }
   }
