@@ -6,13 +6,8 @@
 
 namespace pumatune::ga {
 
-// What the CLI and the dashboard show of an island's search: nothing (the GA's), or CMA-ES's
-// population size λ, step size σ (on the unit box) and restarts so far.
-struct CmaesSummary {
-  int lambda = 0;
-  double sigma = 0.0;
-  int restarts = 0;
-};
+struct CmaesSummary;
+// What the CLI and the dashboard show of an island's search: nothing (the GA's), or CMA-ES's.
 using SearchSummary = std::variant<std::monostate, CmaesSummary>;
 
 // An algorithm's own state of one island beyond its population (CMA-ES's distribution, say).
@@ -24,6 +19,13 @@ class AlgorithmState {
   // island's algorithm (island_algorithms.h UnpackAlgorithmState).
   virtual std::vector<double> Pack() const = 0;
   virtual SearchSummary Summary() const = 0;
+};
+
+// CMA-ES's population size λ, step size σ (on the unit box) and restarts so far.
+struct CmaesSummary {
+  int lambda = 0;
+  double sigma = 0.0;
+  int restarts = 0;
 };
 
 }  // namespace pumatune::ga
