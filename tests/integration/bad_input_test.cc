@@ -146,6 +146,8 @@ std::vector<BadSpec> BadSpecs() {
        [](v1::JobSpec& s) { s.mutable_ga()->mutable_migration()->set_interval(200000); }},
       {"spec.ga.migration.fraction",
        [](v1::JobSpec& s) { s.mutable_ga()->mutable_migration()->set_fraction(-0.1); }},
+      {"spec.ga.migration.lag",
+       [](v1::JobSpec& s) { s.mutable_ga()->mutable_migration()->set_lag(101); }},
       {"spec.ga.algorithms",
        [](v1::JobSpec& s) {
          s.mutable_ga()->add_algorithms(v1::ISLAND_ALGORITHM_CMAES);
